@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(zahir VERSION 0.1.0 DESCRIPTION "Header-only C++20 templates for non-photorealistic rendering" LANGUAGES CXX)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(ZAHIR_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(ZAHIR_BUILD_TESTS "Build Zahir's tests" ${ZAHIR_IS_TOP_LEVEL})
+option(ZAHIR_BUILD_EXAMPLES "Build the zahir command-line tool and examples" ${ZAHIR_IS_TOP_LEVEL})
+option(ZAHIR_BUILD_BENCHMARKS "Build Zahir's benchmarks (Google Benchmark)" ${ZAHIR_IS_TOP_LEVEL})
+option(ZAHIR_WARNINGS_AS_ERRORS "Treat warnings in Zahir's own code as errors" OFF)
+option(ZAHIR_INSTALL "Generate Zahir's install rules" ${ZAHIR_IS_TOP_LEVEL})
+
+include(ZahirDependencies)
+
+# --- the library: header-only INTERFACE targets ------------------------------------------------------------
+# zahir::core   concepts, math, meshes (OpenMesh), surfaces and loaders
+# zahir::zahir  everything (today the same as core; the GL layer joins it as zahir::gl)
+add_library(zahir_core INTERFACE)
+add_library(zahir::core ALIAS zahir_core)
+set_target_properties(zahir_core PROPERTIES EXPORT_NAME core)
+target_compile_features(zahir_core INTERFACE cxx_std_20)
+target_include_directories(zahir_core INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(zahir_core INTERFACE OpenMeshCore Eigen3::Eigen glm::glm)
+
+
+add_library(zahir INTERFACE)
+add_library(zahir::zahir ALIAS zahir)
+set_target_properties(zahir PROPERTIES EXPORT_NAME zahir)
+target_link_libraries(zahir INTERFACE zahir_core)
+
+# --- our own code's warnings (never forced on consumers) --------------------------------------------------
+add_library(zahir_warnings INTERFACE)
+target_compile_options(zahir_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+    $<$<BOOL:${ZAHIR_WARNINGS_AS_ERRORS}>:-Werror>)
+
+if(ZAHIR_BUILD_EXAMPLES)
+    add_subdirectory(examples)
+endif()
+if(ZAHIR_BUILD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()
+if(ZAHIR_BUILD_BENCHMARKS)
+    add_subdirectory(benchmarks)
+endif()
+
+# --- install and export ---------------------------------------------------------------------------------------
+if(ZAHIR_INSTALL)
+    install(DIRECTORY include/zahir DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+    install(TARGETS zahir_core zahir EXPORT zahirTargets)
+    install(EXPORT zahirTargets NAMESPACE zahir:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)
+    configure_package_config_file(cmake/zahirConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/zahirConfig.cmake
+        INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)
+    write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/zahirConfigVersion.cmake
+        COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/zahirConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/zahirConfigVersion.cmake
+        cmake/ZahirDependencies.cmake DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)
+    install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/doc/zahir)
+endif()

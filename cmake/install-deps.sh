@@ -1,0 +1,38 @@
+#!/bin/sh
+# Installs the Debian 12 packages Zahir needs to build, test and benchmark. Idempotent and non-interactive:
+# when everything is present it changes nothing and does not touch the network.
+# Run as root, or as a user with sudo.
+set -eu
+
+packages="cmake g++ make
+libopenmesh-dev libeigen3-dev libglm-dev
+doctest-dev libbenchmark-dev"
+
+missing=""
+for p in $packages; do
+    status=$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null || true)
+    case "$status" in
+        *"install ok installed"*) ;;
+        *) missing="$missing $p" ;;
+    esac
+done
+
+if [ -z "$missing" ]; then
+    echo "install-deps: all $(echo $packages | wc -w) packages present"
+    exit 0
+fi
+
+if [ "$(id -u)" -eq 0 ]; then
+    as_root=""
+elif command -v sudo >/dev/null 2>&1; then
+    as_root="sudo"
+else
+    echo "install-deps: missing:$missing; run this script as root (or install sudo)" >&2
+    exit 1
+fi
+
+echo "install-deps: installing$missing"
+export DEBIAN_FRONTEND=noninteractive
+$as_root apt-get update -qq
+# shellcheck disable=SC2086
+$as_root apt-get install -y -qq --no-install-recommends $missing

@@ -1,0 +1,124 @@
+#pragma once
+// Text scanning for the loaders: whole-file reads, lines with numbers, tokens, strict number parsing.
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+
+#include "zahir/core/error.hpp"
+
+namespace zahir::io::detail {
+
+/// Reads a whole file. Errors name the file: missing, a directory, unreadable.
+inline std::string read_file(const std::filesystem::path& path) {
+    std::error_code ec;
+    const auto status = std::filesystem::status(path, ec);
+    if (ec || !std::filesystem::exists(status)) throw LoadError(path.string(), "no such file");
+    if (std::filesystem::is_directory(status)) throw LoadError(path.string(), "is a directory, not a mesh file");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw LoadError(path.string(), "cannot be opened for reading");
+    std::string data;
+    in.seekg(0, std::ios::end);
+    const auto size = in.tellg();
+    if (size < 0) throw LoadError(path.string(), "cannot determine the file's size");
+    data.resize(static_cast<std::size_t>(size));
+    in.seekg(0, std::ios::beg);
+    in.read(data.data(), static_cast<std::streamsize>(data.size()));
+    if (!in) throw LoadError(path.string(), "read failed");
+    return data;
+}
+
+inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
+
+/// Splits a buffer into lines ("\n", "\r\n" or "\r"), counting from 1.
+class LineReader {
+public:
+    explicit LineReader(std::string_view data) : data_(data) {}
+
+    bool next(std::string_view& line) {
+        if (pos_ >= data_.size()) return false;
+        const std::size_t start = pos_;
+        std::size_t end = start;
+        while (end < data_.size() && data_[end] != '\n' && data_[end] != '\r') ++end;
+        line = data_.substr(start, end - start);
+        pos_ = end;
+        if (pos_ < data_.size() && data_[pos_] == '\r') {
+            ++pos_;
+            if (pos_ < data_.size() && data_[pos_] == '\n') ++pos_;
+        } else if (pos_ < data_.size()) {
+            ++pos_;  // '\n'
+        }
+        ++line_;
+        return true;
+    }
+
+    std::size_t line_number() const { return line_; }
+    std::size_t offset() const { return pos_; }
+    std::size_t remaining() const { return data_.size() - pos_; }
+
+private:
+    std::string_view data_;
+    std::size_t pos_ = 0;
+    std::size_t line_ = 0;
+};
+
+/// Pops the next whitespace-separated token off `rest`; empty when none is left.
+inline std::string_view next_token(std::string_view& rest) {
+    std::size_t i = 0;
+    while (i < rest.size() && is_space(rest[i])) ++i;
+    std::size_t j = i;
+    while (j < rest.size() && !is_space(rest[j])) ++j;
+    const std::string_view token = rest.substr(i, j - i);
+    rest.remove_prefix(j);
+    return token;
+}
+
+inline std::string_view trim(std::string_view s) {
+    while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
+    while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
+    return s;
+}
+
+/// Where a token came from, so that a parse error can name the file and line.
+struct Where {
+    const std::string& file;
+    std::size_t line;
+};
+
+/// Strict float: the whole token must be a number, and it must be finite.
+inline float parse_float(std::string_view token, const Where& where, std::string_view what) {
+    if (token.empty()) throw LoadError(where.file, "missing " + std::string(what), where.line);
+    if (token.front() == '+') token.remove_prefix(1);  // from_chars rejects a leading '+', files use it
+    float value = 0.0f;
+    const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (ec == std::errc::result_out_of_range)
+        throw LoadError(where.file, std::string(what) + " '" + std::string(token) + "' is out of range", where.line);
+    if (ec != std::errc() || end != token.data() + token.size())
+        throw LoadError(where.file, std::string(what) + " '" + std::string(token) + "' is not a number", where.line);
+    if (!std::isfinite(value))
+        throw LoadError(where.file, std::string(what) + " is not finite (" + std::string(token) + ")", where.line);
+    return value;
+}
+
+/// Strict signed integer: the whole token must be an integer that fits in 64 bits.
+inline long long parse_integer(std::string_view token, const Where& where, std::string_view what) {
+    if (token.empty()) throw LoadError(where.file, "missing " + std::string(what), where.line);
+    if (token.front() == '+') token.remove_prefix(1);
+    long long value = 0;
+    const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (ec != std::errc() || end != token.data() + token.size())
+        throw LoadError(where.file, std::string(what) + " '" + std::string(token) + "' is not an integer", where.line);
+    return value;
+}
+
+inline std::string lowercase(std::string_view s) {
+    std::string out(s);
+    for (char& c : out) c = static_cast<char>((c >= 'A' && c <= 'Z') ? c - 'A' + 'a' : c);
+    return out;
+}
+
+}  // namespace zahir::io::detail

@@ -1,0 +1,105 @@
+#pragma once
+// A small streaming JSON writer for the CLI's machine-readable output (one object, pretty-printed).
+
+#include <cmath>
+#include <cstdio>
+#include <ostream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace zahir::io {
+
+class JsonWriter {
+public:
+    explicit JsonWriter(std::ostream& out) : out_(out) {}
+
+    JsonWriter& begin_object() { return open('{'); }
+    JsonWriter& end_object() { return close('}'); }
+    JsonWriter& begin_array() { return open('['); }
+    JsonWriter& end_array() { return close(']'); }
+
+    JsonWriter& key(std::string_view k) {
+        separate();
+        string_literal(k);
+        out_ << ": ";
+        after_key_ = true;
+        return *this;
+    }
+
+    JsonWriter& value(std::string_view s) { separate(); string_literal(s); return *this; }
+    JsonWriter& value(const char* s) { return value(std::string_view(s)); }
+    JsonWriter& value(bool b) { separate(); out_ << (b ? "true" : "false"); return *this; }
+    JsonWriter& value(std::size_t n) { separate(); out_ << n; return *this; }
+    JsonWriter& value(int n) { separate(); out_ << n; return *this; }
+    JsonWriter& value(double x) {
+        separate();
+        if (!std::isfinite(x)) {  // JSON has no NaN or infinity
+            out_ << "null";
+            return *this;
+        }
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.9g", x);
+        out_ << buf;
+        return *this;
+    }
+    JsonWriter& value(float x) { return value(static_cast<double>(x)); }
+
+    template <class T>
+    JsonWriter& field(std::string_view k, const T& v) { return key(k).value(v); }
+
+private:
+    JsonWriter& open(char c) {
+        separate();
+        out_ << c;
+        first_.push_back(true);
+        return *this;
+    }
+    JsonWriter& close(char c) {
+        const bool empty = first_.back();
+        first_.pop_back();
+        if (!empty) newline();
+        out_ << c;
+        if (first_.empty()) out_ << '\n';
+        return *this;
+    }
+    void newline() { out_ << '\n' << std::string(2 * first_.size(), ' '); }
+    void separate() {
+        if (after_key_) {
+            after_key_ = false;
+            return;
+        }
+        if (first_.empty()) return;
+        if (!first_.back()) out_ << ',';
+        first_.back() = false;
+        newline();
+    }
+    void string_literal(std::string_view s) {
+        out_ << '"';
+        for (const char ch : s) {
+            const auto c = static_cast<unsigned char>(ch);
+            switch (c) {
+                case '"': out_ << "\\\""; break;
+                case '\\': out_ << "\\\\"; break;
+                case '\n': out_ << "\\n"; break;
+                case '\r': out_ << "\\r"; break;
+                case '\t': out_ << "\\t"; break;
+                default:
+                    if (c < 0x20) {
+                        char buf[8];
+                        std::snprintf(buf, sizeof buf, "\\u%04x", c);
+                        out_ << buf;
+                    } else {
+                        out_ << ch;  // UTF-8 passes through
+                    }
+            }
+        }
+        out_ << '"';
+    }
+
+    std::ostream& out_;
+    std::vector<bool> first_;
+    bool after_key_ = false;
+};
+
+}  // namespace zahir::io

@@ -1,0 +1,85 @@
+#pragma once
+// load_surface: any supported mesh file to a StaticSurface, with the warnings a user should see.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "zahir/io/detail/text.hpp"
+#include "zahir/io/obj.hpp"
+#include "zahir/io/off.hpp"
+#include "zahir/io/ply.hpp"
+#include "zahir/io/stl.hpp"
+#include "zahir/mesh/weld.hpp"
+#include "zahir/surface/mesh_report.hpp"
+#include "zahir/surface/static_surface.hpp"
+
+namespace zahir::io {
+
+enum class MeshFormat { obj, off, ply, stl };
+
+/// By extension, then by content for files without a known extension.
+inline MeshFormat detect_format(const std::filesystem::path& path, std::string_view data) {
+    const std::string ext = detail::lowercase(path.extension().string());
+    if (ext == ".obj") return MeshFormat::obj;
+    if (ext == ".off") return MeshFormat::off;
+    if (ext == ".ply") return MeshFormat::ply;
+    if (ext == ".stl") return MeshFormat::stl;
+    const std::string_view head = detail::trim(data.substr(0, std::min<std::size_t>(data.size(), 64)));
+    if (head.starts_with("ply")) return MeshFormat::ply;
+    if (head.starts_with("OFF") || head.starts_with("COFF") || head.starts_with("NOFF") || head.starts_with("STOFF"))
+        return MeshFormat::off;
+    if (head.starts_with("solid")) return MeshFormat::stl;
+    if (head.starts_with("v ") || head.starts_with("#") || head.starts_with("mtllib")) return MeshFormat::obj;
+    throw LoadError(path.string(), "unknown mesh format (extension '" + ext +
+                                       "'; Zahir reads .obj, .off, .ply and .stl)");
+}
+
+/// Reads the file's polygons, unchanged (no triangulation, no welding).
+inline mesh::PolygonSoup load_polygons(const std::filesystem::path& path) {
+    const std::string data = detail::read_file(path);
+    const std::string name = path.string();
+    if (data.empty()) throw LoadError(name, "empty file");
+    switch (detect_format(path, data)) {
+        case MeshFormat::obj: return parse_obj(data, name, path.parent_path().empty() ? "." : path.parent_path());
+        case MeshFormat::off: return parse_off(data, name);
+        case MeshFormat::ply: return parse_ply(data, name);
+        case MeshFormat::stl: return parse_stl(data, name);
+    }
+    throw LoadError(name, "unknown mesh format");
+}
+
+struct LoadOptions {
+    bool weld = false;  // merge vertices at identical positions (changes vertex numbering)
+    NormalWeighting normals = NormalWeighting::max1999;
+};
+
+struct LoadedSurface {
+    StaticSurface surface;
+    std::vector<std::string> warnings;  // problems that did not stop the load, each one line
+    std::size_t welded = 0;             // vertices removed by LoadOptions::weld
+};
+
+/// Loads a mesh file. Throws LoadError when it cannot succeed; reports, never hides, what is dirty.
+inline LoadedSurface load_surface(const std::filesystem::path& path, const LoadOptions& options = {}) {
+    mesh::PolygonSoup soup = load_polygons(path);
+    std::size_t welded = 0;
+    if (options.weld) welded = mesh::weld_duplicate_vertices(soup);
+    std::vector<std::string> warnings = std::move(soup.warnings);
+    StaticSurface surface(soup, options.normals);
+    const auto& b = surface.build_report();
+    if (surface.num_faces() == 0)
+        throw LoadError(path.string(), "no faces left: all " + std::to_string(b.polygons) +
+                                           " polygons were degenerate or non-manifold");
+    if (b.dropped_repeated_vertex)
+        warnings.push_back(std::to_string(b.dropped_repeated_vertex) +
+                           " triangles dropped: they name the same vertex twice");
+    if (b.dropped_non_manifold)
+        warnings.push_back(std::to_string(b.dropped_non_manifold) +
+                           " triangles dropped: OpenMesh refused them (complex edge or non-manifold vertex)");
+    if (welded) warnings.push_back(std::to_string(welded) + " duplicate vertices welded");
+    for (auto& w : describe_problems(analyze(surface))) warnings.push_back(std::move(w));
+    return {std::move(surface), std::move(warnings), welded};
+}
+
+}  // namespace zahir::io

@@ -1,0 +1,89 @@
+#pragma once
+// MeshReport: what is dirty about a mesh that loaded (degenerate faces, duplicates, boundaries, components).
+
+#include <numeric>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "zahir/core/concepts.hpp"
+#include "zahir/mesh/weld.hpp"
+
+namespace zahir {
+
+struct MeshReport {
+    std::size_t vertices = 0;
+    std::size_t faces = 0;
+    std::size_t boundary_edges = 0;     // face edges with no face on the other side
+    std::size_t components = 0;         // edge-connected components of faces
+    std::size_t isolated_vertices = 0;  // vertices no face uses
+    std::size_t degenerate_faces = 0;   // zero area in floating point
+    std::size_t duplicate_vertices = 0; // vertices at the position of an earlier one
+    Vec3 bbox_min{0.0f}, bbox_max{0.0f};
+};
+
+namespace detail {
+
+inline Index find_root(std::vector<Index>& parent, Index x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+}
+
+}  // namespace detail
+
+template <TopologicalSurface S>
+MeshReport analyze(const S& surface) {
+    const std::span<const Vec3> p = surface.positions();
+    const std::span<const Triangle> t = surface.triangles();
+    const std::span<const FaceNeighbors> nb = surface.face_neighbors();
+    MeshReport r;
+    r.vertices = p.size();
+    r.faces = t.size();
+    if (!p.empty()) {
+        r.bbox_min = r.bbox_max = p[0];
+        for (const Vec3& q : p) r.bbox_min = glm::min(r.bbox_min, q), r.bbox_max = glm::max(r.bbox_max, q);
+    }
+    std::vector<char> used(p.size(), 0);
+    std::vector<Index> parent(t.size());
+    std::iota(parent.begin(), parent.end(), Index{0});
+    for (std::size_t f = 0; f < t.size(); ++f) {
+        for (int i = 0; i < 3; ++i) {
+            used[t[f][i]] = 1;
+            if (nb[f][i] == invalid_index) {
+                ++r.boundary_edges;
+            } else {
+                const Index a = detail::find_root(parent, static_cast<Index>(f));
+                const Index b = detail::find_root(parent, nb[f][i]);
+                if (a != b) parent[std::max(a, b)] = std::min(a, b);
+            }
+        }
+        const Vec3 n = glm::cross(p[t[f][1]] - p[t[f][0]], p[t[f][2]] - p[t[f][0]]);
+        if (glm::dot(n, n) == 0.0f) ++r.degenerate_faces;
+    }
+    for (std::size_t f = 0; f < t.size(); ++f) r.components += detail::find_root(parent, static_cast<Index>(f)) == f;
+    for (char u : used) r.isolated_vertices += !u;
+    r.duplicate_vertices = mesh::count_duplicate_vertices(p);
+    return r;
+}
+
+}  // namespace zahir
+
+namespace zahir {
+
+/// One human-readable line per dirty property of `r` (none for a clean, closed, single-component mesh).
+inline std::vector<std::string> describe_problems(const MeshReport& r) {
+    std::vector<std::string> out;
+    const auto add = [&](std::size_t n, const std::string& what) {
+        if (n) out.push_back(std::to_string(n) + " " + what);
+    };
+    add(r.degenerate_faces, "degenerate (zero-area) faces");
+    add(r.duplicate_vertices, "duplicate vertices (same position as an earlier vertex; `--weld` merges them)");
+    add(r.isolated_vertices, "isolated vertices (used by no face)");
+    add(r.boundary_edges, "boundary edges (the surface is open)");
+    if (r.components > 1) out.push_back(std::to_string(r.components) + " connected components");
+    return out;
+}
+
+}  // namespace zahir

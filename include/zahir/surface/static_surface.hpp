@@ -1,0 +1,80 @@
+#pragma once
+// StaticSurface: a triangle mesh on OpenMesh with normals, optional corner UVs, materials, and flat views.
+
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "zahir/core/concepts.hpp"
+#include "zahir/mesh/openmesh_adapter.hpp"
+#include "zahir/surface/normals.hpp"
+#include "zahir/surface/surface_base.hpp"
+
+namespace zahir {
+
+class StaticSurface : public SurfaceBase<StaticSurface> {
+public:
+    /// Builds from a loader's polygons: triangulates, inserts into OpenMesh (counting refused faces), computes
+    /// normals. The soup's materials become the table; a soup without materials gets one default material.
+    explicit StaticSurface(const mesh::PolygonSoup& soup, NormalWeighting weighting = NormalWeighting::max1999)
+        : built_(mesh::build_mesh(soup)), materials_(soup.materials), weighting_(weighting) {
+        if (materials_.empty()) materials_.emplace_back();
+        neighbors_ = mesh::face_neighbors(built_.mesh, built_.triangles);
+        normals_.resize(built_.positions.size());
+        update_normals();
+    }
+
+    // The Surface concept.
+    std::span<const Vec3> positions() const { return built_.positions; }
+    std::span<const Vec3> normals() const { return normals_; }
+    std::span<const Triangle> triangles() const { return built_.triangles; }
+    // TopologicalSurface.
+    std::span<const FaceNeighbors> face_neighbors() const { return neighbors_; }
+    // MaterialSurface.
+    std::span<const Material> materials() const { return materials_; }
+    std::span<const Index> face_materials() const { return built_.face_material; }
+    // TexturedSurface.
+    bool has_uvs() const { return !built_.corner_uvs.empty(); }
+    std::span<const Vec2> corner_uvs() const { return built_.corner_uvs; }
+
+    /// What triangulation and OpenMesh did to the file's polygons.
+    const mesh::BuildReport& build_report() const { return built_.report; }
+    /// The file polygon each triangle came from.
+    std::span<const Index> face_polygons() const { return built_.face_polygon; }
+
+    /// The half-edge mesh, kept in step with positions() and normals(), for topology walks.
+    const mesh::TriMesh& mesh() const { return built_.mesh; }
+
+    /// Replaces every position (a deformation); recomputes normals and drops cached quantities.
+    void set_positions(std::span<const Vec3> positions) {
+        if (positions.size() != built_.positions.size())
+            throw std::invalid_argument("StaticSurface::set_positions: " + std::to_string(positions.size()) +
+                                        " positions given for " + std::to_string(built_.positions.size()) +
+                                        " vertices");
+        std::copy(positions.begin(), positions.end(), built_.positions.begin());
+        mesh::write_points(built_.mesh, built_.positions);
+        update_normals();
+        invalidate_geometry();
+    }
+
+private:
+    void update_normals() {
+        compute_vertex_normals(built_.positions, built_.triangles, normals_, weighting_);
+        mesh::write_normals(built_.mesh, normals_);
+    }
+
+    mesh::BuiltMesh built_;
+    std::vector<Material> materials_;
+    std::vector<FaceNeighbors> neighbors_;
+    std::vector<Vec3> normals_;
+    NormalWeighting weighting_;
+};
+
+static_assert(Surface<StaticSurface>);
+static_assert(TopologicalSurface<StaticSurface>);
+static_assert(MaterialSurface<StaticSurface>);
+static_assert(TexturedSurface<StaticSurface>);
+static_assert(!AnimatedSurface<StaticSurface>);
+
+}  // namespace zahir

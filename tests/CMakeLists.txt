@@ -1,0 +1,40 @@
+find_package(doctest REQUIRED)
+include(doctest)
+
+set(ZAHIR_TEST_DATA_DIR ${PROJECT_SOURCE_DIR}/tests/data)
+set(ZAHIR_BUNDLED_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
+# Large real meshes stay in ../shared/data; tests that use them skip when it is absent.
+get_filename_component(ZAHIR_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+
+# --- unit tests: no GL context ------------------------------------------------------------------------------
+add_executable(zahir_unit
+    unit/main.cpp
+    unit/test_archetype.cpp
+    unit/test_bounding_sphere.cpp
+    unit/test_hostile.cpp
+    unit/test_json.cpp
+    unit/test_loaders.cpp
+    unit/test_normals.cpp
+    unit/test_real_data.cpp
+    unit/test_surface.cpp)
+target_link_libraries(zahir_unit PRIVATE zahir::zahir doctest::doctest zahir_warnings)
+target_compile_definitions(zahir_unit PRIVATE
+    ZAHIR_TEST_DATA_DIR="${ZAHIR_TEST_DATA_DIR}"
+    ZAHIR_BUNDLED_DATA_DIR="${ZAHIR_BUNDLED_DATA_DIR}"
+    ZAHIR_SHARED_DATA_DIR="${ZAHIR_SHARED_DATA_DIR}")
+# OpenMesh and doctest dominate compile time: parse them once.
+target_precompile_headers(zahir_unit PRIVATE <doctest/doctest.h> <zahir/zahir.hpp>)
+# main.cpp defines doctest's implementation macro before including it: it cannot share the header.
+set_source_files_properties(unit/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+doctest_discover_tests(zahir_unit PROPERTIES LABELS unit)
+
+# --- the command-line tool, run as a user runs it -----------------------------------------------------------
+if(ZAHIR_BUILD_EXAMPLES)
+    include(cli/cli_tests.cmake)
+endif()
+
+# --- misuse that must not compile ----------------------------------------------------------------------------
+include(failtest/failtests.cmake)
+
+# --- outside projects: find_package after install, and add_subdirectory ---------------------------------
+include(consumer/consumer_tests.cmake)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(zahir_consumer_add_subdirectory LANGUAGES CXX)
+add_subdirectory(${ZAHIR_SOURCE_DIR} zahir)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE zahir::zahir)

@@ -1,0 +1,23 @@
+# Misuse that must not compile (Eigen's failtest idea). Each file is built twice: as is, where the build must
+# fail with a message naming the unmet concept, and with ZAHIR_FAILTEST_CONTROL, where it must succeed, so a
+# typo cannot pass for a concept failure.
+
+function(zahir_failtest name regex)
+    add_executable(failtest_${name} EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/failtest/${name}.cpp)
+    target_link_libraries(failtest_${name} PRIVATE zahir::zahir)
+    add_executable(failtest_${name}_control EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/failtest/${name}.cpp)
+    target_link_libraries(failtest_${name}_control PRIVATE zahir::zahir)
+    target_compile_definitions(failtest_${name}_control PRIVATE ZAHIR_FAILTEST_CONTROL)
+
+    add_test(NAME failtest.${name}
+        COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target failtest_${name})
+    set_tests_properties(failtest.${name} PROPERTIES LABELS failtest PASS_REGULAR_EXPRESSION "${regex}")
+    add_test(NAME failtest.${name}_control
+        COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target failtest_${name}_control)
+    set_tests_properties(failtest.${name}_control PROPERTIES LABELS failtest)
+    # Two builds in one tree must not run at once.
+    set_tests_properties(failtest.${name} failtest.${name}_control PROPERTIES RESOURCE_LOCK zahir_build_tree)
+endfunction()
+
+zahir_failtest(not_a_surface "required for the satisfaction of 'Surface<S>'|constraints not satisfied.*Surface")
+zahir_failtest(not_topological "TopologicalSurface")
