@@ -4,8 +4,14 @@
 # Run as root, or as a user with sudo.
 set -eu
 
+# build tools; meshes and math; offscreen OpenGL (EGL + Mesa's llvmpipe, loaded through libepoxy);
+# images (PNG through libpng, stb for the other formats); glTF (tinygltf and the JSON it parses with);
+# tests and benchmarks
 packages="cmake g++ make
 libopenmesh-dev libeigen3-dev libglm-dev
+libegl-dev libegl1-mesa-dev libgl1-mesa-dri libepoxy-dev
+libpng-dev libstb-dev
+libtinygltf-dev nlohmann-json3-dev
 doctest-dev libbenchmark-dev"
 
 missing=""

@@ -1,4 +1,5 @@
 add_executable(zahir_cli zahir/main.cpp)
+target_include_directories(zahir_cli PRIVATE zahir)
 set_target_properties(zahir_cli PROPERTIES OUTPUT_NAME zahir RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(zahir_cli PRIVATE zahir::zahir zahir_warnings)
 if(ZAHIR_INSTALL)

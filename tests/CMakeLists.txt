@@ -7,16 +7,9 @@ set(ZAHIR_BUNDLED_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 get_filename_component(ZAHIR_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 
 # --- unit tests: no GL context ------------------------------------------------------------------------------
-add_executable(zahir_unit
-    unit/main.cpp
-    unit/test_archetype.cpp
-    unit/test_bounding_sphere.cpp
-    unit/test_hostile.cpp
-    unit/test_json.cpp
-    unit/test_loaders.cpp
-    unit/test_normals.cpp
-    unit/test_real_data.cpp
-    unit/test_surface.cpp)
+# Every tests/unit/test_*.cpp joins the one executable (one PCH, one link).
+file(GLOB zahir_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+add_executable(zahir_unit unit/main.cpp ${zahir_unit_sources})
 target_link_libraries(zahir_unit PRIVATE zahir::zahir doctest::doctest zahir_warnings)
 target_compile_definitions(zahir_unit PRIVATE
     ZAHIR_TEST_DATA_DIR="${ZAHIR_TEST_DATA_DIR}"

@@ -3,10 +3,13 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "zahir/core/types.hpp"
 
 namespace zahir::io {
 
@@ -34,21 +37,39 @@ public:
     JsonWriter& value(int n) { separate(); out_ << n; return *this; }
     JsonWriter& value(double x) {
         separate();
-        if (!std::isfinite(x)) {  // JSON has no NaN or infinity
-            out_ << "null";
-            return *this;
-        }
-        char buf[32];
-        std::snprintf(buf, sizeof buf, "%.9g", x);
-        out_ << buf;
+        number(x);
         return *this;
     }
     JsonWriter& value(float x) { return value(static_cast<double>(x)); }
+    /// A vector as a one-line array: [x, y, z].
+    JsonWriter& value(const Vec3& v) { return inline_numbers({v.x, v.y, v.z}); }
+    JsonWriter& value(const Vec2& v) { return inline_numbers({v.x, v.y}); }
 
     template <class T>
     JsonWriter& field(std::string_view k, const T& v) { return key(k).value(v); }
 
 private:
+    JsonWriter& inline_numbers(std::initializer_list<float> xs) {
+        separate();
+        out_ << '[';
+        bool first = true;
+        for (const float x : xs) {
+            if (!first) out_ << ", ";
+            first = false;
+            number(x);
+        }
+        out_ << ']';
+        return *this;
+    }
+    void number(double x) {
+        if (!std::isfinite(x)) {  // JSON has no NaN or infinity
+            out_ << "null";
+            return;
+        }
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.9g", x);
+        out_ << buf;
+    }
     JsonWriter& open(char c) {
         separate();
         out_ << c;

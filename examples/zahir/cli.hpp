@@ -1,0 +1,123 @@
+#pragma once
+// Shared pieces of the zahir tool: exit codes, usage errors, and a small option parser.
+
+#include <charconv>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace zahir::cli {
+
+inline constexpr int exit_ok = 0;
+inline constexpr int exit_failure = 1;    // an internal error: a bug to report
+inline constexpr int exit_bad_input = 2;  // bad file or bad command line
+
+/// A command line that cannot be run; main() prints "zahir: MESSAGE" and exits with exit_bad_input.
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+/// Parses "--name value", "--name=value", boolean "--flag" and positionals. Every option a command accepts
+/// must be asked for; `finish()` rejects the rest, so a typo is an error and not silently ignored.
+class Args {
+public:
+    Args(std::string_view command, std::span<const std::string_view> args) : command_(command) {
+        for (std::size_t i = 0; i < args.size(); ++i) {
+            const std::string_view a = args[i];
+            if (a == "--") {
+                for (++i; i < args.size(); ++i) positional_.emplace_back(i, std::string(args[i]));
+                break;
+            }
+            if (a.size() > 1 && a[0] == '-') {
+                Item item;
+                const auto eq = a.find('=');
+                item.name = std::string(a.substr(0, eq));
+                if (eq != std::string_view::npos) item.value = std::string(a.substr(eq + 1));
+                else if (i + 1 < args.size() && !(args[i + 1].size() > 1 && args[i + 1][0] == '-'))
+                    item.next = std::string(args[i + 1]), item.next_index = i + 1;
+                options_.push_back(std::move(item));
+                // The next argument is a positional unless this option turns out to take a value.
+                if (options_.back().next) {
+                    positional_.emplace_back(i + 1, *options_.back().next);
+                    ++i;
+                }
+            } else {
+                positional_.emplace_back(i, std::string(a));
+            }
+        }
+    }
+
+    bool help() { return flag("-h") || flag("--help"); }
+
+    /// A boolean flag; true when present.
+    bool flag(std::string_view name) {
+        bool found = false;
+        for (auto& o : options_)
+            if (o.name == name) {
+                if (o.value) throw UsageError(command_ + ": " + o.name + " takes no value");
+                o.used = true;
+                found = true;
+            }
+        return found;
+    }
+
+    /// An option with a value; the last one given wins.
+    std::optional<std::string> value(std::string_view name) {
+        std::optional<std::string> out;
+        for (auto& o : options_)
+            if (o.name == name) {
+                o.used = true;
+                if (o.value) out = o.value;
+                else if (o.next) out = o.next, consumed_.push_back(*o.next_index);
+                else throw UsageError(command_ + ": " + o.name + " needs a value");
+            }
+        return out;
+    }
+
+    template <class T>
+    std::optional<T> number(std::string_view name) {
+        const auto text = value(name);
+        if (!text) return std::nullopt;
+        T v{};
+        const auto [end, ec] = std::from_chars(text->data(), text->data() + text->size(), v);
+        if (ec != std::errc() || end != text->data() + text->size())
+            throw UsageError(command_ + ": " + std::string(name) + " expects a number, got '" + *text + "'");
+        return v;
+    }
+
+    /// The positionals in command-line order (an option's value, once asked for, is not one), after checking
+    /// that no option went unasked.
+    std::vector<std::string> finish() {
+        for (const auto& o : options_)
+            if (!o.used) throw UsageError(command_ + ": unknown option '" + o.name + "'");
+        std::vector<std::string> out;
+        for (const auto& [index, text] : positional_)
+            if (!is_consumed(index)) out.push_back(text);
+        return out;
+    }
+
+private:
+    struct Item {
+        std::string name;
+        std::optional<std::string> value;       // --name=value
+        std::optional<std::string> next;        // the argument after --name, when it is not an option
+        std::optional<std::size_t> next_index;
+        bool used = false;
+    };
+    bool is_consumed(std::size_t i) const {
+        for (auto c : consumed_)
+            if (c == i) return true;
+        return false;
+    }
+
+    std::string command_;
+    std::vector<Item> options_;
+    std::vector<std::pair<std::size_t, std::string>> positional_;  // (argument index, text)
+    std::vector<std::size_t> consumed_;
+};
+
+}  // namespace zahir::cli

@@ -1,0 +1,79 @@
+#pragma once
+// zahir info: what a mesh file holds, as one JSON object.
+
+#include <filesystem>
+#include <iostream>
+
+#include "cli.hpp"
+#include "zahir/io/json.hpp"
+#include "zahir/io/load.hpp"
+
+namespace zahir::cli {
+
+inline constexpr std::string_view info_help = R"(usage: zahir info [options] FILE
+
+Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary) and prints one JSON object:
+  file, format, vertices, faces, boundary_edges, components, materials (names), has_uvs,
+  bbox {min, max}, bounding_sphere {center, radius} (smallest enclosing sphere, Welzl),
+  feature_size (median edge length, in model units), feature_size_definition,
+  dirty {degenerate_faces, duplicate_vertices, isolated_vertices, non_manifold_triangles_dropped,
+         repeated_vertex_triangles_dropped, polygons_triangulated, welded_vertices},
+  warnings (list of strings: problems that did not stop the load).
+Vertex order is the file's; polygons are triangulated; OpenMesh refuses non-manifold triangles,
+which are counted and reported.
+
+options:
+  --weld     merge vertices at identical positions before building the mesh
+  -h, --help this text
+)";
+
+inline int run_info(std::span<const std::string_view> argv) {
+    Args args("info", argv);
+    if (args.help()) {
+        std::cout << info_help;
+        return exit_ok;
+    }
+    io::LoadOptions options;
+    options.weld = args.flag("--weld");
+    const auto files = args.finish();
+    if (files.empty()) throw UsageError("info: missing FILE");
+    if (files.size() > 1) throw UsageError("info: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
+    const std::string& file = files[0];
+
+    const auto loaded = io::load_surface(file, options);
+    const auto& s = loaded.surface;
+    const MeshReport report = analyze(s);
+    const auto& build = s.build_report();
+    const auto& sphere = s.bounding_sphere();
+    const std::string ext = io::detail::lowercase(std::filesystem::path(file).extension().string());
+
+    io::JsonWriter json(std::cout);
+    json.begin_object();
+    json.field("file", file).field("format", ext.empty() ? std::string("unknown") : ext.substr(1));
+    json.field("vertices", report.vertices).field("faces", report.faces);
+    json.field("boundary_edges", report.boundary_edges).field("components", report.components);
+    json.key("materials").begin_array();
+    for (const auto& m : s.materials()) json.value(m.name);
+    json.end_array();
+    json.field("has_uvs", s.has_uvs());
+    json.key("bbox").begin_object().field("min", report.bbox_min).field("max", report.bbox_max).end_object();
+    json.key("bounding_sphere").begin_object().field("center", sphere.center).field("radius", sphere.radius).end_object();
+    json.field("feature_size", s.feature_size());
+    json.field("feature_size_definition", "median edge length");
+    json.key("dirty").begin_object();
+    json.field("degenerate_faces", report.degenerate_faces);
+    json.field("duplicate_vertices", report.duplicate_vertices);
+    json.field("isolated_vertices", report.isolated_vertices);
+    json.field("non_manifold_triangles_dropped", build.dropped_non_manifold);
+    json.field("repeated_vertex_triangles_dropped", build.dropped_repeated_vertex);
+    json.field("polygons_triangulated", build.non_triangles);
+    json.field("welded_vertices", loaded.welded);
+    json.end_object();
+    json.key("warnings").begin_array();
+    for (const auto& w : loaded.warnings) json.value(w);
+    json.end_array();
+    json.end_object();
+    return exit_ok;
+}
+
+}  // namespace zahir::cli
