@@ -2,6 +2,7 @@
 // Shared pieces of the zahir tool: exit codes, usage errors, and a small option parser.
 
 #include <charconv>
+#include <filesystem>
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -119,5 +120,16 @@ private:
     std::vector<std::pair<std::size_t, std::string>> positional_;  // (argument index, text)
     std::vector<std::size_t> consumed_;
 };
+
+/// Refuses an output path that would destroy something the user gave: one of the inputs (always), or an
+/// existing file unless `force` (the --force flag) says to replace it.
+inline void check_output(const std::filesystem::path& out, std::span<const std::filesystem::path> inputs, bool force) {
+    std::error_code ec;
+    for (const auto& in : inputs)
+        if (std::filesystem::equivalent(out, in, ec))
+            throw UsageError(out.string() + ": is an input of this command; choose another output");
+    if (std::filesystem::exists(out, ec) && !force)
+        throw UsageError(out.string() + ": exists; pass --force to replace it");
+}
 
 }  // namespace zahir::cli

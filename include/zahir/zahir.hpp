@@ -13,3 +13,4 @@
 #include "zahir/surface/mesh_report.hpp"
 #include "zahir/surface/normals.hpp"
 #include "zahir/surface/static_surface.hpp"
+#include "zahir/io/write_mesh.hpp"
