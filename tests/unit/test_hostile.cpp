@@ -64,6 +64,8 @@ TEST_CASE("Missing, empty, directory and unknown files") {
     CHECK_THROWS_WITH_AS(io::load_surface(dir.path()), doctest::Contains("is a directory"), LoadError);
     CHECK_LOAD_ERROR("empty.off", "", "empty file");
     CHECK_LOAD_ERROR("mesh.xyz", "hello world\n", "unknown mesh format");
+    // A device would never end: only regular files are read.
+    CHECK_THROWS_WITH_AS(io::load_surface("/dev/zero"), doctest::Contains("not a regular file"), LoadError);
 }
 
 TEST_CASE("OFF: malformed headers, counts and indices") {

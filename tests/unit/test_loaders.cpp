@@ -149,6 +149,17 @@ TEST_CASE("OBJ: materials from MTL, texture paths, corner UVs, negative indices,
     CHECK(warned);
 }
 
+TEST_CASE("OBJ: one mtllib statement may name several libraries") {
+    TempDir dir;
+    dir.write("a.mtl", "newmtl red\nKd 1 0 0\n");
+    dir.write("b.mtl", "newmtl green\nKd 0 1 0\n");
+    const auto loaded = io::load_surface(dir.write("two.obj", "mtllib a.mtl b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                                              "usemtl green\nf 1 2 3\n"));
+    REQUIRE(loaded.surface.materials().size() == 2);
+    CHECK(loaded.surface.materials()[loaded.surface.face_materials()[0]].diffuse == Vec3(0, 1, 0));
+    for (const auto& w : loaded.warnings) CHECK_MESSAGE(w.find("material") == std::string::npos, w);
+}
+
 TEST_CASE("OBJ: a missing .mtl and an undefined material are warnings, not failures") {
     TempDir dir;
     const auto loaded =

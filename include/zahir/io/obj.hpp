@@ -184,24 +184,34 @@ inline mesh::PolygonSoup parse_obj(std::string_view data, const std::string& fil
                 current_material = material_index[name] = static_cast<Index>(soup.materials.size() - 1);
             }
         } else if (word == "mtllib") {
-            const std::string name(trim(rest));
-            if (name.empty()) throw LoadError(file, "mtllib without a file name", at.line);
+            const std::string whole(trim(rest));
+            if (whole.empty()) throw LoadError(file, "mtllib without a file name", at.line);
             if (folder.empty()) continue;
-            const std::filesystem::path path = folder / name;
-            std::string text;
-            try {
-                text = read_file(path);
-            } catch (const LoadError& e) {
-                soup.warnings.push_back(file + ":" + std::to_string(at.line) + ": material library '" + name +
-                                        "': " + e.reason());
-                continue;
+            // The statement may list several libraries, or one name with spaces: the whole name first.
+            std::vector<std::string> names{whole};
+            std::error_code ec;
+            if (!std::filesystem::exists(folder / whole, ec)) {
+                names.clear();
+                for (auto t = next_token(rest); !t.empty(); t = next_token(rest)) names.emplace_back(t);
             }
-            std::vector<Material> loaded;
-            parse_mtl(text, path.string(), path.parent_path(), loaded, soup.warnings);
-            for (auto& m : loaded) {
-                const auto [it, inserted] = material_index.try_emplace(m.name, static_cast<Index>(soup.materials.size()));
-                if (inserted) soup.materials.push_back(std::move(m));
-                else soup.materials[it->second] = std::move(m);  // a later definition wins, as in most readers
+            for (const auto& name : names) {
+                const std::filesystem::path path = folder / name;
+                std::string text;
+                try {
+                    text = read_file(path);
+                } catch (const LoadError& e) {
+                    soup.warnings.push_back(file + ":" + std::to_string(at.line) + ": material library '" + name +
+                                            "': " + e.reason());
+                    continue;
+                }
+                std::vector<Material> loaded;
+                parse_mtl(text, path.string(), path.parent_path(), loaded, soup.warnings);
+                for (auto& m : loaded) {
+                    const auto [it, inserted] =
+                        material_index.try_emplace(m.name, static_cast<Index>(soup.materials.size()));
+                    if (inserted) soup.materials.push_back(std::move(m));
+                    else soup.materials[it->second] = std::move(m);  // a later definition wins, as in most readers
+                }
             }
         } else if (word == "o" || word == "g" || word == "s" || word == "l" || word == "p" || word == "mg" ||
                    word == "usemap" || word == "maplib" || word == "vp") {

@@ -19,6 +19,8 @@ inline std::string read_file(const std::filesystem::path& path) {
     const auto status = std::filesystem::status(path, ec);
     if (ec || !std::filesystem::exists(status)) throw LoadError(path.string(), "no such file");
     if (std::filesystem::is_directory(status)) throw LoadError(path.string(), "is a directory, not a mesh file");
+    // A FIFO or device would block or never end: only regular files are read.
+    if (!std::filesystem::is_regular_file(status)) throw LoadError(path.string(), "is not a regular file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw LoadError(path.string(), "cannot be opened for reading");
     std::string data;
