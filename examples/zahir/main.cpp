@@ -11,6 +11,7 @@
 
 #include "cli.hpp"
 #include "info.hpp"
+#include "lines.hpp"
 #include "zahir/core/error.hpp"
 
 namespace {
@@ -26,6 +27,7 @@ struct Command {
 
 constexpr Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
+    {"lines", "extract line drawings (silhouettes, boundaries, creases, isophotes) as JSON", lines_help, run_lines},
 };
 
 const Command* find_command(std::string_view name) {

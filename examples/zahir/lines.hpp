@@ -1,0 +1,130 @@
+#pragma once
+// zahir lines: line drawings of a mesh for one view, as JSON.
+
+#include <iostream>
+#include <sstream>
+
+#include "cli.hpp"
+#include "zahir/contour/edge_lines.hpp"
+#include "zahir/contour/extractor.hpp"
+#include "zahir/contour/visibility.hpp"
+#include "zahir/io/lines_json.hpp"
+#include "zahir/io/load.hpp"
+
+namespace zahir::cli {
+
+inline constexpr std::string_view lines_help = R"(usage: zahir lines [options] FILE -o OUT.json
+
+Extracts line families for one view and writes them as JSON: {"eye", "feature_size", "bounding_sphere",
+"lines": [{"type", "closed", "points": [[x, y, z], ...], "visible": [bool, ...]}]}, points in object space,
+each polyline chained across the mesh (open or closed).
+
+options:
+  -o, --output PATH       where to write (.json)
+  --lines LIST            comma-separated families (default silhouette,boundary):
+                            silhouette  all occluding contours, n.v = 0
+                            boundary    mesh boundary edges
+                            crease      edges whose faces' normals differ by more than --crease-angle
+                            isophote    n.l = c for each of --isophote-levels, on front faces
+  --visibility MODE       none | raycast (default raycast): raycast marks points hidden by the mesh
+  --eye X,Y,Z             eye point in object space; otherwise an orbit around the bounding sphere:
+  --azimuth DEG           about +y, from +z (default 30)
+  --elevation DEG         towards +y (default 20)
+  --distance R            in bounding radii from the centre (default 3)
+  --light X,Y,Z           direction towards the light, for isophotes (default: the view direction)
+  --isophote-levels LIST  comma-separated n.l levels (default 0.25,0.5,0.75)
+  --crease-angle DEG      (default 30)
+  --force                 replace OUT if it exists
+  -h, --help              this text
+)";
+
+inline std::vector<std::string> split_list(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream in(s);
+    for (std::string item; std::getline(in, item, ',');)
+        if (!item.empty()) out.push_back(item);
+    return out;
+}
+
+inline float parse_cli_float(const std::string& text, const std::string& what) {
+    float v = 0.0f;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
+        throw UsageError(what + " expects a number, got '" + text + "'");
+    return v;
+}
+
+inline Vec3 parse_vec3(const std::string& text, const std::string& what) {
+    const auto parts = split_list(text);
+    if (parts.size() != 3) throw UsageError(what + " expects X,Y,Z, got '" + text + "'");
+    return {parse_cli_float(parts[0], what), parse_cli_float(parts[1], what), parse_cli_float(parts[2], what)};
+}
+
+inline int run_lines(std::span<const std::string_view> argv) {
+    Args args("lines", argv);
+    if (args.help()) {
+        std::cout << lines_help;
+        return exit_ok;
+    }
+    auto out = args.value("-o");
+    if (auto o = args.value("--output")) out = o;
+    const auto families = split_list(args.value("--lines").value_or("silhouette,boundary"));
+    const std::string visibility = args.value("--visibility").value_or("raycast");
+    const auto eye_text = args.value("--eye");
+    const float azimuth = args.number<float>("--azimuth").value_or(30.0f);
+    const float elevation = args.number<float>("--elevation").value_or(20.0f);
+    const float distance = args.number<float>("--distance").value_or(3.0f);
+    const auto light_text = args.value("--light");
+    const auto levels_text = args.value("--isophote-levels").value_or("0.25,0.5,0.75");
+    const float crease_angle = args.number<float>("--crease-angle").value_or(30.0f);
+    const bool force = args.flag("--force");
+    const auto files = args.finish();
+    if (files.size() != 1) throw UsageError("lines: expected one FILE");
+    if (!out) throw UsageError("lines: missing -o OUT.json");
+    if (io::detail::lowercase(std::filesystem::path(*out).extension().string()) != ".json")
+        throw UsageError("lines: " + *out + ": only .json output is available yet");
+    if (visibility != "none" && visibility != "raycast")
+        throw UsageError("lines: --visibility must be none or raycast, got '" + visibility + "'");
+    if (!(distance > 1.0f)) throw UsageError("lines: --distance must be more than 1 bounding radius");
+    const std::filesystem::path input = files[0];
+    check_output(*out, std::span(&input, 1), force);
+
+    const auto loaded = io::load_surface(input);
+    const auto& s = loaded.surface;
+    View view;
+    view.eye = eye_text ? parse_vec3(*eye_text, "--eye") : orbit_eye(s.bounding_sphere(), azimuth, elevation, distance);
+    const Vec3 to_eye = glm::normalize(view.eye - s.bounding_sphere().center);
+    const Vec3 light = light_text ? glm::normalize(parse_vec3(*light_text, "--light")) : to_eye;
+    const ViewTerms terms = compute_view_terms(s, view);
+
+    std::vector<Polyline> lines;
+    const auto append = [&](std::vector<Polyline>&& more) {
+        lines.insert(lines.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+    };
+    for (const auto& family : families) {
+        if (family == "silhouette") {
+            append(ContourExtractor<Silhouette>().extract(s, view, terms));
+        } else if (family == "boundary") {
+            append(boundary_lines(s, terms));
+        } else if (family == "crease") {
+            append(crease_lines(s, terms, crease_angle));
+        } else if (family == "isophote") {
+            for (const auto& level : split_list(levels_text))
+                append(ContourExtractor<Isophote>(Isophote{light, parse_cli_float(level, "--isophote-levels")})
+                           .extract(s, view, terms));
+        } else {
+            bool known = false;
+            for (const auto& [f, text] : line_family_names) known |= text == family;
+            throw UsageError("lines: " + (known ? "'" + family + "' needs curvature, which is not available yet"
+                                                : "unknown line family '" + family + "'"));
+        }
+    }
+    if (visibility == "raycast") RayCastVisibility(s).apply(s, view, lines);
+    io::write_lines_json(*out, lines, view.eye, s.feature_size(), s.bounding_sphere());
+    std::size_t points = 0;
+    for (const auto& l : lines) points += l.points.size();
+    std::cerr << "lines: " << lines.size() << " polylines, " << points << " points -> " << *out << "\n";
+    return exit_ok;
+}
+
+}  // namespace zahir::cli

@@ -1,0 +1,235 @@
+#pragma once
+// ContourExtractor: zero sets of per-vertex functions, found on edges and chained into polylines by walking
+// across shared edges to adjacent faces (the Zahir paper's MeshTraversal through the 1-ring).
+
+#include <algorithm>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "zahir/contour/functions.hpp"
+#include "zahir/contour/polyline.hpp"
+#include "zahir/contour/view.hpp"
+
+namespace zahir {
+
+/// Inputs of one zero-set extraction, as flat arrays (the plain core below is not a template on the surface).
+struct ZeroSetInput {
+    std::span<const Vec3> positions;
+    std::span<const Vec3> normals;
+    std::span<const Triangle> triangles;
+    std::span<const FaceNeighbors> neighbors;
+    std::span<const float> values;  // one per vertex
+    std::span<const float> tests;   // one per vertex, or empty for no test
+    std::span<const float> ndotv;   // one per vertex
+    Vec3 eye{0.0f};
+    bool cull_back_faces = false;
+    LineFamily family = LineFamily::silhouette;
+};
+
+namespace detail {
+
+/// Splits a polyline where the interpolated test goes negative, cutting each run at the zero of the test
+/// between its last kept and first dropped point. A closed line with a dropped stretch becomes open runs.
+inline void split_by_test(Polyline&& line, std::vector<Polyline>& out) {
+    auto& p = line.points;
+    const auto kept = [&](std::size_t i) { return p[i].test >= 0.0f; };
+    bool all = true, none = true;
+    for (std::size_t i = 0; i < p.size(); ++i) (kept(i) ? none : all) = false;
+    if (all) {
+        out.push_back(std::move(line));
+        return;
+    }
+    if (none) return;
+    const bool wrap = line.closed;
+    if (wrap) {
+        // Start at a kept point that follows a dropped one; the run it starts then begins with the cut
+        // between the last point and the first (the closing segment).
+        std::size_t start = 0;
+        while (!(kept(start) && !kept((start + p.size() - 1) % p.size()))) ++start;
+        std::rotate(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(start), p.end());
+        line.closed = false;
+    }
+    const auto cut = [](const LinePoint& a, const LinePoint& b) {
+        const float s = a.test / (a.test - b.test);
+        LinePoint c = a.test >= 0.0f ? a : b;
+        c.position = a.position + s * (b.position - a.position);
+        c.normal = glm::normalize(a.normal + s * (b.normal - a.normal));
+        c.value = a.value + s * (b.value - a.value);
+        c.ndotv = a.ndotv + s * (b.ndotv - a.ndotv);
+        c.depth = a.depth + s * (b.depth - a.depth);
+        c.test = 0.0f;
+        return c;
+    };
+    Polyline run{line.family, false, {}};
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (kept(i)) {
+            if (run.points.empty() && i > 0) run.points.push_back(cut(p[i - 1], p[i]));
+            if (run.points.empty() && i == 0 && wrap) run.points.push_back(cut(p.back(), p[0]));
+            run.points.push_back(p[i]);
+        } else if (!run.points.empty()) {
+            run.points.push_back(cut(p[i - 1], p[i]));
+            if (run.points.size() >= 2) out.push_back(std::move(run));
+            run = Polyline{line.family, false, {}};
+        }
+    }
+    if (run.points.size() >= 2) out.push_back(std::move(run));
+}
+
+}  // namespace detail
+
+/// The plain core: zero crossings on edges, chained face to face. Each crossing is computed from the edge's
+/// lower-numbered vertex, so the two faces of an edge agree on it bit for bit.
+template <ZeroCrossing Z>
+std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing) {
+    const auto& tri = in.triangles;
+    const auto& nb = in.neighbors;
+    const std::size_t nf = tri.size();
+    // Per face: bit i set when edge (v_i, v_i+1) carries a crossing. A vertex is "positive" when f >= 0, so
+    // a face either has no crossed edge or exactly two.
+    std::vector<std::uint8_t> mask(nf, 0);
+    for (std::size_t f = 0; f < nf; ++f) {
+        const bool s0 = in.values[tri[f][0]] >= 0.0f, s1 = in.values[tri[f][1]] >= 0.0f,
+                   s2 = in.values[tri[f][2]] >= 0.0f;
+        if (s0 == s1 && s1 == s2) continue;
+        if (in.cull_back_faces && in.ndotv[tri[f][0]] <= 0.0f && in.ndotv[tri[f][1]] <= 0.0f &&
+            in.ndotv[tri[f][2]] <= 0.0f)
+            continue;
+        mask[f] = static_cast<std::uint8_t>((s0 != s1) | ((s1 != s2) << 1) | ((s2 != s0) << 2));
+    }
+
+    const bool has_test = !in.tests.empty();
+    const auto point_on = [&](std::size_t f, int e) {
+        Index a = tri[f][e], b = tri[f][(e + 1) % 3];
+        if (a > b) std::swap(a, b);
+        const float fa = in.values[a], fb = in.values[b];
+        const float t = std::clamp(static_cast<float>(crossing(fa, fb)), 0.0f, 1.0f);
+        LinePoint p;
+        p.edge = {a, b};
+        p.t = t;
+        p.face = static_cast<Index>(f);
+        p.position = in.positions[a] + t * (in.positions[b] - in.positions[a]);
+        const Vec3 n = in.normals[a] + t * (in.normals[b] - in.normals[a]);
+        const float len = glm::length(n);
+        p.normal = len > 0.0f ? n / len : in.normals[a];
+        p.value = fa + t * (fb - fa);
+        p.test = has_test ? in.tests[a] + t * (in.tests[b] - in.tests[a]) : 0.0f;
+        p.ndotv = in.ndotv[a] + t * (in.ndotv[b] - in.ndotv[a]);
+        p.depth = glm::distance(in.eye, p.position);
+        return p;
+    };
+    // The edge of face g that is edge e of face f (same two vertices), or -1.
+    const auto entry_edge = [&](std::size_t f, int e, std::size_t g) {
+        const Index a = tri[f][e], b = tri[f][(e + 1) % 3];
+        for (int j = 0; j < 3; ++j) {
+            const Index c = tri[g][j], d = tri[g][(j + 1) % 3];
+            if ((c == b && d == a) || (c == a && d == b)) return j;
+        }
+        return -1;
+    };
+    const auto other_edge = [&](std::size_t f, int e) {
+        for (int j = 0; j < 3; ++j)
+            if (j != e && (mask[f] >> j & 1)) return j;
+        return -1;
+    };
+    std::vector<std::uint8_t> visited(nf, 0);
+    // Walks out of `start` through edge `e`, appending crossings until a boundary, a face without a crossing,
+    // or `start` again (then the line is closed).
+    const auto walk = [&](std::size_t start, int e, std::vector<LinePoint>& out) {
+        std::size_t f = start;
+        for (;;) {
+            out.push_back(point_on(f, e));
+            const Index g = nb[f][e];
+            if (g == invalid_index || !mask[g]) return false;
+            if (g == start) return true;
+            if (visited[g]) return false;  // only on inconsistent topology
+            const int j = entry_edge(f, e, g);
+            if (j < 0 || !(mask[g] >> j & 1)) return false;
+            visited[g] = 1;
+            const int next = other_edge(g, j);
+            if (next < 0) return false;
+            f = g;
+            e = next;
+        }
+    };
+
+    std::vector<Polyline> lines;
+    std::vector<LinePoint> backward;
+    for (std::size_t f = 0; f < nf; ++f) {
+        if (!mask[f] || visited[f]) continue;
+        visited[f] = 1;
+        const int ea = other_edge(f, -1);
+        const int eb = other_edge(f, ea);
+        Polyline line{in.family, false, {}};
+        if (walk(f, eb, line.points)) {
+            line.closed = true;
+        } else {
+            backward.clear();
+            walk(f, ea, backward);
+            line.points.insert(line.points.begin(), backward.rbegin(), backward.rend());
+        }
+        if (has_test) detail::split_by_test(std::move(line), lines);
+        else lines.push_back(std::move(line));
+    }
+    return lines;
+}
+
+/// Visibility policies mark each point's `visible` (and `invisibility`); see contour/visibility.hpp.
+template <class V, class S>
+concept VisibilityPolicy = requires(const V& vis, const S& s, const View& view, std::vector<Polyline>& lines) {
+    vis.apply(s, view, lines);
+};
+
+/// Every point visible: the lines as the mesh has them, occluded or not.
+struct NoVisibility {
+    template <class S>
+    void apply(const S&, const View&, std::vector<Polyline>&) const {}
+};
+
+/// Extracts one family: `Function` says what (silhouette, suggestive...), `Crossing` where on an edge,
+/// `Visibility` what can be seen. Several extractors share one ViewTerms per view.
+template <class Function, ZeroCrossing Crossing = LinearCrossing, class Visibility = NoVisibility>
+class ContourExtractor {
+public:
+    explicit ContourExtractor(Function function = {}, Crossing crossing = {}, Visibility visibility = {})
+        : function_(std::move(function)), crossing_(std::move(crossing)), visibility_(std::move(visibility)) {}
+
+    template <TopologicalSurface S>
+        requires ContourFunction<Function, S> && VisibilityPolicy<Visibility, S>
+    std::vector<Polyline> extract(const S& surface, const View& view, const ViewTerms& terms) const {
+        const std::size_t nv = surface.positions().size();
+        values_.resize(nv);
+        function_.values(surface, terms, std::span<float>(values_));
+        ZeroSetInput in{surface.positions(), surface.normals(), surface.triangles(), surface.face_neighbors(),
+                        values_,             {},                terms.ndotv,          view.eye,
+                        Function::cull_back_faces, Function::family};
+        if constexpr (FilteredContourFunction<Function, S>) {
+            tests_.resize(nv);
+            function_.tests(surface, terms, std::span<float>(tests_));
+            in.tests = tests_;
+        }
+        std::vector<Polyline> lines = extract_zero_set(in, crossing_);
+        visibility_.apply(surface, view, lines);
+        return lines;
+    }
+
+    /// Computes the view terms itself: for a single family. Extract several from one compute_view_terms().
+    template <TopologicalSurface S>
+        requires ContourFunction<Function, S> && VisibilityPolicy<Visibility, S>
+    std::vector<Polyline> extract(const S& surface, const View& view) const {
+        return extract(surface, view, compute_view_terms(surface, view));
+    }
+
+    const Function& function() const { return function_; }
+
+private:
+    [[no_unique_address]] Function function_;
+    [[no_unique_address]] Crossing crossing_;
+    [[no_unique_address]] Visibility visibility_;
+    // Scratch reused between frames (an extractor is not shared between threads).
+    mutable std::vector<float> values_, tests_;
+};
+
+}  // namespace zahir

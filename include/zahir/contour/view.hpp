@@ -1,0 +1,57 @@
+#pragma once
+// The view a line drawing is made for, and the per-vertex view-dependent terms several families share.
+
+#include <cmath>
+#include <numbers>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "zahir/core/bounding_sphere.hpp"
+#include "zahir/core/concepts.hpp"
+
+namespace zahir {
+
+/// A perspective eye point (the view vector at p is normalize(eye - p)) and an optional light direction.
+struct View {
+    Vec3 eye{0.0f, 0.0f, 3.0f};
+    std::optional<Vec3> light;  // unit direction towards the light, for isophotes and highlights
+};
+
+/// An eye on a sphere around `sphere`: azimuth about +y from +z, elevation towards +y, both in degrees, at
+/// `distance` bounding radii from the centre.
+inline Vec3 orbit_eye(const BoundingSphere& sphere, float azimuth_deg, float elevation_deg, float distance) {
+    const float az = azimuth_deg * std::numbers::pi_v<float> / 180.0f;
+    const float el = elevation_deg * std::numbers::pi_v<float> / 180.0f;
+    const Vec3 dir(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+    return sphere.center + distance * std::max(sphere.radius, 1e-30f) * dir;
+}
+
+/// Per-vertex quantities of one view, computed once and shared by every family extracted for it.
+struct ViewTerms {
+    Vec3 eye{0.0f};
+    std::vector<float> ndotv;  // n . normalize(eye - p)
+    std::vector<float> depth;  // |eye - p|
+};
+
+/// n.v and depth for every vertex: one pass over flat arrays.
+template <Surface S>
+ViewTerms compute_view_terms(const S& surface, const View& view) {
+    const std::span<const Vec3> p = surface.positions();
+    const std::span<const Vec3> n = surface.normals();
+    ViewTerms terms;
+    terms.eye = view.eye;
+    terms.ndotv.resize(p.size());
+    terms.depth.resize(p.size());
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        const Vec3 d = view.eye - p[v];
+        const float len = std::sqrt(glm::dot(d, d));
+        terms.depth[v] = len;
+        terms.ndotv[v] = len > 0.0f ? glm::dot(n[v], d) / len : 0.0f;
+    }
+    return terms;
+}
+
+}  // namespace zahir

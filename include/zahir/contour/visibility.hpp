@@ -1,0 +1,92 @@
+#pragma once
+// Visibility policies for extracted lines. RayCastVisibility counts occluders between each point and the eye
+// (quantitative invisibility, Appel 1967) with a BVH; the depth-buffer policy, which needs a GL context,
+// lives with the renderers.
+
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "zahir/contour/bvh.hpp"
+#include "zahir/contour/extractor.hpp"
+
+namespace zahir {
+
+/// Casts a ray from every line point to the eye and counts the faces it crosses. The faces around the point's
+/// edge (the 1-rings of both its vertices, or of its vertex for edge-based lines) are skipped: on a polyhedral
+/// approximation a ray that grazes the smooth surface at a contour would otherwise cross the facets beside
+/// it. The ray also starts `offset` bounding radii (default 1e-4) from the point.
+class RayCastVisibility {
+public:
+    RayCastVisibility() = default;
+    /// The BVH is built once for a geometry; rebuild (construct anew) when positions change.
+    template <TopologicalSurface S>
+    explicit RayCastVisibility(const S& surface, float offset = 1e-4f) : bvh_(surface.positions(), surface.triangles()) {
+        const auto p = surface.positions();
+        const auto t = surface.triangles();
+        ring_start_.assign(p.size() + 1, 0);
+        for (const auto& tri : t)
+            for (Index v : tri) ++ring_start_[v + 1];
+        for (std::size_t v = 0; v < p.size(); ++v) ring_start_[v + 1] += ring_start_[v];
+        ring_.resize(ring_start_.back());
+        std::vector<Index> fill(ring_start_.begin(), ring_start_.end() - 1);
+        for (std::size_t f = 0; f < t.size(); ++f)
+            for (Index v : t[f]) ring_[fill[v]++] = static_cast<Index>(f);
+        Vec3 lo = p.empty() ? Vec3(0.0f) : p[0], hi = lo;
+        for (const Vec3& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
+        offset_ = offset * 0.5f * glm::length(hi - lo);
+    }
+
+    template <class S>
+    void apply(const S&, const View& view, std::vector<Polyline>& lines) const {
+        for (auto& line : lines)
+            for (auto& p : line.points) {
+                const Vec3 to_eye = view.eye - p.position;
+                const float dist = glm::length(to_eye);
+                unsigned hits = 0;
+                if (dist > offset_) {
+                    const auto in_ring = [&](Index f, Index v) {
+                        if (v == invalid_index || v + 1 >= ring_start_.size()) return false;
+                        for (Index k = ring_start_[v]; k < ring_start_[v + 1]; ++k)
+                            if (ring_[k] == f) return true;
+                        return false;
+                    };
+                    const auto skip = [&](Index f) { return in_ring(f, p.edge[0]) || in_ring(f, p.edge[1]); };
+                    hits = bvh_.count_hits(p.position, to_eye / dist, offset_, dist, 255, skip);
+                }
+                p.invisibility = static_cast<unsigned char>(hits);
+                p.visible = hits == 0;
+            }
+    }
+
+private:
+    TriangleBvh bvh_;
+    std::vector<Index> ring_start_, ring_;  // faces around each vertex, compressed rows
+    float offset_ = 0.0f;
+};
+
+/// Splits polylines where visibility changes, keeping the visible runs (or the hidden ones).
+inline std::vector<Polyline> visible_runs(const std::vector<Polyline>& lines, bool want_visible = true) {
+    std::vector<Polyline> out;
+    for (const auto& line : lines) {
+        Polyline run{line.family, false, {}};
+        const auto flush = [&] {
+            if (run.points.size() >= 2) out.push_back(run);
+            run.points.clear();
+        };
+        bool all = true;
+        for (const auto& p : line.points) all &= p.visible == want_visible;
+        if (all) {
+            out.push_back(line);
+            continue;
+        }
+        for (const auto& p : line.points) {
+            if (p.visible == want_visible) run.points.push_back(p);
+            else flush();
+        }
+        flush();
+    }
+    return out;
+}
+
+}  // namespace zahir
