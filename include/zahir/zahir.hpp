@@ -21,3 +21,4 @@
 #include "zahir/contour/view.hpp"
 #include "zahir/contour/visibility.hpp"
 #include "zahir/io/lines_json.hpp"
+#include "zahir/mesh/primitives.hpp"

@@ -37,7 +37,7 @@ inline std::vector<Polyline> chain_edges(std::span<const std::pair<Index, Index>
         q.normal = n[v];
         q.edge = {v, v};
         q.ndotv = terms.ndotv.empty() ? 0.0f : terms.ndotv[v];
-        q.depth = terms.depth.empty() ? 0.0f : terms.depth[v];
+        q.depth = terms.ndotv.empty() ? 0.0f : glm::distance(terms.eye, p[v]);
         return q;
     };
     std::vector<Polyline> out;

@@ -82,23 +82,47 @@ inline void split_by_test(Polyline&& line, std::vector<Polyline>& out) {
 
 /// The plain core: zero crossings on edges, chained face to face. Each crossing is computed from the edge's
 /// lower-numbered vertex, so the two faces of an edge agree on it bit for bit.
+/// Buffers an extraction reuses from frame to frame.
+struct ZeroSetScratch {
+    std::vector<std::uint8_t> signs;
+    std::vector<Index> crossed;
+    std::vector<std::uint8_t> visited;
+};
+
 template <ZeroCrossing Z>
-std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing) {
+std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing, ZeroSetScratch& scratch) {
+    auto& signs_ = scratch.signs;
+    auto& crossed_ = scratch.crossed;
+    auto& visited_ = scratch.visited;
     const auto& tri = in.triangles;
     const auto& nb = in.neighbors;
     const std::size_t nf = tri.size();
-    // Per face: bit i set when edge (v_i, v_i+1) carries a crossing. A vertex is "positive" when f >= 0, so
-    // a face either has no crossed edge or exactly two.
-    std::vector<std::uint8_t> mask(nf, 0);
-    for (std::size_t f = 0; f < nf; ++f) {
-        const bool s0 = in.values[tri[f][0]] >= 0.0f, s1 = in.values[tri[f][1]] >= 0.0f,
-                   s2 = in.values[tri[f][2]] >= 0.0f;
-        if (s0 == s1 && s1 == s2) continue;
+    // A vertex is "positive" when f >= 0, so a face has either no crossed edge or exactly two. The sign bytes
+    // make the face scan read a quarter of what the values would take.
+    signs_.resize(in.values.size());
+    for (std::size_t v = 0; v < in.values.size(); ++v) signs_[v] = in.values[v] >= 0.0f;
+    const std::uint8_t* sign = signs_.data();
+    // Bit i of a face's mask: edge (v_i, v_i+1) carries a crossing. Computed again where needed, never stored
+    // for every face: only the (few) crossed faces are listed.
+    const auto face_mask = [&](std::size_t f) -> std::uint8_t {
+        const std::uint8_t s0 = sign[tri[f][0]], s1 = sign[tri[f][1]], s2 = sign[tri[f][2]];
+        if (s0 == s1 && s1 == s2) return 0;
         if (in.cull_back_faces && in.ndotv[tri[f][0]] <= 0.0f && in.ndotv[tri[f][1]] <= 0.0f &&
             in.ndotv[tri[f][2]] <= 0.0f)
-            continue;
-        mask[f] = static_cast<std::uint8_t>((s0 != s1) | ((s1 != s2) << 1) | ((s2 != s0) << 2));
+            return 0;
+        return static_cast<std::uint8_t>((s0 != s1) | ((s1 != s2) << 1) | ((s2 != s0) << 2));
+    };
+    crossed_.clear();
+    for (std::size_t f = 0; f < nf; ++f) {
+        const std::uint8_t s0 = sign[tri[f][0]], s1 = sign[tri[f][1]], s2 = sign[tri[f][2]];
+        if ((s0 != s1 || s1 != s2) && face_mask(f)) crossed_.push_back(static_cast<Index>(f));
     }
+    visited_.assign(crossed_.size(), 0);
+    // Crossed faces are listed in increasing order: a visited flag is a binary search away.
+    const auto visited = [&](std::size_t f) -> std::uint8_t& {
+        const auto it = std::lower_bound(crossed_.begin(), crossed_.end(), static_cast<Index>(f));
+        return visited_[static_cast<std::size_t>(it - crossed_.begin())];
+    };
 
     const bool has_test = !in.tests.empty();
     const auto point_on = [&](std::size_t f, int e) {
@@ -130,11 +154,11 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
         return -1;
     };
     const auto other_edge = [&](std::size_t f, int e) {
+        const std::uint8_t m = face_mask(f);
         for (int j = 0; j < 3; ++j)
-            if (j != e && (mask[f] >> j & 1)) return j;
+            if (j != e && (m >> j & 1)) return j;
         return -1;
     };
-    std::vector<std::uint8_t> visited(nf, 0);
     // Walks out of `start` through edge `e`, appending crossings until a boundary, a face without a crossing,
     // or `start` again (then the line is closed).
     const auto walk = [&](std::size_t start, int e, std::vector<LinePoint>& out) {
@@ -142,12 +166,14 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
         for (;;) {
             out.push_back(point_on(f, e));
             const Index g = nb[f][e];
-            if (g == invalid_index || !mask[g]) return false;
+            if (g == invalid_index) return false;
+            const std::uint8_t mg = face_mask(g);
+            if (!mg) return false;
             if (g == start) return true;
-            if (visited[g]) return false;  // only on inconsistent topology
+            if (visited(g)) return false;  // only on inconsistent topology
             const int j = entry_edge(f, e, g);
-            if (j < 0 || !(mask[g] >> j & 1)) return false;
-            visited[g] = 1;
+            if (j < 0 || !(mg >> j & 1)) return false;
+            visited(g) = 1;
             const int next = other_edge(g, j);
             if (next < 0) return false;
             f = g;
@@ -157,9 +183,10 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
 
     std::vector<Polyline> lines;
     std::vector<LinePoint> backward;
-    for (std::size_t f = 0; f < nf; ++f) {
-        if (!mask[f] || visited[f]) continue;
-        visited[f] = 1;
+    for (std::size_t k = 0; k < crossed_.size(); ++k) {
+        if (visited_[k]) continue;
+        visited_[k] = 1;
+        const std::size_t f = crossed_[k];
         const int ea = other_edge(f, -1);
         const int eb = other_edge(f, ea);
         Polyline line{in.family, false, {}};
@@ -210,7 +237,7 @@ public:
             function_.tests(surface, terms, std::span<float>(tests_));
             in.tests = tests_;
         }
-        std::vector<Polyline> lines = extract_zero_set(in, crossing_);
+        std::vector<Polyline> lines = extract_zero_set(in, crossing_, scratch_);
         visibility_.apply(surface, view, lines);
         return lines;
     }
@@ -230,6 +257,7 @@ private:
     [[no_unique_address]] Visibility visibility_;
     // Scratch reused between frames (an extractor is not shared between threads).
     mutable std::vector<float> values_, tests_;
+    mutable ZeroSetScratch scratch_;
 };
 
 }  // namespace zahir

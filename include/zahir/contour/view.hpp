@@ -33,24 +33,27 @@ inline Vec3 orbit_eye(const BoundingSphere& sphere, float azimuth_deg, float ele
 struct ViewTerms {
     Vec3 eye{0.0f};
     std::vector<float> ndotv;  // n . normalize(eye - p)
-    std::vector<float> depth;  // |eye - p|
 };
 
-/// n.v and depth for every vertex: one pass over flat arrays.
+/// n.v for every vertex, into `terms` (its buffers are reused from frame to frame): one pass over flat arrays.
 template <Surface S>
-ViewTerms compute_view_terms(const S& surface, const View& view) {
+void compute_view_terms(const S& surface, const View& view, ViewTerms& terms) {
     const std::span<const Vec3> p = surface.positions();
     const std::span<const Vec3> n = surface.normals();
-    ViewTerms terms;
     terms.eye = view.eye;
     terms.ndotv.resize(p.size());
-    terms.depth.resize(p.size());
+    float* out = terms.ndotv.data();
     for (std::size_t v = 0; v < p.size(); ++v) {
         const Vec3 d = view.eye - p[v];
-        const float len = std::sqrt(glm::dot(d, d));
-        terms.depth[v] = len;
-        terms.ndotv[v] = len > 0.0f ? glm::dot(n[v], d) / len : 0.0f;
+        const float len2 = glm::dot(d, d);
+        out[v] = len2 > 0.0f ? glm::dot(n[v], d) / std::sqrt(len2) : 0.0f;
     }
+}
+
+template <Surface S>
+ViewTerms compute_view_terms(const S& surface, const View& view) {
+    ViewTerms terms;
+    compute_view_terms(surface, view, terms);
     return terms;
 }
 

@@ -1,0 +1,64 @@
+// Per-frame line extraction cost: view terms (n.v, depth), silhouettes, chaining, over several views, on a
+// torus of about 100k and 1M faces. The floor is the triad bandwidth: the frame must read positions and
+// normals (24 bytes per vertex) and the triangles (12 bytes per face) once.
+
+#include <map>
+#include <vector>
+
+#include "bandwidth.hpp"
+#include "zahir/contour/extractor.hpp"
+#include "zahir/mesh/primitives.hpp"
+#include "zahir/surface/static_surface.hpp"
+
+namespace {
+
+using namespace zahir;
+
+const StaticSurface& torus_of(int n) {
+    static std::map<int, StaticSurface> cache;
+    auto it = cache.find(n);
+    if (it == cache.end()) it = cache.emplace(n, StaticSurface(mesh::torus(n, n))).first;
+    return it->second;
+}
+
+std::vector<View> views() {
+    std::vector<View> out;
+    for (int k = 0; k < 8; ++k) {
+        const float a = 0.7f * static_cast<float>(k);
+        out.push_back({Vec3(3.0f * std::cos(a), 3.0f * std::sin(a), 1.0f + 0.3f * static_cast<float>(k)), {}});
+    }
+    return out;
+}
+
+void frame(benchmark::State& state) {
+    const StaticSurface& s = torus_of(static_cast<int>(state.range(0)));
+    const auto vs = views();
+    ContourExtractor<Silhouette> extractor;
+    std::size_t k = 0, points = 0;
+    ViewTerms terms;
+    for (auto _ : state) {
+        const View& view = vs[k++ % vs.size()];
+        compute_view_terms(s, view, terms);
+        const auto lines = extractor.extract(s, view, terms);
+        points = 0;
+        for (const auto& l : lines) points += l.points.size();
+        benchmark::DoNotOptimize(lines.data());
+    }
+    state.counters["faces"] = static_cast<double>(s.num_faces());
+    state.counters["points"] = static_cast<double>(points);
+    // Bytes the frame must read at least once: positions + normals per vertex, three indices per face.
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(24 * s.num_vertices() + 12 * s.num_faces()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    // 224^2 * 2 = 100,352 faces; 732^2 * 2 = 1,071,648 faces (the reference sizes).
+    benchmark::RegisterBenchmark("contours/silhouette_frame", frame)->Arg(224)->Arg(732)->Unit(benchmark::kMillisecond);
+    zahir::bench::register_bandwidth_floor();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+}
