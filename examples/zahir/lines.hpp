@@ -1,5 +1,5 @@
 #pragma once
-// zahir lines: line drawings of a mesh for one view, as JSON.
+// zahir lines: line drawings of a mesh for one view, as JSON or SVG.
 
 #include <iostream>
 #include <sstream>
@@ -9,18 +9,22 @@
 #include "zahir/contour/extractor.hpp"
 #include "zahir/contour/visibility.hpp"
 #include "zahir/io/lines_json.hpp"
+#include "zahir/io/svg.hpp"
+
+#include <glm/gtc/matrix_transform.hpp>
 #include "zahir/io/load.hpp"
 
 namespace zahir::cli {
 
-inline constexpr std::string_view lines_help = R"(usage: zahir lines [options] FILE -o OUT.json
+inline constexpr std::string_view lines_help = R"(usage: zahir lines [options] FILE -o OUT.json|OUT.svg
 
-Extracts line families for one view and writes them as JSON: {"eye", "feature_size", "bounding_sphere",
-"lines": [{"type", "closed", "points": [[x, y, z], ...], "visible": [bool, ...]}]}, points in object space,
-each polyline chained across the mesh (open or closed).
+Extracts line families for one view, each polyline chained across the mesh (open or closed), and writes
+  .json  {"eye", "feature_size", "bounding_sphere", "lines": [{"type", "closed", "points": [[x, y, z], ...],
+         "visible": [bool, ...]}]}, points in object space;
+  .svg   the lines projected with the camera below, one path per polyline, grouped by family.
 
 options:
-  -o, --output PATH       where to write (.json)
+  -o, --output PATH       where to write (.json or .svg)
   --lines LIST            comma-separated families (default silhouette,boundary):
                             silhouette  all occluding contours, n.v = 0
                             boundary    mesh boundary edges
@@ -30,7 +34,12 @@ options:
   --eye X,Y,Z             eye point in object space; otherwise an orbit around the bounding sphere:
   --azimuth DEG           about +y, from +z (default 30)
   --elevation DEG         towards +y (default 20)
-  --distance R            in bounding radii from the centre (default 3)
+  --distance R            in bounding radii from the centre (default: the sphere fills the view)
+  --target X,Y,Z          where the camera looks (default the bounding sphere's centre)
+  --up X,Y,Z              (default 0,1,0)
+  --fov DEG               vertical field of view (default 30)
+  --size WxH              SVG size in pixels (default 800x800)
+  --hidden MODE           none | dashed: draw hidden lines dashed and faint in SVG (default none)
   --light X,Y,Z           direction towards the light, for isophotes (default: the view direction)
   --isophote-levels LIST  comma-separated n.l levels (default 0.25,0.5,0.75)
   --crease-angle DEG      (default 30)
@@ -73,7 +82,12 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const auto eye_text = args.value("--eye");
     const float azimuth = args.number<float>("--azimuth").value_or(30.0f);
     const float elevation = args.number<float>("--elevation").value_or(20.0f);
-    const float distance = args.number<float>("--distance").value_or(3.0f);
+    const auto distance_arg = args.number<float>("--distance");
+    const auto target_text = args.value("--target");
+    const auto up_text = args.value("--up");
+    const float fov = args.number<float>("--fov").value_or(30.0f);
+    const std::string size_text = args.value("--size").value_or("800x800");
+    const std::string hidden = args.value("--hidden").value_or("none");
     const auto light_text = args.value("--light");
     const auto levels_text = args.value("--isophote-levels").value_or("0.25,0.5,0.75");
     const float crease_angle = args.number<float>("--crease-angle").value_or(30.0f);
@@ -81,11 +95,23 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const auto files = args.finish();
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
     if (!out) throw UsageError("lines: missing -o OUT.json");
-    if (io::detail::lowercase(std::filesystem::path(*out).extension().string()) != ".json")
-        throw UsageError("lines: " + *out + ": only .json output is available yet");
+    const std::string ext = io::detail::lowercase(std::filesystem::path(*out).extension().string());
+    if (ext != ".json" && ext != ".svg") throw UsageError("lines: " + *out + ": write .json or .svg");
+    if (!(fov > 1.0f && fov < 179.0f)) throw UsageError("lines: --fov must be between 1 and 179 degrees");
+    int width = 0, height = 0;
+    if (std::sscanf(size_text.c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1 || width > 16384 ||
+        height > 16384)
+        throw UsageError("lines: --size expects WxH (1 to 16384), got '" + size_text + "'");
+    if (hidden != "none" && hidden != "dashed") throw UsageError("lines: --hidden must be none or dashed");
+    // Far enough that the bounding sphere fits the narrower field of view, with a 10% margin.
+    const float half = 0.5f * fov * std::numbers::pi_v<float> / 180.0f *
+                       std::min(1.0f, static_cast<float>(width) / static_cast<float>(height));
+    const float distance = distance_arg.value_or(1.1f / std::sin(half));
     if (visibility != "none" && visibility != "raycast")
         throw UsageError("lines: --visibility must be none or raycast, got '" + visibility + "'");
     if (!(distance > 1.0f)) throw UsageError("lines: --distance must be more than 1 bounding radius");
+    if (visibility == "none" && hidden == "dashed")
+        throw UsageError("lines: --hidden dashed needs --visibility raycast");
     const std::filesystem::path input = files[0];
     check_output(*out, std::span(&input, 1), force);
 
@@ -120,7 +146,20 @@ inline int run_lines(std::span<const std::string_view> argv) {
         }
     }
     if (visibility == "raycast") RayCastVisibility(s).apply(s, view, lines);
-    io::write_lines_json(*out, lines, view.eye, s.feature_size(), s.bounding_sphere());
+    if (ext == ".json") {
+        io::write_lines_json(*out, lines, view.eye, s.feature_size(), s.bounding_sphere());
+    } else {
+        const Vec3 target = target_text ? parse_vec3(*target_text, "--target") : s.bounding_sphere().center;
+        const Vec3 up = up_text ? parse_vec3(*up_text, "--up") : Vec3(0, 1, 0);
+        const float dist = glm::distance(view.eye, target);
+        const float r = s.bounding_sphere().radius;
+        const glm::mat4 proj = glm::perspective(fov * std::numbers::pi_v<float> / 180.0f,
+                                                static_cast<float>(width) / static_cast<float>(height),
+                                                std::max(1e-4f * dist, dist - 2.0f * r), dist + 2.0f * r);
+        io::SvgStyle style;
+        style.hidden_dashed = hidden == "dashed";
+        io::write_lines_svg(*out, lines, proj * glm::lookAt(view.eye, target, up), width, height, style);
+    }
     std::size_t points = 0;
     for (const auto& l : lines) points += l.points.size();
     std::cerr << "lines: " << lines.size() << " polylines, " << points << " points -> " << *out << "\n";

@@ -1,7 +1,7 @@
 # The command-line tool, run as a user runs it, on real and broken files.
 
 function(zahir_cli_test name)
-    cmake_parse_arguments(T "" "CODE;STDERR;STDOUT" "ARGS;JSON" ${ARGN})
+    cmake_parse_arguments(T "" "CODE;STDERR;STDOUT;OUTPUT;EXPECT_OUTPUT" "ARGS;JSON" ${ARGN})
     # Lists travel to the script joined by '|' (no path or argument here contains one).
     string(REPLACE ";" "|" args "${T_ARGS}")
     string(REPLACE ";" "|" json "${T_JSON}")
@@ -11,6 +11,12 @@ function(zahir_cli_test name)
     endif()
     if(DEFINED T_STDOUT)
         list(APPEND defs "-DEXPECT_STDOUT=${T_STDOUT}")
+    endif()
+    if(DEFINED T_OUTPUT)
+        list(APPEND defs "-DOUTPUT=${T_OUTPUT}")
+    endif()
+    if(DEFINED T_EXPECT_OUTPUT)
+        list(APPEND defs "-DEXPECT_OUTPUT=${T_EXPECT_OUTPUT}")
     endif()
     if(DEFINED T_JSON)
         list(APPEND defs "-DEXPECT_JSON=${json}")
@@ -34,6 +40,25 @@ zahir_cli_test(info_spot ARGS info ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangula
     JSON "vertices=2930;faces=5856;boundary_edges=0;components=1;has_uvs=ON;materials.0=default")
 zahir_cli_test(info_tetra ARGS info ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 0
     JSON "vertices=4;faces=4;boundary_edges=0;components=1")
+
+# zahir lines: JSON and SVG on the bundled model, refusals that protect the user's files.
+set(lines_out ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
+file(MAKE_DIRECTORY ${lines_out})
+set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
+zahir_cli_test(lines_help ARGS lines --help CODE 0 STDOUT "silhouette")
+zahir_cli_test(lines_json ARGS lines ${spot} -o ${lines_out}/spot.json --lines silhouette,crease CODE 0
+    OUTPUT ${lines_out}/spot.json EXPECT_OUTPUT "\"type\": \"crease\""
+    JSON "lines.0.type=silhouette|lines.0.closed=ON")
+zahir_cli_test(lines_svg ARGS lines ${spot} -o ${lines_out}/spot.svg --hidden dashed CODE 0
+    OUTPUT ${lines_out}/spot.svg EXPECT_OUTPUT "<svg .*<g id=\"silhouette\".*<path d=\"M[0-9]")
+zahir_cli_test(lines_tetra_no_silhouette_inside ARGS lines ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
+    -o ${lines_out}/tetra.json --lines boundary CODE 0 OUTPUT ${lines_out}/tetra.json EXPECT_OUTPUT "\"lines\": \\[\\]")
+zahir_cli_test(lines_bad_extension ARGS lines ${spot} -o ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 2 STDERR "write .json or .svg")
+zahir_cli_test(lines_refuses_existing ARGS lines ${spot} -o ${ZAHIR_TEST_DATA_DIR}/../cli/existing.json CODE 2
+    STDERR "exists; pass --force")
+zahir_cli_test(lines_unknown_family ARGS lines ${spot} -o ${lines_out}/x.json --lines ridgez CODE 2
+    STDERR "unknown line family 'ridgez'")
+zahir_cli_test(lines_bad_size ARGS lines ${spot} -o ${lines_out}/x.svg --size 10by10 CODE 2 STDERR "--size expects")
 
 # Every model in ../shared/data/static, with the counts its README gives.
 if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/static)

@@ -213,3 +213,21 @@ TEST_CASE("Flat and degenerate input: no garbage lines") {
     // Seen exactly edge-on, every n.v is 0: all vertices are on one side (f >= 0), so no face is crossed.
     CHECK(ContourExtractor<Silhouette>().extract(s, View{Vec3(0.5f, -3, 0), {}}).empty());
 }
+
+TEST_CASE("Ray-cast visibility: every silhouette point of a convex mesh is visible, from any eye outside") {
+    // An ellipsoid (1, 0.7, 0.5) from an icosphere: convex, so nothing can hide its contour.
+    mesh::PolygonSoup soup = test::icosphere(4);
+    for (auto& p : soup.positions) p *= Vec3(1.0f, 0.7f, 0.5f);
+    const StaticSurface s(soup);
+    const RayCastVisibility vis(s);
+    for (const Vec3 eye : {Vec3(0, 0, 3), Vec3(2, 1.5f, 1), Vec3(-3, 0.2f, -0.5f), Vec3(0.1f, 2.5f, 0.1f)}) {
+        CAPTURE(eye);
+        auto lines = ContourExtractor<Silhouette>().extract(s, View{eye, {}});
+        vis.apply(s, View{eye, {}}, lines);
+        std::size_t hidden = 0, total = 0;
+        for (const auto& l : lines)
+            for (const auto& p : l.points) hidden += !p.visible, ++total;
+        CHECK(total > 50);
+        CHECK(hidden == 0);
+    }
+}

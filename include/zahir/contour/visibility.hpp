@@ -9,19 +9,22 @@
 
 #include "zahir/contour/bvh.hpp"
 #include "zahir/contour/extractor.hpp"
+#include "zahir/surface/feature_size.hpp"
 
 namespace zahir {
 
-/// Casts a ray from every line point to the eye and counts the faces it crosses. The faces around the point's
-/// edge (the 1-rings of both its vertices, or of its vertex for edge-based lines) are skipped: on a polyhedral
-/// approximation a ray that grazes the smooth surface at a contour would otherwise cross the facets beside
-/// it. The ray also starts `offset` bounding radii (default 1e-4) from the point.
+/// Casts a ray from every line point to the eye and counts the faces it crosses. A ray that grazes the smooth
+/// surface at a contour would cross the facets of its polyhedral approximation near the point, so: the faces
+/// around the point's edge (the 1-rings of both its vertices) are skipped, the ray starts `normal_offset`
+/// median edge lengths (default 0.25) off the surface along the point's normal, and hits closer than
+/// `offset` bounding radii (default 1e-4) do not count.
 class RayCastVisibility {
 public:
     RayCastVisibility() = default;
     /// The BVH is built once for a geometry; rebuild (construct anew) when positions change.
     template <TopologicalSurface S>
-    explicit RayCastVisibility(const S& surface, float offset = 1e-4f) : bvh_(surface.positions(), surface.triangles()) {
+    explicit RayCastVisibility(const S& surface, float offset = 1e-4f, float normal_offset = 0.25f)
+        : bvh_(surface.positions(), surface.triangles()), normal_offset_(normal_offset * median_edge_length(surface)) {
         const auto p = surface.positions();
         const auto t = surface.triangles();
         ring_start_.assign(p.size() + 1, 0);
@@ -41,7 +44,8 @@ public:
     void apply(const S&, const View& view, std::vector<Polyline>& lines) const {
         for (auto& line : lines)
             for (auto& p : line.points) {
-                const Vec3 to_eye = view.eye - p.position;
+                const Vec3 origin = p.position + normal_offset_ * p.normal;
+                const Vec3 to_eye = view.eye - origin;
                 const float dist = glm::length(to_eye);
                 unsigned hits = 0;
                 if (dist > offset_) {
@@ -52,7 +56,7 @@ public:
                         return false;
                     };
                     const auto skip = [&](Index f) { return in_ring(f, p.edge[0]) || in_ring(f, p.edge[1]); };
-                    hits = bvh_.count_hits(p.position, to_eye / dist, offset_, dist, 255, skip);
+                    hits = bvh_.count_hits(origin, to_eye / dist, offset_, dist, 255, skip);
                 }
                 p.invisibility = static_cast<unsigned char>(hits);
                 p.visible = hits == 0;
@@ -63,6 +67,7 @@ private:
     TriangleBvh bvh_;
     std::vector<Index> ring_start_, ring_;  // faces around each vertex, compressed rows
     float offset_ = 0.0f;
+    float normal_offset_ = 0.0f;
 };
 
 /// Splits polylines where visibility changes, keeping the visible runs (or the hidden ones).
