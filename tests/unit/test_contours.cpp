@@ -231,3 +231,32 @@ TEST_CASE("Ray-cast visibility: every silhouette point of a convex mesh is visib
         CHECK(hidden == 0);
     }
 }
+
+TEST_CASE("Ray-cast visibility: transitions are refined to where the occluder's edge projects") {
+    // Unit sphere, eye at z = 10, and a square occluder in the plane z = 2 covering x < 0. A silhouette point
+    // (x0, y0, 0.1) is hidden exactly when x0 < 0, so the transitions sit at x0 = 0.
+    mesh::PolygonSoup soup = test::icosphere(4);
+    const auto base = static_cast<Index>(soup.positions.size());
+    soup.positions.insert(soup.positions.end(), {{-3, -3, 2}, {0, -3, 2}, {0, 3, 2}, {-3, 3, 2}});
+    const Index quad[4] = {base, base + 1, base + 2, base + 3};
+    soup.add_polygon(quad);
+    const StaticSurface s(soup);
+    const View view{Vec3(0, 0, 10), {}};
+    auto lines = ContourExtractor<Silhouette, LinearCrossing, RayCastVisibility>({}, {}, RayCastVisibility(s)).extract(s, view);
+    REQUIRE(lines.size() == 1);
+    const auto& pts = lines[0].points;
+    std::size_t transitions = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+        const auto& a = pts[i];
+        const auto& b = pts[(i + 1) % pts.size()];
+        if (a.visible == b.visible) continue;
+        ++transitions;
+        // Tolerance: 8 bisection steps on a segment of about 0.05 leave 2e-4; the normal offset of the ray's
+        // origin (a quarter edge, 0.02, radial) moves the ray's x at the occluder by 0.02 * |x0| ~ 0.
+        CHECK(std::abs(a.position.x) < 1e-3f);
+        CHECK(std::abs(b.position.x) < 1e-3f);
+    }
+    CHECK(transitions == 2);
+    for (const auto& p : pts)
+        if (std::abs(p.position.x) > 1e-2f) CHECK(p.visible == (p.position.x > 0.0f));
+}

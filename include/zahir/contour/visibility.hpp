@@ -40,30 +40,77 @@ public:
         offset_ = offset * 0.5f * glm::length(hi - lo);
     }
 
+    /// Marks every point, then refines each change of visibility between neighbours by bisection (8 steps),
+    /// inserting the transition twice (hidden and visible), so hidden-line gaps end where the occluder is.
     template <class S>
     void apply(const S&, const View& view, std::vector<Polyline>& lines) const {
-        for (auto& line : lines)
-            for (auto& p : line.points) {
-                const Vec3 origin = p.position + normal_offset_ * p.normal;
-                const Vec3 to_eye = view.eye - origin;
-                const float dist = glm::length(to_eye);
-                unsigned hits = 0;
-                if (dist > offset_) {
-                    const auto in_ring = [&](Index f, Index v) {
-                        if (v == invalid_index || v + 1 >= ring_start_.size()) return false;
-                        for (Index k = ring_start_[v]; k < ring_start_[v + 1]; ++k)
-                            if (ring_[k] == f) return true;
-                        return false;
-                    };
-                    const auto skip = [&](Index f) { return in_ring(f, p.edge[0]) || in_ring(f, p.edge[1]); };
-                    hits = bvh_.count_hits(origin, to_eye / dist, offset_, dist, 255, skip);
+        for (auto& line : lines) {
+            for (auto& p : line.points) mark(p, view.eye);
+            const std::size_t n = line.points.size();
+            const std::size_t pairs = line.closed ? n : (n > 0 ? n - 1 : 0);
+            bool changes = false;
+            for (std::size_t i = 0; i < pairs && !changes; ++i)
+                changes = line.points[i].visible != line.points[(i + 1) % n].visible;
+            if (!changes) continue;
+            std::vector<LinePoint> refined;
+            refined.reserve(n + 8);
+            for (std::size_t i = 0; i < n; ++i) {
+                refined.push_back(line.points[i]);
+                if (i >= pairs) continue;
+                const LinePoint& a = line.points[i];
+                const LinePoint& b = line.points[(i + 1) % n];
+                if (a.visible == b.visible) continue;
+                float lo = 0.0f, hi = 1.0f;  // a's state at lo, b's at hi
+                for (int step = 0; step < 8; ++step) {
+                    const float mid = 0.5f * (lo + hi);
+                    LinePoint m = between(a, b, mid);
+                    mark(m, view.eye);
+                    (m.visible == a.visible ? lo : hi) = mid;
                 }
-                p.invisibility = static_cast<unsigned char>(hits);
-                p.visible = hits == 0;
+                LinePoint end_a = between(a, b, lo), start_b = between(a, b, hi);
+                end_a.visible = a.visible, end_a.invisibility = a.invisibility;
+                start_b.visible = b.visible, start_b.invisibility = b.invisibility;
+                refined.push_back(end_a);
+                refined.push_back(start_b);
             }
+            line.points = std::move(refined);
+        }
     }
 
 private:
+    void mark(LinePoint& p, Vec3 eye) const {
+        const Vec3 origin = p.position + normal_offset_ * p.normal;
+        const Vec3 to_eye = eye - origin;
+        const float dist = glm::length(to_eye);
+        unsigned hits = 0;
+        if (dist > offset_) {
+            const auto in_ring = [&](Index f, Index v) {
+                if (v == invalid_index || v + 1 >= ring_start_.size()) return false;
+                for (Index k = ring_start_[v]; k < ring_start_[v + 1]; ++k)
+                    if (ring_[k] == f) return true;
+                return false;
+            };
+            const auto skip = [&](Index f) { return in_ring(f, p.edge[0]) || in_ring(f, p.edge[1]); };
+            hits = bvh_.count_hits(origin, to_eye / dist, offset_, dist, 255, skip);
+        }
+        p.invisibility = static_cast<unsigned char>(hits);
+        p.visible = hits == 0;
+    }
+
+    // A point part-way from a to b; it keeps a's edge (whose 1-rings are skipped) when nearer a, else b's.
+    static LinePoint between(const LinePoint& a, const LinePoint& b, float s) {
+        LinePoint m = s < 0.5f ? a : b;
+        m.position = a.position + s * (b.position - a.position);
+        const Vec3 n = a.normal + s * (b.normal - a.normal);
+        const float len = glm::length(n);
+        m.normal = len > 0.0f ? n / len : a.normal;
+        m.value = a.value + s * (b.value - a.value);
+        m.test = a.test + s * (b.test - a.test);
+        m.ndotv = a.ndotv + s * (b.ndotv - a.ndotv);
+        m.depth = a.depth + s * (b.depth - a.depth);
+        return m;
+    }
+
     TriangleBvh bvh_;
     std::vector<Index> ring_start_, ring_;  // faces around each vertex, compressed rows
     float offset_ = 0.0f;
