@@ -5,6 +5,7 @@
 #include "zahir/core/concepts.hpp"
 #include "zahir/core/error.hpp"
 #include "zahir/core/material.hpp"
+#include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/mesh/openmesh_adapter.hpp"
@@ -13,4 +14,5 @@
 #include "zahir/surface/mesh_report.hpp"
 #include "zahir/surface/normals.hpp"
 #include "zahir/surface/static_surface.hpp"
+#include "zahir/surface/curvature.hpp"
 #include "zahir/io/write_mesh.hpp"

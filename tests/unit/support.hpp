@@ -110,4 +110,62 @@ inline mesh::PolygonSoup torus(int nu, int nv, double R = 1.0, double r = 0.4) {
     return soup;
 }
 
+/// Torus like torus(), but each vertex's (u, v) is jittered by up to `jitter` of a grid step (positions stay on
+/// the torus) and each quad is split along a diagonal chosen at random: an irregular mesh with a known answer.
+inline mesh::PolygonSoup jittered_torus(int nu, int nv, double R = 1.0, double r = 0.4, double jitter = 0.3,
+                                        unsigned seed = 1) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> d(-jitter, jitter);
+    std::bernoulli_distribution coin(0.5);
+    mesh::PolygonSoup soup;
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            const double u = 2.0 * std::numbers::pi * (i + d(rng)) / nu;
+            const double v = 2.0 * std::numbers::pi * (j + d(rng)) / nv;
+            soup.positions.emplace_back((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u),
+                                        r * std::sin(v));
+        }
+    const auto id = [&](int i, int j) { return static_cast<Index>(((i + nu) % nu) * nv + (j + nv) % nv); };
+    for (int i = 0; i < nu; ++i)
+        for (int j = 0; j < nv; ++j) {
+            const Index a = id(i, j), b = id(i + 1, j), c = id(i + 1, j + 1), e = id(i, j + 1);
+            if (coin(rng)) {
+                const Index t1[3] = {a, b, c}, t2[3] = {a, c, e};
+                soup.add_polygon(t1);
+                soup.add_polygon(t2);
+            } else {
+                const Index t1[3] = {a, b, e}, t2[3] = {b, c, e};
+                soup.add_polygon(t1);
+                soup.add_polygon(t2);
+            }
+        }
+    return soup;
+}
+
+/// Open cylinder of radius r around z, z in [0, h], nt x nz vertices (nz rows), CCW outward.
+inline mesh::PolygonSoup cylinder(int nt, int nz, double r = 0.5, double h = 1.0) {
+    mesh::PolygonSoup soup;
+    for (int k = 0; k < nz; ++k)
+        for (int i = 0; i < nt; ++i) {
+            const double t = 2.0 * std::numbers::pi * i / nt;
+            soup.positions.emplace_back(r * std::cos(t), r * std::sin(t), h * k / (nz - 1));
+        }
+    const auto id = [&](int i, int k) { return static_cast<Index>(k * nt + (i + nt) % nt); };
+    for (int k = 0; k + 1 < nz; ++k)
+        for (int i = 0; i < nt; ++i) {
+            const Index t1[3] = {id(i, k), id(i + 1, k), id(i + 1, k + 1)}, t2[3] = {id(i, k), id(i + 1, k + 1), id(i, k + 1)};
+            soup.add_polygon(t1);
+            soup.add_polygon(t2);
+        }
+    return soup;
+}
+
+/// An icosphere scaled by (a, b, c) into an ellipsoid.
+inline mesh::PolygonSoup ellipsoid(int levels, double a, double b, double c) {
+    mesh::PolygonSoup soup = icosphere(levels, 1.0f);
+    for (auto& p : soup.positions) p = Vec3(DVec3(p) * DVec3(a, b, c));
+    return soup;
+}
+
 }  // namespace zahir::test
+

@@ -45,9 +45,9 @@ static_assert(TopologicalSurface<TopologicalArchetype>);
 class CachedArchetype : public SurfaceBase<CachedArchetype> {
 public:
     std::span<const Vec3> positions() const { return p_; }
-    std::span<const Vec3> normals() const { return p_; }
+    std::span<const Vec3> normals() const { return n_; }
     std::span<const Triangle> triangles() const { return t_; }
-    std::vector<Vec3> p_;
+    std::vector<Vec3> p_, n_;
     std::vector<Triangle> t_;
 };
 static_assert(Surface<CachedArchetype>);
@@ -78,8 +78,11 @@ TEST_CASE("analyze instantiates with the TopologicalSurface archetype") {
 TEST_CASE("SurfaceBase caches work over any Derived that provides the primitives") {
     CachedArchetype s;
     s.p_ = points;
+    s.n_ = normals;
     s.t_ = tris;
     CHECK(s.num_vertices() == 4);
-    CHECK(s.feature_size() == doctest::Approx(2.0));
+    // Flat, so curvature is 0 and the feature size is its cap, 0.05 * bounding radius.
+    CHECK(s.feature_size() == doctest::Approx(0.05 * std::sqrt(2.0)).epsilon(1e-5));
+    CHECK(s.curvature().k1.size() == 4);
     CHECK(s.bounding_sphere().center.x == doctest::Approx(1.0));
 }

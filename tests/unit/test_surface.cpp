@@ -38,7 +38,7 @@ TEST_CASE("Torus: closed, one component, Euler characteristic 0") {
     CHECK(s.mesh().n_faces() == s.num_faces());
 }
 
-TEST_CASE("Feature size is the median edge length; caches follow set_positions") {
+TEST_CASE("Feature size scales with the mesh; caches follow set_positions") {
     StaticSurface s(test::torus(40, 20));
     const float before = s.feature_size();
     CHECK(before > 0.0f);
@@ -50,7 +50,8 @@ TEST_CASE("Feature size is the median edge length; caches follow set_positions")
     for (auto& p : scaled) p *= 2.0f;
     s.set_positions(scaled);
     CHECK(s.geometry_version() == version + 1);
-    CHECK(s.feature_size() == doctest::Approx(2.0 * before).epsilon(1e-6));
+    // Curvature halves, so RTSC's 0.01 / |k| doubles; float rounding of the fit leaves ~1e-6.
+    CHECK(s.feature_size() == doctest::Approx(2.0 * before).epsilon(1e-5));
     CHECK(s.bounding_sphere().radius == doctest::Approx(2.8).epsilon(1e-5));
     // The OpenMesh view moved too.
     const auto p0 = s.mesh().point(s.mesh().vertex_handle(0));
@@ -67,5 +68,7 @@ TEST_CASE("Median edge length on a mesh with known edges") {
     // Edges counted per face corner: four sides of length 1, the diagonal twice; sorted 1 1 1 1 r r, the
     // median (element 3 of 6) is 1.
     const StaticSurface s(soup);
-    CHECK(s.feature_size() == doctest::Approx(1.0));
+    CHECK(median_edge_length(s) == doctest::Approx(1.0));
+    // Flat: every |k| is 0, so the feature size is the cap, 0.05 * bounding radius (half the diagonal).
+    CHECK(s.feature_size() == doctest::Approx(0.05 * std::sqrt(0.5)).epsilon(1e-5));
 }

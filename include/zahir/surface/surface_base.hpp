@@ -1,12 +1,14 @@
 #pragma once
-// SurfaceBase: the CRTP root of Zahir's surfaces. It derives cached quantities (bounding sphere, feature size)
-// from the primitives the Derived class provides, recomputing them only after the geometry changed.
+// SurfaceBase: the CRTP root of Zahir's surfaces. It derives cached quantities (bounding sphere, point areas,
+// curvature and its derivatives, feature size) from the primitives the Derived class provides, recomputing them
+// only after the geometry changed.
 
 #include <cstdint>
 #include <optional>
 
 #include "zahir/core/bounding_sphere.hpp"
 #include "zahir/core/concepts.hpp"
+#include "zahir/surface/curvature.hpp"
 #include "zahir/surface/feature_size.hpp"
 
 namespace zahir {
@@ -26,11 +28,78 @@ public:
         return *bounding_sphere_;
     }
 
-    /// Feature size in model units, cached: the median edge length (see surface/feature_size.hpp).
+    /// Feature size in model units, cached: RTSC's min(0.01 / 10th-percentile |k|, 0.05 * bounding radius)
+    /// from the unsmoothed curvature (see curvature_feature_size in surface/feature_size.hpp).
     float feature_size() const {
-        if (!feature_size_) feature_size_ = median_edge_length(derived());
+        if (!feature_size_) {
+            const auto& c = curvature();
+            feature_size_ = curvature_feature_size(c.k1, c.k2, bounding_sphere().radius);
+        }
         return *feature_size_;
     }
+
+    // Curvature, computed on first request with default_threads() and kept until the geometry changes
+    // (the require/release idea of geometry-central, done statically). Smoothing is not cached: call
+    // compute_curvature() with CurvatureOptions::smoothing_sigma for that.
+
+    /// For each vertex, its face corners; depends on the triangles only, so it survives invalidate_geometry().
+    const VertexCorners& vertex_corners() const {
+        if (!corners_) {
+            corners_ = build_vertex_corners(num_vertices(), derived().triangles());
+            ++counts_.vertex_corners;
+        }
+        return *corners_;
+    }
+    /// Mixed Voronoi corner and vertex areas.
+    const PointAreas& point_areas() const {
+        if (!areas_) {
+            PointAreas a;
+            compute_point_areas(derived().positions(), derived().triangles(), vertex_corners(), a);
+            areas_ = std::move(a);
+            ++counts_.point_areas;
+        }
+        return *areas_;
+    }
+    /// Principal curvatures (k1 >= k2) and directions, unsmoothed.
+    const PrincipalCurvatures& curvature() const {
+        if (!curvature_) {
+            PrincipalCurvatures c;
+            compute_principal_curvatures(derived().positions(), derived().normals(), derived().triangles(),
+                                         vertex_corners(), point_areas(), c);
+            curvature_ = std::move(c);
+            ++counts_.curvature;
+        }
+        return *curvature_;
+    }
+    /// The derivative tensor (C111, C112, C122, C222) in curvature()'s (d1, d2).
+    const CurvatureDerivatives& curvature_derivatives() const {
+        if (!derivatives_) {
+            CurvatureDerivatives d;
+            compute_curvature_derivatives(derived().positions(), derived().normals(), derived().triangles(),
+                                          vertex_corners(), point_areas(), curvature(), d);
+            derivatives_ = std::move(d);
+            ++counts_.derivatives;
+        }
+        return *derivatives_;
+    }
+    /// kr, Dw kr and n.v for an eye point (not cached: a view changes every frame).
+    ViewTerms view_terms(const Vec3& eye) const {
+        ViewTerms out;
+        compute_view_terms(derived().positions(), derived().normals(), curvature(), curvature_derivatives(), eye, out);
+        return out;
+    }
+    /// Frees the curvature caches (they are rebuilt on the next request).
+    void release_curvature() const {
+        areas_.reset();
+        curvature_.reset();
+        derivatives_.reset();
+    }
+
+    /// How many times each cache was filled: what tests use to see that a second request does not recompute.
+    struct CacheCounts {
+        std::uint64_t vertex_corners = 0, point_areas = 0, curvature = 0, derivatives = 0;
+    };
+    const CacheCounts& cache_counts() const { return counts_; }
 
     /// Increases by one each time the geometry changes: a key for caches kept outside the surface.
     std::uint64_t geometry_version() const { return version_; }
@@ -40,6 +109,12 @@ protected:
         ++version_;
         bounding_sphere_.reset();
         feature_size_.reset();
+        release_curvature();
+    }
+    /// For a Derived whose triangles change: drops the vertex-corner table too.
+    void invalidate_topology() {
+        invalidate_geometry();
+        corners_.reset();
     }
 
 private:
@@ -47,6 +122,11 @@ private:
 
     mutable std::optional<BoundingSphere> bounding_sphere_;
     mutable std::optional<float> feature_size_;
+    mutable std::optional<VertexCorners> corners_;
+    mutable std::optional<PointAreas> areas_;
+    mutable std::optional<PrincipalCurvatures> curvature_;
+    mutable std::optional<CurvatureDerivatives> derivatives_;
+    mutable CacheCounts counts_;
     std::uint64_t version_ = 0;
 };
 
