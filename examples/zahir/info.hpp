@@ -15,7 +15,8 @@ inline constexpr std::string_view info_help = R"(usage: zahir info [options] FIL
 Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary) and prints one JSON object:
   file, format, vertices, faces, boundary_edges, components, materials (names), has_uvs,
   bbox {min, max}, bounding_sphere {center, radius} (smallest enclosing sphere, Welzl),
-  feature_size (median edge length, in model units), feature_size_definition,
+  feature_size (RTSC: min(0.01 / 10th-percentile |k|, 0.05 * bounding radius), model units),
+  feature_size_definition,
   dirty {degenerate_faces, duplicate_vertices, isolated_vertices, non_manifold_triangles_dropped,
          repeated_vertex_triangles_dropped, polygons_triangulated, welded_vertices},
   warnings (list of strings: problems that did not stop the load).
@@ -59,7 +60,7 @@ inline int run_info(std::span<const std::string_view> argv) {
     json.key("bbox").begin_object().field("min", report.bbox_min).field("max", report.bbox_max).end_object();
     json.key("bounding_sphere").begin_object().field("center", sphere.center).field("radius", sphere.radius).end_object();
     json.field("feature_size", s.feature_size());
-    json.field("feature_size_definition", "median edge length");
+    json.field("feature_size_definition", "min(0.01 / p10(|k1|, |k2| over 500 LCG-sampled vertices), 0.05 * bounding radius) (RTSC)");
     json.key("dirty").begin_object();
     json.field("degenerate_faces", report.degenerate_faces);
     json.field("duplicate_vertices", report.duplicate_vertices);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "curvature.hpp"
 #include "info.hpp"
 #include "zahir/core/error.hpp"
 
@@ -26,6 +27,8 @@ struct Command {
 
 constexpr Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
+    {"curvature", "per-vertex principal curvatures, directions and derivatives to CSV or PLY", curvature_help,
+     run_curvature},
 };
 
 const Command* find_command(std::string_view name) {

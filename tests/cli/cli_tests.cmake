@@ -60,3 +60,18 @@ if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/static)
     zahir_cli_test(shared_camelhead ARGS info ${d}/camelhead/camelhead_libigl.off CODE 0
         JSON "vertices=11381;faces=22704")
 endif()
+
+# zahir curvature.
+set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
+add_test(NAME cli.curvature_files COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli> -DINPUT=${spot}
+    -DVERTICES=2930 -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli_curvature -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_curvature.cmake)
+set_tests_properties(cli.curvature_files PROPERTIES LABELS cli)
+zahir_cli_test(curvature_help ARGS curvature --help CODE 0 STDOUT "vertex,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,c0,c1,c2,c3")
+zahir_cli_test(curvature_no_output ARGS curvature ${spot} CODE 2 STDERR "missing -o")
+zahir_cli_test(curvature_bad_format ARGS curvature ${spot} -o x.txt CODE 2 STDERR "x.txt: unknown output format")
+zahir_cli_test(curvature_onto_input ARGS curvature ${spot} -o ${spot} --force CODE 2 STDERR "is an input of this command")
+zahir_cli_test(curvature_bad_smooth ARGS curvature ${spot} -o x.csv --smooth abc CODE 2 STDERR "--smooth expects a number")
+zahir_cli_test(curvature_both_smooth ARGS curvature ${spot} -o x.csv --smooth 1 --smooth-edges 1 CODE 2
+    STDERR "not both")
+zahir_cli_test(curvature_missing_file ARGS curvature /nonexistent/cow.obj -o x.csv CODE 2
+    STDERR "/nonexistent/cow.obj: no such file")

@@ -1,0 +1,120 @@
+#pragma once
+// zahir curvature: per-vertex principal curvatures, directions and derivative tensor, to CSV or PLY.
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "zahir/io/detail/output.hpp"
+#include "zahir/io/detail/text.hpp"
+#include "zahir/io/load.hpp"
+#include "zahir/io/write_mesh.hpp"
+#include "zahir/surface/curvature.hpp"
+#include "zahir/surface/feature_size.hpp"
+
+namespace zahir::cli {
+
+inline constexpr std::string_view curvature_help = R"(usage: zahir curvature [options] FILE -o OUT.csv|OUT.ply
+
+Estimates per-vertex curvature (Rusinkiewicz 2004, Voronoi/mixed area weights) and writes, in the file's
+vertex order, the columns
+  vertex,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,c0,c1,c2,c3
+k1 >= k2 by value; with outward normals a convex surface is positive (unit sphere: k1 = k2 = 1).
+d1, d2: unit principal directions, d2 = n x d1. c0..c3: the derivative tensor (C111, C112, C122, C222)
+in the (d1, d2) frame. Vertices with no face of positive area get zeros.
+OUT.csv: one row per vertex. OUT.ply: the mesh with these as float vertex properties (same names).
+
+options:
+  -o, --output PATH      where to write (.csv or .ply); required
+  --smooth S             diffusion-smooth curvature and derivatives with width S feature sizes
+                         (RTSC's feature size, see 'zahir info')
+  --smooth-edges S       the same with width S median edge lengths (RTSC's own default scale)
+  --threads N            worker threads (default: all cores)
+  --weld                 merge vertices at identical positions before building the mesh
+  --ascii                write ASCII PLY instead of binary
+  --force                replace OUT if it exists
+  -h, --help             this text
+)";
+
+inline int run_curvature(std::span<const std::string_view> argv) {
+    Args args("curvature", argv);
+    if (args.help()) {
+        std::cout << curvature_help;
+        return exit_ok;
+    }
+    auto out = args.value("-o");
+    if (const auto o = args.value("--output")) out = o;
+    const auto smooth = args.number<float>("--smooth");
+    const auto smooth_edges = args.number<float>("--smooth-edges");
+    const auto threads = args.number<unsigned>("--threads");
+    io::LoadOptions load_options;
+    load_options.weld = args.flag("--weld");
+    const bool ascii = args.flag("--ascii");
+    const bool force = args.flag("--force");
+    const auto files = args.finish();
+    if (files.empty()) throw UsageError("curvature: missing FILE");
+    if (files.size() > 1) throw UsageError("curvature: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
+    if (!out) throw UsageError("curvature: missing -o OUT.csv or -o OUT.ply");
+    if (smooth && smooth_edges) throw UsageError("curvature: give --smooth or --smooth-edges, not both");
+    for (const auto& s : {smooth, smooth_edges})
+        if (s && !(*s >= 0.0f && std::isfinite(*s)))
+            throw UsageError("curvature: the smoothing width must be a finite number >= 0");
+    const std::filesystem::path out_path(*out);
+    const std::filesystem::path input(files[0]);
+    check_output(out_path, std::span(&input, 1), force);
+    const std::string ext = io::detail::lowercase(out_path.extension().string());
+    if (ext != ".csv" && ext != ".ply")
+        throw UsageError("curvature: " + *out + ": unknown output format (use .csv or .ply)");
+
+    const auto loaded = io::load_surface(input, load_options);
+    const auto& s = loaded.surface;
+    CurvatureOptions options;
+    if (threads) options.threads = *threads;
+    if (smooth) options.smoothing_sigma = *smooth * s.feature_size();
+    if (smooth_edges) options.smoothing_sigma = *smooth_edges * median_edge_length(s);
+    const SurfaceCurvature c = compute_curvature(s, options);
+    for (const auto& w : loaded.warnings) std::cerr << "zahir: warning: " << w << "\n";
+
+    const std::size_t nv = s.num_vertices();
+    const auto& k = c.curvature;
+    if (ext == ".csv") {
+        std::string text = "vertex,k1,k2,d1x,d1y,d1z,d2x,d2y,d2z,c0,c1,c2,c3\n";
+        text.reserve(text.size() + nv * 160);
+        char buf[32];
+        const auto num = [&](float x) {
+            text.push_back(',');
+            const int len = std::snprintf(buf, sizeof buf, "%.9g", static_cast<double>(x));
+            text.append(buf, static_cast<std::size_t>(len));
+        };
+        for (std::size_t v = 0; v < nv; ++v) {
+            text += std::to_string(v);
+            num(k.k1[v]), num(k.k2[v]);
+            for (int i = 0; i < 3; ++i) num(k.d1[v][i]);
+            for (int i = 0; i < 3; ++i) num(k.d2[v][i]);
+            for (float x : c.derivatives.c[v]) num(x);
+            text.push_back('\n');
+        }
+        io::detail::write_file_atomically(out_path, text);
+    } else {
+        // Columns as flat arrays, one per property.
+        std::vector<std::vector<float>> cols(10, std::vector<float>(nv));
+        for (std::size_t v = 0; v < nv; ++v) {
+            for (int i = 0; i < 3; ++i) cols[static_cast<std::size_t>(i)][v] = k.d1[v][i];
+            for (int i = 0; i < 3; ++i) cols[static_cast<std::size_t>(3 + i)][v] = k.d2[v][i];
+            for (int i = 0; i < 4; ++i) cols[static_cast<std::size_t>(6 + i)][v] = c.derivatives.c[v][static_cast<std::size_t>(i)];
+        }
+        const char* names[] = {"d1x", "d1y", "d1z", "d2x", "d2y", "d2z", "c0", "c1", "c2", "c3"};
+        std::vector<io::VertexProperty> props = {{"k1", k.k1}, {"k2", k.k2}};
+        for (std::size_t i = 0; i < 10; ++i) props.push_back({names[i], cols[i]});
+        io::PlyWriteOptions ply;
+        ply.binary = !ascii;
+        io::write_ply(out_path, s, props, ply);
+    }
+    return exit_ok;
+}
+
+}  // namespace zahir::cli
