@@ -132,6 +132,38 @@ TEST_CASE("Face fit returns the exact II on skewed triangles (the LDL^T pitfall)
     CHECK_FALSE(detail::fit_face_tensor(point, ns).ok);
 }
 
+TEST_CASE("project_frame equals the explicit rotate-and-project it folds") {
+    std::mt19937 rng(11);
+    std::normal_distribution<float> d;
+    for (int i = 0; i < 200; ++i) {
+        const auto unit = [&] { return glm::normalize(Vec3(d(rng), d(rng), d(rng))); };
+        const Vec3 n = unit(), u = glm::normalize(glm::cross(n, unit())), w = glm::cross(n, u);
+        Vec3 nf = i == 0 ? -n : unit();  // i = 0: the opposite-normal branch
+        const Vec3 t = glm::normalize(glm::cross(nf, unit())), b = glm::cross(nf, t);
+        float a1[2], a2[2], b1[2], b2[2];
+        detail::basis_change(t, b, u, w, a1, a2);
+        detail::project_frame(u, w, n, t, b, nf, b1, b2);
+        // Same algebra, different rounding; near-opposite normals divide by 1 + c, so allow 1e-4 absolute.
+        for (int k = 0; k < 2; ++k) {
+            CHECK(a1[k] == doctest::Approx(b1[k]).epsilon(1e-4).scale(1));
+            CHECK(a2[k] == doctest::Approx(b2[k]).epsilon(1e-4).scale(1));
+        }
+    }
+}
+
+TEST_CASE("Parallel Max 1999 normals agree with compute_vertex_normals, also at tiny and huge scales") {
+    for (const float scale : {1.0f, 1e-9f, 1e6f}) {
+        auto soup = test::jittered_torus(30, 12);
+        for (auto& p : soup.positions) p *= scale;
+        const StaticSurface s(soup);
+        std::vector<Vec3> n(s.num_vertices());
+        vertex_normals_max1999(s.positions(), s.triangles(), s.vertex_corners(), n, 2);
+        // Float accumulation against compute_vertex_normals' double: a few float ulps of a unit vector.
+        for (std::size_t v = 0; v < n.size(); ++v)
+            CHECK(glm::dot(n[v], s.normals()[v]) == doctest::Approx(1.0).epsilon(1e-5));
+    }
+}
+
 TEST_CASE("Corner areas: Voronoi for acute faces, the obtuse split of the fact sheet otherwise") {
     const auto obtuse = detail::corner_areas({0, 0.2f, 0}, {-1, 0, 0}, {1, 0, 0});
     // Exact values 0.148, 0.026, 0.026 (fact sheet 1.1); float rounding only.

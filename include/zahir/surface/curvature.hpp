@@ -110,7 +110,7 @@ namespace detail {
 
 /// A face's second fundamental form [[e, f], [f, g]] in its own frame (t, b), t along edge 0.
 struct FaceTensor {
-    Vec3 t{0.0f}, b{0.0f};
+    Vec3 t{0.0f}, b{0.0f}, n{0.0f};  // n = t x b, the unit face normal
     float e = 0.0f, f = 0.0f, g = 0.0f;
     bool ok = false;  // false: degenerate face or singular fit; it then takes no part in any average
 };
@@ -155,6 +155,30 @@ inline void basis_change(const Vec3& a, const Vec3& b, Vec3 ta, Vec3 tb, float r
     r1[0] = glm::dot(ta, a), r1[1] = glm::dot(ta, b);
     r2[0] = glm::dot(tb, a), r2[1] = glm::dot(tb, b);
 }
+
+/// basis_change(t, b, u, w, r1, r2) for a source frame whose normal n = u x w and a target whose normal
+/// nf = t x b are known: the rotation folded into nine dot products (t . nf = 0 removes the rest).
+inline void project_frame(const Vec3& u, const Vec3& w, const Vec3& n, const Vec3& t, const Vec3& b, const Vec3& nf,
+                          float r1[2], float r2[2]) {
+    const float c = glm::dot(n, nf);
+    if (c <= -0.99999f) {  // as rotate_frame: a half turn about w
+        r1[0] = -glm::dot(u, t), r1[1] = -glm::dot(u, b);
+        r2[0] = glm::dot(w, t), r2[1] = glm::dot(w, b);
+        return;
+    }
+    const float k = 1.0f / (1.0f + c);
+    const float nt = glm::dot(n, t) * k, nb = glm::dot(n, b) * k;
+    const float un = glm::dot(u, nf), wn = glm::dot(w, nf);
+    r1[0] = glm::dot(u, t) - un * nt, r1[1] = glm::dot(u, b) - un * nb;
+    r2[0] = glm::dot(w, t) - wn * nt, r2[1] = glm::dot(w, b) - wn * nb;
+}
+
+/// A face's derivative tensor in its frame (t, b), normal n.
+struct FaceDerivative {
+    Vec3 t{0.0f}, b{0.0f}, n{0.0f};
+    std::array<float, 4> c{};
+    bool ok = false;
+};
 
 /// II(x, y) for II = [[e, f], [f, g]].
 inline float form2(float e, float f, float g, const float x[2], const float y[2]) {
@@ -214,7 +238,8 @@ inline FaceTensor fit_face_tensor(const Vec3 p[3], const Vec3 n[3]) {
     const float lnf = glm::length(nf);
     if (!(len0 > 0.0f) || !(lnf > 0.0f) || !std::isfinite(lnf)) return ft;
     ft.t = e[0] / len0;
-    ft.b = glm::normalize(glm::cross(nf, ft.t));
+    ft.n = nf / lnf;
+    ft.b = glm::cross(ft.n, ft.t);
     double suu = 0, suv = 0, svv = 0, r0 = 0, r1 = 0, r2 = 0;
     for (int j = 0; j < 3; ++j) {
         const double u = glm::dot(e[j], ft.t), v = glm::dot(e[j], ft.b);
@@ -260,6 +285,13 @@ inline float finite_or_zero(float x, std::uint8_t& flags) {
 // ---------------------------------------------------------------------------------------------------------------
 // Cores over flat arrays
 
+/// Per-face buffers the cores need between their face and vertex passes. Passing the same scratch to
+/// repeated calls (every frame of an animation) saves allocating and faulting in fresh pages each time.
+struct CurvatureScratch {
+    std::vector<detail::FaceTensor> faces;
+    std::vector<detail::FaceDerivative> face_derivatives;
+};
+
 /// Vertex-to-corner table by counting sort, corners in face order.
 inline VertexCorners build_vertex_corners(std::size_t num_vertices, std::span<const Triangle> triangles) {
     VertexCorners vc;
@@ -280,18 +312,32 @@ inline VertexCorners build_vertex_corners(std::size_t num_vertices, std::span<co
 inline void vertex_normals_max1999(std::span<const Vec3> positions, std::span<const Triangle> triangles,
                                    const VertexCorners& vc, std::span<Vec3> out, unsigned threads = 0) {
     parallel_for(positions.size(), threads, [&](std::size_t begin, std::size_t end) {
+        // Float. The weight 1/(|a|^2 |b|^2) scales as length^-4, which over- or underflows a float for edges
+        // far from 1, so the edges are first divided by one edge length of the vertex (the direction, the only
+        // thing kept, does not change).
         for (std::size_t v = begin; v < end; ++v) {
-            DVec3 sum(0.0);
+            Vec3 sum(0.0f);
+            const Vec3 p = positions[v];
+            float inv = 0.0f;
             for (Index c : vc.of(v)) {
                 const Triangle& t = triangles[c / 3];
-                const int j = static_cast<int>(c % 3);
-                const DVec3 p(positions[t[j]]);
-                const DVec3 a = DVec3(positions[t[(j + 1) % 3]]) - p, b = DVec3(positions[t[(j + 2) % 3]]) - p;
-                const double la = glm::dot(a, a), lb = glm::dot(b, b);
-                if (la > 0.0 && lb > 0.0) sum += glm::cross(a, b) / (la * lb);
+                const Index j = c % 3;
+                Vec3 a = positions[t[j == 2 ? 0 : j + 1]] - p, b = positions[t[j == 0 ? 2 : j - 1]] - p;
+                if (inv == 0.0f) {
+                    const float l = glm::length(a);
+                    if (l > 0.0f && std::isfinite(l)) inv = 1.0f / l;
+                }
+                a *= inv, b *= inv;
+                const float la = glm::dot(a, a), lb = glm::dot(b, b);
+                if (la > 0.0f && lb > 0.0f) sum += glm::cross(a, b) * ((1.0f / la) * (1.0f / lb));
             }
-            const double len = glm::length(sum);
-            out[v] = (len > 0.0 && std::isfinite(len)) ? Vec3(sum / len) : Vec3(0.0f, 0.0f, 1.0f);
+            float len = glm::length(sum);
+            if (!std::isfinite(len)) {  // a needle next to a normal edge can still overflow: rescale first
+                const float m = std::max({std::abs(sum.x), std::abs(sum.y), std::abs(sum.z)});
+                if (m > 0.0f && std::isfinite(m)) sum /= m;
+                len = glm::length(sum);
+            }
+            out[v] = (len > 0.0f && std::isfinite(len)) ? sum / len : Vec3(0.0f, 0.0f, 1.0f);
         }
     });
 }
@@ -321,9 +367,12 @@ inline void compute_point_areas(std::span<const Vec3> positions, std::span<const
 /// vertex's frame and averaged with weights corner area / vertex area, then diagonalised.
 inline void compute_principal_curvatures(std::span<const Vec3> positions, std::span<const Vec3> normals,
                                          std::span<const Triangle> triangles, const VertexCorners& vc,
-                                         const PointAreas& areas, PrincipalCurvatures& out, unsigned threads = 0) {
+                                         const PointAreas& areas, PrincipalCurvatures& out, unsigned threads = 0,
+                                         CurvatureScratch* scratch = nullptr) {
     const std::size_t nv = positions.size();
-    std::vector<detail::FaceTensor> faces(triangles.size());
+    CurvatureScratch local;
+    std::vector<detail::FaceTensor>& faces = (scratch ? *scratch : local).faces;
+    faces.resize(triangles.size());
     parallel_for(triangles.size(), threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t f = begin; f < end; ++f) {
             const Triangle& t = triangles[f];
@@ -357,7 +406,7 @@ inline void compute_principal_curvatures(std::span<const Vec3> positions, std::s
                     const float wt = areas.corner[c] / area;
                     if (!ft.ok || wt == 0.0f) continue;
                     float r1[2], r2[2];
-                    detail::basis_change(ft.t, ft.b, u, w, r1, r2);
+                    detail::project_frame(u, w, n, ft.t, ft.b, ft.n, r1, r2);
                     ku += wt * detail::form2(ft.e, ft.f, ft.g, r1, r1);
                     kuv += wt * detail::form2(ft.e, ft.f, ft.g, r1, r2);
                     kv += wt * detail::form2(ft.e, ft.f, ft.g, r2, r2);
@@ -387,13 +436,12 @@ inline void compute_principal_curvatures(std::span<const Vec3> positions, std::s
 inline void compute_curvature_derivatives(std::span<const Vec3> positions, std::span<const Vec3> normals,
                                           std::span<const Triangle> triangles, const VertexCorners& vc,
                                           const PointAreas& areas, const PrincipalCurvatures& curv,
-                                          CurvatureDerivatives& out, unsigned threads = 0) {
-    struct FaceC {
-        Vec3 t, b;
-        std::array<float, 4> c;
-        bool ok;
-    };
-    std::vector<FaceC> faces(triangles.size());
+                                          CurvatureDerivatives& out, unsigned threads = 0,
+                                          CurvatureScratch* scratch = nullptr) {
+    using FaceC = detail::FaceDerivative;
+    CurvatureScratch local;
+    std::vector<FaceC>& faces = (scratch ? *scratch : local).face_derivatives;
+    faces.resize(triangles.size());
     parallel_for(triangles.size(), threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t f = begin; f < end; ++f) {
             const Triangle& tri = triangles[f];
@@ -406,13 +454,14 @@ inline void compute_curvature_derivatives(std::span<const Vec3> positions, std::
             const float lnf = glm::length(nf);
             if (!(len0 > 0.0f) || !(lnf > 0.0f) || !std::isfinite(lnf)) continue;
             fc.t = e[0] / len0;
-            fc.b = glm::normalize(glm::cross(nf, fc.t));
+            fc.n = nf / lnf;
+            fc.b = glm::cross(fc.n, fc.t);
             // Each corner's II in the face frame (t, b): (k1, 0, k2) in (d1, d2) moved by basis_change.
             float E[3], F[3], G[3];
             for (int j = 0; j < 3; ++j) {
                 const Index v = tri[j];
                 float r1[2], r2[2];
-                detail::basis_change(curv.d1[v], curv.d2[v], fc.t, fc.b, r1, r2);
+                detail::project_frame(fc.t, fc.b, fc.n, curv.d1[v], curv.d2[v], normals[v], r1, r2);
                 const float k1 = curv.k1[v], k2 = curv.k2[v];
                 E[j] = k1 * r1[0] * r1[0] + k2 * r1[1] * r1[1];
                 F[j] = k1 * r1[0] * r2[0] + k2 * r1[1] * r2[1];
@@ -447,7 +496,7 @@ inline void compute_curvature_derivatives(std::span<const Vec3> positions, std::
                     const float wt = areas.corner[c] / area;
                     if (!fc.ok || wt == 0.0f) continue;
                     float r1[2], r2[2];
-                    detail::basis_change(fc.t, fc.b, curv.d1[v], curv.d2[v], r1, r2);
+                    detail::project_frame(curv.d1[v], curv.d2[v], normals[v], fc.t, fc.b, fc.n, r1, r2);
                     acc[0] += wt * detail::form3(fc.c, r1, r1, r1);
                     acc[1] += wt * detail::form3(fc.c, r1, r1, r2);
                     acc[2] += wt * detail::form3(fc.c, r1, r2, r2);
@@ -458,7 +507,6 @@ inline void compute_curvature_derivatives(std::span<const Vec3> positions, std::
             out.c[v] = acc;
         }
     });
-    (void)normals;
 }
 
 namespace detail {
