@@ -468,6 +468,94 @@ TEST_CASE("View terms: sphere kr = 1/r, torus seen along its axis kr = 1/r") {
     CHECK(max_err < 5e-3);
 }
 
+TEST_CASE("Dw kr on a torus matches a finite difference of the closed-form kr along w") {
+    const double R = 1.0, r = 0.4;
+    const DVec3 eye(2.0, -1.5, 2.5);
+    // Closed-form kr at (u, v) for the fixed eye: w = tangent projection of normalize(eye - p),
+    // kr = (1/r) (w.e_v)^2 + (cos v / rho) (w.e_u)^2 with e_v the tube direction.
+    struct Local {
+        DVec3 p, n, eu, ev;
+        double rho;
+    };
+    const auto local = [&](double u, double v) {
+        Local l;
+        l.rho = R + r * std::cos(v);
+        l.p = DVec3(l.rho * std::cos(u), l.rho * std::sin(u), r * std::sin(v));
+        l.n = DVec3(std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v));
+        l.eu = DVec3(-std::sin(u), std::cos(u), 0.0);
+        l.ev = DVec3(-std::sin(v) * std::cos(u), -std::sin(v) * std::sin(u), std::cos(v));
+        return l;
+    };
+    const auto w_at = [&](const Local& l) {
+        const DVec3 view = glm::normalize(eye - l.p);
+        return glm::normalize(view - glm::dot(l.n, view) * l.n);
+    };
+    const auto kr_at = [&](double u, double v) {
+        const Local l = local(u, v);
+        const DVec3 w = w_at(l);
+        return glm::dot(w, l.ev) * glm::dot(w, l.ev) / r + std::cos(v) / l.rho * glm::dot(w, l.eu) * glm::dot(w, l.eu);
+    };
+    const StaticSurface s(test::torus(160, 64, R, r));
+    const auto vt = s.view_terms(Vec3(eye));
+    double err2 = 0.0, ref2 = 0.0;
+    int used = 0;
+    for (std::size_t i = 0; i < s.num_vertices(); ++i) {
+        const int iu = static_cast<int>(i) / 64, iv = static_cast<int>(i) % 64;
+        const double u = 2.0 * std::numbers::pi * iu / 160, v = 2.0 * std::numbers::pi * iv / 64;
+        const Local l = local(u, v);
+        const double c = glm::dot(l.n, glm::normalize(eye - l.p));
+        // Away from the contour (cot theta blows up) and from views along the normal (w undefined).
+        if (std::abs(c) < 0.3 || std::abs(c) > 0.95) continue;
+        const DVec3 w = w_at(l);
+        const double h = 1e-4;  // a step along w on the surface: du = h w.e_u / rho, dv = h w.e_v / r
+        const double du = h * glm::dot(w, l.eu) / l.rho, dv = h * glm::dot(w, l.ev) / r;
+        const double ref = (kr_at(u + du, v + dv) - kr_at(u - du, v - dv)) / (2.0 * h);
+        err2 += std::pow(vt.dwkr[i] - ref, 2), ref2 += ref * ref, ++used;
+    }
+    const double rel = std::sqrt(err2 / ref2);
+    MESSAGE("Dw kr: " << used << " vertices, RMS error / RMS value " << rel);
+    REQUIRE(used > 1000);
+    // Measured 0.24%: C is 0.4% accurate at this size (the regular torus test), the finite difference O(h^2)
+    // ~ 1e-8. 1% leaves room for that and is far below a sign or factor-of-2 mistake in either term (>= 30%).
+    CHECK(rel < 0.01);
+}
+
+TEST_CASE("Cores take non-manifold flat arrays: an edge shared by three faces") {
+    // OpenMesh refuses such faces, but the cores run on any triangle array.
+    const std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0.5f, 1, 0}, {0.5f, -1, 0.2f}, {0.5f, 0, 1}};
+    const std::vector<Triangle> t = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}};
+    const auto vc = build_vertex_corners(p.size(), t);
+    std::vector<Vec3> n(p.size());
+    vertex_normals_max1999(p, t, vc, n);
+    PointAreas areas;
+    compute_point_areas(p, t, vc, areas);
+    PrincipalCurvatures curv;
+    compute_principal_curvatures(p, n, t, vc, areas, curv);
+    CurvatureDerivatives deriv;
+    compute_curvature_derivatives(p, n, t, vc, areas, curv, deriv);
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        CHECK(std::isfinite(curv.k1[v]));
+        CHECK(std::isfinite(curv.k2[v]));
+        CHECK(curv.k1[v] >= curv.k2[v]);
+        for (float x : deriv.c[v]) CHECK(std::isfinite(x));
+    }
+}
+
+TEST_CASE("compute_curvature uses only the Surface concept") {
+    struct Minimal {  // exactly the three accessors
+        std::span<const Vec3> p, n;
+        std::span<const Triangle> t;
+        std::span<const Vec3> positions() const { return p; }
+        std::span<const Vec3> normals() const { return n; }
+        std::span<const Triangle> triangles() const { return t; }
+    };
+    static_assert(Surface<Minimal>);
+    const StaticSurface s(test::icosphere(2, 1.0f));
+    const Minimal m{s.positions(), s.normals(), s.triangles()};
+    const auto c = compute_curvature(m);
+    CHECK(c.curvature.k1 == s.curvature().k1);
+}
+
 TEST_CASE("Feature size is RTSC's, from curvature, and deterministic") {
     const StaticSurface s(test::icosphere(3, 2.0f));
     // |k| = 0.5 everywhere: 0.01 / 0.5 = 0.02, below the cap 0.05 * 2 = 0.1.
