@@ -15,10 +15,19 @@ target_compile_definitions(zahir_unit PRIVATE
     ZAHIR_TEST_DATA_DIR="${ZAHIR_TEST_DATA_DIR}"
     ZAHIR_BUNDLED_DATA_DIR="${ZAHIR_BUNDLED_DATA_DIR}"
     ZAHIR_SHARED_DATA_DIR="${ZAHIR_SHARED_DATA_DIR}")
-# OpenMesh and doctest dominate compile time: parse them once.
-target_precompile_headers(zahir_unit PRIVATE <doctest/doctest.h> <zahir/zahir.hpp>)
+# OpenMesh, Eigen and doctest dominate compile time: parse them once. Zahir's own headers stay out of the
+# PCH, so that editing one rebuilds only the tests that include it.
+target_precompile_headers(zahir_unit PRIVATE <doctest/doctest.h> <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
+    <glm/glm.hpp> <vector> <string> <span> <filesystem> <algorithm>)
 # main.cpp defines doctest's implementation macro before including it: it cannot share the header.
 set_source_files_properties(unit/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+# Test names must not contain ';' or '[': CTest would split them into entries that run nothing, or lose them.
+foreach(src IN LISTS zahir_unit_sources)
+    file(STRINGS ${src} bad_names REGEX "TEST_CASE\\(\"[^\"]*[];[]")
+    if(bad_names)
+        message(FATAL_ERROR "${src}: a TEST_CASE name contains ';' or '[' (CTest cannot run it): ${bad_names}")
+    endif()
+endforeach()
 doctest_discover_tests(zahir_unit PROPERTIES LABELS unit)
 
 # --- the command-line tool, run as a user runs it -----------------------------------------------------------

@@ -33,12 +33,12 @@ public:
                 for (++i; i < args.size(); ++i) positional_.emplace_back(i, std::string(args[i]));
                 break;
             }
-            if (a.size() > 1 && a[0] == '-') {
+            if (looks_like_option(a)) {
                 Item item;
                 const auto eq = a.find('=');
                 item.name = std::string(a.substr(0, eq));
                 if (eq != std::string_view::npos) item.value = std::string(a.substr(eq + 1));
-                else if (i + 1 < args.size() && !(args[i + 1].size() > 1 && args[i + 1][0] == '-'))
+                else if (i + 1 < args.size() && !looks_like_option(args[i + 1]))
                     item.next = std::string(args[i + 1]), item.next_index = i + 1;
                 options_.push_back(std::move(item));
                 // The next argument is a positional unless this option turns out to take a value.
@@ -53,6 +53,13 @@ public:
     }
 
     bool help() { return flag("-h") || flag("--help"); }
+
+    /// "-x" and "--name" are options; "-0.5" and "-3,1,2" are values.
+    static bool looks_like_option(std::string_view a) {
+        if (a.size() < 2 || a[0] != '-') return false;
+        const char c = a[1];
+        return !((c >= '0' && c <= '9') || c == '.');
+    }
 
     /// A boolean flag; true when present.
     bool flag(std::string_view name) {

@@ -8,7 +8,7 @@
 
 using namespace zahir;
 
-TEST_CASE("Max 1999 normals are exact on a sphere; area weighting is not") {
+TEST_CASE("Max 1999 normals are exact on a sphere, area weighting is not") {
     // Icosphere vertices lie exactly on the unit sphere (up to float rounding), so n(p) = p.
     const StaticSurface max_weighted(test::icosphere(4));
     const StaticSurface area_weighted(test::icosphere(4), NormalWeighting::area);

@@ -11,6 +11,7 @@
 
 #include "zahir/core/bounding_sphere.hpp"
 #include "zahir/core/concepts.hpp"
+#include "zahir/surface/view_terms.hpp"
 
 namespace zahir {
 
@@ -29,18 +30,14 @@ inline Vec3 orbit_eye(const BoundingSphere& sphere, float azimuth_deg, float ele
     return sphere.center + distance * std::max(sphere.radius, 1e-30f) * dir;
 }
 
-/// Per-vertex quantities of one view, computed once and shared by every family extracted for it.
-struct ViewTerms {
-    Vec3 eye{0.0f};
-    std::vector<float> ndotv;  // n . normalize(eye - p)
-};
-
-/// n.v for every vertex, into `terms` (its buffers are reused from frame to frame): one pass over flat arrays.
+/// n.v alone for every vertex (no curvature needed; kr and dwkr stay empty), into `terms` (its buffers are reused from frame to frame): one pass over flat arrays.
 template <Surface S>
 void compute_view_terms(const S& surface, const View& view, ViewTerms& terms) {
     const std::span<const Vec3> p = surface.positions();
     const std::span<const Vec3> n = surface.normals();
     terms.eye = view.eye;
+    terms.kr.clear();
+    terms.dwkr.clear();
     terms.ndotv.resize(p.size());
     float* out = terms.ndotv.data();
     for (std::size_t v = 0; v < p.size(); ++v) {
