@@ -1,0 +1,64 @@
+#pragma once
+// KeyframeModel: what a vertex-animation loader produces (one connectivity, many keyframes, named animations).
+
+#include <string>
+#include <vector>
+
+#include "zahir/core/types.hpp"
+#include "zahir/mesh/polygon_soup.hpp"
+
+namespace zahir {
+
+/// One keyframe: a position per vertex and, when the file has them, a normal per vertex (else empty: computed).
+struct Keyframe {
+    std::string name;
+    std::vector<Vec3> positions;
+    std::vector<Vec3> normals;
+};
+
+/// A named run of consecutive keyframes played at `fps` keyframes per second.
+struct Animation {
+    std::string name;
+    Index first_frame = 0;
+    Index frame_count = 0;
+    double fps = 10.0;
+};
+
+/// The loader's result. `connectivity` holds the polygons, corner UVs and materials (its positions are the first
+/// keyframe's); every keyframe has one entry per connectivity vertex. `original_vertex[v]` is the file's vertex
+/// behind vertex v: formats that index positions and texture coordinates separately (MD2) duplicate a vertex
+/// for each distinct pair, and this maps the copies back.
+struct KeyframeModel {
+    mesh::PolygonSoup connectivity;
+    std::vector<Keyframe> frames;
+    std::vector<Animation> animations;
+    std::vector<Index> original_vertex;
+    double fps = 10.0;  // of the whole frame sequence, and of animations formed from it
+    std::vector<std::string> warnings;
+};
+
+namespace detail {
+
+/// A frame name without its trailing frame number: "stand01" -> "stand", "pain101" -> "pain", "run" -> "run".
+inline std::string animation_base_name(const std::string& frame) {
+    std::size_t end = frame.size();
+    while (end > 0 && frame[end - 1] >= '0' && frame[end - 1] <= '9') --end;
+    return frame.substr(0, end);
+}
+
+}  // namespace detail
+
+/// Groups consecutive frames whose names agree once their trailing digits are removed (the Quake II convention:
+/// stand01..stand40 form "stand"). A frame with an empty base name joins the previous run.
+inline std::vector<Animation> animations_from_frame_names(const std::vector<Keyframe>& frames, double fps) {
+    std::vector<Animation> out;
+    for (std::size_t f = 0; f < frames.size(); ++f) {
+        const std::string base = detail::animation_base_name(frames[f].name);
+        if (out.empty() || (!base.empty() && base != out.back().name))
+            out.push_back({base.empty() ? std::string("frames") : base, static_cast<Index>(f), 0, fps});
+        ++out.back().frame_count;
+    }
+    return out;
+}
+
+}  // namespace zahir
