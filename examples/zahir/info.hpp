@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "md2_info.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/io/load.hpp"
 
@@ -12,7 +13,7 @@ namespace zahir::cli {
 
 inline constexpr std::string_view info_help = R"(usage: zahir info [options] FILE
 
-Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary) and prints one JSON object:
+Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary, .md2) and prints one JSON object:
   file, format, vertices, faces, boundary_edges, components, materials (names), has_uvs,
   bbox {min, max}, bounding_sphere {center, radius} (smallest enclosing sphere, Welzl),
   feature_size (median edge length, in model units), feature_size_definition,
@@ -21,6 +22,8 @@ Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary) an
   warnings (list of strings: problems that did not stop the load).
 Vertex order is the file's; polygons are triangulated; OpenMesh refuses non-manifold triangles,
 which are counted and reported.
+For .md2 models the object adds frames, frame_names, animations [{name, first_frame, frames, fps}],
+skins, skin_size, skin_image, skin_decoded, texture_coordinates, file_triangles, gl_commands; geometry is frame 0's.
 
 options:
   --weld     merge vertices at identical positions before building the mesh
@@ -39,6 +42,7 @@ inline int run_info(std::span<const std::string_view> argv) {
     if (files.empty()) throw UsageError("info: missing FILE");
     if (files.size() > 1) throw UsageError("info: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
     const std::string& file = files[0];
+    if (is_md2_path(file)) return run_info_md2(file);
 
     const auto loaded = io::load_surface(file, options);
     const auto& s = loaded.surface;

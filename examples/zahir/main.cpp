@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "export.hpp"
 #include "info.hpp"
 #include "zahir/core/error.hpp"
 
@@ -26,6 +27,7 @@ struct Command {
 
 constexpr Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
+    {"export", "write an animated surface at one time as PLY, OBJ or OFF", export_help, run_export},
 };
 
 const Command* find_command(std::string_view name) {

@@ -60,3 +60,36 @@ if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/static)
     zahir_cli_test(shared_camelhead ARGS info ${d}/camelhead/camelhead_libigl.off CODE 0
         JSON "vertices=11381;faces=22704")
 endif()
+
+# --- vertex-animated surfaces: MD2 info and export (tests/data/md2/tetra.md2 is test_md2.cpp's synthetic file) ---
+zahir_cli_test(info_md2_tetra ARGS info ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 0
+    JSON "format=md2;vertices=4;faces=4;frames=3;frame_names.2=run1;animations.0.name=wave;animations.0.frames=2;animations.1.name=run;animations.1.first_frame=2;skins.0=models/test/skin.pcx;skin_decoded=OFF;gl_commands.strips=1;gl_commands.fans=1")
+zahir_cli_test(info_md2_truncated ARGS info ${ZAHIR_TEST_DATA_DIR}/bad/truncated.md2 CODE 2
+    STDERR "truncated.md2: byte 100: truncated: the header says the file ends at byte 448")
+zahir_cli_test(export_help ARGS export --help CODE 0 STDOUT "--interpolation")
+zahir_cli_test(export_no_output ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 2 STDERR "missing -o OUT")
+zahir_cli_test(export_time_and_frame ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --time 1 --frame 2 -o x.ply
+    CODE 2 STDERR "--time or --frame, not both")
+zahir_cli_test(export_unknown_animation ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --animation walk -o x.ply
+    CODE 2 STDERR "no animation 'walk' \\(there are: wave, run\\)")
+zahir_cli_test(export_frame_range ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --animation wave --frame 2 -o x.ply
+    CODE 2 STDERR "--frame 2 is beyond the 2 frames of 'wave'")
+zahir_cli_test(export_bad_interpolation ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --interpolation cubic -o x.ply
+    CODE 2 STDERR "linear or catmull-rom, got 'cubic'")
+zahir_cli_test(export_overwrite_input ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 -o ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2
+    CODE 2 STDERR "is an input of this command")
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+zahir_cli_test(export_md2_time ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --animation wave --time 0.05
+    --interpolation catmull-rom --force -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/tetra_wave.obj
+    CODE 0 STDOUT "wrote .*tetra_wave.obj: 4 vertices, 4 faces, 'wave' at t = 0.05 s")
+zahir_cli_test(export_md2_frame ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --frame 2 --force
+    -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/tetra_2.ply CODE 0 STDOUT "'all frames' at t = 0.2 s")
+if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/md2)
+    set(d ${ZAHIR_SHARED_DATA_DIR}/md2)
+    zahir_cli_test(shared_sydney ARGS info ${d}/sydney/sydney.md2 CODE 0
+        JSON "vertices=342;file_triangles=679;texture_coordinates=456;frames=198;gl_commands.words=3326;animations.0.name=stand;animations.0.frames=40;animations.15.name=death;skin_decoded=ON;frame_names.0=stand1")
+    zahir_cli_test(shared_faerie ARGS info ${d}/faerie/faerie.md2 CODE 0
+        JSON "vertices=366;file_triangles=654;texture_coordinates=487;frames=198;animations.3.name=pain;animations.3.frames=12;animations.15.name=death;skin_decoded=ON")
+    zahir_cli_test(shared_sydney_export ARGS export ${d}/sydney/sydney.md2 --animation run --time 0.25 --force
+        -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/sydney_run.ply CODE 0 STDOUT "342 vertices, 673 faces, 'run' at t = 0.25 s")
+endif()

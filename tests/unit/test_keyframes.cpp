@@ -134,7 +134,7 @@ TEST_CASE("Looping and clamped time") {
     CHECK_THROWS_AS(s.set_time(std::nan("")), std::invalid_argument);
 }
 
-TEST_CASE("Normals: unit length between keys under both policies; the nearer key where the blend vanishes") {
+TEST_CASE("Normals: unit length between keys under both policies, the nearer key where the blend vanishes") {
     const auto model = sphere_keys({1.0f, 1.7f, 0.6f});
     KeyframeSurface<CatmullRomInterpolation, InterpolatedNormals> a(model);
     KeyframeSurface<LinearInterpolation, RecomputedNormals> b(model);
@@ -161,7 +161,7 @@ TEST_CASE("Normals: unit length between keys under both policies; the nearer key
     CHECK(f.normals()[0] == Vec3(0, 0, 1));   // s = 0.2: blend (0, 0, 0.6), renormalised
 }
 
-TEST_CASE("A new time invalidates cached quantities; the same time does not") {
+TEST_CASE("A new time invalidates cached quantities, the same time does not") {
     KeyframeSurface<> s(sphere_keys({1.0f, 3.0f}));
     CHECK(s.bounding_sphere().radius == doctest::Approx(1.0).epsilon(1e-5));
     const auto v0 = s.geometry_version();

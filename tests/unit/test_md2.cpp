@@ -147,6 +147,8 @@ TEST_CASE("MD2 normal table: 162 unit vectors on the frequency-4 geodesic icosah
 
 TEST_CASE("MD2 synthetic: header, skins, st, triangles, frames, names, OpenGL commands") {
     const std::string bytes = synthetic_md2();
+    // tests/data/md2/tetra.md2 (for the CLI tests) is this file, byte for byte.
+    CHECK(test::read_bytes(test::test_data("md2/tetra.md2")) == bytes);
     const io::Md2File f = io::parse_md2(bytes, "test.md2");
     CHECK(f.warnings.empty());
     CHECK(f.skins == std::vector<std::string>{"models/test/skin.pcx"});
@@ -225,7 +227,7 @@ TEST_CASE("MD2 hostile: each problem a LoadError naming the file and the byte") 
     check_error(with_i32(good, 24, 70000), 24, "cannot be indexed by 16-bit triangles");
 }
 
-TEST_CASE("MD2 hostile: truncated at every byte; random corruption loads or fails cleanly") {
+TEST_CASE("MD2 hostile: truncated at every byte, random corruption loads or fails cleanly") {
     const std::string good = synthetic_md2();
     for (std::size_t n = 0; n < good.size(); ++n) {
         CAPTURE(n);
@@ -258,7 +260,7 @@ TEST_CASE("MD2 hostile: truncated at every byte; random corruption loads or fail
     }
 }
 
-TEST_CASE("MD2 load_md2: the skin is found beside the model and decoded; errors name the path") {
+TEST_CASE("MD2 load_md2: the skin is found beside the model and decoded, errors name the path") {
     TempDir dir;
     const auto md2 = dir.write("model.md2", synthetic_md2());
     auto loaded = io::load_md2(md2);

@@ -1,0 +1,84 @@
+#pragma once
+// zahir export: a keyframe surface as it is at one time (or one keyframe), written as PLY, OBJ or OFF.
+
+#include <iostream>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "cli.hpp"
+#include "keyframe_input.hpp"
+#include "zahir/io/write_mesh.hpp"
+
+namespace zahir::cli {
+
+inline constexpr std::string_view export_help = R"(usage: zahir export FILE [--animation NAME] [--time S | --frame N] -o OUT
+
+Writes FILE's surface as it is at one instant: positions and normals after interpolation (.ply carries
+nx ny nz, .obj writes vn and, when FILE has texture coordinates, vt per corner; .off has positions only).
+FILE is a .md2 model, a folder of frame files with identical connectivity (.obj/.off/.ply/.stl, taken in
+name order: frame_0000.obj, frame_0001.obj, ...), or a single mesh file (one keyframe).
+
+options:
+  -o, --output OUT            .ply, .obj or .off (by extension)
+  --animation NAME            one of the model's animations (see 'zahir info'); default: every frame
+  --time S                    seconds into the animation (default 0); loops unless --clamp
+  --frame N                   keyframe N of the animation (0-based), exactly
+  --interpolation KIND        linear (default) or catmull-rom
+  --clamp                     hold the first and last keys instead of looping
+  --fps N                     frame rate of a folder of frames (default 24; MD2 animates at 10)
+  --force                     replace OUT if it exists
+  -h, --help                  this text
+)";
+
+inline int run_export(std::span<const std::string_view> argv) {
+    Args args("export", argv);
+    if (args.help()) {
+        std::cout << export_help;
+        return exit_ok;
+    }
+    auto out = args.value("-o");
+    if (const auto o = args.value("--output")) out = o;
+    const auto animation = args.value("--animation");
+    const auto time = args.number<double>("--time");
+    const auto frame = args.number<long long>("--frame");
+    const std::string interpolation = args.value("--interpolation").value_or("linear");
+    const bool clamp = args.flag("--clamp");
+    const double fps = args.number<double>("--fps").value_or(24.0);
+    const bool force = args.flag("--force");
+    const auto files = args.finish();
+    if (files.empty()) throw UsageError("export: missing FILE");
+    if (files.size() > 1) throw UsageError("export: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
+    if (!out) throw UsageError("export: missing -o OUT");
+    if (time && frame) throw UsageError("export: give --time or --frame, not both");
+    if (time && !std::isfinite(*time)) throw UsageError("export: --time must be finite");
+    if (frame && *frame < 0) throw UsageError("export: --frame must be 0 or more");
+    if (!(fps > 0.0) || !std::isfinite(fps)) throw UsageError("export: --fps must be positive");
+    const std::filesystem::path input = files[0], output = *out;
+    const std::filesystem::path inputs[] = {input};
+    check_output(output, inputs, force);
+
+    std::vector<std::string> warnings;
+    AnyKeyframes any = make_keyframe_surface(load_keyframe_input(input, fps, warnings), interpolation);
+    std::visit(
+        [&](auto& s) {
+            select_animation(s, animation);
+            s.set_time_mode(clamp ? TimeMode::clamp : TimeMode::loop);
+            if (frame) {
+                if (static_cast<unsigned long long>(*frame) >= s.animation().frame_count)
+                    throw UsageError("export: --frame " + std::to_string(*frame) + " is beyond the " +
+                                     std::to_string(s.animation().frame_count) + " frames of '" + s.animation().name + "'");
+                s.set_frame(static_cast<Index>(*frame));
+            } else {
+                s.set_time(time.value_or(0.0));
+            }
+            io::write_mesh(output, s);
+            std::cout << "wrote " << output.string() << ": " << s.num_vertices() << " vertices, " << s.num_faces()
+                      << " faces, '" << s.animation().name << "' at t = " << s.time() << " s\n";
+        },
+        any);
+    for (const auto& w : warnings) std::cerr << "zahir: warning: " << w << "\n";
+    return exit_ok;
+}
+
+}  // namespace zahir::cli
