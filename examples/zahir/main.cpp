@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "animate.hpp"
 #include "cli.hpp"
 #include "export.hpp"
 #include "info.hpp"
@@ -28,6 +29,7 @@ struct Command {
 constexpr Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
     {"export", "write an animated surface at one time as PLY, OBJ or OFF", export_help, run_export},
+    {"animate", "step an animated surface through time, one file per frame", animate_help, run_animate},
 };
 
 const Command* find_command(std::string_view name) {

@@ -93,3 +93,15 @@ if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/md2)
     zahir_cli_test(shared_sydney_export ARGS export ${d}/sydney/sydney.md2 --animation run --time 0.25 --force
         -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/sydney_run.ply CODE 0 STDOUT "342 vertices, 673 faces, 'run' at t = 0.25 s")
 endif()
+
+# --- zahir animate: the time-stepping loop, writing meshes until the renderer is connected ---------------------
+zahir_cli_test(animate_help ARGS animate --help CODE 0 STDOUT "--duration S")
+zahir_cli_test(animate_no_mesh ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 -o x CODE 2 STDERR "pass --mesh")
+zahir_cli_test(animate_both ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 -o x --mesh ply --frames 3 --duration 1
+    CODE 2 STDERR "--duration or --frames, not both")
+zahir_cli_test(animate_md2 ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --animation wave --fps 20 --mesh off --force
+    --interpolation catmull-rom -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/tetra_wave CODE 0
+    STDOUT "wrote 4 frames of 'wave' to .*tetra_wave \\(20 fps\\)")
+zahir_cli_test(animate_frame_check ARGS info ${CMAKE_CURRENT_BINARY_DIR}/cli_out/tetra_wave/frame_0003.off CODE 0
+    JSON "vertices=4;faces=4")
+set_tests_properties(cli.animate_frame_check PROPERTIES DEPENDS cli.animate_md2)

@@ -65,7 +65,6 @@ public:
           materials_(std::move(model.connectivity.materials)),
           frames_(std::move(model.frames)),
           animations_(std::move(model.animations)),
-          original_vertex_(std::move(model.original_vertex)),
           fps_(model.fps),
           interpolation_(interpolation),
           normals_policy_(normals) {
@@ -73,8 +72,6 @@ public:
         if (!(fps_ > 0.0) || !std::isfinite(fps_)) throw std::invalid_argument("KeyframeSurface: fps must be > 0");
         if (materials_.empty()) materials_.emplace_back();
         const std::size_t nv = built_.positions.size();
-        if (original_vertex_.empty())
-            for (std::size_t v = 0; v < nv; ++v) original_vertex_.push_back(static_cast<Index>(v));
         for (auto& f : frames_) {
             if (f.positions.size() != nv)
                 throw std::invalid_argument("KeyframeSurface: keyframe '" + f.name + "' has " +
@@ -109,8 +106,6 @@ public:
     bool has_uvs() const { return !built_.corner_uvs.empty(); }
     std::span<const Vec2> corner_uvs() const { return built_.corner_uvs; }
 
-    /// For each vertex, the file's vertex it was copied from (see KeyframeModel::original_vertex).
-    std::span<const Index> original_vertex() const { return original_vertex_; }
     std::span<const Keyframe> keyframes() const { return frames_; }
     std::span<const Animation> animations() const { return animations_; }
     const mesh::BuildReport& build_report() const { return built_.report; }
@@ -231,7 +226,6 @@ private:
     std::vector<Material> materials_;
     std::vector<Keyframe> frames_;
     std::vector<Animation> animations_;
-    std::vector<Index> original_vertex_;
     double fps_;
     [[no_unique_address]] Interp interpolation_;
     [[no_unique_address]] Normals normals_policy_;

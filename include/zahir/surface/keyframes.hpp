@@ -25,14 +25,13 @@ struct Animation {
 };
 
 /// The loader's result. `connectivity` holds the polygons, corner UVs and materials (its positions are the first
-/// keyframe's); every keyframe has one entry per connectivity vertex. `original_vertex[v]` is the file's vertex
-/// behind vertex v: formats that index positions and texture coordinates separately (MD2) duplicate a vertex
-/// for each distinct pair, and this maps the copies back.
+/// keyframe's); every keyframe has one entry per connectivity vertex. Texture coordinates stay per corner, so a
+/// format that indexes positions and UVs separately (MD2) keeps one vertex per position and a connected surface;
+/// split_uv_seams (surface/uv_seams.hpp) makes the per-vertex-UV copy a GL vertex array needs, with its map back.
 struct KeyframeModel {
     mesh::PolygonSoup connectivity;
     std::vector<Keyframe> frames;
     std::vector<Animation> animations;
-    std::vector<Index> original_vertex;
     double fps = 10.0;  // of the whole frame sequence, and of animations formed from it
     std::vector<std::string> warnings;
 };
