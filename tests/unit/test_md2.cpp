@@ -103,12 +103,9 @@ TEST_CASE("MD2 normal table: 162 unit vectors on the frequency-4 geodesic icosah
         for (double b : {-phi, phi}) ico.insert(ico.end(), {{a, 0, b}, {0, b, a}, {b, a, 0}});
     for (auto& p : ico) p = glm::normalize(p);
     std::vector<DVec3> geodesic;
-    const double edge = glm::length(ico[0] - ico[2]) < glm::length(ico[0] - ico[1]) ? glm::length(ico[0] - ico[2])
-                                                                                    : glm::length(ico[0] - ico[1]);
     double min_edge = 10;
     for (std::size_t i = 0; i < 12; ++i)
         for (std::size_t j = i + 1; j < 12; ++j) min_edge = std::min(min_edge, glm::length(ico[i] - ico[j]));
-    (void)edge;
     const auto adjacent = [&](std::size_t i, std::size_t j) { return glm::length(ico[i] - ico[j]) < min_edge + 1e-9; };
     for (std::size_t a = 0; a < 12; ++a)
         for (std::size_t b = a + 1; b < 12; ++b)
