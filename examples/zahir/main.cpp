@@ -9,8 +9,10 @@
 #include <string_view>
 #include <vector>
 
+#include "animate.hpp"
 #include "cli.hpp"
 #include "curvature.hpp"
+#include "export.hpp"
 #include "info.hpp"
 #include "lines.hpp"
 #include "zahir/core/error.hpp"
@@ -31,6 +33,8 @@ constexpr Command commands[] = {
     {"lines", "extract line drawings (silhouettes, boundaries, creases, isophotes) as JSON", lines_help, run_lines},
     {"curvature", "per-vertex principal curvatures, directions and derivatives to CSV or PLY", curvature_help,
      run_curvature},
+    {"export", "write an animated surface at one time as PLY, OBJ or OFF", export_help, run_export},
+    {"animate", "step an animated surface through time, one file per frame", animate_help, run_animate},
 };
 
 const Command* find_command(std::string_view name) {
