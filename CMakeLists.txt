@@ -24,7 +24,7 @@ target_compile_features(zahir_core INTERFACE cxx_std_20)
 target_include_directories(zahir_core INTERFACE
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(zahir_core INTERFACE OpenMeshCore Eigen3::Eigen glm::glm)
+target_link_libraries(zahir_core INTERFACE OpenMeshCore Eigen3::Eigen glm::glm TinyGLTF::TinyGLTF)
 
 
 add_library(zahir INTERFACE)

@@ -15,6 +15,9 @@ find_package(glm QUIET)
 _zahir_require(glm libglm-dev)
 find_package(OpenMesh QUIET)
 _zahir_require(OpenMesh libopenmesh-dev)
+# glTF: Debian builds tinygltf's implementation (with stb_image and nlohmann-json) into libtinygltf.so.
+find_package(TinyGLTF QUIET)
+_zahir_require(TinyGLTF libtinygltf-dev)
 
 # Debian's OpenMesh 9 package exports OpenMeshCore with a wrong include prefix in some versions;
 # the headers are always in the system include path there, so add it only when the target lacks it.

@@ -1,0 +1,191 @@
+// Skeleton, linear blend and dual-quaternion skinning against answers computed by hand (fact sheet sec. 7).
+
+#include <cmath>
+#include <numbers>
+
+#include <doctest/doctest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "zahir/surface/skeleton.hpp"
+#include "zahir/surface/skinning.hpp"
+
+using namespace zahir;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+glm::mat4 rotation_about(double radians, Vec3 axis) { return glm::rotate(glm::mat4(1.0f), float(radians), axis); }
+
+/// Float error allowed on unit-sized results: a few float roundings (2^-24 each) through quaternion products,
+/// sin/cos and normalisation; 1e-5 is about 100 ulps, far below any skinning mistake (which is O(0.1)).
+constexpr double tol = 1e-5;
+
+SkinningArrays one_vertex(Vec3 p, Vec3 n, std::initializer_list<std::pair<std::uint16_t, float>> influences) {
+    SkinningArrays a;
+    a.px = {p.x}, a.py = {p.y}, a.pz = {p.z}, a.nx = {n.x}, a.ny = {n.y}, a.nz = {n.z};
+    a.influences = influences.size();
+    for (const auto& [j, w] : influences) a.joints.push_back(j), a.weights.push_back(w);
+    return a;
+}
+
+template <class M>
+std::pair<Vec3, Vec3> skin_one(const SkinningArrays& a, std::span<const glm::mat4> mats) {
+    std::vector<typename M::JointData> d;
+    M::prepare(mats, d);
+    std::vector<Vec3> p(a.num_vertices()), n(a.num_vertices());
+    skin_vertices<M>(a, d, p, n, 1);
+    return {p[0], n[0]};
+}
+
+void check_near(Vec3 a, Vec3 b, double t = tol) {
+    CHECK_MESSAGE(glm::length(a - b) < t, "(" << a.x << ", " << a.y << ", " << a.z << ") vs (" << b.x << ", " << b.y
+                                              << ", " << b.z << ")");
+}
+
+}  // namespace
+
+TEST_CASE("skeleton: global transforms of a chain, given out of order") {
+    // Nodes given child first: 2 -> 0 -> 1 (node 1 is the root). Each translates by (1, 0, 0) and rotates 90 deg about z.
+    std::vector<Trs> rest(3);
+    for (auto& t : rest) t.translation = Vec3(1, 0, 0), t.rotation = glm::angleAxis(float(pi / 2), Vec3(0, 0, 1));
+    const std::vector<Index> parents = {1, invalid_index, 0};
+    Skeleton s(parents, rest, {"mid", "root", "tip"}, std::vector<Index>{2, 1}, {glm::mat4(1.0f), glm::mat4(1.0f)});
+    REQUIRE(s.num_nodes() == 3);
+    for (Index i = 0; i < 3; ++i)
+        if (s.parents()[i] != invalid_index) CHECK(s.parents()[i] < i);
+    CHECK(s.names()[0] == "root");
+    std::vector<glm::mat4> g(3);
+    s.global_transforms(s.rest_pose(), g);
+    // Root at (1,0,0) facing +y; mid at (1,1,0) facing -x; tip at (0,1,0) facing -y.
+    const Index tip = s.node_of_source(2), mid = s.node_of_source(0);
+    check_near(Vec3(g[mid][3]), Vec3(1, 1, 0));
+    check_near(Vec3(g[tip][3]), Vec3(0, 1, 0));
+    check_near(Vec3(g[tip] * glm::vec4(1, 0, 0, 0)), Vec3(0, -1, 0));
+    std::vector<glm::mat4> jm(2);
+    s.joint_matrices(g, jm);
+    check_near(Vec3(jm[0][3]), Vec3(0, 1, 0));  // joint 0 is the tip (identity inverse bind)
+}
+
+TEST_CASE("skeleton: a cycle or an out-of-range parent is refused") {
+    std::vector<Trs> rest(2);
+    CHECK_THROWS_AS(Skeleton(std::vector<Index>{1, 0}, rest, {"a", "b"}, std::vector<Index>{0}, {glm::mat4(1.0f)}),
+                    std::invalid_argument);
+    CHECK_THROWS_AS(Skeleton(std::vector<Index>{invalid_index, 7}, rest, {"a", "b"}, std::vector<Index>{0}, {glm::mat4(1.0f)}),
+                    std::invalid_argument);
+}
+
+TEST_CASE("skinning: one joint at weight 1 is the joint transform (fact sheet: 90 deg about z, t = (1,2,3))") {
+    const glm::mat4 m = glm::translate(glm::mat4(1.0f), Vec3(1, 2, 3)) * rotation_about(pi / 2, Vec3(0, 0, 1));
+    const auto a = one_vertex(Vec3(1, 0, 0), Vec3(1, 0, 0), {{0, 1.0f}});
+    const std::vector<glm::mat4> mats = {m};
+    const auto [pl, nl] = skin_one<LinearBlend>(a, mats);
+    const auto [pd, nd] = skin_one<DualQuaternion>(a, mats);
+    check_near(pl, Vec3(1, 3, 3));
+    check_near(pd, Vec3(1, 3, 3));
+    check_near(nl, Vec3(0, 1, 0));
+    check_near(nd, Vec3(0, 1, 0));
+}
+
+TEST_CASE("skinning: LBS and DQS agree for rigid single-joint weights, in every vertex") {
+    std::vector<glm::mat4> mats;
+    for (int j = 0; j < 5; ++j)
+        mats.push_back(glm::translate(glm::mat4(1.0f), Vec3(float(j), float(-2 * j), 0.5f * float(j))) *
+                       rotation_about(0.7 * j + 0.3, glm::normalize(Vec3(1.0f, float(j), 2.0f))));
+    SkinningArrays a;
+    a.influences = 4;
+    for (int v = 0; v < 40; ++v) {
+        a.px.push_back(std::sin(float(v))), a.py.push_back(std::cos(0.7f * float(v))), a.pz.push_back(0.1f * float(v));
+        const Vec3 n = glm::normalize(Vec3(1.0f, float(v % 3), 1.0f));
+        a.nx.push_back(n.x), a.ny.push_back(n.y), a.nz.push_back(n.z);
+        a.joints.insert(a.joints.end(), {std::uint16_t(v % 5), 0, 0, 0});
+        a.weights.insert(a.weights.end(), {1.0f, 0.0f, 0.0f, 0.0f});
+    }
+    std::vector<LinearBlend::JointData> dl;
+    std::vector<DualQuaternion::JointData> dd;
+    LinearBlend::prepare(mats, dl);
+    DualQuaternion::prepare(mats, dd);
+    std::vector<Vec3> pl(40), nl(40), pd(40), nd(40);
+    skin_vertices<LinearBlend>(a, dl, pl, nl);
+    skin_vertices<DualQuaternion>(a, dd, pd, nd);
+    for (int v = 0; v < 40; ++v) {
+        check_near(pl[v], pd[v], 1e-4);  // |p| up to ~10: 1e-5 relative
+        check_near(nl[v], nd[v]);
+    }
+}
+
+TEST_CASE("skinning: candy wrapper, twist between two joints (fact sheet sec. 7)") {
+    // A ring vertex at x = 0 on a unit tube along x, weights 1/2 and 1/2; bone A identity, bone B twisted by theta.
+    for (const double deg : {90.0, 179.0}) {
+        CAPTURE(deg);
+        const double theta = deg * pi / 180.0;
+        const std::vector<glm::mat4> mats = {glm::mat4(1.0f), rotation_about(theta, Vec3(1, 0, 0))};
+        const auto a = one_vertex(Vec3(0, 1, 0), Vec3(0, 1, 0), {{0, 0.5f}, {1, 0.5f}});
+        const auto [pl, nl] = skin_one<LinearBlend>(a, mats);
+        const auto [pd, nd] = skin_one<DualQuaternion>(a, mats);
+        const double rl = std::hypot(pl.y, pl.z), rd = std::hypot(pd.y, pd.z);
+        // LBS radius |cos(theta / 2)|: 0.70711 at 90 deg, 0.00873 at 179 deg; DQS keeps radius 1.
+        CHECK(rl == doctest::Approx(std::abs(std::cos(theta / 2))).epsilon(1e-5));
+        CHECK(rd == doctest::Approx(1.0).epsilon(1e-6));
+        // DQS rotates the ring by theta / 2.
+        CHECK(std::atan2(pd.z, pd.y) == doctest::Approx(theta / 2).epsilon(1e-5));
+        CHECK(std::abs(pd.x) < tol);
+        CHECK(glm::length(nd) == doctest::Approx(1.0).epsilon(1e-6));
+    }
+    // At 90 deg the numbers the fact sheet gives.
+    const std::vector<glm::mat4> mats = {glm::mat4(1.0f), rotation_about(pi / 2, Vec3(1, 0, 0))};
+    const auto a = one_vertex(Vec3(0, 1, 0), Vec3(0, 1, 0), {{0, 0.5f}, {1, 0.5f}});
+    CHECK(std::hypot(skin_one<LinearBlend>(a, mats).first.y, skin_one<LinearBlend>(a, mats).first.z) ==
+          doctest::Approx(0.70711).epsilon(1e-5));
+}
+
+TEST_CASE("skinning: DQS antipodality, q and -q give the same result") {
+    const glm::mat4 ma = rotation_about(0.4, Vec3(0, 0, 1));
+    const glm::mat4 mb = glm::translate(glm::mat4(1.0f), Vec3(0.2f, 0, 0)) * rotation_about(1.1, Vec3(0, 1, 0));
+    std::vector<DualQuaternion::JointData> d = {DualQuaternion::from_matrix(ma), DualQuaternion::from_matrix(mb)};
+    const auto a = one_vertex(Vec3(0.3f, 1, -0.5f), Vec3(0, 0, 1), {{0, 0.6f}, {1, 0.4f}});
+    std::vector<Vec3> p1(1), n1(1), p2(1), n2(1);
+    skin_vertices<DualQuaternion>(a, d, p1, n1);
+    for (int i = 0; i < 4; ++i) d[1].q0[i] = -d[1].q0[i], d[1].qe[i] = -d[1].qe[i];
+    skin_vertices<DualQuaternion>(a, d, p2, n2);
+    check_near(p1[0], p2[0]);
+    check_near(n1[0], n2[0]);
+    // Without the hemisphere test the flipped blend would be far off: the check above can fail.
+    CHECK(glm::length(p1[0] - Vec3(0.3f, 1, -0.5f)) > 0.1f);
+}
+
+TEST_CASE("skinning: DQS with scaled joints goes through the linear pre-pass") {
+    // One joint scaling by 2 then translating: rigid DQS alone would lose the scale.
+    const glm::mat4 m = glm::translate(glm::mat4(1.0f), Vec3(0, 0, 1)) * glm::scale(glm::mat4(1.0f), Vec3(2, 3, 1));
+    const auto a = one_vertex(Vec3(1, 1, 1), glm::normalize(Vec3(1, 1, 0)), {{0, 1.0f}});
+    const std::vector<glm::mat4> mats = {m};
+    const auto [pd, nd] = skin_one<DualQuaternion>(a, mats);
+    const auto [pl, nl] = skin_one<LinearBlend>(a, mats);
+    check_near(pd, Vec3(2, 3, 2));
+    check_near(pl, Vec3(2, 3, 2));
+    // Normals by the inverse transpose: (1/2, 1/3, 0) normalised.
+    check_near(nd, glm::normalize(Vec3(0.5f, 1.0f / 3.0f, 0)));
+    check_near(nl, glm::normalize(Vec3(0.5f, 1.0f / 3.0f, 0)));
+}
+
+TEST_CASE("skinning: one thread and two threads give identical results") {
+    SkinningArrays a;
+    a.influences = 2;
+    const std::size_t n = 40000;  // above the 16384-per-thread split
+    for (std::size_t v = 0; v < n; ++v) {
+        a.px.push_back(float(v % 100)), a.py.push_back(float(v / 100)), a.pz.push_back(0.0f);
+        a.nx.push_back(0.0f), a.ny.push_back(0.0f), a.nz.push_back(1.0f);
+        a.joints.insert(a.joints.end(), {std::uint16_t(v % 3), std::uint16_t((v + 1) % 3)});
+        a.weights.insert(a.weights.end(), {0.7f, 0.3f});
+    }
+    const std::vector<glm::mat4> mats = {glm::mat4(1.0f), rotation_about(0.5, Vec3(0, 0, 1)),
+                                         glm::translate(glm::mat4(1.0f), Vec3(1, 2, 3))};
+    std::vector<LinearBlend::JointData> d;
+    LinearBlend::prepare(mats, d);
+    std::vector<Vec3> p1(n), n1(n), p2(n), n2(n);
+    skin_vertices<LinearBlend>(a, d, p1, n1, 1);
+    skin_vertices<LinearBlend>(a, d, p2, n2, 2);
+    CHECK(p1 == p2);
+    CHECK(n1 == n2);
+}
