@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "gltf_info.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/io/load.hpp"
 
@@ -12,7 +13,8 @@ namespace zahir::cli {
 
 inline constexpr std::string_view info_help = R"(usage: zahir info [options] FILE
 
-Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary) and prints one JSON object:
+Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary, .gltf, .glb) and prints one
+JSON object:
   file, format, vertices, faces, boundary_edges, components, materials (names), has_uvs,
   bbox {min, max}, bounding_sphere {center, radius} (smallest enclosing sphere, Welzl),
   feature_size (median edge length, in model units), feature_size_definition,
@@ -25,7 +27,12 @@ which are counted and reported.
 options:
   --weld     merge vertices at identical positions before building the mesh
   -h, --help this text
-)";
+)"
+    "\nFor .gltf and .glb (glTF 2.0) the object holds instead: file, format, nodes, meshes, skins, materials,\n"
+    "textures, images, mesh_node, primitives, vertices and faces (glTF primitives merged), welded_vertices and\n"
+    "components (vertices with identical position and skin merged), has_normals, has_uvs, skinned, joints,\n"
+    "influences, joint_names, animations [{index, name, duration, channels, samplers, ignored_channels}],\n"
+    "warnings.\n";
 
 inline int run_info(std::span<const std::string_view> argv) {
     Args args("info", argv);
@@ -39,6 +46,7 @@ inline int run_info(std::span<const std::string_view> argv) {
     if (files.empty()) throw UsageError("info: missing FILE");
     if (files.size() > 1) throw UsageError("info: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
     const std::string& file = files[0];
+    if (is_gltf_path(file)) return run_gltf_info(file);
 
     const auto loaded = io::load_surface(file, options);
     const auto& s = loaded.surface;

@@ -11,6 +11,7 @@
 
 #include "cli.hpp"
 #include "info.hpp"
+#include "pose.hpp"
 #include "zahir/core/error.hpp"
 
 namespace {
@@ -26,6 +27,7 @@ struct Command {
 
 constexpr Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
+    {"pose", "write a skinned glTF mesh at one time of one animation", pose_help, run_pose},
 };
 
 const Command* find_command(std::string_view name) {

@@ -60,3 +60,32 @@ if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/static)
     zahir_cli_test(shared_camelhead ARGS info ${d}/camelhead/camelhead_libigl.off CODE 0
         JSON "vertices=11381;faces=22704")
 endif()
+
+# glTF skins (issue 8): info on the bundled SimpleSkin and the shared Fox and CesiumMan; pose writes meshes.
+set(zahir_cli_out ${CMAKE_CURRENT_BINARY_DIR}/cli_out)
+file(MAKE_DIRECTORY ${zahir_cli_out})
+zahir_cli_test(info_simpleskin ARGS info ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf CODE 0
+    JSON "format=gltf;vertices=10;faces=8;joints=2;skinned=ON;animations.0.channels=1;animations.0.duration=5.5")
+zahir_cli_test(pose_help ARGS pose --help CODE 0 STDOUT "--skinning lbs.dqs")
+zahir_cli_test(pose_simpleskin ARGS pose ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --time 1 --skinning dqs --force
+    -o ${zahir_cli_out}/simpleskin_t1.off CODE 0)
+zahir_cli_test(pose_bad_animation ARGS pose ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --animation Dance --force
+    -o ${zahir_cli_out}/x.ply CODE 2 STDERR "has no animation 'Dance' \\(1 animations")
+zahir_cli_test(pose_bad_method ARGS pose ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --skinning xyz
+    -o ${zahir_cli_out}/x.ply CODE 2 STDERR "--skinning must be lbs or dqs")
+zahir_cli_test(pose_no_output ARGS pose ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf CODE 2 STDERR "missing -o")
+zahir_cli_test(info_gltf_missing ARGS info /nonexistent/fox.glb CODE 2 STDERR "/nonexistent/fox.glb: no such file")
+# The first 500 bytes of SimpleSkin.gltf (CC0): JSON cut short.
+zahir_cli_test(info_gltf_truncated ARGS info ${ZAHIR_TEST_DATA_DIR}/bad/truncated_simpleskin.gltf CODE 2
+    STDERR "truncated_simpleskin.gltf: invalid glTF")
+if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/skinned)
+    set(d ${ZAHIR_SHARED_DATA_DIR}/skinned)
+    zahir_cli_test(shared_fox ARGS info ${d}/fox/Fox.glb CODE 0
+        JSON "format=glb;vertices=1728;faces=576;joints=24;animations.0.name=Survey;animations.1.name=Walk;animations.2.name=Run")
+    zahir_cli_test(shared_cesiumman ARGS info ${d}/cesiumman/CesiumMan.glb CODE 0
+        JSON "vertices=3273;faces=4672;joints=19;animations.0.index=0")
+    zahir_cli_test(pose_fox_walk ARGS pose ${d}/fox/Fox.glb --animation Walk --time 0.4 --skinning dqs --weld --force
+        -o ${zahir_cli_out}/fox_walk.ply CODE 0)
+    zahir_cli_test(pose_cesiumman_index ARGS pose ${d}/cesiumman/CesiumMan.glb --animation 0 --time 1 --force
+        -o ${zahir_cli_out}/cesiumman.obj CODE 0)
+endif()

@@ -1,0 +1,93 @@
+#pragma once
+// zahir pose: a skinned glTF mesh deformed at one time of one clip, written as PLY, OBJ or OFF.
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <variant>
+
+#include "cli.hpp"
+#include "zahir/io/gltf.hpp"
+#include "zahir/io/write_mesh.hpp"
+
+namespace zahir::cli {
+
+inline constexpr std::string_view pose_help = R"(usage: zahir pose FILE.gltf|FILE.glb -o OUT.ply|OUT.obj|OUT.off [options]
+
+Deforms the file's skinned mesh (all primitives of the first skinned mesh node, merged in order) with its
+skeleton at one time of one animation, and writes it. Vertices are in the order of the merged glTF
+primitives (one per glTF vertex), unless --weld merges those with identical position and skin.
+
+options:
+  -o, --output PATH        the mesh to write (.ply with normals, .obj with normals and UVs, .off)
+  --animation NAME|INDEX   the clip (default 0; clips without a name are chosen by index)
+  --time SECONDS           time in the clip (default 0); past the end the clip loops (see --clamp)
+  --clamp                  hold the clip's last pose past its end instead of looping
+  --skinning lbs|dqs       linear blend (default) or dual-quaternion skinning
+  --bind                   write the bind-pose mesh exactly as stored (ignores --animation and --time)
+  --weld                   merge vertices with identical position, joints and weights (a connected mesh)
+  --force                  replace OUT if it exists
+  -h, --help               this text
+)";
+
+inline int run_pose(std::span<const std::string_view> argv) {
+    Args args("pose", argv);
+    if (args.help()) {
+        std::cout << pose_help;
+        return exit_ok;
+    }
+    auto out = args.value("-o");
+    if (auto o = args.value("--output")) out = o;
+    const auto animation = args.value("--animation");
+    const double time = args.number<double>("--time").value_or(0.0);
+    const std::string method = args.value("--skinning").value_or("lbs");
+    const bool clamp = args.flag("--clamp"), bind = args.flag("--bind"), weld = args.flag("--weld");
+    const bool force = args.flag("--force");
+    const auto files = args.finish();
+    if (files.empty()) throw UsageError("pose: missing FILE");
+    if (files.size() > 1) throw UsageError("pose: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
+    if (!out) throw UsageError("pose: missing -o OUT.ply|OUT.obj|OUT.off");
+    if (method != "lbs" && method != "dqs") throw UsageError("pose: --skinning must be lbs or dqs, got '" + method + "'");
+    if (!std::isfinite(time)) throw UsageError("pose: --time must be finite");
+    const std::filesystem::path in = files[0];
+    const std::filesystem::path inputs[] = {in};
+    check_output(*out, inputs, force);
+
+    io::GltfFile f = io::load_gltf(in);
+    for (const auto& w : f.model.warnings) std::cerr << "zahir: " << in.string() << ": warning: " << w << "\n";
+    const std::size_t clips = f.model.clips.size();
+    std::size_t clip = 0;
+    if (animation) {
+        bool found = false;
+        for (std::size_t i = 0; i < clips && !found; ++i)
+            if (f.model.clips[i].name == *animation) clip = i, found = true;
+        if (!found) {
+            std::size_t index = 0;
+            const auto [end, ec] = std::from_chars(animation->data(), animation->data() + animation->size(), index);
+            if (ec != std::errc() || end != animation->data() + animation->size() || index >= clips)
+                throw UsageError("pose: " + in.string() + " has no animation '" + *animation + "' (" +
+                                 std::to_string(clips) + " animations; see zahir info)");
+            clip = index;
+        }
+    }
+    // The run-time choice picks one of two compiled surfaces; nothing inside dispatches virtually.
+    using Any = std::variant<SkinnedSurface<LinearBlend>, SkinnedSurface<DualQuaternion>>;
+    const Welding welding = weld ? Welding::exact : Welding::none;
+    Any surface = method == "dqs" ? Any(std::in_place_index<1>, std::move(f.model), welding)
+                                  : Any(std::in_place_index<0>, std::move(f.model), welding);
+    std::visit([&](auto& s) {
+        if (bind) {
+            s.set_bind_pose();
+        } else {
+            if (clips > 0) s.select_clip(clip);
+            s.set_playback(clamp ? Playback::clamp : Playback::loop);
+            s.set_time(time);
+        }
+        io::write_mesh(*out, s);
+    }, surface);
+    return exit_ok;
+}
+
+}  // namespace zahir::cli
