@@ -189,3 +189,62 @@ TEST_CASE("skinning: one thread and two threads give identical results") {
     CHECK(p1 == p2);
     CHECK(n1 == n2);
 }
+
+// The least a skinning method may offer (per-joint data and a vertex loop): SkinnedSurface compiles and works
+// with it, so the surface relies on nothing else of LinearBlend or DualQuaternion.
+#include "zahir/surface/skinned_surface.hpp"
+
+namespace {
+
+struct TranslateOnlyArchetype {
+    struct JointData {
+        Vec3 t;
+    };
+    static void prepare(std::span<const glm::mat4> mats, std::vector<JointData>& out) {
+        out.clear();
+        for (const auto& m : mats) out.push_back({Vec3(m[3])});
+    }
+    static void skin(const SkinningArrays& in, std::span<const JointData> d, std::size_t b, std::size_t e, Vec3* p,
+                     Vec3* n) {
+        for (std::size_t v = b; v < e; ++v) {
+            Vec3 t(0.0f);
+            for (std::size_t k = 0; k < in.influences; ++k)
+                t += in.weights[v * in.influences + k] * d[in.joints[v * in.influences + k]].t;
+            p[v] = Vec3(in.px[v], in.py[v], in.pz[v]) + t;
+            n[v] = Vec3(in.nx[v], in.ny[v], in.nz[v]);
+        }
+    }
+};
+static_assert(SkinningMethod<TranslateOnlyArchetype>);
+
+/// Two triangles sharing an edge, stored non-indexed (6 file vertices); file vertex 5 sits where vertex 2 is
+/// but is bound to another joint, so welding must keep it apart.
+SkinnedModel two_triangles() {
+    SkinnedModel m;
+    m.mesh.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    m.mesh.triangles = {{0, 1, 2}, {3, 4, 5}};
+    m.mesh.influences = 1;
+    m.mesh.joints = {0, 0, 0, 0, 0, 1};
+    m.mesh.weights = {1, 1, 1, 1, 1, 1};
+    std::vector<Trs> rest(2);
+    m.skeleton = Skeleton(std::vector<Index>{invalid_index, 0}, rest, {"a", "b"}, std::vector<Index>{0, 1},
+                          {glm::mat4(1.0f), glm::mat4(1.0f)});
+    return m;
+}
+
+}  // namespace
+
+TEST_CASE("skinned surface: welding merges only vertices with identical position and skin") {
+    SkinnedSurface<TranslateOnlyArchetype> s(two_triangles(), Welding::exact);
+    CHECK(s.num_vertices() == 5);  // 1 and 3 merge; 2 and 5 do not (different joints)
+    CHECK(s.vertex_of_file()[3] == s.vertex_of_file()[1]);
+    CHECK(s.vertex_of_file()[5] != s.vertex_of_file()[2]);
+    CHECK(s.face_neighbors()[0][1] == invalid_index);  // edge 1-2 is not shared: 5 is apart from 2
+    const std::vector<glm::mat4> mats = {glm::mat4(1.0f), glm::translate(glm::mat4(1.0f), Vec3(0, 0, 1))};
+    s.set_joint_matrices(mats);
+    CHECK(s.positions()[s.vertex_of_file()[5]] == Vec3(0, 1, 1));
+    CHECK(s.positions()[s.vertex_of_file()[2]] == Vec3(0, 1, 0));
+    SkinnedSurface<TranslateOnlyArchetype> raw(two_triangles(), Welding::none);
+    CHECK(raw.num_vertices() == 6);
+    CHECK(raw.face_neighbors()[0][0] == invalid_index);
+}
