@@ -6,6 +6,7 @@
 
 #include "cli.hpp"
 #include "md2_info.hpp"
+#include "gltf_info.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/io/load.hpp"
 
@@ -13,7 +14,8 @@ namespace zahir::cli {
 
 inline constexpr std::string_view info_help = R"(usage: zahir info [options] FILE
 
-Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary, .md2) and prints one JSON object:
+Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary, .md2, .gltf, .glb) and prints
+one JSON object:
   file, format, vertices, faces, boundary_edges, components, materials (names), has_uvs,
   bbox {min, max}, bounding_sphere {center, radius} (smallest enclosing sphere, Welzl),
   feature_size (RTSC: min(0.01 / 10th-percentile |k|, 0.05 * bounding radius), model units),
@@ -29,7 +31,12 @@ skins, skin_size, skin_image, skin_decoded, texture_coordinates, file_triangles,
 options:
   --weld     merge vertices at identical positions before building the mesh
   -h, --help this text
-)";
+)"
+    "\nFor .gltf and .glb (glTF 2.0) the object holds instead: file, format, nodes, meshes, skins, materials,\n"
+    "textures, images, mesh_node, primitives, vertices and faces (glTF primitives merged), welded_vertices and\n"
+    "components (vertices with identical position and skin merged), has_normals, has_uvs, skinned, joints,\n"
+    "influences, joint_names, animations [{index, name, duration, channels, samplers, ignored_channels}],\n"
+    "warnings.\n";
 
 inline int run_info(std::span<const std::string_view> argv) {
     Args args("info", argv);
@@ -44,6 +51,7 @@ inline int run_info(std::span<const std::string_view> argv) {
     if (files.size() > 1) throw UsageError("info: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
     const std::string& file = files[0];
     if (is_md2_path(file)) return run_info_md2(file);
+    if (is_gltf_path(file)) return run_gltf_info(file);
 
     const auto loaded = io::load_surface(file, options);
     const auto& s = loaded.surface;

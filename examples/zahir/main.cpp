@@ -15,6 +15,7 @@
 #include "export.hpp"
 #include "info.hpp"
 #include "lines.hpp"
+#include "pose.hpp"
 #include "zahir/core/error.hpp"
 
 namespace {
@@ -35,6 +36,7 @@ constexpr Command commands[] = {
      run_curvature},
     {"export", "write an animated surface at one time as PLY, OBJ or OFF", export_help, run_export},
     {"animate", "step an animated surface through time, one file per frame", animate_help, run_animate},
+    {"pose", "write a skinned glTF mesh at one time of one animation", pose_help, run_pose},
 };
 
 const Command* find_command(std::string_view name) {
