@@ -27,6 +27,8 @@ options:
   -o, --output PATH       where to write (.json or .svg)
   --lines LIST            comma-separated families (default silhouette,boundary):
                             silhouette  all occluding contours, n.v = 0
+                            suggestive  suggestive contours (DeCarlo 2003): kr = 0 where
+                                        tan(theta) Dw kr > T / feature_size^2 (needs curvature)
                             boundary    mesh boundary edges
                             crease      edges whose faces' normals differ by more than --crease-angle
                             isophote    n.l = c for each of --isophote-levels, on front faces
@@ -43,6 +45,7 @@ options:
   --light X,Y,Z           direction towards the light, for isophotes (default: the view direction)
   --isophote-levels LIST  comma-separated n.l levels (default 0.25,0.5,0.75)
   --crease-angle DEG      (default 30)
+  --sug-thresh T          suggestive contour threshold T (default 0.01, RTSC's)
   --force                 replace OUT if it exists
   -h, --help              this text
 )";
@@ -91,6 +94,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const auto light_text = args.value("--light");
     const auto levels_text = args.value("--isophote-levels").value_or("0.25,0.5,0.75");
     const float crease_angle = args.number<float>("--crease-angle").value_or(30.0f);
+    const float sug_thresh = args.number<float>("--sug-thresh").value_or(0.01f);
     const bool force = args.flag("--force");
     const auto files = args.finish();
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
@@ -121,7 +125,10 @@ inline int run_lines(std::span<const std::string_view> argv) {
     view.eye = eye_text ? parse_vec3(*eye_text, "--eye") : orbit_eye(s.bounding_sphere(), azimuth, elevation, distance);
     const Vec3 to_eye = glm::normalize(view.eye - s.bounding_sphere().center);
     const Vec3 light = light_text ? glm::normalize(parse_vec3(*light_text, "--light")) : to_eye;
-    const ViewTerms terms = compute_view_terms(s, view);
+    // n.v alone unless a family needs curvature (computed once, then kr and Dw kr for this view).
+    bool curvature = false;
+    for (const auto& family : families) curvature |= family == "suggestive";
+    const ViewTerms terms = curvature ? s.view_terms(view.eye) : compute_view_terms(s, view);
 
     std::vector<Polyline> lines;
     const auto append = [&](std::vector<Polyline>&& more) {
@@ -130,6 +137,9 @@ inline int run_lines(std::span<const std::string_view> argv) {
     for (const auto& family : families) {
         if (family == "silhouette") {
             append(ContourExtractor<Silhouette>().extract(s, view, terms));
+        } else if (family == "suggestive") {
+            append(ContourExtractor<SuggestiveContour>(SuggestiveContour{s.feature_size(), sug_thresh})
+                       .extract(s, view, terms));
         } else if (family == "boundary") {
             append(boundary_lines(s, terms));
         } else if (family == "crease") {

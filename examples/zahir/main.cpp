@@ -31,7 +31,7 @@ struct Command {
 
 constexpr Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
-    {"lines", "extract line drawings (silhouettes, boundaries, creases, isophotes) as JSON", lines_help, run_lines},
+    {"lines", "extract line drawings (silhouettes, suggestive contours, creases...) as JSON or SVG", lines_help, run_lines},
     {"curvature", "per-vertex principal curvatures, directions and derivatives to CSV or PLY", curvature_help,
      run_curvature},
     {"export", "write an animated surface at one time as PLY, OBJ or OFF", export_help, run_export},

@@ -260,3 +260,105 @@ TEST_CASE("Ray-cast visibility: transitions are refined to where the occluder's 
     for (const auto& p : pts)
         if (std::abs(p.position.x) > 1e-2f) CHECK(p.visible == (p.position.x > 0.0f));
 }
+
+namespace {
+
+/// The Gaussian bump z = h exp(-rho^2 / 2 s^2) on an n x n grid over [-1, 1]^2, triangulated.
+mesh::PolygonSoup gaussian_bump(int n, float h, float sigma) {
+    mesh::PolygonSoup soup;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const float x = -1.0f + 2.0f * static_cast<float>(i) / static_cast<float>(n - 1);
+            const float y = -1.0f + 2.0f * static_cast<float>(j) / static_cast<float>(n - 1);
+            soup.positions.emplace_back(x, y, h * std::exp(-(x * x + y * y) / (2.0f * sigma * sigma)));
+        }
+    for (int j = 0; j + 1 < n; ++j)
+        for (int i = 0; i + 1 < n; ++i) {
+            const auto a = static_cast<Index>(j * n + i), b = a + 1, c = a + static_cast<Index>(n) + 1,
+                       d = a + static_cast<Index>(n);
+            const Index t1[3] = {a, b, c}, t2[3] = {a, c, d};
+            soup.add_polygon(t1);
+            soup.add_polygon(t2);
+        }
+    return soup;
+}
+
+}  // namespace
+
+static_assert(ContourFunction<Silhouette, StaticSurface> && !FilteredContourFunction<Silhouette, StaticSurface>);
+static_assert(FilteredContourFunction<LocallyVisibleSilhouette, StaticSurface>);
+static_assert(FilteredContourFunction<SuggestiveContour, StaticSurface>);
+static_assert(needs_curvature<SuggestiveContour> && !needs_curvature<Silhouette>);
+
+TEST_CASE("Suggestive contours of a Gaussian bump seen from above: the circle rho = sigma") {
+    const float sigma = 0.3f;
+    const StaticSurface s(gaussian_bump(161, 0.5f, sigma));
+    const View view{Vec3(0, 0, 50), {}};
+    const ViewTerms terms = s.view_terms(view.eye);
+    const SuggestiveContour sc{s.feature_size(), 0.01f};
+    const auto lines = ContourExtractor<SuggestiveContour>(sc).extract(s, view, terms);
+    REQUIRE(lines.size() == 1);
+    CHECK(lines[0].closed);
+    check_chain(s, lines[0]);
+    double max_err = 0.0;
+    for (const auto& p : lines[0].points) {
+        max_err = std::max(max_err, std::abs(static_cast<double>(glm::length(Vec2(p.position))) - sigma));
+        CHECK(p.test >= 0.0f);
+        CHECK(sc.fade(p) > 0.0f);
+        CHECK(sc.fade(p) <= 1.0f);
+    }
+    // Tolerance: the grid spacing is 0.0125 (sigma / 24) and kr comes from a discrete fit whose error on a
+    // regular grid is second order; 0.5% of sigma (an eighth of a grid step) bounds where the interpolated
+    // zero of kr can sit. Measured: 3.5e-4, 0.12% of sigma.
+    MESSAGE("suggestive contour radius: max error " << max_err << " (sigma " << sigma << ")");
+    CHECK(max_err < 0.005 * sigma);
+    // Viewed from above, the bump has no occluding contour.
+    CHECK(ContourExtractor<LocallyVisibleSilhouette>().extract(s, view, terms).empty());
+}
+
+TEST_CASE("No suggestive contours on a sphere or an ellipsoid; the locally visible contour is the whole contour") {
+    mesh::PolygonSoup ellipsoid = test::icosphere(4);
+    for (auto& p : ellipsoid.positions) p *= Vec3(1.0f, 0.7f, 0.5f);
+    for (const auto* soup : {&ellipsoid}) {
+        const StaticSurface s(*soup);
+        for (const Vec3 eye : {Vec3(0, 0, 3), Vec3(2, 1, 1.5f)}) {
+            const View view{eye, {}};
+            const ViewTerms terms = s.view_terms(eye);
+            CHECK(ContourExtractor<SuggestiveContour>(SuggestiveContour{s.feature_size()}).extract(s, view, terms).empty());
+            // Convex: kr > 0 everywhere, so the kr test keeps the whole contour.
+            const auto all = ContourExtractor<Silhouette>().extract(s, view, terms);
+            const auto visible = ContourExtractor<LocallyVisibleSilhouette>().extract(s, view, terms);
+            REQUIRE(all.size() == visible.size());
+            for (std::size_t k = 0; k < all.size(); ++k) CHECK(all[k].points.size() == visible[k].points.size());
+        }
+    }
+    const StaticSurface sphere(test::icosphere(4));
+    CHECK(ContourExtractor<SuggestiveContour>(SuggestiveContour{sphere.feature_size()})
+              .extract(sphere, View{Vec3(0, 0, 3), {}}, sphere.view_terms(Vec3(0, 0, 3)))
+              .empty());
+}
+
+TEST_CASE("Torus: the kr test removes the inner contour's hidden part, leaving open ends at cusps") {
+    const StaticSurface s(test::torus(120, 60));
+    const Vec3 eye(3.0f, 0.0f, 1.5f);
+    const View view{eye, {}};
+    const ViewTerms terms = s.view_terms(eye);
+    const auto all = ContourExtractor<Silhouette>().extract(s, view, terms);
+    const auto visible = ContourExtractor<LocallyVisibleSilhouette>().extract(s, view, terms);
+    std::size_t all_points = 0, visible_points = 0, open = 0;
+    for (const auto& l : all) all_points += l.points.size();
+    for (const auto& l : visible) {
+        visible_points += l.points.size();
+        open += !l.closed;
+        for (const auto& p : l.points) CHECK(p.test >= -1e-6f);
+        check_chain(s, l);
+    }
+    CHECK(visible_points < all_points);  // the hyperbolic inner part has kr < 0 pieces
+    CHECK(open > 0);                     // they end at cusps
+}
+
+TEST_CASE("Families that need curvature refuse view terms without it") {
+    const StaticSurface s(test::icosphere(2));
+    const View view{Vec3(0, 0, 3), {}};
+    CHECK_THROWS_AS(ContourExtractor<SuggestiveContour>().extract(s, view, compute_view_terms(s, view)), std::invalid_argument);
+}

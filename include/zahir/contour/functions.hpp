@@ -1,8 +1,11 @@
 #pragma once
 // Contour functions: the per-vertex scalars whose zero sets are line families, as small policy types.
 
+#include <algorithm>
+#include <cmath>
 #include <concepts>
 #include <span>
+#include <stdexcept>
 
 #include <glm/geometric.hpp>
 
@@ -37,6 +40,77 @@ struct Silhouette {
     template <Surface S>
     void values(const S&, const ViewTerms& terms, std::span<float> out) const {
         std::copy(terms.ndotv.begin(), terms.ndotv.end(), out.begin());
+    }
+};
+
+/// The view terms a family needs beyond n.v: curvature-based families ask for kr and D_w kr, which the caller
+/// computes once per view with the surface's curvature (SurfaceBase::view_terms(eye)).
+template <class F>
+inline constexpr bool needs_curvature = requires { requires F::needs_curvature; };
+
+namespace detail {
+inline void require_curvature_terms(const ViewTerms& terms, std::size_t n) {
+    if (terms.kr.size() != n || terms.dwkr.size() != n)
+        throw std::invalid_argument("zahir: this line family needs kr and Dw kr in its ViewTerms: compute them with "
+                                    "surface.view_terms(eye), not the n.v-only compute_view_terms()");
+}
+}  // namespace detail
+
+/// Occluding contours where they can be seen locally: n.v = 0 kept where kr >= 0 (the interpolated kr sin^2
+/// theta, as RTSC's "contour"). Contour points with kr < 0 are always hidden by the surface next to them.
+struct LocallyVisibleSilhouette {
+    static constexpr LineFamily family = LineFamily::silhouette;
+    static constexpr bool cull_back_faces = false;
+    static constexpr bool needs_curvature = true;
+
+    template <Surface S>
+    void values(const S&, const ViewTerms& terms, std::span<float> out) const {
+        std::copy(terms.ndotv.begin(), terms.ndotv.end(), out.begin());
+    }
+    template <Surface S>
+    void tests(const S&, const ViewTerms& terms, std::span<float> out) const {
+        detail::require_curvature_terms(terms, out.size());
+        for (std::size_t v = 0; v < out.size(); ++v)
+            out[v] = terms.kr[v] * (1.0f - terms.ndotv[v] * terms.ndotv[v]);
+    }
+};
+
+/// Suggestive contours (DeCarlo et al. 2003): kr = 0 where D_w kr > 0, on front faces. As in RTSC, the zero
+/// set is taken of kr sin^2 theta (the same curve, better conditioned) and the test is
+/// sin(theta) D_w kr - (threshold / fs^2) cos(theta) >= 0, i.e. tan(theta) D_w kr > threshold / fs^2 where
+/// the surface faces the eye, with RTSC's default threshold 0.01 and fs the surface's feature size.
+/// (RTSC also keeps, on partly back-facing faces, pieces where both that numerator and cos(theta) are
+/// negative; those are not kept here.)
+struct SuggestiveContour {
+    static constexpr LineFamily family = LineFamily::suggestive;
+    static constexpr bool cull_back_faces = true;
+    static constexpr bool needs_curvature = true;
+    float feature_size = 1.0f;
+    float threshold = 0.01f;
+
+    template <Surface S>
+    void values(const S&, const ViewTerms& terms, std::span<float> out) const {
+        detail::require_curvature_terms(terms, out.size());
+        for (std::size_t v = 0; v < out.size(); ++v)
+            out[v] = terms.kr[v] * (1.0f - terms.ndotv[v] * terms.ndotv[v]);
+    }
+    template <Surface S>
+    void tests(const S&, const ViewTerms& terms, std::span<float> out) const {
+        const float t = threshold / (feature_size * feature_size);
+        for (std::size_t v = 0; v < out.size(); ++v) {
+            const float c = terms.ndotv[v];
+            const float s = std::sqrt(std::max(0.0f, 1.0f - c * c));
+            out[v] = s * terms.dwkr[v] - t * c;
+        }
+    }
+
+    /// DeCarlo et al. 2004's fade, as RTSC computes it: alpha = r / (r + 0.03 / fs^2) with r = tan(theta) D_w kr
+    /// (less the threshold) at the point; 1 where the ratio cannot be formed. Changes opacity, never geometry.
+    float fade(const LinePoint& p) const {
+        if (!(p.ndotv > 0.0f)) return 1.0f;
+        const float r = std::max(0.0f, p.test / p.ndotv);
+        const float k = 0.03f / (feature_size * feature_size);
+        return r / (r + k);
     }
 };
 
