@@ -16,7 +16,9 @@ include(ZahirDependencies)
 
 # --- the library: header-only INTERFACE targets ------------------------------------------------------------
 # zahir::core   concepts, math, meshes (OpenMesh), surfaces and loaders
-# zahir::zahir  everything (today the same as core; the GL layer joins it as zahir::gl)
+# zahir::image  PNG reading and writing (io/png.hpp: stb_image, stb_image_write from libstb)
+# zahir::gl     the GL layer and renderers (gl/, render/): libepoxy, which loads EGL and GL at run time
+# zahir::zahir  everything
 add_library(zahir_core INTERFACE)
 add_library(zahir::core ALIAS zahir_core)
 set_target_properties(zahir_core PROPERTIES EXPORT_NAME core)
@@ -26,11 +28,20 @@ target_include_directories(zahir_core INTERFACE
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(zahir_core INTERFACE OpenMeshCore Eigen3::Eigen glm::glm)
 
+add_library(zahir_image INTERFACE)
+add_library(zahir::image ALIAS zahir_image)
+set_target_properties(zahir_image PROPERTIES EXPORT_NAME image)
+target_link_libraries(zahir_image INTERFACE zahir_core PkgConfig::zahir_stb)
+
+add_library(zahir_gl INTERFACE)
+add_library(zahir::gl ALIAS zahir_gl)
+set_target_properties(zahir_gl PROPERTIES EXPORT_NAME gl)
+target_link_libraries(zahir_gl INTERFACE zahir_core zahir_image PkgConfig::zahir_epoxy)
 
 add_library(zahir INTERFACE)
 add_library(zahir::zahir ALIAS zahir)
 set_target_properties(zahir PROPERTIES EXPORT_NAME zahir)
-target_link_libraries(zahir INTERFACE zahir_core)
+target_link_libraries(zahir INTERFACE zahir_core zahir_image zahir_gl)
 
 # --- our own code's warnings (never forced on consumers) --------------------------------------------------
 add_library(zahir_warnings INTERFACE)
@@ -51,7 +62,7 @@ endif()
 # --- install and export ---------------------------------------------------------------------------------------
 if(ZAHIR_INSTALL)
     install(DIRECTORY include/zahir DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-    install(TARGETS zahir_core zahir EXPORT zahirTargets)
+    install(TARGETS zahir_core zahir_image zahir_gl zahir EXPORT zahirTargets)
     install(EXPORT zahirTargets NAMESPACE zahir:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)
     configure_package_config_file(cmake/zahirConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/zahirConfig.cmake
         INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)

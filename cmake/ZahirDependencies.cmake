@@ -27,3 +27,15 @@ if(TARGET OpenMeshCore)
         endif()
     endforeach()
 endif()
+
+# PNG files (stb_image, stb_image_write: compiled in Debian's libstb) and GL through libepoxy, which dlopens
+# libEGL/libGL at run time, so the EGL and GL libraries themselves are not link dependencies.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+    pkg_check_modules(zahir_stb QUIET IMPORTED_TARGET GLOBAL stb)
+    pkg_check_modules(zahir_epoxy QUIET IMPORTED_TARGET GLOBAL epoxy)
+endif()
+set(stb_FOUND ${zahir_stb_FOUND})
+_zahir_require(stb libstb-dev)
+set(epoxy_FOUND ${zahir_epoxy_FOUND})
+_zahir_require(epoxy "libepoxy-dev libegl1-mesa-dev libgl1-mesa-dri")

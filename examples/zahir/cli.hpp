@@ -32,12 +32,12 @@ public:
                 for (++i; i < args.size(); ++i) positional_.emplace_back(i, std::string(args[i]));
                 break;
             }
-            if (a.size() > 1 && a[0] == '-') {
+            if (is_option(a)) {
                 Item item;
                 const auto eq = a.find('=');
                 item.name = std::string(a.substr(0, eq));
                 if (eq != std::string_view::npos) item.value = std::string(a.substr(eq + 1));
-                else if (i + 1 < args.size() && !(args[i + 1].size() > 1 && args[i + 1][0] == '-'))
+                else if (i + 1 < args.size() && !is_option(args[i + 1]))
                     item.next = std::string(args[i + 1]), item.next_index = i + 1;
                 options_.push_back(std::move(item));
                 // The next argument is a positional unless this option turns out to take a value.
@@ -101,6 +101,10 @@ public:
     }
 
 private:
+    // "-x" and "--x" are options; "-1" and "-.5,2,3" are negative numbers, taken as values.
+    static bool is_option(std::string_view a) {
+        return a.size() > 1 && a[0] == '-' && !(a[1] == '.' || (a[1] >= '0' && a[1] <= '9'));
+    }
     struct Item {
         std::string name;
         std::optional<std::string> value;       // --name=value

@@ -11,6 +11,7 @@
 
 #include "cli.hpp"
 #include "info.hpp"
+#include "render.hpp"
 #include "zahir/core/error.hpp"
 
 namespace {
@@ -24,8 +25,10 @@ struct Command {
     int (*run)(std::span<const std::string_view>);
 };
 
-constexpr Command commands[] = {
+const Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
+    {"render", "draw a mesh offscreen in one NPR style into a PNG", render_help, run_render},
+    {"gallery", "draw a mesh in every style into a folder of PNGs", gallery_help, run_gallery},
 };
 
 const Command* find_command(std::string_view name) {

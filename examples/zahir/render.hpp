@@ -1,0 +1,288 @@
+#pragma once
+// zahir render and zahir gallery: draw a mesh offscreen (EGL) in one NPR style, or in all of them, to PNG files.
+
+#include <array>
+#include <charconv>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <variant>
+
+#include "cli.hpp"
+#include "zahir/gl/egl_backend.hpp"
+#include "zahir/io/load.hpp"
+#include "zahir/io/png.hpp"
+#include "zahir/render/pipeline.hpp"
+
+namespace zahir::cli {
+
+inline constexpr std::string_view render_common_help = R"(
+view:
+  --size WxH           image size in pixels (default 800x800)
+  --azimuth DEG        orbit about +Y: 0 looks from +Z, 90 from +X (default 30)
+  --elevation DEG      orbit above the XZ plane (default 15)
+  --eye X,Y,Z          camera position in the model's coordinates (instead of azimuth and elevation)
+  --target X,Y,Z       point looked at (default: the bounding sphere's centre)
+  --up X,Y,Z           up direction (default 0,1,0)
+  --fov DEG            vertical field of view in degrees (default 30)
+  By default the camera frames the model's bounding sphere.
+image:
+  --samples N          multisamples per pixel, 1 for none (default 4; clamped to what the GL allows)
+  --background R,G,B,A four integers 0-255; alpha 0 gives a transparent background (default 255,255,255,255)
+styles:
+  --texture PNG        textured: the diffuse texture, for every material (default: each material's map_Kd)
+  --bands N            toon: number of tones (default 3)
+  -h, --help           this text
+
+Renders offscreen through EGL (the device platform, then Mesa's surfaceless one; set ZAHIR_EGL_PLATFORM=
+surfaceless,device to change the order). Colours are written linearly, 8-bit RGBA.
+)";
+
+inline const std::string render_help = std::string(R"(usage: zahir render FILE -o OUT.png [--style STYLE] [options]
+
+Draws FILE (any format zahir info reads) into a PNG.
+  --style STYLE        phong (Blinn-Phong with the MTL's Kd, Ks, Ns), gooch (Gooch 1998 cool-to-warm),
+                       toon (Lake 2000 quantised diffuse), textured (map_Kd at the UVs), normals (view-space
+                       normals as RGB), depth (near white, far black), edges (image-space edges from normals
+                       and depth, composited over gooch), lines (the same edges alone, over the background).
+                       Default phong.
+  -o, --output OUT.png the file to write
+)") + std::string(render_common_help);
+
+inline const std::string gallery_help = std::string(R"(usage: zahir gallery FILE -o DIR [options]
+
+Draws FILE in every style into DIR/NAME-STYLE.png (NAME is FILE's stem), with one GL context, and prints the
+files written. The textured style is skipped, with a note, when FILE has no UVs or no texture is known.
+  -o, --output DIR     the folder to write (created if missing)
+)") + std::string(render_common_help);
+
+namespace detail {
+
+inline std::vector<float> parse_numbers(const std::string& option, const std::string& text, std::size_t count,
+                                        char separator) {
+    std::vector<float> out;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        std::size_t end = text.find(separator, start);
+        if (end == std::string::npos) end = text.size();
+        float v = 0;
+        const auto [p, ec] = std::from_chars(text.data() + start, text.data() + end, v);
+        if (ec != std::errc() || p != text.data() + end || start == end)
+            throw UsageError(option + " expects " + std::to_string(count) + " numbers separated by '" +
+                             std::string(1, separator) + "', got '" + text + "'");
+        out.push_back(v);
+        start = end + 1;
+    }
+    if (out.size() != count)
+        throw UsageError(option + " expects " + std::to_string(count) + " numbers separated by '" +
+                         std::string(1, separator) + "', got '" + text + "'");
+    return out;
+}
+
+inline Vec3 parse_vec3(const std::string& option, const std::string& text) {
+    const auto v = parse_numbers(option, text, 3, ',');
+    return {v[0], v[1], v[2]};
+}
+
+}  // namespace detail
+
+enum class Style { phong, gooch, toon, textured, normals, depth, edges, lines };
+inline constexpr std::array<std::string_view, 8> style_names = {"phong",   "gooch", "toon",  "textured",
+                                                                 "normals", "depth", "edges", "lines"};
+
+/// Everything `render` and `gallery` share.
+struct RenderOptions {
+    int width = 800, height = 800;
+    float azimuth = 30.0f, elevation = 15.0f, fov = 30.0f;
+    std::optional<Vec3> eye, target, up;
+    int samples = 4;
+    gl::Vec4 background{1.0f};
+    std::optional<std::filesystem::path> texture;
+    int bands = 3;
+};
+
+inline RenderOptions parse_render_options(const std::string& command, Args& args) {
+    RenderOptions o;
+    if (const auto s = args.value("--size")) {
+        const auto v = detail::parse_numbers(command + ": --size", *s, 2, 'x');
+        if (v[0] < 1 || v[1] < 1 || v[0] > 16384 || v[1] > 16384 || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))
+            throw UsageError(command + ": --size expects WxH, whole numbers from 1 to 16384, got '" + *s + "'");
+        o.width = int(v[0]), o.height = int(v[1]);
+    }
+    if (const auto v = args.number<float>("--azimuth")) o.azimuth = *v;
+    if (const auto v = args.number<float>("--elevation")) o.elevation = *v;
+    if (const auto v = args.number<float>("--fov")) {
+        if (!(*v > 0.0f && *v < 180.0f)) throw UsageError(command + ": --fov must be between 0 and 180 degrees");
+        o.fov = *v;
+    }
+    if (const auto v = args.value("--eye")) o.eye = detail::parse_vec3(command + ": --eye", *v);
+    if (const auto v = args.value("--target")) o.target = detail::parse_vec3(command + ": --target", *v);
+    if (const auto v = args.value("--up")) o.up = detail::parse_vec3(command + ": --up", *v);
+    if (const auto v = args.number<int>("--samples")) {
+        if (*v < 1 || *v > 64) throw UsageError(command + ": --samples must be from 1 to 64");
+        o.samples = *v;
+    }
+    if (const auto v = args.value("--background")) {
+        const auto c = detail::parse_numbers(command + ": --background", *v, 4, ',');
+        for (float x : c)
+            if (x < 0 || x > 255 || x != std::floor(x))
+                throw UsageError(command + ": --background expects four integers 0-255, got '" + *v + "'");
+        o.background = gl::Vec4(c[0], c[1], c[2], c[3]) / 255.0f;
+    }
+    if (const auto v = args.value("--texture")) o.texture = *v;
+    if (const auto v = args.number<int>("--bands")) {
+        if (*v < 2 || *v > 32) throw UsageError(command + ": --bands must be from 2 to 32");
+        o.bands = *v;
+    }
+    return o;
+}
+
+inline render::View make_view(const RenderOptions& o, const BoundingSphere& sphere) {
+    render::View view;
+    view.width = o.width;
+    view.height = o.height;
+    if (o.eye || o.target || o.up) {
+        view.camera = render::frame_sphere(sphere, view.aspect(), o.azimuth, o.elevation, o.fov);
+        if (o.eye) view.camera.eye = *o.eye;
+        if (o.target) view.camera.target = *o.target;
+        if (o.up) view.camera.up = *o.up;
+        if (glm::length(view.camera.eye - view.camera.target) == 0.0f)
+            throw UsageError("--eye and --target are the same point");
+        if (glm::length(glm::cross(view.camera.eye - view.camera.target, view.camera.up)) == 0.0f)
+            throw UsageError("--up is parallel to the view direction (or zero)");
+        view.camera.fit_depth(sphere);
+    } else {
+        view.camera = render::frame_sphere(sphere, view.aspect(), o.azimuth, o.elevation, o.fov);
+    }
+    return view;
+}
+
+using Backend = gl::EglBackend;
+template <class S>
+using Shaded = render::Pipeline<Backend, render::ShadePass<Backend, S>>;
+using EdgesPipeline = render::Pipeline<Backend, render::ShadePass<Backend, render::GoochShading>,
+                                       render::GBufferPass<Backend>, render::EdgePass<Backend>,
+                                       render::CompositePass<Backend>>;
+using LinesPipeline = render::Pipeline<Backend, render::GBufferPass<Backend>, render::EdgePass<Backend>,
+                                       render::CompositePass<Backend>>;
+/// The compiled pipelines the command line chooses among (visited once per frame).
+using AnyPipeline = std::variant<Shaded<render::PhongShading>, Shaded<render::GoochShading>,
+                                 Shaded<render::ToonShading>, Shaded<render::TexturedShading>,
+                                 Shaded<render::NormalShading>, Shaded<render::DepthShading>, EdgesPipeline,
+                                 LinesPipeline>;
+
+// Lines about 2 pixels wide up to 700 pixels high, wider in proportion above.
+inline render::EdgeFilter edge_filter(const RenderOptions& o) {
+    render::EdgeFilter edges;
+    edges.width = std::max(1, int(std::lround(o.height / 700.0)));
+    return edges;
+}
+
+inline AnyPipeline make_pipeline(Backend& b, Style style, const RenderOptions& o) {
+    using namespace render;
+    switch (style) {
+        case Style::phong: return Shaded<PhongShading>(ShadePass<Backend, PhongShading>(b));
+        case Style::gooch: return Shaded<GoochShading>(ShadePass<Backend, GoochShading>(b));
+        case Style::toon: {
+            ToonShading toon;
+            toon.bands = o.bands;
+            return Shaded<ToonShading>(ShadePass<Backend, ToonShading>(b, toon));
+        }
+        case Style::textured: return Shaded<TexturedShading>(ShadePass<Backend, TexturedShading>(b, {o.texture}));
+        case Style::normals: return Shaded<NormalShading>(ShadePass<Backend, NormalShading>(b));
+        case Style::depth: return Shaded<DepthShading>(ShadePass<Backend, DepthShading>(b));
+        case Style::edges:
+            return EdgesPipeline(ShadePass<Backend, GoochShading>(b), GBufferPass<Backend>(b),
+                                 EdgePass<Backend>(b, edge_filter(o)), CompositePass<Backend>(b));
+        case Style::lines:
+            return LinesPipeline(GBufferPass<Backend>(b), EdgePass<Backend>(b, edge_filter(o)), CompositePass<Backend>(b));
+    }
+    throw UsageError("unknown style");
+}
+
+inline Image render_style(Backend& b, const render::GpuMesh<Backend>& mesh, Style style, const RenderOptions& o,
+                          const render::View& view) {
+    AnyPipeline pipeline = make_pipeline(b, style, o);
+    return std::visit([&](auto& p) { return p.run(b, mesh, view, o.samples, o.background); }, pipeline);
+}
+
+inline Backend open_backend() {
+    try {
+        return Backend();
+    } catch (const gl::ContextError& e) {
+        throw UsageError(std::string("cannot render: ") + e.what());
+    }
+}
+
+inline int run_render(std::span<const std::string_view> argv) {
+    Args args("render", argv);
+    if (args.help()) {
+        std::cout << render_help;
+        return exit_ok;
+    }
+    const auto out = args.value("-o"), out_long = args.value("--output");
+    const auto style_name = args.value("--style").value_or("phong");
+    const RenderOptions options = parse_render_options("render", args);
+    const auto files = args.finish();
+    if (files.empty()) throw UsageError("render: missing FILE");
+    if (files.size() > 1) throw UsageError("render: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
+    if (!out && !out_long) throw UsageError("render: missing -o OUT.png");
+    const std::filesystem::path output = out_long ? *out_long : *out;
+    const auto it = std::find(style_names.begin(), style_names.end(), style_name);
+    if (it == style_names.end())
+        throw UsageError("render: unknown style '" + style_name +
+                         "' (phong, gooch, toon, textured, normals, depth, edges)");
+    const Style style = Style(it - style_names.begin());
+
+    const auto loaded = io::load_surface(files[0]);
+    if (style == Style::textured && !loaded.surface.has_uvs())
+        throw UsageError("render: " + files[0] + " has no texture coordinates (the textured style needs them)");
+    auto backend = open_backend();
+    const render::GpuMesh<Backend> mesh(backend, loaded.surface);
+    const render::View view = make_view(options, loaded.surface.bounding_sphere());
+    io::write_png(output, render_style(backend, mesh, style, options, view));
+    return exit_ok;
+}
+
+inline int run_gallery(std::span<const std::string_view> argv) {
+    Args args("gallery", argv);
+    if (args.help()) {
+        std::cout << gallery_help;
+        return exit_ok;
+    }
+    const auto out = args.value("-o"), out_long = args.value("--output");
+    const RenderOptions options = parse_render_options("gallery", args);
+    const auto files = args.finish();
+    if (files.empty()) throw UsageError("gallery: missing FILE");
+    if (files.size() > 1) throw UsageError("gallery: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
+    if (!out && !out_long) throw UsageError("gallery: missing -o DIR");
+    const std::filesystem::path dir = out_long ? *out_long : *out;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw WriteError(dir.string() + ": cannot create folder (" + ec.message() + ")");
+
+    const auto loaded = io::load_surface(files[0]);
+    auto backend = open_backend();
+    const render::GpuMesh<Backend> mesh(backend, loaded.surface);
+    const render::View view = make_view(options, loaded.surface.bounding_sphere());
+    const std::string stem = std::filesystem::path(files[0]).stem().string();
+    const auto& materials = loaded.surface.materials();
+    const bool textured = loaded.surface.has_uvs() &&
+                          (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
+                               return !m.diffuse_texture.empty();
+                           }));
+    for (std::size_t i = 0; i < style_names.size(); ++i) {
+        const Style style = Style(i);
+        if (style == Style::textured && !textured) {
+            std::cerr << "zahir: gallery: skipping textured (" << files[0]
+                      << (loaded.surface.has_uvs() ? " has no map_Kd; give --texture PNG)\n" : " has no UVs)\n");
+            continue;
+        }
+        const auto path = dir / (stem + "-" + std::string(style_names[i]) + ".png");
+        io::write_png(path, render_style(backend, mesh, style, options, view));
+        std::cout << path.string() << "\n";
+    }
+    return exit_ok;
+}
+
+}  // namespace zahir::cli

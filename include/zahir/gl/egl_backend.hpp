@@ -1,0 +1,458 @@
+#pragma once
+// EglBackend: an offscreen OpenGL 4.5 core context through EGL (no window, no display server), and the GlBackend
+// operations on it in GL 4.5 direct state access. With gl/ this is the only header that includes EGL and GL.
+//
+// GL and EGL entry points come from libepoxy: it loads libEGL/libGL at run time (so a missing library is an error
+// we can report, not a link failure), resolves core and extension functions per context, and is packaged and kept
+// up to date by Debian (libepoxy-dev). GLVND's libOpenGL would do for GL, but we would then write the extension
+// loading for EGL_EXT_device_enumeration and friends ourselves.
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <epoxy/egl.h>
+#include <epoxy/gl.h>
+
+#include <glm/gtc/type_ptr.hpp>
+
+#include "zahir/gl/backend.hpp"
+
+namespace zahir::gl {
+
+/// No context could be made; `what()` says why (no EGL library, no platform, no device, no GL 4.5 core).
+class ContextError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class EglPlatform { device, surfaceless };
+
+inline std::string_view to_string(EglPlatform p) { return p == EglPlatform::device ? "device" : "surfaceless"; }
+
+/// The platforms to try, in order. The default is the EGL device platform (EGL_EXT_platform_device: an NVIDIA
+/// GPU, a Mesa render node or Mesa's software device), then Mesa's surfaceless platform. The environment variable
+/// ZAHIR_EGL_PLATFORM, a comma-separated list of "device" and "surfaceless", overrides the order.
+inline std::vector<EglPlatform> egl_platform_order() {
+    const char* env = std::getenv("ZAHIR_EGL_PLATFORM");
+    if (!env || !*env) return {EglPlatform::device, EglPlatform::surfaceless};
+    std::vector<EglPlatform> out;
+    std::stringstream in(env);
+    for (std::string item; std::getline(in, item, ',');) {
+        if (item == "device") out.push_back(EglPlatform::device);
+        else if (item == "surfaceless") out.push_back(EglPlatform::surfaceless);
+        else throw ContextError("ZAHIR_EGL_PLATFORM: unknown platform '" + item + "' (use device, surfaceless)");
+    }
+    if (out.empty()) throw ContextError("ZAHIR_EGL_PLATFORM is set but names no platform");
+    return out;
+}
+
+namespace detail {
+
+inline std::string egl_error_name(EGLint e) {
+    switch (e) {
+        case EGL_SUCCESS: return "EGL_SUCCESS";
+        case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
+        case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
+        case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
+        case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
+        case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
+        case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
+        case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
+        case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
+        case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
+        default: {
+            std::ostringstream s;
+            s << "EGL error 0x" << std::hex << e;
+            return s.str();
+        }
+    }
+}
+
+inline bool has_extension(const char* list, std::string_view name) {
+    if (!list) return false;
+    std::string_view all(list);
+    for (std::size_t pos = 0; (pos = all.find(name, pos)) != std::string_view::npos; pos += name.size()) {
+        const bool starts = pos == 0 || all[pos - 1] == ' ';
+        const bool ends = pos + name.size() == all.size() || all[pos + name.size()] == ' ';
+        if (starts && ends) return true;
+    }
+    return false;
+}
+
+/// EGL displays are per-process singletons: eglTerminate on one ends every context on it. Count users so the
+/// last backend on a display terminates it.
+inline std::map<EGLDisplay, int>& display_users() {
+    static std::map<EGLDisplay, int> users;
+    return users;
+}
+
+inline const char* gl_error_name(GLenum e) {
+    switch (e) {
+        case GL_INVALID_ENUM: return "GL_INVALID_ENUM";
+        case GL_INVALID_VALUE: return "GL_INVALID_VALUE";
+        case GL_INVALID_OPERATION: return "GL_INVALID_OPERATION";
+        case GL_INVALID_FRAMEBUFFER_OPERATION: return "GL_INVALID_FRAMEBUFFER_OPERATION";
+        case GL_OUT_OF_MEMORY: return "GL_OUT_OF_MEMORY";
+        default: return "GL error";
+    }
+}
+
+struct FormatInfo {
+    GLenum internal, format, type;
+};
+inline FormatInfo format_info(TextureFormat f) {
+    switch (f) {
+        case TextureFormat::r8: return {GL_R8, GL_RED, GL_UNSIGNED_BYTE};
+        case TextureFormat::rgba8: return {GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE};
+        case TextureFormat::rgba16f: return {GL_RGBA16F, GL_RGBA, GL_FLOAT};
+        case TextureFormat::rgba32f: return {GL_RGBA32F, GL_RGBA, GL_FLOAT};
+        case TextureFormat::depth32f: return {GL_DEPTH_COMPONENT32F, GL_DEPTH_COMPONENT, GL_FLOAT};
+    }
+    return {GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE};
+}
+
+}  // namespace detail
+
+/// Owns an EGL display reference and a current GL 4.5 core context; creates, uses and destroys GL objects.
+/// One backend per thread; it is current on the thread that made it.
+class EglBackend {
+public:
+    /// Makes the context, trying each platform of `order` in turn. Throws ContextError saying what each try found.
+    explicit EglBackend(std::vector<EglPlatform> order = egl_platform_order()) {
+        if (!epoxy_has_egl())
+            throw ContextError("no EGL library (libEGL.so.1 not found; on Debian: apt-get install libegl1 "
+                               "libgl1-mesa-dri)");
+        const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
+        std::string why;
+        for (const auto p : order) {
+            std::string reason;
+            if (p == EglPlatform::device ? try_devices(client, reason) : try_surfaceless(client, reason)) break;
+            why += (why.empty() ? "" : "; ") + std::string(to_string(p)) + ": " + reason;
+        }
+        if (!context_) throw ContextError("no OpenGL 4.5 core context: " + why);
+        query_capabilities();
+    }
+    EglBackend(const EglBackend&) = delete;
+    EglBackend& operator=(const EglBackend&) = delete;
+    ~EglBackend() {
+        if (eglGetCurrentContext() == context_) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        eglDestroyContext(display_, context_);
+        if (--detail::display_users()[display_] == 0) {
+            detail::display_users().erase(display_);
+            eglTerminate(display_);
+        }
+    }
+
+    /// Makes this context current on the calling thread again (after another backend was made or used).
+    void make_current() {
+        if (!eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_))
+            throw ContextError("eglMakeCurrent failed (" + detail::egl_error_name(eglGetError()) + ")");
+    }
+
+    const Capabilities& capabilities() const { return caps_; }
+    std::size_t live_resources() const {
+        std::size_t n = 0;
+        for (auto c : live_) n += c;
+        return n;
+    }
+    std::size_t live(ResourceKind k) const { return live_[static_cast<int>(k)]; }
+
+    BufferId create_buffer(std::span<const float> data) {
+        GLuint b = 0;
+        glCreateBuffers(1, &b);
+        glNamedBufferStorage(b, static_cast<GLsizeiptr>(data.size_bytes()), data.empty() ? nullptr : data.data(), 0);
+        ++live_[0];
+        return {b};
+    }
+    VertexArrayId create_vertex_array(const VertexLayout& layout) {
+        GLuint v = 0;
+        glCreateVertexArrays(1, &v);
+        if (layout.buffer) {
+            glVertexArrayVertexBuffer(v, 0, layout.buffer.id, 0, layout.stride * GLsizei(sizeof(float)));
+            for (const auto& a : layout.attributes) {
+                glEnableVertexArrayAttrib(v, a.location);
+                glVertexArrayAttribFormat(v, a.location, a.components, GL_FLOAT, GL_FALSE,
+                                          GLuint(a.offset * sizeof(float)));
+                glVertexArrayAttribBinding(v, a.location, 0);
+            }
+        }
+        ++live_[1];
+        return {v};
+    }
+    TextureId create_texture(const TextureDesc& d, std::span<const std::uint8_t> data) {
+        const auto f = detail::format_info(d.format);
+        GLuint t = 0;
+        if (d.samples > 1) {
+            glCreateTextures(GL_TEXTURE_2D_MULTISAMPLE, 1, &t);
+            glTextureStorage2DMultisample(t, d.samples, f.internal, d.width, d.height, GL_TRUE);
+        } else {
+            glCreateTextures(GL_TEXTURE_2D, 1, &t);
+            int levels = 1;
+            if (d.mipmaps)
+                for (int s = std::max(d.width, d.height); s > 1; s /= 2) ++levels;
+            glTextureStorage2D(t, levels, f.internal, d.width, d.height);
+            if (!data.empty()) {
+                glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+                glTextureSubImage2D(t, 0, 0, 0, d.width, d.height, f.format, f.type, data.data());
+                if (levels > 1) glGenerateTextureMipmap(t);
+            }
+            const GLint mag = d.filter == Filter::nearest ? GL_NEAREST : GL_LINEAR;
+            const GLint min = d.filter == Filter::nearest ? GL_NEAREST : (levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+            const GLint wrap = d.wrap == Wrap::repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+            glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, min);
+            glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, mag);
+            glTextureParameteri(t, GL_TEXTURE_WRAP_S, wrap);
+            glTextureParameteri(t, GL_TEXTURE_WRAP_T, wrap);
+        }
+        ++live_[2];
+        return {t};
+    }
+    FramebufferId create_framebuffer(std::span<const TextureId> colors, TextureId depth) {
+        GLuint fb = 0;
+        glCreateFramebuffers(1, &fb);
+        std::vector<GLenum> buffers;
+        for (std::size_t i = 0; i < colors.size(); ++i) {
+            glNamedFramebufferTexture(fb, GLenum(GL_COLOR_ATTACHMENT0 + i), colors[i].id, 0);
+            buffers.push_back(GLenum(GL_COLOR_ATTACHMENT0 + i));
+        }
+        if (depth) glNamedFramebufferTexture(fb, GL_DEPTH_ATTACHMENT, depth.id, 0);
+        glNamedFramebufferDrawBuffers(fb, GLsizei(buffers.size()), buffers.data());
+        ++live_[3];
+        const GLenum status = glCheckNamedFramebufferStatus(fb, GL_FRAMEBUFFER);
+        if (status != GL_FRAMEBUFFER_COMPLETE) {
+            destroy(FramebufferId{fb});
+            std::ostringstream s;
+            s << "framebuffer incomplete (status 0x" << std::hex << status << ")";
+            throw GlError(s.str());
+        }
+        return {fb};
+    }
+    ProgramId create_program(std::string_view name, std::string_view vertex, std::string_view fragment) {
+        const GLuint vs = compile(name, GL_VERTEX_SHADER, vertex);
+        GLuint fs = 0;
+        try {
+            fs = compile(name, GL_FRAGMENT_SHADER, fragment);
+        } catch (...) {
+            glDeleteShader(vs);
+            throw;
+        }
+        const GLuint p = glCreateProgram();
+        glAttachShader(p, vs);
+        glAttachShader(p, fs);
+        glLinkProgram(p);
+        glDeleteShader(vs);
+        glDeleteShader(fs);
+        GLint ok = 0;
+        glGetProgramiv(p, GL_LINK_STATUS, &ok);
+        if (!ok) {
+            GLint n = 0;
+            glGetProgramiv(p, GL_INFO_LOG_LENGTH, &n);
+            std::string log(std::size_t(std::max(n, 1)), '\0');
+            glGetProgramInfoLog(p, n, nullptr, log.data());
+            glDeleteProgram(p);
+            throw ShaderError(std::string(name), "link", log.c_str());
+        }
+        ++live_[4];
+        return {p};
+    }
+
+    void destroy(BufferId h) { glDeleteBuffers(1, &h.id), --live_[0]; }
+    void destroy(VertexArrayId h) { glDeleteVertexArrays(1, &h.id), --live_[1]; }
+    void destroy(TextureId h) { glDeleteTextures(1, &h.id), --live_[2]; }
+    void destroy(FramebufferId h) { glDeleteFramebuffers(1, &h.id), --live_[3]; }
+    void destroy(ProgramId h) { glDeleteProgram(h.id), --live_[4]; }
+
+    // A uniform the driver optimised away has location -1 and is skipped, as GL itself does.
+    void set_uniform(ProgramId p, std::string_view n, float v) { glProgramUniform1f(p.id, loc(p, n), v); }
+    void set_uniform(ProgramId p, std::string_view n, int v) { glProgramUniform1i(p.id, loc(p, n), v); }
+    void set_uniform(ProgramId p, std::string_view n, Vec3 v) { glProgramUniform3fv(p.id, loc(p, n), 1, &v.x); }
+    void set_uniform(ProgramId p, std::string_view n, Vec4 v) { glProgramUniform4fv(p.id, loc(p, n), 1, &v.x); }
+    void set_uniform(ProgramId p, std::string_view n, const Mat3& m) {
+        glProgramUniformMatrix3fv(p.id, loc(p, n), 1, GL_FALSE, glm::value_ptr(m));
+    }
+    void set_uniform(ProgramId p, std::string_view n, const Mat4& m) {
+        glProgramUniformMatrix4fv(p.id, loc(p, n), 1, GL_FALSE, glm::value_ptr(m));
+    }
+
+    void bind_framebuffer(FramebufferId fb, int width, int height) {
+        glBindFramebuffer(GL_FRAMEBUFFER, fb.id);
+        glViewport(0, 0, width, height);
+    }
+    void clear(const ClearValue& c) {
+        glClearColor(c.color.r, c.color.g, c.color.b, c.color.a);
+        glClearDepthf(c.depth);
+        glDepthMask(GL_TRUE);
+        glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    }
+    void bind_texture(int unit, TextureId t) { glBindTextureUnit(GLuint(unit), t.id); }
+    void draw(ProgramId p, VertexArrayId vao, int first, int count, const DrawState& s) {
+        glUseProgram(p.id);
+        glBindVertexArray(vao.id);
+        if (s.depth_test) glEnable(GL_DEPTH_TEST), glDepthFunc(GL_LESS);
+        else glDisable(GL_DEPTH_TEST);
+        if (s.blend) glEnable(GL_BLEND), glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+        else glDisable(GL_BLEND);
+        glDrawArrays(GL_TRIANGLES, first, count);
+    }
+    void resolve(FramebufferId from, FramebufferId to, int width, int height) {
+        glNamedFramebufferReadBuffer(from.id, GL_COLOR_ATTACHMENT0);
+        glBlitNamedFramebuffer(from.id, to.id, 0, 0, width, height, 0, 0, width, height, GL_COLOR_BUFFER_BIT,
+                               GL_NEAREST);
+    }
+    std::vector<std::uint8_t> read_rgba8(FramebufferId fb, int attachment, int width, int height) {
+        std::vector<std::uint8_t> out(std::size_t(width) * height * 4);
+        read(fb, attachment, width, height, GL_UNSIGNED_BYTE, out.data());
+        return out;
+    }
+    std::vector<float> read_rgba32f(FramebufferId fb, int attachment, int width, int height) {
+        std::vector<float> out(std::size_t(width) * height * 4);
+        read(fb, attachment, width, height, GL_FLOAT, out.data());
+        return out;
+    }
+
+    /// Throws GlError naming `where` and every error flag GL has raised since the last check.
+    void check_error(std::string_view where) {
+        std::string errors;
+        for (GLenum e; (e = glGetError()) != GL_NO_ERROR;) errors += std::string(errors.empty() ? "" : ", ") +
+                                                                    detail::gl_error_name(e);
+        if (!errors.empty()) throw GlError(std::string(where) + ": " + errors);
+    }
+
+private:
+    bool try_devices(const char* client, std::string& reason) {
+        if (!detail::has_extension(client, "EGL_EXT_platform_device") ||
+            !detail::has_extension(client, "EGL_EXT_device_enumeration")) {
+            reason = "EGL_EXT_platform_device or EGL_EXT_device_enumeration missing";
+            return false;
+        }
+        EGLint n = 0;
+        EGLDeviceEXT devices[16];
+        if (!eglQueryDevicesEXT(16, devices, &n) || n == 0) {
+            reason = "no EGL device";
+            return false;
+        }
+        for (EGLint i = 0; i < n; ++i) {
+            const EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+            std::string r;
+            if (d != EGL_NO_DISPLAY && try_display(d, "device " + std::to_string(i), r)) return true;
+            reason += (reason.empty() ? "" : ", ") + ("device " + std::to_string(i) + ": ") +
+                      (d == EGL_NO_DISPLAY ? "no display" : r);
+        }
+        return false;
+    }
+    bool try_surfaceless(const char* client, std::string& reason) {
+        if (!detail::has_extension(client, "EGL_MESA_platform_surfaceless")) {
+            reason = "EGL_MESA_platform_surfaceless missing";
+            return false;
+        }
+        const EGLDisplay d = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+        if (d == EGL_NO_DISPLAY) {
+            reason = "no display";
+            return false;
+        }
+        return try_display(d, "surfaceless", reason);
+    }
+    bool try_display(EGLDisplay d, const std::string& platform, std::string& reason) {
+        EGLint major = 0, minor = 0;
+        if (!eglInitialize(d, &major, &minor)) {
+            reason = "eglInitialize failed (" + detail::egl_error_name(eglGetError()) + ")";
+            return false;
+        }
+        ++detail::display_users()[d];
+        const auto fail = [&](std::string why) {
+            reason = std::move(why);
+            if (--detail::display_users()[d] == 0) {
+                detail::display_users().erase(d);
+                eglTerminate(d);
+            }
+            return false;
+        };
+        if (!detail::has_extension(eglQueryString(d, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context"))
+            return fail("EGL_KHR_surfaceless_context missing");
+        if (!eglBindAPI(EGL_OPENGL_API)) return fail("desktop OpenGL not supported by this EGL");
+        const EGLint config_attribs[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+        EGLConfig config = nullptr;
+        EGLint configs = 0;
+        if (!eglChooseConfig(d, config_attribs, &config, 1, &configs) || configs == 0)
+            return fail("no EGL config for desktop OpenGL");
+        const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
+                                          EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                          EGL_NONE};
+        const EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, context_attribs);
+        if (c == EGL_NO_CONTEXT)
+            return fail("no OpenGL 4.5 core context (" + detail::egl_error_name(eglGetError()) + ")");
+        if (!eglMakeCurrent(d, EGL_NO_SURFACE, EGL_NO_SURFACE, c)) {
+            eglDestroyContext(d, c);
+            return fail("eglMakeCurrent failed (" + detail::egl_error_name(eglGetError()) + ")");
+        }
+        display_ = d;
+        context_ = c;
+        caps_.platform = platform + " (EGL " + std::to_string(major) + "." + std::to_string(minor) + ")";
+        return true;
+    }
+    void query_capabilities() {
+        const auto str = [](GLenum e) {
+            const auto* s = reinterpret_cast<const char*>(glGetString(e));
+            return std::string(s ? s : "");
+        };
+        caps_.vendor = str(GL_VENDOR);
+        caps_.renderer = str(GL_RENDERER);
+        caps_.version = str(GL_VERSION);
+        GLint samples = 1, color = 1, depth = 1;
+        glGetIntegerv(GL_MAX_SAMPLES, &samples);
+        glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &color);
+        glGetIntegerv(GL_MAX_DEPTH_TEXTURE_SAMPLES, &depth);
+        caps_.max_samples = std::max(1, std::min({samples, color, depth}));
+        const int version = epoxy_gl_version();
+        caps_.compute_shaders = version >= 43;
+        caps_.timer_queries = version >= 33;
+        check_error("context creation");
+    }
+    GLint loc(ProgramId p, std::string_view name) const {
+        return glGetUniformLocation(p.id, std::string(name).c_str());
+    }
+    GLuint compile(std::string_view name, GLenum stage, std::string_view source) {
+        const GLuint s = glCreateShader(stage);
+        const GLchar* text = source.data();
+        const GLint length = GLint(source.size());
+        glShaderSource(s, 1, &text, &length);
+        glCompileShader(s);
+        GLint ok = 0;
+        glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+        if (!ok) {
+            GLint n = 0;
+            glGetShaderiv(s, GL_INFO_LOG_LENGTH, &n);
+            std::string log(std::size_t(std::max(n, 1)), '\0');
+            glGetShaderInfoLog(s, n, nullptr, log.data());
+            glDeleteShader(s);
+            throw ShaderError(std::string(name), stage == GL_VERTEX_SHADER ? "vertex" : "fragment", log.c_str());
+        }
+        return s;
+    }
+    void read(FramebufferId fb, int attachment, int width, int height, GLenum type, void* out) {
+        glNamedFramebufferReadBuffer(fb.id, GLenum(GL_COLOR_ATTACHMENT0 + attachment));
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, fb.id);
+        glPixelStorei(GL_PACK_ALIGNMENT, 1);
+        glReadPixels(0, 0, width, height, GL_RGBA, type, out);
+    }
+
+    EGLDisplay display_ = EGL_NO_DISPLAY;
+    EGLContext context_ = EGL_NO_CONTEXT;
+    Capabilities caps_;
+    std::size_t live_[resource_kinds] = {};
+};
+
+template <>
+struct BackendTraits<EglBackend> {
+    static constexpr std::string_view name = "egl";
+    static constexpr bool draws_pixels = true;
+};
+
+static_assert(GlBackend<EglBackend>);
+
+}  // namespace zahir::gl

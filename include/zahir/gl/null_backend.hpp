@@ -1,0 +1,181 @@
+#pragma once
+// NullBackend: a GlBackend with no GL behind it. It hands out fake handles, records every call, and checks use
+// (unknown or destroyed handles, draws without a framebuffer) so renderers can be tested without a context.
+
+#include <algorithm>
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "zahir/gl/backend.hpp"
+
+namespace zahir::gl {
+
+class NullBackend {
+public:
+    /// One recorded call: the operation, the handle it made or used (0 if none), and a detail
+    /// (a program's name, a uniform's name, a draw's vertex count).
+    struct Call {
+        std::string op;
+        std::uint32_t id = 0;
+        std::string detail;
+    };
+
+    explicit NullBackend(int max_samples = 8) {
+        caps_.max_samples = max_samples;
+        caps_.vendor = "zahir";
+        caps_.renderer = "null";
+        caps_.version = "4.5 (null)";
+        caps_.platform = "null";
+    }
+
+    BufferId create_buffer(std::span<const float> data) {
+        return {make(ResourceKind::buffer, "create_buffer", std::to_string(data.size()))};
+    }
+    VertexArrayId create_vertex_array(const VertexLayout& layout) {
+        if (layout.buffer) use(layout.buffer, "create_vertex_array");
+        return {make(ResourceKind::vertex_array, "create_vertex_array", std::to_string(layout.attributes.size()))};
+    }
+    TextureId create_texture(const TextureDesc& d, std::span<const std::uint8_t> data) {
+        if (d.width <= 0 || d.height <= 0) error("create_texture: empty size");
+        if (d.samples > caps_.max_samples) error("create_texture: more samples than the backend allows");
+        if (!data.empty() && data.size() != std::size_t(d.width) * d.height * bytes_per_texel(d.format))
+            error("create_texture: data size does not match the description");
+        const auto id = make(ResourceKind::texture, "create_texture",
+                             std::to_string(d.width) + "x" + std::to_string(d.height) + " samples=" +
+                                 std::to_string(d.samples));
+        textures_[id] = d;
+        return {id};
+    }
+    FramebufferId create_framebuffer(std::span<const TextureId> colors, TextureId depth) {
+        int samples = -1;
+        for (auto c : colors) {
+            use(c, "create_framebuffer");
+            if (textures_.count(c.id)) {
+                if (samples >= 0 && textures_[c.id].samples != samples) error("create_framebuffer: mixed samples");
+                samples = textures_[c.id].samples;
+            }
+        }
+        if (depth) use(depth, "create_framebuffer");
+        return {make(ResourceKind::framebuffer, "create_framebuffer", std::to_string(colors.size()))};
+    }
+    ProgramId create_program(std::string_view name, std::string_view vertex, std::string_view fragment) {
+        if (vertex.find("#version") == std::string_view::npos || fragment.find("#version") == std::string_view::npos)
+            throw ShaderError(std::string(name), "link", "no #version line (null backend check)");
+        const auto id = make(ResourceKind::program, "create_program", std::string(name));
+        program_names_[id] = std::string(name);
+        return {id};
+    }
+
+    void destroy(BufferId h) { release(h.kind, h.id); }
+    void destroy(VertexArrayId h) { release(h.kind, h.id); }
+    void destroy(TextureId h) { release(h.kind, h.id), textures_.erase(h.id); }
+    void destroy(FramebufferId h) { release(h.kind, h.id); }
+    void destroy(ProgramId h) { release(h.kind, h.id); }
+
+    template <class T>
+    void set_uniform(ProgramId p, std::string_view name, const T&) {
+        use(p, "set_uniform");
+        calls_.push_back({"set_uniform", p.id, std::string(name)});
+    }
+
+    void bind_framebuffer(FramebufferId fb, int width, int height) {
+        if (fb) use(fb, "bind_framebuffer");
+        bound_ = fb;
+        calls_.push_back({"bind_framebuffer", fb.id, std::to_string(width) + "x" + std::to_string(height)});
+    }
+    void clear(const ClearValue&) { calls_.push_back({"clear", bound_.id, {}}); }
+    void bind_texture(int unit, TextureId t) {
+        if (t) use(t, "bind_texture");
+        calls_.push_back({"bind_texture", t.id, std::to_string(unit)});
+    }
+    void draw(ProgramId p, VertexArrayId vao, int first, int count, const DrawState&) {
+        use(p, "draw");
+        use(vao, "draw");
+        if (!bound_) error("draw: no framebuffer bound (Zahir renders offscreen only)");
+        if (first < 0 || count <= 0) error("draw: empty range");
+        calls_.push_back({"draw", p.id, std::to_string(count)});
+        ++draws_;
+    }
+    void resolve(FramebufferId from, FramebufferId to, int, int) {
+        use(from, "resolve");
+        use(to, "resolve");
+        calls_.push_back({"resolve", from.id, std::to_string(to.id)});
+    }
+    std::vector<std::uint8_t> read_rgba8(FramebufferId fb, int attachment, int width, int height) {
+        use(fb, "read_rgba8");
+        calls_.push_back({"read_rgba8", fb.id, std::to_string(attachment)});
+        return std::vector<std::uint8_t>(std::size_t(width) * height * 4, 0);
+    }
+    std::vector<float> read_rgba32f(FramebufferId fb, int attachment, int width, int height) {
+        use(fb, "read_rgba32f");
+        calls_.push_back({"read_rgba32f", fb.id, std::to_string(attachment)});
+        return std::vector<float>(std::size_t(width) * height * 4, 0.0f);
+    }
+    void check_error(std::string_view) {}
+
+    const Capabilities& capabilities() const { return caps_; }
+    std::size_t live_resources() const {
+        std::size_t n = 0;
+        for (const auto& l : live_) n += l.size();
+        return n;
+    }
+    std::size_t live(ResourceKind k) const { return live_[static_cast<int>(k)].size(); }
+
+    // What tests inspect.
+    const std::vector<Call>& calls() const { return calls_; }
+    /// Misuse seen so far (unknown handles, double destroys, draws with nothing bound), as messages.
+    const std::vector<std::string>& errors() const { return errors_; }
+    std::size_t count(std::string_view op) const {
+        return std::count_if(calls_.begin(), calls_.end(), [&](const Call& c) { return c.op == op; });
+    }
+    std::size_t draws() const { return draws_; }
+    std::vector<std::string> program_names() const {
+        std::vector<std::string> out;
+        for (const auto& [id, name] : program_names_) out.push_back(name);
+        return out;
+    }
+
+private:
+    std::uint32_t make(ResourceKind k, const char* op, std::string detail) {
+        const std::uint32_t id = next_++;
+        live_[static_cast<int>(k)].push_back(id);
+        calls_.push_back({op, id, std::move(detail)});
+        return id;
+    }
+    void release(ResourceKind k, std::uint32_t id) {
+        auto& l = live_[static_cast<int>(k)];
+        const auto it = std::find(l.begin(), l.end(), id);
+        if (it == l.end()) error("destroy: " + std::string(to_string(k)) + " " + std::to_string(id) + " is not live");
+        else l.erase(it);
+        calls_.push_back({"destroy_" + std::string(to_string(k)), id, {}});
+    }
+    template <ResourceKind K>
+    void use(Handle<K> h, const char* op) {
+        const auto& l = live_[static_cast<int>(K)];
+        if (std::find(l.begin(), l.end(), h.id) == l.end())
+            error(std::string(op) + ": " + std::string(to_string(K)) + " " + std::to_string(h.id) + " is not live");
+    }
+    void error(std::string message) { errors_.push_back(std::move(message)); }
+
+    Capabilities caps_;
+    std::uint32_t next_ = 1;
+    std::array<std::vector<std::uint32_t>, resource_kinds> live_;
+    std::map<std::uint32_t, TextureDesc> textures_;
+    std::map<std::uint32_t, std::string> program_names_;
+    std::vector<Call> calls_;
+    std::vector<std::string> errors_;
+    FramebufferId bound_{};
+    std::size_t draws_ = 0;
+};
+
+template <>
+struct BackendTraits<NullBackend> {
+    static constexpr std::string_view name = "null";
+    static constexpr bool draws_pixels = false;
+};
+
+static_assert(GlBackend<NullBackend>);
+
+}  // namespace zahir::gl

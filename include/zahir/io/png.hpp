@@ -1,0 +1,37 @@
+#pragma once
+// PNG files: read_png (any PNG stb_image reads, as 8-bit RGBA) and write_png (8-bit RGBA, alpha kept).
+// stb_image and stb_image_write come compiled in Debian's libstb (libstb-dev); link zahir::image.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <stb_image.h>
+#include <stb_image_write.h>
+
+#include "zahir/core/error.hpp"
+#include "zahir/io/image.hpp"
+
+namespace zahir::io {
+
+/// Loads an image file (PNG, and the JPEG/TGA/BMP that stb_image also reads) as 8-bit RGBA, top row first.
+inline Image read_png(const std::filesystem::path& path) {
+    if (!std::filesystem::exists(path)) throw LoadError(path.string(), "no such file");
+    int w = 0, h = 0, channels = 0;
+    const std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &channels, 4),
+                                                         stbi_image_free);
+    if (!data) throw LoadError(path.string(), std::string("not a readable image: ") + stbi_failure_reason());
+    Image image(w, h);
+    std::copy_n(data.get(), image.rgba.size(), image.rgba.begin());
+    return image;
+}
+
+/// Writes `image` as an 8-bit RGBA PNG. Throws WriteError naming the file when it cannot be written.
+inline void write_png(const std::filesystem::path& path, const Image& image) {
+    if (image.width <= 0 || image.height <= 0 || image.rgba.size() != std::size_t(image.width) * image.height * 4)
+        throw WriteError(path.string() + ": empty or inconsistent image");
+    if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.rgba.data(), image.width * 4))
+        throw WriteError(path.string() + ": cannot write PNG (does the folder exist and is it writable?)");
+}
+
+}  // namespace zahir::io

@@ -1,0 +1,101 @@
+#pragma once
+// GpuMesh: a Surface uploaded for drawing: one vertex per face corner (position, normal, uv), grouped by material.
+
+#include <numeric>
+#include <span>
+#include <vector>
+
+#include "zahir/core/bounding_sphere.hpp"
+#include "zahir/core/concepts.hpp"
+#include "zahir/core/material.hpp"
+#include "zahir/gl/resources.hpp"
+
+namespace zahir::render {
+
+/// Attribute locations every surface program declares.
+inline constexpr std::uint32_t position_location = 0, normal_location = 1, uv_location = 2;
+
+/// A run of corners drawn with one material.
+struct MaterialRange {
+    Index material = 0;
+    int first = 0;  // first corner
+    int count = 0;  // corners (3 per face)
+};
+
+namespace detail {
+
+/// Interleaved corner vertices (3 position, 3 normal, 2 uv floats), faces sorted by material: a flat array the
+/// template hands the backend, so the loop below is the only per-face work at upload.
+template <Surface S>
+std::vector<float> corner_vertices(const S& s, std::vector<MaterialRange>& ranges) {
+    const auto pos = std::span<const Vec3>(s.positions());
+    const auto nrm = std::span<const Vec3>(s.normals());
+    const auto tri = std::span<const Triangle>(s.triangles());
+    std::span<const Index> face_material;
+    if constexpr (MaterialSurface<S>) face_material = s.face_materials();
+    std::span<const Vec2> uvs;
+    if constexpr (TexturedSurface<S>)
+        if (s.has_uvs()) uvs = s.corner_uvs();
+
+    std::vector<Index> order(tri.size());
+    std::iota(order.begin(), order.end(), Index{0});
+    const auto mat = [&](Index f) { return face_material.empty() ? Index{0} : face_material[f]; };
+    std::stable_sort(order.begin(), order.end(), [&](Index a, Index b) { return mat(a) < mat(b); });
+
+    std::vector<float> out;
+    out.reserve(tri.size() * 3 * 8);
+    ranges.clear();
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        const Index f = order[k];
+        if (ranges.empty() || ranges.back().material != mat(f)) ranges.push_back({mat(f), int(k * 3), 0});
+        ranges.back().count += 3;
+        for (int c = 0; c < 3; ++c) {
+            const Vec3 p = pos[tri[f][c]], n = nrm[tri[f][c]];
+            const Vec2 uv = uvs.empty() ? Vec2(0.0f) : uvs[std::size_t(f) * 3 + c];
+            out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
+        }
+    }
+    return out;
+}
+
+}  // namespace detail
+
+template <gl::GlBackend B>
+class GpuMesh {
+public:
+    template <Surface S>
+    GpuMesh(B& backend, const S& surface) {
+        const auto vertices = detail::corner_vertices(surface, ranges_);
+        buffer_ = gl::make_buffer(backend, vertices);
+        gl::VertexLayout layout{buffer_.get(), 8,
+                                {{position_location, 3, 0}, {normal_location, 3, 3}, {uv_location, 2, 6}}};
+        vao_ = gl::make_vertex_array(backend, layout);
+        if constexpr (MaterialSurface<S>) {
+            const auto m = std::span<const Material>(surface.materials());
+            materials_.assign(m.begin(), m.end());
+        }
+        if (materials_.empty()) materials_.emplace_back();
+        if constexpr (TexturedSurface<S>) has_uvs_ = surface.has_uvs();
+        if constexpr (requires { surface.bounding_sphere(); }) sphere_ = surface.bounding_sphere();
+        else sphere_ = zahir::bounding_sphere(surface.positions());
+        corners_ = int(vertices.size() / 8);
+    }
+
+    gl::VertexArrayId vertex_array() const { return vao_.get(); }
+    std::span<const MaterialRange> ranges() const { return ranges_; }
+    std::span<const Material> materials() const { return materials_; }
+    bool has_uvs() const { return has_uvs_; }
+    const BoundingSphere& bounding_sphere() const { return sphere_; }
+    int corners() const { return corners_; }
+
+private:
+    gl::Buffer<B> buffer_;
+    gl::VertexArray<B> vao_;
+    std::vector<MaterialRange> ranges_;
+    std::vector<Material> materials_;
+    BoundingSphere sphere_;
+    bool has_uvs_ = false;
+    int corners_ = 0;
+};
+
+}  // namespace zahir::render
