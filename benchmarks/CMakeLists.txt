@@ -17,3 +17,4 @@ endfunction()
 
 zahir_benchmark(bandwidth)
 zahir_benchmark(load)
+zahir_benchmark(render)

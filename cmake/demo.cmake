@@ -1,5 +1,5 @@
-# The README's main job (cmake --build --preset release --target demo): describe the bundled model.
-# Later issues add rendering here; every output goes to OUT, a folder the user can open.
+# The README's main job (cmake --build --preset release --target demo): describe the bundled model and draw it
+# in every style. Every output goes to OUT, a folder the user can open.
 file(MAKE_DIRECTORY ${OUT})
 execute_process(COMMAND ${ZAHIR} info ${MODEL} OUTPUT_FILE ${OUT}/spot-info.json RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -8,3 +8,15 @@ endif()
 file(READ ${OUT}/spot-info.json json)
 message("${json}")
 message("demo: wrote ${OUT}/spot-info.json")
+
+# The gallery: Spot in every NPR style, 800x800, with its texture (Spot has UVs but no .mtl).
+execute_process(COMMAND ${ZAHIR} gallery ${MODEL} -o ${OUT} --name spot --texture ${TEXTURE}
+                        --azimuth -150 --elevation 15 --size 800x800
+                OUTPUT_VARIABLE written ERROR_VARIABLE errors RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "demo: zahir gallery ${MODEL} failed (exit ${rc}): ${errors}")
+endif()
+string(REPLACE "\n" ";" written "${written}")
+foreach(file IN LISTS written)
+    message("demo: wrote ${file}")
+endforeach()

@@ -11,6 +11,7 @@ set(ZAHIR_DEMO_MODEL ${PROJECT_SOURCE_DIR}/data/spot/spot_triangulated.obj)
 set(ZAHIR_DEMO_OUT ${PROJECT_SOURCE_DIR}/out)
 add_custom_target(demo
     COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli> -DMODEL=${ZAHIR_DEMO_MODEL} -DOUT=${ZAHIR_DEMO_OUT}
+            -DTEXTURE=${PROJECT_SOURCE_DIR}/data/spot/spot_texture.png
             -P ${PROJECT_SOURCE_DIR}/cmake/demo.cmake
     DEPENDS zahir_cli
     VERBATIM)

@@ -21,9 +21,13 @@ target_precompile_headers(zahir_unit PRIVATE <doctest/doctest.h> <zahir/zahir.hp
 set_source_files_properties(unit/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 doctest_discover_tests(zahir_unit PROPERTIES LABELS unit)
 
+# --- GL tests: a real EGL context, label gl ------------------------------------------------------------------
+include(gl/gl_tests.cmake)
+
 # --- the command-line tool, run as a user runs it -----------------------------------------------------------
 if(ZAHIR_BUILD_EXAMPLES)
     include(cli/cli_tests.cmake)
+    include(cli/render_tests.cmake)
 endif()
 
 # --- misuse that must not compile ----------------------------------------------------------------------------

@@ -51,9 +51,10 @@ Draws FILE (any format zahir info reads) into a PNG.
 
 inline const std::string gallery_help = std::string(R"(usage: zahir gallery FILE -o DIR [options]
 
-Draws FILE in every style into DIR/NAME-STYLE.png (NAME is FILE's stem), with one GL context, and prints the
-files written. The textured style is skipped, with a note, when FILE has no UVs or no texture is known.
+Draws FILE in every style into DIR/NAME-STYLE.png, with one GL context, and prints the files written.
+The textured style is skipped, with a note, when FILE has no UVs or no texture is known.
   -o, --output DIR     the folder to write (created if missing)
+  --name NAME          the files' prefix (default: FILE's stem)
 )") + std::string(render_common_help);
 
 namespace detail {
@@ -214,6 +215,19 @@ inline Backend open_backend() {
     }
 }
 
+/// The textured style's images, checked before a context is made: the mesh has UVs, every material has an
+/// image (its map_Kd or --texture), and every image file exists.
+inline void check_textures(const std::string& file, const StaticSurface& s, const RenderOptions& o) {
+    std::vector<std::filesystem::path> paths;
+    try {
+        paths = render::TexturedShading{o.texture}.texture_paths(s.materials(), s.has_uvs());
+    } catch (const LoadError& e) {
+        throw LoadError(file, e.reason());
+    }
+    for (const auto& p : paths)
+        if (!std::filesystem::exists(p)) throw LoadError(p.string(), "no such file (the textured style's image)");
+}
+
 inline int run_render(std::span<const std::string_view> argv) {
     Args args("render", argv);
     if (args.help()) {
@@ -235,8 +249,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     const Style style = Style(it - style_names.begin());
 
     const auto loaded = io::load_surface(files[0]);
-    if (style == Style::textured && !loaded.surface.has_uvs())
-        throw UsageError("render: " + files[0] + " has no texture coordinates (the textured style needs them)");
+    if (style == Style::textured) check_textures(files[0], loaded.surface, options);
     auto backend = open_backend();
     const render::GpuMesh<Backend> mesh(backend, loaded.surface);
     const render::View view = make_view(options, loaded.surface.bounding_sphere());
@@ -251,6 +264,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
         return exit_ok;
     }
     const auto out = args.value("-o"), out_long = args.value("--output");
+    const auto name = args.value("--name");
     const RenderOptions options = parse_render_options("gallery", args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("gallery: missing FILE");
@@ -265,12 +279,14 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     auto backend = open_backend();
     const render::GpuMesh<Backend> mesh(backend, loaded.surface);
     const render::View view = make_view(options, loaded.surface.bounding_sphere());
-    const std::string stem = std::filesystem::path(files[0]).stem().string();
+    const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();
+    if (stem.empty() || stem.find('/') != std::string::npos) throw UsageError("gallery: --name must be a plain file name");
     const auto& materials = loaded.surface.materials();
-    const bool textured = loaded.surface.has_uvs() &&
-                          (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
-                               return !m.diffuse_texture.empty();
-                           }));
+    bool textured = loaded.surface.has_uvs() &&
+                    (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
+                         return !m.diffuse_texture.empty();
+                     }));
+    if (textured) check_textures(files[0], loaded.surface, options);
     for (std::size_t i = 0; i < style_names.size(); ++i) {
         const Style style = Style(i);
         if (style == Style::textured && !textured) {

@@ -1,0 +1,46 @@
+# zahir render and zahir gallery, run as a user runs them. Those that draw need a GL context: they are labelled
+# gl and reported as skipped when the tool says it cannot make one.
+
+zahir_cli_test(render_help ARGS render --help CODE 0 STDOUT "--style.*--background")
+zahir_cli_test(gallery_help ARGS help gallery CODE 0 STDOUT "NAME-STYLE.png")
+set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
+set(spot_texture ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_texture.png)
+zahir_cli_test(render_no_output ARGS render ${spot} CODE 2 STDERR "render: missing -o OUT.png")
+zahir_cli_test(render_bad_style ARGS render ${spot} -o x.png --style watercolor CODE 2
+    STDERR "unknown style 'watercolor'")
+zahir_cli_test(render_bad_size ARGS render ${spot} -o x.png --size 10by10 CODE 2 STDERR "--size expects")
+zahir_cli_test(render_zero_size ARGS render ${spot} -o x.png --size 0x10 CODE 2 STDERR "--size expects WxH")
+zahir_cli_test(render_bad_background ARGS render ${spot} -o x.png --background 1,2,3 CODE 2
+    STDERR "--background expects 4 numbers")
+zahir_cli_test(render_background_range ARGS render ${spot} -o x.png --background 1,2,3,256 CODE 2
+    STDERR "--background expects four integers 0-255")
+zahir_cli_test(render_bad_eye ARGS render ${spot} -o x.png --eye 1,2 CODE 2 STDERR "--eye expects 3 numbers")
+zahir_cli_test(render_bad_fov ARGS render ${spot} -o x.png --fov 180 CODE 2 STDERR "--fov must be between")
+zahir_cli_test(render_unknown_option ARGS render ${spot} -o x.png --colour red CODE 2
+    STDERR "unknown option '--colour'")
+zahir_cli_test(render_textured_no_uvs ARGS render ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off -o x.png --style textured
+    CODE 2 STDERR "tetrahedron.off: textured style: the mesh has no texture coordinates")
+zahir_cli_test(render_textured_no_map_kd ARGS render ${spot} -o x.png --style textured CODE 2
+    STDERR "spot_triangulated.obj: textured style: material 'default' has no map_Kd")
+zahir_cli_test(render_textured_missing_png ARGS render ${spot} -o x.png --style textured --texture /nonexistent/t.png
+    CODE 2 STDERR "/nonexistent/t.png: no such file")
+zahir_cli_test(render_missing_file ARGS render /nonexistent/cow.obj -o x.png CODE 2 STDERR "no such file")
+
+set(out ${CMAKE_CURRENT_BINARY_DIR}/cli-render)
+file(MAKE_DIRECTORY ${out})
+function(zahir_cli_gl_test name)
+    zahir_cli_test(${name} ${ARGN})
+    set_tests_properties(cli.${name} PROPERTIES LABELS "cli;gl" SKIP_REGULAR_EXPRESSION "cannot render: no")
+endfunction()
+zahir_cli_gl_test(render_spot ARGS render ${spot} -o ${out}/spot-toon.png --style toon --size 96x64
+    --azimuth -150 --elevation=-10 CODE 0)
+zahir_cli_gl_test(render_spot_transparent ARGS render ${spot} -o ${out}/spot-edges.png --style edges --size 64x64
+    --eye 2,1,-3 --target 0,0,0 --up 0,1,0 --fov 40 --samples 1 --background 0,0,0,0 CODE 0)
+zahir_cli_gl_test(render_unwritable ARGS render ${spot} -o /nonexistent/dir/x.png --size 16x16 CODE 2
+    STDERR "/nonexistent/dir/x.png: cannot write PNG")
+zahir_cli_gl_test(gallery_spot ARGS gallery ${spot} -o ${out}/gallery --name s --size 64x64 --texture ${spot_texture}
+    CODE 0 STDOUT "s-phong.png.*s-gooch.png.*s-toon.png.*s-textured.png.*s-normals.png.*s-depth.png.*s-edges.png.*s-lines.png")
+if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/static/bob)
+    zahir_cli_gl_test(render_bob_textured ARGS render ${ZAHIR_SHARED_DATA_DIR}/static/bob/bob_tri.obj
+        -o ${out}/bob-textured.png --style textured --size 64x64 CODE 0)
+endif()
