@@ -44,3 +44,14 @@ if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/static/bob)
     zahir_cli_gl_test(render_bob_textured ARGS render ${ZAHIR_SHARED_DATA_DIR}/static/bob/bob_tri.obj
         -o ${out}/bob-textured.png --style textured --size 64x64 CODE 0)
 endif()
+
+# No EGL vendor (GLVND finds no driver): the tool says why it cannot render, in one line, exit 2.
+add_test(NAME cli.render_no_context
+    COMMAND ${CMAKE_COMMAND} -E env __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent/vendor.json
+            $<TARGET_FILE:zahir_cli> render ${spot} -o ${out}/never.png)
+set_tests_properties(cli.render_no_context PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "^zahir: cannot render: no OpenGL 4.5 core context: device: [^\n]*; surfaceless: [^\n]*\n$")
+add_test(NAME cli.render_bad_platform_variable
+    COMMAND ${CMAKE_COMMAND} -E env ZAHIR_EGL_PLATFORM=x11 $<TARGET_FILE:zahir_cli> render ${spot} -o ${out}/never.png)
+set_tests_properties(cli.render_bad_platform_variable PROPERTIES LABELS cli
+    PASS_REGULAR_EXPRESSION "cannot render: ZAHIR_EGL_PLATFORM: unknown platform 'x11'")

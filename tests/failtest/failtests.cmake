@@ -21,3 +21,5 @@ endfunction()
 
 zahir_failtest(not_a_surface "required for the satisfaction of 'Surface<S>'|constraints not satisfied.*Surface")
 zahir_failtest(not_topological "TopologicalSurface")
+zahir_failtest(not_a_shading_model "ShadingModel")
+zahir_failtest(handle_kinds "no matching function|cannot convert|could not convert")

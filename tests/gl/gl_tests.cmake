@@ -12,9 +12,13 @@ target_precompile_headers(zahir_gl_tests PRIVATE <doctest/doctest.h> <zahir/zahi
     <zahir/render/pipeline.hpp>)
 set_source_files_properties(gl/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 set(zahir_gl_env "")
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gl/lsan.supp)
-    # Mesa's llvmpipe keeps some allocations to process exit; the file names Mesa's libraries only.
-    set(zahir_gl_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/gl/lsan.supp:print_suppressions=0")
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    # Mesa's llvmpipe keeps about 112 bytes from shader compilation to process exit. Mesa is built without frame
+    # pointers, so LeakSanitizer's fast unwinder cannot name its frames and a suppressions file cannot match
+    # them (full unwinding makes these tests take many minutes). Leak detection is off for the GL tests only:
+    # address and UB checks stay on, the fixture checks every GL object is released, and the unit tests run
+    # the same renderers under LeakSanitizer on the null backend.
+    set(zahir_gl_env "ASAN_OPTIONS=detect_leaks=0:strict_string_checks=1")
 endif()
 doctest_discover_tests(zahir_gl_tests TEST_PREFIX "gl." PROPERTIES LABELS gl SKIP_RETURN_CODE 77
     ENVIRONMENT "${zahir_gl_env}")

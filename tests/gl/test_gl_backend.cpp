@@ -39,7 +39,7 @@ TEST_CASE_FIXTURE(test::GlTest, "a GL error raised by a call is caught by check_
     CHECK_NOTHROW(b.check_error("after"));  // the flag is cleared once read
 }
 
-TEST_CASE_FIXTURE(test::GlTest, "RAII objects return to the driver; an incomplete framebuffer is an error") {
+TEST_CASE_FIXTURE(test::GlTest, "RAII objects return to the driver, and an incomplete framebuffer is an error") {
     {
         auto t = gl::make_texture(b, {16, 16});
         auto d = gl::make_texture(b, {8, 8, gl::TextureFormat::depth32f});

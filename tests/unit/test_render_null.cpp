@@ -118,7 +118,7 @@ TEST_CASE("phong on the null backend: one program, one multisampled target, one 
     CHECK(b.live_resources() == 0);
 }
 
-TEST_CASE("samples are clamped to what the backend allows; 1 sample needs no resolve") {
+TEST_CASE("samples are clamped to what the backend allows, and 1 sample needs no resolve") {
     NullBackend b(2);
     const StaticSurface s(test::icosphere(1));
     {
@@ -140,7 +140,7 @@ TEST_CASE("samples are clamped to what the backend allows; 1 sample needs no res
     CHECK(one.live_resources() == 0);
 }
 
-TEST_CASE("edges pipeline: gooch, geometry buffer, edge filter, composite; four draws, nothing leaked") {
+TEST_CASE("edges pipeline: gooch, geometry buffer, edge filter, composite, in four draws, nothing leaked") {
     NullBackend b;
     const StaticSurface s(test::torus(24, 12));
     {
@@ -271,4 +271,53 @@ TEST_CASE("the default camera frames the bounding sphere from any orbit, at any 
                 CHECK(c.far_plane > d + sphere.radius);
                 CHECK(c.near_plane > 0.0f);
             }
+}
+
+namespace {
+
+// The ShadingModel archetype: nothing but what the concept asks (a name and a GLSL shade function).
+struct ArchetypeShading {
+    static constexpr std::string_view name = "archetype";
+    static std::string glsl() { return "vec4 shade(vec3 n, vec3 v, vec3 l, vec2 uv, float d) { return vec4(1.0); }\n"; }
+};
+static_assert(ShadingModel<ArchetypeShading>);
+
+// The ImageFilter archetype.
+struct ArchetypeFilter {
+    static constexpr std::string_view name = "archetype";
+    static constexpr int inputs = 1;
+    static std::string glsl() { return "#version 450 core\nout vec4 c;\nvoid main() { c = vec4(1.0); }\n"; }
+};
+static_assert(ImageFilter<ArchetypeFilter>);
+
+template <gl::GlBackend B>
+class ArchetypeFilterPass {
+public:
+    explicit ArchetypeFilterPass(B& b) : r_(b) {}
+    void run(Frame<B>& f) {
+        const gl::TextureId in[] = {f.color};
+        f.output = &r_.render(in, f.view.width, f.view.height);
+    }
+
+private:
+    ImageRenderer<B, ArchetypeFilter> r_;
+};
+
+}  // namespace
+
+TEST_CASE("archetypes: a shading policy and a filter with only what the concepts ask make a pipeline") {
+    NullBackend b;
+    const StaticSurface s(test::icosphere(1));
+    {
+        const GpuMesh<NullBackend> mesh(b, s);
+        Pipeline<NullBackend, ShadePass<NullBackend, ArchetypeShading>, ArchetypeFilterPass<NullBackend>> p{
+            ShadePass<NullBackend, ArchetypeShading>(b), ArchetypeFilterPass<NullBackend>(b)};
+        (void)p.run(b, mesh, test_view(s));
+        auto names = b.program_names();
+        std::sort(names.begin(), names.end());
+        CHECK(names == std::vector<std::string>{"image/archetype", "surface/archetype"});
+        CHECK(b.draws() == 2);
+        CHECK(b.errors().empty());
+    }
+    CHECK(b.live_resources() == 0);
 }

@@ -201,9 +201,21 @@ vec4 shade(vec3 n, vec3 v, vec3 l, vec2 uv, float depth) {
 
 /// The geometry buffer image-space filters read (Saito and Takahashi 1990): the view-space unit normal in rgb and
 /// the view-axis distance in a; rendered into a float target cleared to 0, so a = 0 marks "no surface".
+/// The normal is the face's (from the screen derivatives of position), not the interpolated vertex normal: a
+/// mesh whose vertex normals are averaged across a crease (most OFF and PLY files) still shows the crease as a
+/// jump, while the small angles between the faces of a smooth tessellation stay below the edge threshold.
 struct GBufferShading {
     static constexpr std::string_view name = "gbuffer";
-    static std::string glsl() { return "vec4 shade(vec3 n, vec3 v, vec3 l, vec2 uv, float depth) { return vec4(n, depth); }\n"; }
+    static std::string glsl() {
+        return R"(
+vec4 shade(vec3 n, vec3 v, vec3 l, vec2 uv, float depth) {
+    vec3 c = cross(dFdx(v_position), dFdy(v_position));
+    vec3 f = dot(c, c) > 1e-30 ? normalize(c) : n;  // a face seen edge-on has no derivative frame
+    if (dot(f, v) < 0.0) f = -f;
+    return vec4(f, depth);
+}
+)";
+    }
 };
 
 /// What SurfaceRenderer needs of a shading policy. Optional members: set_uniforms(B&, ProgramId, const View&),
