@@ -16,6 +16,7 @@ execute_process(COMMAND ${ZAHIR} gallery ${MODEL} -o ${OUT} --name spot --textur
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "demo: zahir gallery ${MODEL} failed (exit ${rc}): ${errors}")
 endif()
+string(STRIP "${written}" written)
 string(REPLACE "\n" ";" written "${written}")
 foreach(file IN LISTS written)
     message("demo: wrote ${file}")
