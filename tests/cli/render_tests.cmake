@@ -31,6 +31,10 @@ file(MAKE_DIRECTORY ${out})
 function(zahir_cli_gl_test name)
     zahir_cli_test(${name} ${ARGN})
     set_tests_properties(cli.${name} PROPERTIES LABELS "cli;gl" SKIP_REGULAR_EXPRESSION "cannot render: no")
+    if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+        # Mesa's llvmpipe leak at exit, which LeakSanitizer cannot attribute (see tests/gl/gl_tests.cmake).
+        set_tests_properties(cli.${name} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
 endfunction()
 zahir_cli_gl_test(render_spot ARGS render ${spot} -o ${out}/spot-toon.png --style toon --size 96x64
     --azimuth -150 --elevation=-10 CODE 0)
