@@ -30,9 +30,13 @@ foreach(src IN LISTS zahir_unit_sources)
 endforeach()
 doctest_discover_tests(zahir_unit PROPERTIES LABELS unit)
 
+# --- GL tests: a real EGL context, label gl ------------------------------------------------------------------
+include(gl/gl_tests.cmake)
+
 # --- the command-line tool, run as a user runs it -----------------------------------------------------------
 if(ZAHIR_BUILD_EXAMPLES)
     include(cli/cli_tests.cmake)
+    include(cli/render_tests.cmake)
 endif()
 
 # --- misuse that must not compile ----------------------------------------------------------------------------

@@ -16,6 +16,7 @@
 #include "info.hpp"
 #include "lines.hpp"
 #include "pose.hpp"
+#include "render.hpp"
 #include "zahir/core/error.hpp"
 
 namespace {
@@ -29,7 +30,7 @@ struct Command {
     int (*run)(std::span<const std::string_view>);
 };
 
-constexpr Command commands[] = {
+const Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
     {"lines", "extract line drawings (silhouettes, suggestive contours, creases...) as JSON or SVG", lines_help, run_lines},
     {"curvature", "per-vertex principal curvatures, directions and derivatives to CSV or PLY", curvature_help,
@@ -37,6 +38,8 @@ constexpr Command commands[] = {
     {"export", "write an animated surface at one time as PLY, OBJ or OFF", export_help, run_export},
     {"animate", "step an animated surface through time, one file per frame", animate_help, run_animate},
     {"pose", "write a skinned glTF mesh at one time of one animation", pose_help, run_pose},
+    {"render", "draw a mesh offscreen in one NPR style into a PNG", render_help, run_render},
+    {"gallery", "draw a mesh in every style into a folder of PNGs", gallery_help, run_gallery},
 };
 
 const Command* find_command(std::string_view name) {

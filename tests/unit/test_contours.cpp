@@ -316,7 +316,7 @@ TEST_CASE("Suggestive contours of a Gaussian bump seen from above: the circle rh
     CHECK(ContourExtractor<LocallyVisibleSilhouette>().extract(s, view, terms).empty());
 }
 
-TEST_CASE("No suggestive contours on a sphere or an ellipsoid; the locally visible contour is the whole contour") {
+TEST_CASE("No suggestive contours on a sphere or an ellipsoid, and the locally visible contour is the whole contour") {
     mesh::PolygonSoup ellipsoid = test::icosphere(4);
     for (auto& p : ellipsoid.positions) p *= Vec3(1.0f, 0.7f, 0.5f);
     for (const auto* soup : {&ellipsoid}) {
