@@ -21,8 +21,8 @@ const StaticSurface& torus_of(int n) {
     return it->second;
 }
 
-std::vector<View> views() {
-    std::vector<View> out;
+std::vector<LineView> views() {
+    std::vector<LineView> out;
     for (int k = 0; k < 8; ++k) {
         const float a = 0.7f * static_cast<float>(k);
         out.push_back({Vec3(3.0f * std::cos(a), 3.0f * std::sin(a), 1.0f + 0.3f * static_cast<float>(k)), {}});
@@ -37,7 +37,7 @@ void frame(benchmark::State& state) {
     std::size_t k = 0, points = 0;
     ViewTerms terms;
     for (auto _ : state) {
-        const View& view = vs[k++ % vs.size()];
+        const LineView& view = vs[k++ % vs.size()];
         compute_view_terms(s, view, terms);
         const auto lines = extractor.extract(s, view, terms);
         points = 0;

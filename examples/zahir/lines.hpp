@@ -121,7 +121,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
 
     const auto loaded = io::load_surface(input);
     const auto& s = loaded.surface;
-    View view;
+    LineView view;
     view.eye = eye_text ? parse_vec3(*eye_text, "--eye") : orbit_eye(s.bounding_sphere(), azimuth, elevation, distance);
     const Vec3 to_eye = glm::normalize(view.eye - s.bounding_sphere().center);
     const Vec3 light = light_text ? glm::normalize(parse_vec3(*light_text, "--light")) : to_eye;

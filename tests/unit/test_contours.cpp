@@ -41,7 +41,7 @@ void check_chain(const S& s, const Polyline& line) {
 TEST_CASE("Sphere silhouette: one closed circle of radius r sqrt(1 - r^2/d^2) at r^2/d from the centre") {
     const float r = 1.0f, d = 3.0f;
     const StaticSurface s(test::icosphere(5, r));  // 10242 vertices, edges about 0.035
-    const View view{Vec3(0.3f, -0.2f, 1.0f) * (d / glm::length(Vec3(0.3f, -0.2f, 1.0f))), {}};
+    const LineView view{Vec3(0.3f, -0.2f, 1.0f) * (d / glm::length(Vec3(0.3f, -0.2f, 1.0f))), {}};
     const auto lines = ContourExtractor<Silhouette>().extract(s, view);
     REQUIRE(lines.size() == 1);
     CHECK(lines[0].closed);
@@ -65,7 +65,7 @@ TEST_CASE("Sphere silhouette: one closed circle of radius r sqrt(1 - r^2/d^2) at
 }
 
 TEST_CASE("Sphere silhouette error falls under refinement") {
-    const View view{Vec3(0, 0, 3), {}};
+    const LineView view{Vec3(0, 0, 3), {}};
     double previous = 1.0;
     for (int level = 2; level <= 5; ++level) {
         const StaticSurface s(test::icosphere(level));
@@ -84,7 +84,7 @@ TEST_CASE("Torus silhouettes are closed, consistent chains from several views") 
     const StaticSurface s(test::torus(96, 48));
     for (const Vec3 eye : {Vec3(0, 0, 4), Vec3(4, 0, 0.5f), Vec3(2.5f, 1.5f, 2.0f)}) {
         CAPTURE(eye);
-        const auto lines = ContourExtractor<Silhouette>().extract(s, View{eye, {}});
+        const auto lines = ContourExtractor<Silhouette>().extract(s, LineView{eye, {}});
         REQUIRE(!lines.empty());
         for (const auto& line : lines) {
             CHECK(line.closed);
@@ -97,7 +97,7 @@ TEST_CASE("Torus silhouettes are closed, consistent chains from several views") 
 TEST_CASE("Isophotes of a sphere are the planes (p - c).l = r level") {
     const StaticSurface s(test::icosphere(5));
     const Vec3 light = glm::normalize(Vec3(1, 2, 3));
-    const View view{light * 4.0f, light};
+    const LineView view{light * 4.0f, light};
     // Seen from along the light, front faces are those with (p - c).l > 1/4: levels above that are whole circles.
     for (const float level : {0.3f, 0.55f, 0.8f}) {
         const auto lines = ContourExtractor<Isophote>(Isophote{light, level}).extract(s, view);
@@ -114,7 +114,7 @@ TEST_CASE("Back-face culling: an isophote on the far side is not drawn") {
     const StaticSurface s(test::icosphere(4));
     const Vec3 light(0, 0, 1);
     // Eye on -z: the lit cap (n.l = 0.8) faces away from it.
-    const auto lines = ContourExtractor<Isophote>(Isophote{light, 0.8f}).extract(s, View{Vec3(0, 0, -4), light});
+    const auto lines = ContourExtractor<Isophote>(Isophote{light, 0.8f}).extract(s, LineView{Vec3(0, 0, -4), light});
     CHECK(lines.empty());
 }
 
@@ -124,7 +124,7 @@ TEST_CASE("Boundaries: the hemisphere's rim is one closed loop of 120 edges") {
         return;
     }
     const auto s = io::load_surface(test::shared_data("static/sphere/hemisphere_pmp.off")).surface;
-    const auto lines = boundary_lines(s, compute_view_terms(s, View{}));
+    const auto lines = boundary_lines(s, compute_view_terms(s, LineView{}));
     REQUIRE(lines.size() == 1);
     CHECK(lines[0].closed);
     CHECK(lines[0].points.size() == 120);
@@ -170,7 +170,7 @@ TEST_CASE("Ray-cast visibility: a sphere behind a sphere hides what geometry say
         both.add_polygon(t);
     }
     const StaticSurface s(both);
-    const View view{Vec3(0, 0, 6), {}};
+    const LineView view{Vec3(0, 0, 6), {}};
     auto lines = ContourExtractor<Silhouette, LinearCrossing, RayCastVisibility>({}, {}, RayCastVisibility(s)).extract(s, view);
     REQUIRE(lines.size() == 2);
     std::size_t checked = 0;
@@ -209,9 +209,9 @@ TEST_CASE("Flat and degenerate input: no garbage lines") {
     const Index q[4] = {0, 1, 2, 3};
     square.add_polygon(q);
     const StaticSurface s(square);
-    CHECK(ContourExtractor<Silhouette>().extract(s, View{Vec3(0.5f, 0.5f, 2), {}}).empty());
+    CHECK(ContourExtractor<Silhouette>().extract(s, LineView{Vec3(0.5f, 0.5f, 2), {}}).empty());
     // Seen exactly edge-on, every n.v is 0: all vertices are on one side (f >= 0), so no face is crossed.
-    CHECK(ContourExtractor<Silhouette>().extract(s, View{Vec3(0.5f, -3, 0), {}}).empty());
+    CHECK(ContourExtractor<Silhouette>().extract(s, LineView{Vec3(0.5f, -3, 0), {}}).empty());
 }
 
 TEST_CASE("Ray-cast visibility: every silhouette point of a convex mesh is visible, from any eye outside") {
@@ -222,8 +222,8 @@ TEST_CASE("Ray-cast visibility: every silhouette point of a convex mesh is visib
     const RayCastVisibility vis(s);
     for (const Vec3 eye : {Vec3(0, 0, 3), Vec3(2, 1.5f, 1), Vec3(-3, 0.2f, -0.5f), Vec3(0.1f, 2.5f, 0.1f)}) {
         CAPTURE(eye);
-        auto lines = ContourExtractor<Silhouette>().extract(s, View{eye, {}});
-        vis.apply(s, View{eye, {}}, lines);
+        auto lines = ContourExtractor<Silhouette>().extract(s, LineView{eye, {}});
+        vis.apply(s, LineView{eye, {}}, lines);
         std::size_t hidden = 0, total = 0;
         for (const auto& l : lines)
             for (const auto& p : l.points) hidden += !p.visible, ++total;
@@ -241,7 +241,7 @@ TEST_CASE("Ray-cast visibility: transitions are refined to where the occluder's 
     const Index quad[4] = {base, base + 1, base + 2, base + 3};
     soup.add_polygon(quad);
     const StaticSurface s(soup);
-    const View view{Vec3(0, 0, 10), {}};
+    const LineView view{Vec3(0, 0, 10), {}};
     auto lines = ContourExtractor<Silhouette, LinearCrossing, RayCastVisibility>({}, {}, RayCastVisibility(s)).extract(s, view);
     REQUIRE(lines.size() == 1);
     const auto& pts = lines[0].points;
@@ -293,7 +293,7 @@ static_assert(needs_curvature<SuggestiveContour> && !needs_curvature<Silhouette>
 TEST_CASE("Suggestive contours of a Gaussian bump seen from above: the circle rho = sigma") {
     const float sigma = 0.3f;
     const StaticSurface s(gaussian_bump(161, 0.5f, sigma));
-    const View view{Vec3(0, 0, 50), {}};
+    const LineView view{Vec3(0, 0, 50), {}};
     const ViewTerms terms = s.view_terms(view.eye);
     const SuggestiveContour sc{s.feature_size(), 0.01f};
     const auto lines = ContourExtractor<SuggestiveContour>(sc).extract(s, view, terms);
@@ -322,7 +322,7 @@ TEST_CASE("No suggestive contours on a sphere or an ellipsoid, and the locally v
     for (const auto* soup : {&ellipsoid}) {
         const StaticSurface s(*soup);
         for (const Vec3 eye : {Vec3(0, 0, 3), Vec3(2, 1, 1.5f)}) {
-            const View view{eye, {}};
+            const LineView view{eye, {}};
             const ViewTerms terms = s.view_terms(eye);
             CHECK(ContourExtractor<SuggestiveContour>(SuggestiveContour{s.feature_size()}).extract(s, view, terms).empty());
             // Convex: kr > 0 everywhere, so the kr test keeps the whole contour.
@@ -334,14 +334,14 @@ TEST_CASE("No suggestive contours on a sphere or an ellipsoid, and the locally v
     }
     const StaticSurface sphere(test::icosphere(4));
     CHECK(ContourExtractor<SuggestiveContour>(SuggestiveContour{sphere.feature_size()})
-              .extract(sphere, View{Vec3(0, 0, 3), {}}, sphere.view_terms(Vec3(0, 0, 3)))
+              .extract(sphere, LineView{Vec3(0, 0, 3), {}}, sphere.view_terms(Vec3(0, 0, 3)))
               .empty());
 }
 
 TEST_CASE("Torus: the kr test removes the inner contour's hidden part, leaving open ends at cusps") {
     const StaticSurface s(test::torus(120, 60));
     const Vec3 eye(3.0f, 0.0f, 1.5f);
-    const View view{eye, {}};
+    const LineView view{eye, {}};
     const ViewTerms terms = s.view_terms(eye);
     const auto all = ContourExtractor<Silhouette>().extract(s, view, terms);
     const auto visible = ContourExtractor<LocallyVisibleSilhouette>().extract(s, view, terms);
@@ -359,6 +359,6 @@ TEST_CASE("Torus: the kr test removes the inner contour's hidden part, leaving o
 
 TEST_CASE("Families that need curvature refuse view terms without it") {
     const StaticSurface s(test::icosphere(2));
-    const View view{Vec3(0, 0, 3), {}};
+    const LineView view{Vec3(0, 0, 3), {}};
     CHECK_THROWS_AS(ContourExtractor<SuggestiveContour>().extract(s, view, compute_view_terms(s, view)), std::invalid_argument);
 }

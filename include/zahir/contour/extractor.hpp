@@ -205,14 +205,14 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
 
 /// Visibility policies mark each point's `visible` (and `invisibility`); see contour/visibility.hpp.
 template <class V, class S>
-concept VisibilityPolicy = requires(const V& vis, const S& s, const View& view, std::vector<Polyline>& lines) {
+concept VisibilityPolicy = requires(const V& vis, const S& s, const LineView& view, std::vector<Polyline>& lines) {
     vis.apply(s, view, lines);
 };
 
 /// Every point visible: the lines as the mesh has them, occluded or not.
 struct NoVisibility {
     template <class S>
-    void apply(const S&, const View&, std::vector<Polyline>&) const {}
+    void apply(const S&, const LineView&, std::vector<Polyline>&) const {}
 };
 
 /// Extracts one family: `Function` says what (silhouette, suggestive...), `Crossing` where on an edge,
@@ -225,7 +225,7 @@ public:
 
     template <TopologicalSurface S>
         requires ContourFunction<Function, S> && VisibilityPolicy<Visibility, S>
-    std::vector<Polyline> extract(const S& surface, const View& view, const ViewTerms& terms) const {
+    std::vector<Polyline> extract(const S& surface, const LineView& view, const ViewTerms& terms) const {
         const std::size_t nv = surface.positions().size();
         values_.resize(nv);
         function_.values(surface, terms, std::span<float>(values_));
@@ -245,7 +245,7 @@ public:
     /// Computes the view terms itself: for a single family. Extract several from one compute_view_terms().
     template <TopologicalSurface S>
         requires ContourFunction<Function, S> && VisibilityPolicy<Visibility, S>
-    std::vector<Polyline> extract(const S& surface, const View& view) const {
+    std::vector<Polyline> extract(const S& surface, const LineView& view) const {
         return extract(surface, view, compute_view_terms(surface, view));
     }
 

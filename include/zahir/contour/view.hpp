@@ -16,7 +16,7 @@
 namespace zahir {
 
 /// A perspective eye point (the view vector at p is normalize(eye - p)) and an optional light direction.
-struct View {
+struct LineView {
     Vec3 eye{0.0f, 0.0f, 3.0f};
     std::optional<Vec3> light;  // unit direction towards the light, for isophotes and highlights
 };
@@ -32,7 +32,7 @@ inline Vec3 orbit_eye(const BoundingSphere& sphere, float azimuth_deg, float ele
 
 /// n.v alone for every vertex (no curvature needed; kr and dwkr stay empty), into `terms` (its buffers are reused from frame to frame): one pass over flat arrays.
 template <Surface S>
-void compute_view_terms(const S& surface, const View& view, ViewTerms& terms) {
+void compute_view_terms(const S& surface, const LineView& view, ViewTerms& terms) {
     const std::span<const Vec3> p = surface.positions();
     const std::span<const Vec3> n = surface.normals();
     terms.eye = view.eye;
@@ -48,7 +48,7 @@ void compute_view_terms(const S& surface, const View& view, ViewTerms& terms) {
 }
 
 template <Surface S>
-ViewTerms compute_view_terms(const S& surface, const View& view) {
+ViewTerms compute_view_terms(const S& surface, const LineView& view) {
     ViewTerms terms;
     compute_view_terms(surface, view, terms);
     return terms;

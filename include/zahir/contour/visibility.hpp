@@ -43,7 +43,7 @@ public:
     /// Marks every point, then refines each change of visibility between neighbours by bisection (8 steps),
     /// inserting the transition twice (hidden and visible), so hidden-line gaps end where the occluder is.
     template <class S>
-    void apply(const S&, const View& view, std::vector<Polyline>& lines) const {
+    void apply(const S&, const LineView& view, std::vector<Polyline>& lines) const {
         for (auto& line : lines) {
             for (auto& p : line.points) mark(p, view.eye);
             const std::size_t n = line.points.size();
