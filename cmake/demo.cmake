@@ -11,7 +11,7 @@ message("demo: wrote ${OUT}/spot-info.json")
 
 # The gallery: Spot in every NPR style, 800x800, with its texture (Spot has UVs but no .mtl).
 execute_process(COMMAND ${ZAHIR} gallery ${MODEL} -o ${OUT} --name spot --texture ${TEXTURE}
-                        --azimuth -150 --elevation 15 --size 800x800
+                        --azimuth -150 --elevation 15 --size 800x800 --force
                 OUTPUT_VARIABLE written ERROR_VARIABLE errors RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "demo: zahir gallery ${MODEL} failed (exit ${rc}): ${errors}")
@@ -21,3 +21,13 @@ string(REPLACE "\n" ";" written "${written}")
 foreach(file IN LISTS written)
     message("demo: wrote ${file}")
 endforeach()
+
+# The line drawing: silhouettes and suggestive contours, hidden lines removed by ray casting, as SVG with the
+# same camera as the gallery.
+execute_process(COMMAND ${ZAHIR} lines ${MODEL} -o ${OUT}/spot-lines.svg --lines silhouette,suggestive
+                        --azimuth -150 --elevation 15 --size 800x800 --force
+                ERROR_VARIABLE errors RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "demo: zahir lines ${MODEL} failed (exit ${rc}): ${errors}")
+endif()
+message("demo: wrote ${OUT}/spot-lines.svg")

@@ -11,7 +11,7 @@
 #include "zahir/io/lines_json.hpp"
 #include "zahir/io/svg.hpp"
 
-#include <glm/gtc/matrix_transform.hpp>
+#include "zahir/render/camera.hpp"
 #include "zahir/io/load.hpp"
 
 namespace zahir::cli {
@@ -33,10 +33,10 @@ options:
                             crease      edges whose faces' normals differ by more than --crease-angle
                             isophote    n.l = c for each of --isophote-levels, on front faces
   --visibility MODE       none | raycast (default raycast): raycast marks points hidden by the mesh
-  --eye X,Y,Z             eye point in object space; otherwise an orbit around the bounding sphere:
-  --azimuth DEG           about +y, from +z (default 30)
-  --elevation DEG         towards +y (default 20)
-  --distance R            in bounding radii from the centre (default: the sphere fills the view)
+  The camera is zahir render's (the same options and defaults give the same view):
+  --eye X,Y,Z             eye point in object space; otherwise an orbit framing the bounding sphere:
+  --azimuth DEG           about +y: 0 looks from +z, 90 from +x (default 30)
+  --elevation DEG         above the xz plane (default 15)
   --target X,Y,Z          where the camera looks (default the bounding sphere's centre)
   --up X,Y,Z              (default 0,1,0)
   --fov DEG               vertical field of view (default 30)
@@ -84,8 +84,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const std::string visibility = args.value("--visibility").value_or("raycast");
     const auto eye_text = args.value("--eye");
     const float azimuth = args.number<float>("--azimuth").value_or(30.0f);
-    const float elevation = args.number<float>("--elevation").value_or(20.0f);
-    const auto distance_arg = args.number<float>("--distance");
+    const float elevation = args.number<float>("--elevation").value_or(15.0f);
     const auto target_text = args.value("--target");
     const auto up_text = args.value("--up");
     const float fov = args.number<float>("--fov").value_or(30.0f);
@@ -107,13 +106,8 @@ inline int run_lines(std::span<const std::string_view> argv) {
         height > 16384)
         throw UsageError("lines: --size expects WxH (1 to 16384), got '" + size_text + "'");
     if (hidden != "none" && hidden != "dashed") throw UsageError("lines: --hidden must be none or dashed");
-    // Far enough that the bounding sphere fits the narrower field of view, with a 10% margin.
-    const float half = 0.5f * fov * std::numbers::pi_v<float> / 180.0f *
-                       std::min(1.0f, static_cast<float>(width) / static_cast<float>(height));
-    const float distance = distance_arg.value_or(1.1f / std::sin(half));
     if (visibility != "none" && visibility != "raycast")
         throw UsageError("lines: --visibility must be none or raycast, got '" + visibility + "'");
-    if (!(distance > 1.0f)) throw UsageError("lines: --distance must be more than 1 bounding radius");
     if (visibility == "none" && hidden == "dashed")
         throw UsageError("lines: --hidden dashed needs --visibility raycast");
     const std::filesystem::path input = files[0];
@@ -121,8 +115,14 @@ inline int run_lines(std::span<const std::string_view> argv) {
 
     const auto loaded = io::load_surface(input);
     const auto& s = loaded.surface;
+    const float aspect = static_cast<float>(width) / static_cast<float>(height);
+    render::Camera camera = render::frame_sphere(s.bounding_sphere(), aspect, azimuth, elevation, fov);
+    if (eye_text) camera.eye = parse_vec3(*eye_text, "--eye");
+    if (target_text) camera.target = parse_vec3(*target_text, "--target");
+    if (up_text) camera.up = parse_vec3(*up_text, "--up");
+    camera.fit_depth(s.bounding_sphere());
     LineView view;
-    view.eye = eye_text ? parse_vec3(*eye_text, "--eye") : orbit_eye(s.bounding_sphere(), azimuth, elevation, distance);
+    view.eye = camera.eye;
     const Vec3 to_eye = glm::normalize(view.eye - s.bounding_sphere().center);
     const Vec3 light = light_text ? glm::normalize(parse_vec3(*light_text, "--light")) : to_eye;
     // n.v alone unless a family needs curvature (computed once, then kr and Dw kr for this view).
@@ -159,16 +159,9 @@ inline int run_lines(std::span<const std::string_view> argv) {
     if (ext == ".json") {
         io::write_lines_json(*out, lines, view.eye, s.feature_size(), s.bounding_sphere());
     } else {
-        const Vec3 target = target_text ? parse_vec3(*target_text, "--target") : s.bounding_sphere().center;
-        const Vec3 up = up_text ? parse_vec3(*up_text, "--up") : Vec3(0, 1, 0);
-        const float dist = glm::distance(view.eye, target);
-        const float r = s.bounding_sphere().radius;
-        const glm::mat4 proj = glm::perspective(fov * std::numbers::pi_v<float> / 180.0f,
-                                                static_cast<float>(width) / static_cast<float>(height),
-                                                std::max(1e-4f * dist, dist - 2.0f * r), dist + 2.0f * r);
         io::SvgStyle style;
         style.hidden_dashed = hidden == "dashed";
-        io::write_lines_svg(*out, lines, proj * glm::lookAt(view.eye, target, up), width, height, style);
+        io::write_lines_svg(*out, lines, camera.projection(aspect) * camera.view(), width, height, style);
     }
     std::size_t points = 0;
     for (const auto& l : lines) points += l.points.size();

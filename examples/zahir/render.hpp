@@ -47,6 +47,7 @@ Draws FILE (any format zahir info reads) into a PNG.
                        and depth, composited over gooch), lines (the same edges alone, over the background).
                        Default phong.
   -o, --output OUT.png the file to write
+  --force              replace OUT.png if it exists (an input is never replaced)
 )") + std::string(render_common_help);
 
 inline const std::string gallery_help = std::string(R"(usage: zahir gallery FILE -o DIR [options]
@@ -55,6 +56,7 @@ Draws FILE in every style into DIR/NAME-STYLE.png, with one GL context, and prin
 The textured style is skipped, with a note, when FILE has no UVs or no texture is known.
   -o, --output DIR     the folder to write (created if missing)
   --name NAME          the files' prefix (default: FILE's stem)
+  --force              replace existing DIR/NAME-STYLE.png files (without it, nothing is drawn if one exists)
 )") + std::string(render_common_help);
 
 namespace detail {
@@ -237,6 +239,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     const auto out = args.value("-o"), out_long = args.value("--output");
     const auto style_name = args.value("--style").value_or("phong");
     const RenderOptions options = parse_render_options("render", args);
+    const bool force = args.flag("--force");
     const auto files = args.finish();
     if (files.empty()) throw UsageError("render: missing FILE");
     if (files.size() > 1) throw UsageError("render: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -247,6 +250,9 @@ inline int run_render(std::span<const std::string_view> argv) {
         throw UsageError("render: unknown style '" + style_name +
                          "' (phong, gooch, toon, textured, normals, depth, edges)");
     const Style style = Style(it - style_names.begin());
+    std::vector<std::filesystem::path> inputs{files[0]};
+    if (options.texture) inputs.emplace_back(*options.texture);
+    check_output(output, inputs, force);
 
     const auto loaded = io::load_surface(files[0]);
     if (style == Style::textured) check_textures(files[0], loaded.surface, options);
@@ -266,6 +272,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     const auto out = args.value("-o"), out_long = args.value("--output");
     const auto name = args.value("--name");
     const RenderOptions options = parse_render_options("gallery", args);
+    const bool force = args.flag("--force");
     const auto files = args.finish();
     if (files.empty()) throw UsageError("gallery: missing FILE");
     if (files.size() > 1) throw UsageError("gallery: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -287,6 +294,11 @@ inline int run_gallery(std::span<const std::string_view> argv) {
                          return !m.diffuse_texture.empty();
                      }));
     if (textured) check_textures(files[0], loaded.surface, options);
+    // Every output is checked before anything is drawn, so a refusal leaves the folder as it was.
+    std::vector<std::filesystem::path> inputs{files[0]};
+    if (options.texture) inputs.emplace_back(*options.texture);
+    for (const auto style_name : style_names)
+        check_output(dir / (stem + "-" + std::string(style_name) + ".png"), inputs, force);
     for (std::size_t i = 0; i < style_names.size(); ++i) {
         const Style style = Style(i);
         if (style == Style::textured && !textured) {

@@ -37,17 +37,22 @@ function(zahir_cli_gl_test name)
     endif()
 endfunction()
 zahir_cli_gl_test(render_spot ARGS render ${spot} -o ${out}/spot-toon.png --style toon --size 96x64
-    --azimuth -150 --elevation=-10 CODE 0)
+    --azimuth -150 --elevation=-10 --force CODE 0)
 zahir_cli_gl_test(render_spot_transparent ARGS render ${spot} -o ${out}/spot-edges.png --style edges --size 64x64
-    --eye 2,1,-3 --target 0,0,0 --up 0,1,0 --fov 40 --samples 1 --background 0,0,0,0 CODE 0)
+    --eye 2,1,-3 --target 0,0,0 --up 0,1,0 --fov 40 --samples 1 --background 0,0,0,0 --force CODE 0)
 zahir_cli_gl_test(render_unwritable ARGS render ${spot} -o /nonexistent/dir/x.png --size 16x16 CODE 2
     STDERR "/nonexistent/dir/x.png: cannot write PNG")
 zahir_cli_gl_test(gallery_spot ARGS gallery ${spot} -o ${out}/gallery --name s --size 64x64 --texture ${spot_texture}
-    CODE 0 STDOUT "s-phong.png.*s-gooch.png.*s-toon.png.*s-textured.png.*s-normals.png.*s-depth.png.*s-edges.png.*s-lines.png")
+    --force CODE 0 STDOUT "s-phong.png.*s-gooch.png.*s-toon.png.*s-textured.png.*s-normals.png.*s-depth.png.*s-edges.png.*s-lines.png")
 if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/static/bob)
     zahir_cli_gl_test(render_bob_textured ARGS render ${ZAHIR_SHARED_DATA_DIR}/static/bob/bob_tri.obj
-        -o ${out}/bob-textured.png --style textured --size 64x64 CODE 0)
+        -o ${out}/bob-textured.png --style textured --size 64x64 --force CODE 0)
 endif()
+# Without --force nothing the user has is replaced: an existing file, or an input.
+zahir_cli_test(render_refuses_existing ARGS render ${spot} -o ${ZAHIR_TEST_DATA_DIR}/../cli/existing.json --size 16x16
+    CODE 2 STDERR "exists; pass --force")
+zahir_cli_test(render_refuses_input ARGS render ${spot} -o ${spot_texture} --texture ${spot_texture} --force --size 16x16
+    CODE 2 STDERR "is an input of this command")
 
 # No EGL vendor (GLVND finds no driver): the tool says why it cannot render, in one line, exit 2.
 add_test(NAME cli.render_no_context

@@ -21,15 +21,6 @@ struct LineView {
     std::optional<Vec3> light;  // unit direction towards the light, for isophotes and highlights
 };
 
-/// An eye on a sphere around `sphere`: azimuth about +y from +z, elevation towards +y, both in degrees, at
-/// `distance` bounding radii from the centre.
-inline Vec3 orbit_eye(const BoundingSphere& sphere, float azimuth_deg, float elevation_deg, float distance) {
-    const float az = azimuth_deg * std::numbers::pi_v<float> / 180.0f;
-    const float el = elevation_deg * std::numbers::pi_v<float> / 180.0f;
-    const Vec3 dir(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
-    return sphere.center + distance * std::max(sphere.radius, 1e-30f) * dir;
-}
-
 /// n.v alone for every vertex (no curvature needed; kr and dwkr stay empty), into `terms` (its buffers are reused from frame to frame): one pass over flat arrays.
 template <Surface S>
 void compute_view_terms(const S& surface, const LineView& view, ViewTerms& terms) {
