@@ -24,10 +24,10 @@ endforeach()
 
 # The line drawing: silhouettes and suggestive contours, hidden lines removed by ray casting, as SVG with the
 # same camera as the gallery.
-execute_process(COMMAND ${ZAHIR} lines ${MODEL} -o ${OUT}/spot-lines.svg --lines silhouette,suggestive
+execute_process(COMMAND ${ZAHIR} lines ${MODEL} -o ${OUT}/spot-contours.svg --lines silhouette,suggestive
                         --azimuth -150 --elevation 15 --size 800x800 --force
                 ERROR_VARIABLE errors RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "demo: zahir lines ${MODEL} failed (exit ${rc}): ${errors}")
 endif()
-message("demo: wrote ${OUT}/spot-lines.svg")
+message("demo: wrote ${OUT}/spot-contours.svg")
