@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli.hpp"
+#include "summary.hpp"
 #include "md2_info.hpp"
 #include "gltf_info.hpp"
 #include "zahir/io/json.hpp"
@@ -57,7 +58,6 @@ inline int run_info(std::span<const std::string_view> argv) {
     const auto& s = loaded.surface;
     const MeshReport report = analyze(s);
     const auto& build = s.build_report();
-    const auto& sphere = s.bounding_sphere();
     const std::string ext = io::detail::lowercase(std::filesystem::path(file).extension().string());
 
     io::JsonWriter json(std::cout);
@@ -69,19 +69,11 @@ inline int run_info(std::span<const std::string_view> argv) {
     for (const auto& m : s.materials()) json.value(m.name);
     json.end_array();
     json.field("has_uvs", s.has_uvs());
-    json.key("bbox").begin_object().field("min", report.bbox_min).field("max", report.bbox_max).end_object();
-    json.key("bounding_sphere").begin_object().field("center", sphere.center).field("radius", sphere.radius).end_object();
-    json.field("feature_size", s.feature_size());
-    json.field("feature_size_definition", "min(0.01 / p10(|k1|, |k2| over 500 LCG-sampled vertices), 0.05 * bounding radius) (RTSC)");
-    json.key("dirty").begin_object();
-    json.field("degenerate_faces", report.degenerate_faces);
-    json.field("duplicate_vertices", report.duplicate_vertices);
-    json.field("isolated_vertices", report.isolated_vertices);
-    json.field("non_manifold_triangles_dropped", build.dropped_non_manifold);
-    json.field("repeated_vertex_triangles_dropped", build.dropped_repeated_vertex);
-    json.field("polygons_triangulated", build.non_triangles);
-    json.field("welded_vertices", loaded.welded);
-    json.end_object();
+    write_geometry_summary(json, s, report);
+    write_dirty(json, report, build, [&] {
+        json.field("polygons_triangulated", build.non_triangles);
+        json.field("welded_vertices", loaded.welded);
+    });
     json.key("warnings").begin_array();
     for (const auto& w : loaded.warnings) json.value(w);
     json.end_array();

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "summary.hpp"
 #include "keyframe_input.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/io/md2.hpp"
@@ -56,18 +57,8 @@ inline int run_info_md2(const std::string& file) {
     for (const auto& c : f.gl_commands) ++(c.fan ? fans : strips);
     json.key("gl_commands").begin_object().field("words", std::size_t(f.header.num_glcmds));
     json.field("strips", strips).field("fans", fans).end_object();
-    json.key("bbox").begin_object().field("min", report.bbox_min).field("max", report.bbox_max).end_object();
-    const auto& sphere = s.bounding_sphere();
-    json.key("bounding_sphere").begin_object().field("center", sphere.center).field("radius", sphere.radius).end_object();
-    json.field("feature_size", s.feature_size());
-    json.field("feature_size_definition", "median edge length");
-    json.key("dirty").begin_object();
-    json.field("degenerate_faces", report.degenerate_faces);
-    json.field("duplicate_vertices", report.duplicate_vertices);
-    json.field("isolated_vertices", report.isolated_vertices);
-    json.field("non_manifold_triangles_dropped", build.dropped_non_manifold);
-    json.field("repeated_vertex_triangles_dropped", build.dropped_repeated_vertex);
-    json.end_object();
+    write_geometry_summary(json, s, report);
+    write_dirty(json, report, build, [] {});
     json.key("warnings").begin_array();
     for (const auto& w : warnings) json.value(w);
     json.end_array();

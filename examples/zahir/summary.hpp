@@ -1,0 +1,36 @@
+#pragma once
+// The geometric part of `zahir info`'s JSON, shared by every format: box, sphere, feature size, dirt.
+
+#include "zahir/io/json.hpp"
+#include "zahir/mesh/openmesh_adapter.hpp"
+#include "zahir/surface/mesh_report.hpp"
+
+namespace zahir::cli {
+
+inline constexpr const char* feature_size_definition =
+    "min(0.01 / p10(|k1|, |k2| over 500 LCG-sampled vertices), 0.05 * bounding radius) (RTSC)";
+
+/// bbox, bounding_sphere, feature_size (and its definition); the caller opens and closes the object.
+template <class S>
+void write_geometry_summary(io::JsonWriter& json, const S& s, const MeshReport& report) {
+    json.key("bbox").begin_object().field("min", report.bbox_min).field("max", report.bbox_max).end_object();
+    const auto& sphere = s.bounding_sphere();
+    json.key("bounding_sphere").begin_object().field("center", sphere.center).field("radius", sphere.radius).end_object();
+    json.field("feature_size", s.feature_size());
+    json.field("feature_size_definition", feature_size_definition);
+}
+
+/// The "dirty" fields every loaded mesh has; `extra` writes format-specific ones before the object closes.
+template <class Extra>
+void write_dirty(io::JsonWriter& json, const MeshReport& report, const mesh::BuildReport& build, Extra&& extra) {
+    json.key("dirty").begin_object();
+    json.field("degenerate_faces", report.degenerate_faces);
+    json.field("duplicate_vertices", report.duplicate_vertices);
+    json.field("isolated_vertices", report.isolated_vertices);
+    json.field("non_manifold_triangles_dropped", build.dropped_non_manifold);
+    json.field("repeated_vertex_triangles_dropped", build.dropped_repeated_vertex);
+    extra();
+    json.end_object();
+}
+
+}  // namespace zahir::cli
