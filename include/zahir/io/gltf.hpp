@@ -389,6 +389,7 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
     const std::size_t K = info.skinned ? std::max<std::size_t>(1, 4 * sets) : 1;
     sm.influences = K;
     std::vector<Index> material_slot(m.materials.size() + 1, invalid_index);
+    std::size_t embedded_textures = 0;
     const auto material_of = [&](int mi) -> Index {
         const std::size_t key = mi >= 0 && static_cast<std::size_t>(mi) < m.materials.size() ? static_cast<std::size_t>(mi) : m.materials.size();
         if (mi >= 0 && key == m.materials.size())
@@ -405,10 +406,12 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
                 const int img = m.textures[static_cast<std::size_t>(tex)].source;
                 if (img >= 0 && static_cast<std::size_t>(img) < m.images.size()) {
                     const auto& im = m.images[static_cast<std::size_t>(img)];
-                    // A file texture keeps its path; an embedded one is named "FILE#image N" (not a path on disk).
-                    mat.diffuse_texture = !im.uri.empty() && !im.uri.starts_with("data:")
-                                              ? (path.parent_path() / im.uri).string()
-                                              : file + "#image " + std::to_string(img);
+                    // A file texture keeps its path. An embedded one (a buffer view or a data URI) is not
+                    // extracted yet: the material has no texture, and a warning says so.
+                    if (!im.uri.empty() && !im.uri.starts_with("data:"))
+                        mat.diffuse_texture = (path.parent_path() / im.uri).string();
+                    else
+                        ++embedded_textures;
                 }
             }
         }
@@ -507,6 +510,9 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
     info.vertices = sm.positions.size(), info.triangles = sm.triangles.size();
     info.influences = K, info.has_normals = !sm.normals.empty(), info.has_uvs = !sm.uvs.empty();
     auto& warnings = out.model.warnings;
+    if (embedded_textures)
+        warnings.push_back(std::to_string(embedded_textures) +
+                           " base-colour textures are embedded in the file; Zahir does not extract them yet (no texture)");
     if (skipped_primitives)
         warnings.push_back(std::to_string(skipped_primitives) + " primitives skipped: not triangle lists");
     if (info.skinned) {
