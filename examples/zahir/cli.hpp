@@ -2,6 +2,7 @@
 // Shared pieces of the zahir tool: exit codes, usage errors, and a small option parser.
 
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <span>
@@ -10,6 +11,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "zahir/core/types.hpp"
 
 namespace zahir::cli {
 
@@ -127,6 +130,37 @@ private:
     std::vector<std::pair<std::size_t, std::string>> positional_;  // (argument index, text)
     std::vector<std::size_t> consumed_;
 };
+
+namespace detail {
+
+/// `count` finite numbers separated by `separator` ("1,2,3", "800x600"); `option` names the flag in errors.
+inline std::vector<float> parse_numbers(const std::string& option, const std::string& text, std::size_t count,
+                                        char separator) {
+    std::vector<float> out;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        std::size_t end = text.find(separator, start);
+        if (end == std::string::npos) end = text.size();
+        float v = 0;
+        const auto [p, ec] = std::from_chars(text.data() + start, text.data() + end, v);
+        if (ec != std::errc() || p != text.data() + end || start == end || !std::isfinite(v))
+            throw UsageError(option + " expects " + std::to_string(count) + " numbers separated by '" +
+                             std::string(1, separator) + "', got '" + text + "'");
+        out.push_back(v);
+        start = end + 1;
+    }
+    if (out.size() != count)
+        throw UsageError(option + " expects " + std::to_string(count) + " numbers separated by '" +
+                         std::string(1, separator) + "', got '" + text + "'");
+    return out;
+}
+
+inline Vec3 parse_vec3(const std::string& option, const std::string& text) {
+    const auto v = parse_numbers(option, text, 3, ',');
+    return {v[0], v[1], v[2]};
+}
+
+}  // namespace detail
 
 /// Refuses an output path that would destroy something the user gave: one of the inputs (always), or an
 /// existing file unless `force` (the --force flag) says to replace it.

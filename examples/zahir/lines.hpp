@@ -58,20 +58,6 @@ inline std::vector<std::string> split_list(const std::string& s) {
     return out;
 }
 
-inline float parse_cli_float(const std::string& text, const std::string& what) {
-    float v = 0.0f;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-    if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(v))
-        throw UsageError(what + " expects a number, got '" + text + "'");
-    return v;
-}
-
-inline Vec3 parse_vec3(const std::string& text, const std::string& what) {
-    const auto parts = split_list(text);
-    if (parts.size() != 3) throw UsageError(what + " expects X,Y,Z, got '" + text + "'");
-    return {parse_cli_float(parts[0], what), parse_cli_float(parts[1], what), parse_cli_float(parts[2], what)};
-}
-
 inline int run_lines(std::span<const std::string_view> argv) {
     Args args("lines", argv);
     if (args.help()) {
@@ -117,14 +103,14 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const auto& s = loaded.surface;
     const float aspect = static_cast<float>(width) / static_cast<float>(height);
     render::Camera camera = render::frame_sphere(s.bounding_sphere(), aspect, azimuth, elevation, fov);
-    if (eye_text) camera.eye = parse_vec3(*eye_text, "--eye");
-    if (target_text) camera.target = parse_vec3(*target_text, "--target");
-    if (up_text) camera.up = parse_vec3(*up_text, "--up");
+    if (eye_text) camera.eye = detail::parse_vec3("lines: --eye", *eye_text);
+    if (target_text) camera.target = detail::parse_vec3("lines: --target", *target_text);
+    if (up_text) camera.up = detail::parse_vec3("lines: --up", *up_text);
     camera.fit_depth(s.bounding_sphere());
     LineView view;
     view.eye = camera.eye;
     const Vec3 to_eye = glm::normalize(view.eye - s.bounding_sphere().center);
-    const Vec3 light = light_text ? glm::normalize(parse_vec3(*light_text, "--light")) : to_eye;
+    const Vec3 light = light_text ? glm::normalize(detail::parse_vec3("lines: --light", *light_text)) : to_eye;
     // n.v alone unless a family needs curvature (computed once, then kr and Dw kr for this view).
     bool curvature = false;
     for (const auto& family : families) curvature |= family == "suggestive";
@@ -146,7 +132,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
             append(crease_lines(s, terms, crease_angle));
         } else if (family == "isophote") {
             for (const auto& level : split_list(levels_text))
-                append(ContourExtractor<Isophote>(Isophote{light, parse_cli_float(level, "--isophote-levels")})
+                append(ContourExtractor<Isophote>(Isophote{light, detail::parse_numbers("lines: --isophote-levels", level, 1, ',')[0]})
                            .extract(s, view, terms));
         } else {
             bool known = false;

@@ -59,36 +59,6 @@ The textured style is skipped, with a note, when FILE has no UVs or no texture i
   --force              replace existing DIR/NAME-STYLE.png files (without it, nothing is drawn if one exists)
 )") + std::string(render_common_help);
 
-namespace detail {
-
-inline std::vector<float> parse_numbers(const std::string& option, const std::string& text, std::size_t count,
-                                        char separator) {
-    std::vector<float> out;
-    std::size_t start = 0;
-    while (start <= text.size()) {
-        std::size_t end = text.find(separator, start);
-        if (end == std::string::npos) end = text.size();
-        float v = 0;
-        const auto [p, ec] = std::from_chars(text.data() + start, text.data() + end, v);
-        if (ec != std::errc() || p != text.data() + end || start == end)
-            throw UsageError(option + " expects " + std::to_string(count) + " numbers separated by '" +
-                             std::string(1, separator) + "', got '" + text + "'");
-        out.push_back(v);
-        start = end + 1;
-    }
-    if (out.size() != count)
-        throw UsageError(option + " expects " + std::to_string(count) + " numbers separated by '" +
-                         std::string(1, separator) + "', got '" + text + "'");
-    return out;
-}
-
-inline Vec3 parse_vec3(const std::string& option, const std::string& text) {
-    const auto v = parse_numbers(option, text, 3, ',');
-    return {v[0], v[1], v[2]};
-}
-
-}  // namespace detail
-
 enum class Style { phong, gooch, toon, textured, normals, depth, edges, lines };
 inline constexpr std::array<std::string_view, 8> style_names = {"phong",   "gooch", "toon",  "textured",
                                                                  "normals", "depth", "edges", "lines"};
