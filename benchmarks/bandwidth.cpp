@@ -2,9 +2,5 @@
 #include "bandwidth.hpp"
 
 int main(int argc, char** argv) {
-    zahir::bench::register_bandwidth_floor();
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
+    return zahir::bench::run_with_floor(argc, argv);
 }

@@ -34,4 +34,14 @@ inline void register_bandwidth_floor() {
     benchmark::RegisterBenchmark("floor/triad", triad)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 }
 
+/// The end of every benchmark's main(): registers the floor beside what the caller registered, then runs.
+inline int run_with_floor(int argc, char** argv) {
+    register_bandwidth_floor();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
+
 }  // namespace zahir::bench

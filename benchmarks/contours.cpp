@@ -56,9 +56,5 @@ void frame(benchmark::State& state) {
 int main(int argc, char** argv) {
     // 224^2 * 2 = 100,352 faces; 732^2 * 2 = 1,071,648 faces (the reference sizes).
     benchmark::RegisterBenchmark("contours/silhouette_frame", frame)->Arg(224)->Arg(732)->Unit(benchmark::kMillisecond);
-    zahir::bench::register_bandwidth_floor();
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
+    return zahir::bench::run_with_floor(argc, argv);
 }

@@ -167,9 +167,5 @@ int main(int argc, char** argv) {
             if (stage == Stage::topology) b->Arg(1);  // serial by construction
             else b->Arg(1)->Arg(2);
         }
-    zahir::bench::register_bandwidth_floor();
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
+    return zahir::bench::run_with_floor(argc, argv);
 }

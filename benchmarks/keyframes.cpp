@@ -109,9 +109,5 @@ BENCHMARK(large_frame<KeyframeSurface<CatmullRomInterpolation, InterpolatedNorma
 BENCHMARK(large_frame<KeyframeSurface<LinearInterpolation, RecomputedNormals>>)->Unit(benchmark::kMillisecond);
 
 int main(int argc, char** argv) {
-    zahir::bench::register_bandwidth_floor();
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
+    return zahir::bench::run_with_floor(argc, argv);
 }

@@ -37,9 +37,5 @@ int main(int argc, char** argv) {
     };
     for (const auto& [name, path] : meshes)
         benchmark::RegisterBenchmark(name, load_mesh, path)->Unit(benchmark::kMillisecond);
-    zahir::bench::register_bandwidth_floor();
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
+    return zahir::bench::run_with_floor(argc, argv);
 }

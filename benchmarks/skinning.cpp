@@ -109,9 +109,5 @@ int main(int argc, char** argv) {
         ->UseRealTime()->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark("skinning/dqs/fox_frame", fox_frame<DualQuaternion>)->Arg(1)->Arg(2)->ArgName("threads")
         ->UseRealTime()->Unit(benchmark::kMicrosecond);
-    zahir::bench::register_bandwidth_floor();
-    benchmark::Initialize(&argc, argv);
-    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-    benchmark::RunSpecifiedBenchmarks();
-    benchmark::Shutdown();
+    return zahir::bench::run_with_floor(argc, argv);
 }
