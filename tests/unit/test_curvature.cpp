@@ -333,7 +333,7 @@ TEST_CASE("Jittered, randomly triangulated torus: bounded errors") {
         // (RMS angle 2.2e-2, 1.1e-2, 5.4e-3, 2.7e-3 rad at n = 40..320), and the fit differentiates them over an
         // edge, O(h)/h; with the exact normals the same meshes give k1 RMS 0.69%, 0.30%, 0.14%, 0.08%, falling
         // about linearly. C is noisier still and grows with refinement (it differentiates that error);
-        // smoothing (below) is the remedy.
+        // smoothing over a fixed radius is the remedy: with it the errors do fall (the test after the next).
         CHECK(e.k1_rms < 0.03);
         CHECK(e.k2_rms < 0.06);
         CHECK(e.k1_max < 0.35);
@@ -617,4 +617,33 @@ TEST_CASE("Feature size is RTSC's, from curvature, and deterministic") {
     CHECK(s.feature_size() == doctest::Approx(0.02).epsilon(1e-3));
     const StaticSurface again(test::icosphere(3, 2.0f));
     CHECK(again.feature_size() == s.feature_size());
+}
+
+TEST_CASE("Jittered torus smoothed over a fixed radius: the errors fall under refinement") {
+    // The raw estimate on this mesh has an error that refinement does not remove (above: first-order normals,
+    // differentiated over an edge). Smoothing over a radius fixed on the surface (sigma = 0.04, a tenth of the
+    // tube radius) averages that error over ever more vertices as h falls, while its own bias (of order
+    // sigma^2 k'') stays below it: measured k1 RMS 2.3%, 1.6%, 0.68% (and 0.42% at n = 320), k2 4.6%, 2.0%,
+    // 0.83%, C122 17%, 7.7%, 3.7% of its RMS. Each halving of h must cut every error by at least 20% (measured
+    // 31-60%), and at n = 160 k1 and k2 must be under 1% and 1.2%.
+    const double R = 1.0, r = 0.4;
+    TorusErrors prev;
+    for (const int n : {40, 80, 160}) {
+        const StaticSurface t(test::jittered_torus(n, 2 * n / 5, R, r));
+        CurvatureOptions o;
+        o.smoothing_sigma = 0.04f;
+        const auto e = torus_errors(t, compute_curvature(t, o), R, r);
+        MESSAGE("jittered torus " << n << ", sigma 0.04: k1 rms " << e.k1_rms << ", k2 rms " << e.k2_rms
+                                  << ", C122 rms " << e.c_rms << " of " << e.c_ref_rms);
+        if (n > 40) {
+            CHECK(e.k1_rms < 0.8 * prev.k1_rms);
+            CHECK(e.k2_rms < 0.8 * prev.k2_rms);
+            CHECK(e.c_rms < 0.8 * prev.c_rms);
+        }
+        if (n == 160) {
+            CHECK(e.k1_rms < 0.01);
+            CHECK(e.k2_rms < 0.012);
+        }
+        prev = e;
+    }
 }
