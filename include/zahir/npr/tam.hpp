@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -96,19 +97,49 @@ void rasterize_stroke(const TamStroke& s, int size, float width, Visit&& visit) 
     const float len2 = std::max(ab.x * ab.x + ab.y * ab.y, 1e-12f);
     // A stroke as long as the tile would cover its own end twice through the wrap; each pixel counts once.
     const int span_x = std::min(x1 - x0 + 1, size), span_y = std::min(y1 - y0 + 1, size);
-    for (int y = y0; y < y0 + span_y; ++y)
-        for (int x = x0; x < x0 + span_x; ++x) {
-            const Vec2 q(float(x) + 0.5f, float(y) + 0.5f);
-            const Vec2 aq = q - a;
-            const float t = std::clamp((aq.x * ab.x + aq.y * ab.y) / len2, 0.0f, 1.0f);
-            const Vec2 d = aq - ab * t;
-            const float dist = std::sqrt(d.x * d.x + d.y * d.y);
+    // Per row, only the pixels whose centres can lie within `reach` of the segment: the row's chord through the
+    // oriented box (the segment grown by `reach` on every side) that holds the capsule, padded by a pixel.
+    // A slanted stroke's bounding box is mostly empty; skipping it leaves the visited pixels with coverage,
+    // their order and so the result unchanged.
+    const auto wrap = [size](int i) {
+        if (i < 0) i += size;
+        else if (i >= size) i -= size;
+        return i >= 0 && i < size ? i : ((i % size) + size) % size;
+    };
+    const float beyond = reach * reach * 1.0001f;  // safely above reach^2 whatever the rounding
+    const Vec2 side(-dir.y, dir.x);
+    const Vec2 box[4] = {a - dir * reach - side * reach, b + dir * reach - side * reach,
+                         b + dir * reach + side * reach, a - dir * reach + side * reach};
+    for (int y = y0; y < y0 + span_y; ++y) {
+        const float yc = float(y) + 0.5f;
+        float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+        for (int k = 0; k < 4; ++k) {
+            const Vec2 p = box[k], q = box[(k + 1) % 4];
+            if ((p.y - yc) * (q.y - yc) > 0.0f) continue;  // this side does not cross the row
+            const float x = p.y == q.y ? p.x : p.x + (q.x - p.x) * (yc - p.y) / (q.y - p.y);
+            lo = std::min({lo, x, p.y == q.y ? q.x : x});
+            hi = std::max({hi, x, p.y == q.y ? q.x : x});
+        }
+        if (!(lo <= hi)) continue;
+        const int xa = std::max(x0, int(std::floor(lo - 0.5f)) - 1);
+        const int xb = std::min(x0 + span_x - 1, int(std::ceil(hi - 0.5f)) + 1);
+        const std::size_t row = std::size_t(wrap(y)) * std::size_t(size);
+        const float aqy = yc - a.y;
+        for (int x = xa; x <= xb; ++x) {
+            // Scalar floats, the same operations in the same order as the Vec2 form (this loop is most of
+            // generate_tam's time, and debug builds do not inline glm's operators).
+            const float aqx = (float(x) + 0.5f) - a.x;
+            const float t = std::clamp((aqx * ab.x + aqy * ab.y) / len2, 0.0f, 1.0f);
+            const float dx = aqx - ab.x * t, dy = aqy - ab.y * t;
+            const float d2 = dx * dx + dy * dy;
+            if (d2 > beyond) continue;  // dist > reach: no coverage (skips the square root)
+            const float dist = std::sqrt(d2);
             const float cov = width >= 1.0f ? std::clamp(0.5f * width + 0.5f - dist, 0.0f, 1.0f)
                                             : width * std::max(0.0f, 1.0f - dist);
             if (cov <= 0.0f) continue;
-            const int wx = ((x % size) + size) % size, wy = ((y % size) + size) % size;
-            visit(std::size_t(wy) * std::size_t(size) + std::size_t(wx), cov);
+            visit(row + std::size_t(wrap(x)), cov);
         }
+    }
 }
 
 /// A 2x2 box filter of a square darkness image.
