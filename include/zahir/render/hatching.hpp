@@ -26,6 +26,7 @@
 #include "zahir/npr/tam.hpp"
 #include "zahir/render/gpu_mesh.hpp"
 #include "zahir/render/shading.hpp"
+#include "zahir/render/vertex_glsl.hpp"
 
 namespace zahir::render {
 
@@ -92,29 +93,8 @@ struct HatchingShading {
         return w;
     }
 
-    static std::string vertex_glsl() {
-        return R"(#version 450 core
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec2 a_uv;
-layout(location = 3) in vec2 a_hatch_uv;
-uniform mat4 u_model_view;
-uniform mat4 u_projection;
-uniform mat3 u_normal_matrix;
-out vec3 v_position;
-out vec3 v_normal;
-out vec2 v_uv;
-out vec2 v_hatch_uv;
-void main() {
-    vec4 p = u_model_view * vec4(a_position, 1.0);
-    v_position = p.xyz;
-    v_normal = u_normal_matrix * a_normal;
-    v_uv = a_uv;
-    v_hatch_uv = a_hatch_uv;
-    gl_Position = u_projection * p;
-}
-)";
-    }
+    /// The surface vertex shader passing a_hatch_uv (location 3) on as v_hatch_uv.
+    static std::string vertex_glsl() { return surface_vertex_glsl({{3, "vec2", "hatch_uv"}}); }
 
     static std::string glsl() {
         return R"(

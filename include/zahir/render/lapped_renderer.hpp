@@ -13,33 +13,12 @@
 #include "zahir/npr/lapped.hpp"
 #include "zahir/render/gpu_mesh.hpp"
 #include "zahir/render/render_target.hpp"
+#include "zahir/render/vertex_glsl.hpp"
 #include "zahir/render/view.hpp"
 
 namespace zahir::render {
 
 namespace detail {
-
-inline constexpr std::string_view lapped_vertex_glsl = R"(#version 450 core
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec2 a_uv;
-uniform mat4 u_model_view;
-uniform mat4 u_projection;
-uniform mat3 u_normal_matrix;
-out vec3 v_position;
-out vec3 v_normal;
-out vec2 v_uv;
-// The base pass and the patch pass draw each face from the same positions with this one program, so its depth is
-// the same bit for bit and GL_LEQUAL lets a patch paint over the surface it lies on (and nothing behind it).
-invariant gl_Position;
-void main() {
-    vec4 p = u_model_view * vec4(a_position, 1.0);
-    v_position = p.xyz;
-    v_normal = u_normal_matrix * a_normal;
-    v_uv = a_uv;
-    gl_Position = u_projection * p;
-}
-)";
 
 inline constexpr std::string_view lapped_fragment_glsl = R"(#version 450 core
 in vec3 v_position;
@@ -120,7 +99,11 @@ public:
                                                                     {normal_location, 3, 3},
                                                                     {uv_location, 2, 6}}});
         }
-        program_ = gl::make_program(backend, "lapped", detail::lapped_vertex_glsl, detail::lapped_fragment_glsl);
+        // The base pass and the patch pass draw each face from the same positions with this one program; an
+        // invariant gl_Position makes their depth equal bit for bit, so GL_LEQUAL lets a patch paint over the
+        // surface it lies on (and nothing behind it).
+        program_ = gl::make_program(backend, "lapped", surface_vertex_glsl({}, /*invariant_position=*/true),
+                                    detail::lapped_fragment_glsl);
         const auto rows = flip_rows(texture.rgba, texture.width, texture.height);
         texture_ = gl::make_texture(backend, {texture.width, texture.height, gl::TextureFormat::rgba8, 1,
                                               gl::Filter::linear, gl::Wrap::clamp, true},

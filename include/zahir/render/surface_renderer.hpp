@@ -10,30 +10,12 @@
 #include "zahir/io/png.hpp"
 #include "zahir/render/gpu_mesh.hpp"
 #include "zahir/render/shading.hpp"
+#include "zahir/render/vertex_glsl.hpp"
 #include "zahir/render/view.hpp"
 
 namespace zahir::render {
 
 namespace detail {
-
-inline constexpr std::string_view surface_vertex_glsl = R"(#version 450 core
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec2 a_uv;
-uniform mat4 u_model_view;
-uniform mat4 u_projection;
-uniform mat3 u_normal_matrix;
-out vec3 v_position;
-out vec3 v_normal;
-out vec2 v_uv;
-void main() {
-    vec4 p = u_model_view * vec4(a_position, 1.0);
-    v_position = p.xyz;
-    v_normal = u_normal_matrix * a_normal;
-    v_uv = a_uv;
-    gl_Position = u_projection * p;
-}
-)";
 
 inline constexpr std::string_view surface_fragment_prelude = R"(#version 450 core
 in vec3 v_position;
@@ -76,7 +58,7 @@ public:
     explicit SurfaceRenderer(B& backend, S shading = {}) : backend_(&backend), shading_(std::move(shading)) {
         const std::string fragment =
             std::string(detail::surface_fragment_prelude) + S::glsl() + std::string(detail::surface_fragment_main);
-        std::string vertex(detail::surface_vertex_glsl);
+        std::string vertex = surface_vertex_glsl();
         if constexpr (requires { S::vertex_glsl(); }) vertex = S::vertex_glsl();
         program_ = gl::make_program(backend, std::string("surface/") + std::string(S::name), vertex, fragment);
         if constexpr (requires { shading_.textures(); }) {
