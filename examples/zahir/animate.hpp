@@ -91,13 +91,6 @@ BoundingSphere animation_sphere(S& s, const FrameSchedule& schedule) {
     return all;
 }
 
-/// The line pass of a --lines pipeline (after the shading pass, or first in a strokes-only one).
-template <class P>
-auto& line_pass(P& p) {
-    if constexpr (P::size() == 3) return p.template pass<1>();
-    else return p.template pass<0>();
-}
-
 /// One frame's picture: the style's pipeline over the mesh as it is now. (The pipeline is built once per run.)
 template <class Any>
 Image render_frame(Backend& b, Any& pipeline, const render::GpuMesh<Backend>& mesh,
@@ -138,8 +131,12 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
         Image image = std::visit(
             [&](auto& any) {
                 if constexpr (std::is_same_v<std::decay_t<decltype(any)>, AnyLinePipeline>)
-                    std::visit([&](auto& p) { line_pass(p).set_lines(extract_lines(s, out.lines, view.camera.eye)); },
-                               any);
+                    std::visit(
+                        [&](auto& p) {
+                            p.template pass<render::LinePass<Backend>>().set_lines(
+                                extract_lines(s, out.lines, view.camera.eye));
+                        },
+                        any);
                 return render_frame(backend, any, mesh, out.render, view);
             },
             pipeline);

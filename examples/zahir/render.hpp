@@ -160,27 +160,39 @@ inline render::EdgeFilter edge_filter(const RenderOptions& o) {
     return edges;
 }
 
-inline AnyPipeline make_pipeline(Backend& b, Style style, const RenderOptions& o) {
+/// Calls f(pass) with the shading pass of a shaded style (every style but edges and lines) and returns what f
+/// returns: the one place that maps a style to its shading policy, for the plain and the --lines pipelines.
+template <class F>
+auto with_shade_pass(Backend& b, Style style, const RenderOptions& o, F&& f) {
     using namespace render;
     switch (style) {
-        case Style::phong: return Shaded<PhongShading>(ShadePass<Backend, PhongShading>(b));
-        case Style::gooch: return Shaded<GoochShading>(ShadePass<Backend, GoochShading>(b));
+        case Style::phong: return f(ShadePass<Backend, PhongShading>(b));
+        case Style::gooch: return f(ShadePass<Backend, GoochShading>(b));
         case Style::toon: {
             ToonShading toon;
             toon.bands = o.bands;
-            return Shaded<ToonShading>(ShadePass<Backend, ToonShading>(b, toon));
+            return f(ShadePass<Backend, ToonShading>(b, toon));
         }
-        case Style::textured: return Shaded<TexturedShading>(ShadePass<Backend, TexturedShading>(b, {o.texture}));
-        case Style::normals: return Shaded<NormalShading>(ShadePass<Backend, NormalShading>(b));
-        case Style::depth: return Shaded<DepthShading>(ShadePass<Backend, DepthShading>(b));
+        case Style::textured: return f(ShadePass<Backend, TexturedShading>(b, {o.texture}));
+        case Style::normals: return f(ShadePass<Backend, NormalShading>(b));
+        case Style::depth: return f(ShadePass<Backend, DepthShading>(b));
+        case Style::hatching: return f(ShadePass<Backend, HatchingShading>(b));
         case Style::edges:
-            return EdgesPipeline(ShadePass<Backend, GoochShading>(b), GBufferPass<Backend>(b),
-                                 EdgePass<Backend>(b, edge_filter(o)), CompositePass<Backend>(b));
-        case Style::lines:
-            return LinesPipeline(GBufferPass<Backend>(b), EdgePass<Backend>(b, edge_filter(o)), CompositePass<Backend>(b));
-        case Style::hatching: return Shaded<HatchingShading>(ShadePass<Backend, HatchingShading>(b));
+        case Style::lines: break;
     }
-    throw UsageError("unknown style");
+    throw UsageError("style has no shading pass");
+}
+
+inline AnyPipeline make_pipeline(Backend& b, Style style, const RenderOptions& o) {
+    using namespace render;
+    if (style == Style::edges)
+        return EdgesPipeline(ShadePass<Backend, GoochShading>(b), GBufferPass<Backend>(b),
+                             EdgePass<Backend>(b, edge_filter(o)), CompositePass<Backend>(b));
+    if (style == Style::lines)
+        return LinesPipeline(GBufferPass<Backend>(b), EdgePass<Backend>(b, edge_filter(o)), CompositePass<Backend>(b));
+    return with_shade_pass(b, style, o, [](auto pass) -> AnyPipeline {
+        return Pipeline<Backend, decltype(pass)>(std::move(pass));
+    });
 }
 
 inline Image render_style(Backend& b, const render::GpuMesh<Backend>& mesh, Style style, const RenderOptions& o,
@@ -213,26 +225,13 @@ LineDrawing line_drawing(const S& s, const LineOptions& o, const render::View& v
 
 inline AnyLinePipeline make_line_pipeline(Backend& b, Style style, const RenderOptions& o, const LineDrawing& d) {
     using namespace render;
-    auto lines = [&] { return LinePass<Backend>(b, d.builder, d.lines); };
-    switch (style) {
-        case Style::phong: return ShadedLines<PhongShading>(ShadePass<Backend, PhongShading>(b), lines(), CompositePass<Backend>(b));
-        case Style::gooch: return ShadedLines<GoochShading>(ShadePass<Backend, GoochShading>(b), lines(), CompositePass<Backend>(b));
-        case Style::toon: {
-            ToonShading toon;
-            toon.bands = o.bands;
-            return ShadedLines<ToonShading>(ShadePass<Backend, ToonShading>(b, toon), lines(), CompositePass<Backend>(b));
-        }
-        case Style::textured:
-            return ShadedLines<TexturedShading>(ShadePass<Backend, TexturedShading>(b, {o.texture}), lines(),
-                                                CompositePass<Backend>(b));
-        case Style::normals: return ShadedLines<NormalShading>(ShadePass<Backend, NormalShading>(b), lines(), CompositePass<Backend>(b));
-        case Style::depth: return ShadedLines<DepthShading>(ShadePass<Backend, DepthShading>(b), lines(), CompositePass<Backend>(b));
-        case Style::lines: return StrokesPipeline(lines(), CompositePass<Backend>(b));
-        case Style::hatching:
-            return ShadedLines<HatchingShading>(ShadePass<Backend, HatchingShading>(b), lines(), CompositePass<Backend>(b));
-        case Style::edges: break;
-    }
-    throw UsageError("--lines does not combine with --style edges (image-space edges); use gooch or lines");
+    if (style == Style::edges)
+        throw UsageError("--lines does not combine with --style edges (image-space edges); use gooch or lines");
+    if (style == Style::lines) return StrokesPipeline(LinePass<Backend>(b, d.builder, d.lines), CompositePass<Backend>(b));
+    return with_shade_pass(b, style, o, [&](auto pass) -> AnyLinePipeline {
+        return Pipeline<Backend, decltype(pass), LinePass<Backend>, CompositePass<Backend>>(
+            std::move(pass), LinePass<Backend>(b, d.builder, d.lines), CompositePass<Backend>(b));
+    });
 }
 
 /// `style` with the strokes of `lines` over it.

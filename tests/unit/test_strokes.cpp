@@ -365,8 +365,10 @@ TEST_CASE("line pass on the null backend: calls, depth read-back, nothing leaked
         const auto& set = p.pass<1>().strokes();
         REQUIRE(!set.pieces.empty());
         for (const auto& piece : set.pieces) CHECK(!piece.hidden);
+        // The pass found by its type is the one at its index.
+        CHECK(&p.pass<LinePass<NullBackend>>() == &p.pass<1>());
         // No lines: no stroke draw, and no error.
-        p.pass<1>().set_lines({});
+        p.pass<LinePass<NullBackend>>().set_lines({});
         p.run(b, mesh, view, 4);
         CHECK(b.draws() == 4 + 3);
         CHECK(b.errors().empty());

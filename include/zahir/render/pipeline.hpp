@@ -114,6 +114,9 @@ public:
 
     template <std::size_t I>
     auto& pass() { return std::get<I>(passes_); }
+    /// The pass of type P (the pipeline must hold exactly one).
+    template <class P>
+    P& pass() { return std::get<P>(passes_); }
     static constexpr std::size_t size() { return sizeof...(Passes); }
 
 private:
