@@ -176,6 +176,57 @@ TEST_CASE("A new time invalidates cached quantities, the same time does not") {
     CHECK(s.feature_size() == doctest::Approx(fs * 2.0f / 3.0f).epsilon(1e-5));
 }
 
+TEST_CASE("set_time makes curvature stale: the next request recomputes it, in the same memory, as a fresh surface would") {
+    // Keys: unit sphere, the sphere scaled by 3, an ellipsoid (x stretched by 2), 10 fps, looping.
+    KeyframeModel m = sphere_keys({1.0f, 3.0f, 1.0f});
+    for (Vec3& p : m.frames[2].positions) p.x *= 2.0f;
+    KeyframeSurface<> s(m);
+    const std::vector<float> k1_unit = s.curvature().k1;
+    const auto counts0 = s.cache_counts();
+    const float* k1_memory = s.curvature().k1.data();
+    const auto* c_memory = s.curvature_derivatives().c.data();
+
+    // Key 1 is key 0 scaled by 3, so every curvature is a third of key 0's: a known answer independent of the
+    // estimator's discretisation error. Tolerance 1e-5 relative: float rounding of the scaled positions.
+    s.set_time(0.1);
+    CHECK(s.cache_counts().curvature == counts0.curvature);  // filled on request, not by set_time
+    REQUIRE(s.curvature().k1.size() == k1_unit.size());
+    CHECK(s.cache_counts().curvature == counts0.curvature + 1);
+    for (std::size_t v = 0; v < k1_unit.size(); ++v)
+        REQUIRE(s.curvature().k1[v] == doctest::Approx(k1_unit[v] / 3.0f).epsilon(1e-5));
+    CHECK(s.curvature().k1.data() == k1_memory);  // refilled in place: no new allocation per frame
+
+    // Between key 1 and the ellipsoid, after two earlier fills: bitwise the values of a surface that never
+    // computed curvature before (so nothing stale survives in the reused memory).
+    s.set_time(0.15);
+    const auto counts1 = s.cache_counts();
+    KeyframeSurface<> fresh(m);
+    fresh.set_time(0.15);
+    CHECK(s.curvature().k1 == fresh.curvature().k1);
+    CHECK(s.curvature().k2 == fresh.curvature().k2);
+    CHECK(s.curvature().d1 == fresh.curvature().d1);
+    CHECK(s.point_areas().vertex == fresh.point_areas().vertex);
+    CHECK(s.curvature_derivatives().c == fresh.curvature_derivatives().c);
+    CHECK(s.curvature_derivatives().c.data() == c_memory);
+    CHECK(s.cache_counts().curvature == counts1.curvature + 1);
+    CHECK(s.cache_counts().derivatives == counts1.derivatives + 1);
+    CHECK(s.curvature().k1 != k1_unit);
+
+    // The same time again changes nothing and recomputes nothing; set_frame always re-evaluates.
+    const auto counts2 = s.cache_counts();
+    s.set_time(0.15);
+    (void)s.curvature_derivatives();
+    CHECK(s.cache_counts().curvature == counts2.curvature);
+    CHECK(s.cache_counts().derivatives == counts2.derivatives);
+    s.set_frame(0);
+    CHECK(s.curvature().k1 == k1_unit);
+    CHECK(s.cache_counts().curvature == counts2.curvature + 1);
+
+    // release_curvature frees the kept memory too; the next request still gives the same values.
+    s.release_curvature();
+    CHECK(s.curvature().k1 == k1_unit);
+}
+
 TEST_CASE("Frame names group into animations") {
     std::vector<Keyframe> f;
     for (const char* n : {"stand01", "stand02", "run1", "run2", "run3", "pain101", "pain201", "x", "7"})

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 
 #include "zahir/core/bounding_sphere.hpp"
 #include "zahir/core/concepts.hpp"
@@ -53,7 +54,7 @@ public:
     /// Mixed Voronoi corner and vertex areas.
     const PointAreas& point_areas() const {
         if (!areas_) {
-            PointAreas a;
+            PointAreas a = std::move(spare_areas_);
             compute_point_areas(derived().positions(), derived().triangles(), vertex_corners(), a);
             areas_ = std::move(a);
             ++counts_.point_areas;
@@ -64,14 +65,14 @@ public:
     /// are made in the same passes (compute_areas_and_curvatures) and cached too.
     const PrincipalCurvatures& curvature() const {
         if (!curvature_) {
-            PrincipalCurvatures c;
+            PrincipalCurvatures c = std::move(spare_curvature_);
             if (areas_) {
                 compute_principal_curvatures(derived().positions(), derived().normals(), derived().triangles(),
-                                             vertex_corners(), *areas_, c);
+                                             vertex_corners(), *areas_, c, 0, scratch());
             } else {
-                PointAreas a;
+                PointAreas a = std::move(spare_areas_);
                 compute_areas_and_curvatures(derived().positions(), derived().normals(), derived().triangles(),
-                                             vertex_corners(), a, c);
+                                             vertex_corners(), a, c, 0, scratch());
                 areas_ = std::move(a);
                 ++counts_.point_areas;
             }
@@ -83,9 +84,9 @@ public:
     /// The derivative tensor (C111, C112, C122, C222) in curvature()'s (d1, d2).
     const CurvatureDerivatives& curvature_derivatives() const {
         if (!derivatives_) {
-            CurvatureDerivatives d;
+            CurvatureDerivatives d = std::move(spare_derivatives_);
             compute_curvature_derivatives(derived().positions(), derived().normals(), derived().triangles(),
-                                          vertex_corners(), point_areas(), curvature(), d);
+                                          vertex_corners(), point_areas(), curvature(), d, 0, scratch());
             derivatives_ = std::move(d);
             ++counts_.derivatives;
         }
@@ -97,11 +98,15 @@ public:
         compute_view_terms(derived().positions(), derived().normals(), curvature(), curvature_derivatives(), eye, out);
         return out;
     }
-    /// Frees the curvature caches (they are rebuilt on the next request).
+    /// Frees the curvature caches and the memory kept for refilling them (they are rebuilt on the next request).
     void release_curvature() const {
         areas_.reset();
         curvature_.reset();
         derivatives_.reset();
+        spare_areas_ = {};
+        spare_curvature_ = {};
+        spare_derivatives_ = {};
+        scratch_ = {};
     }
 
     /// How many times each cache was filled: what tests use to see that a second request does not recompute.
@@ -114,11 +119,19 @@ public:
     std::uint64_t geometry_version() const { return version_; }
 
 protected:
+    /// The curvature caches become stale, but their memory is kept and refilled by the next request: a surface
+    /// that moves every frame (an animation) would otherwise allocate and fault in about 150 bytes per face a frame,
+    /// which at 1M vertices cost more than the curvature itself (benchmarks/README.md, Keyframes).
     void invalidate_geometry() {
         ++version_;
         bounding_sphere_.reset();
         feature_size_.reset();
-        release_curvature();
+        if (areas_) spare_areas_ = std::move(*areas_);
+        if (curvature_) spare_curvature_ = std::move(*curvature_);
+        if (derivatives_) spare_derivatives_ = std::move(*derivatives_);
+        areas_.reset();
+        curvature_.reset();
+        derivatives_.reset();
     }
     /// For a Derived whose triangles change: drops the vertex-corner table too.
     void invalidate_topology() {
@@ -128,6 +141,9 @@ protected:
 
 private:
     const Derived& derived() const { return static_cast<const Derived&>(*this); }
+    /// The per-face buffers of the curvature passes, kept once the geometry has changed (a moving surface will
+    /// need them again); a surface that never moved frees them after each fill.
+    CurvatureScratch* scratch() const { return version_ > 0 ? &scratch_ : nullptr; }
 
     mutable std::optional<BoundingSphere> bounding_sphere_;
     mutable std::optional<float> feature_size_;
@@ -135,6 +151,11 @@ private:
     mutable std::optional<PointAreas> areas_;
     mutable std::optional<PrincipalCurvatures> curvature_;
     mutable std::optional<CurvatureDerivatives> derivatives_;
+    // Storage of stale caches, refilled in place (invalidate_geometry).
+    mutable PointAreas spare_areas_;
+    mutable PrincipalCurvatures spare_curvature_;
+    mutable CurvatureDerivatives spare_derivatives_;
+    mutable CurvatureScratch scratch_;
     mutable CacheCounts counts_;
     std::uint64_t version_ = 0;
 };
