@@ -1,6 +1,8 @@
 // Quake II MD2: a synthetic file whose every byte the test knows, hostile copies of it, the normal table, and
 // the two real models of ../shared/data/md2 against the counts in ../shared/data/README.md.
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <random>
@@ -11,6 +13,7 @@
 
 #include "support.hpp"
 #include "zahir/io/md2.hpp"
+#include "zahir/mesh/split_non_manifold.hpp"
 #include "zahir/surface/keyframe_surface.hpp"
 #include "zahir/surface/uv_seams.hpp"
 
@@ -66,6 +69,31 @@ std::string synthetic_md2() {
     for (int i = 1; i < 4; ++i) word(0.5f), word(0.25f * float(i)), word(std::int32_t{i});
     word(std::int32_t{0});
     REQUIRE(b.size() == ofs_end);
+    return b;
+}
+
+/// A minimal MD2 (no skins, st or OpenGL commands): `xyz` vertex bytes, `tris` triangles (clockwise, as Quake II
+/// stores them), `frames` frames whose translate z is the frame number.
+std::string tiny_md2(const std::vector<std::array<std::uint8_t, 3>>& xyz, const std::vector<std::array<std::int16_t, 3>>& tris,
+                     int frames) {
+    const std::int32_t n = std::int32_t(xyz.size()), t = std::int32_t(tris.size()), fsize = 40 + 4 * n;
+    const std::int32_t ofs_tri = 68, ofs_frame = ofs_tri + 12 * t, end = ofs_frame + frames * fsize;
+    const std::int32_t header[17] = {844121161, 8, 0, 0, fsize, 0, n, 0, t, 0, frames, 68, 68, ofs_tri, ofs_frame, end, end};
+    std::string b;
+    for (int i = 0; i < 17; ++i) put(b, 4 * std::size_t(i), header[i]);
+    for (std::size_t i = 0; i < tris.size(); ++i)
+        for (std::size_t c = 0; c < 3; ++c) put(b, std::size_t(ofs_tri) + 12 * i + 2 * c, tris[i][c]);
+    for (int f = 0; f < frames; ++f) {
+        const std::size_t at = std::size_t(ofs_frame) + std::size_t(fsize) * std::size_t(f);
+        for (std::size_t c = 0; c < 3; ++c) put(b, at + 4 * c, 1.0f), put(b, at + 12 + 4 * c, c == 2 ? float(f) : 0.0f);
+        const std::string name = "fan" + std::to_string(f + 1);
+        b.resize(at + 40, '\0');
+        std::memcpy(b.data() + at + 24, name.data(), name.size());
+        for (std::size_t v = 0; v < xyz.size(); ++v)
+            for (std::size_t c = 0; c < 4; ++c)
+                put(b, at + 40 + 4 * v + c, std::uint8_t(c < 3 ? xyz[v][c] + (c == 0 ? 10 * f : 0) : 0));
+    }
+    REQUIRE(b.size() == std::size_t(end));
     return b;
 }
 
@@ -349,11 +377,22 @@ TEST_CASE("MD2 real files: counts from ../shared/data/README.md, frames, animati
                 REQUIRE(hi[c] == doctest::Approx(fr.translate[c] + 255.0f * fr.scale[c]).epsilon(1e-4));
             }
         }
-        // Surface: every file vertex kept; a few triangles on non-manifold edges refused by OpenMesh, counted.
+        // Surface: every file triangle kept. Six triangles in each file cannot join their neighbours in a half-edge
+        // mesh (counted when they were dropped before); the copies they need are extra vertices, mapped back to
+        // the file's, at their positions in every frame.
         KeyframeSurface<> s(loaded.model);
-        CHECK(s.num_vertices() == std::size_t(e.xyz));
-        CHECK(s.num_faces() + s.build_report().dropped_non_manifold == std::size_t(e.tris));
-        CHECK(s.build_report().dropped_non_manifold <= 6);
+        CHECK(s.num_faces() == std::size_t(e.tris));
+        CHECK(s.build_report().dropped_non_manifold == 0);
+        CHECK(s.num_vertices() == std::size_t(e.xyz) + 10);
+        REQUIRE(loaded.model.source_vertex.size() == s.num_vertices());
+        for (std::size_t v = std::size_t(e.xyz); v < s.num_vertices(); ++v) {
+            const Index src = loaded.model.source_vertex[v];
+            REQUIRE(src < Index(e.xyz));
+            for (const auto& key : loaded.model.frames) REQUIRE(key.positions[v] == key.positions[src]);
+        }
+        CHECK(std::any_of(loaded.warnings.begin(), loaded.warnings.end(), [](const std::string& w) {
+            return w.find("10 vertices duplicated so that 6 triangles are kept") != std::string::npos;
+        }));
     }
 
     // Hand-decoded (bytes read with a hex dump, times scale plus translate, 5 decimals): sydney frame 0 vertex 0
@@ -373,6 +412,76 @@ TEST_CASE("MD2 real files: counts from ../shared/data/README.md, frames, animati
     CHECK(fr[197].name == "death20");
 }
 
+TEST_CASE("MD2 non-manifold: a fan of four triangles on one edge keeps every triangle through copied vertices") {
+    // Vertices 0 and 1 span the shared edge; 2..5 are the fins' tips around it. Triangles (0,1,2), (1,0,3),
+    // (0,1,4), (1,0,5): the edge has four faces, and the third and fourth repeat the first two's direction,
+    // so a half-edge mesh takes the first two only (before this, the last two were dropped).
+    const std::vector<std::array<std::uint8_t, 3>> xyz = {{0, 0, 0}, {0, 0, 100}, {100, 0, 50}, {0, 100, 50},
+                                                          {200, 0, 50}, {0, 200, 50}};
+    const std::vector<std::array<std::int16_t, 3>> tris = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {1, 0, 5}};
+    TempDir dir;
+    const auto path = dir.write("fan.md2", tiny_md2(xyz, tris, 3));
+    const io::LoadedMd2 loaded = io::load_md2(path);
+    const KeyframeModel& m = loaded.model;
+    KeyframeSurface<> s(m);
+    CHECK(s.num_faces() == 4);
+    CHECK(s.build_report().dropped_non_manifold == 0);
+    REQUIRE(s.num_vertices() > 6);
+    REQUIRE(m.source_vertex.size() == s.num_vertices());
+    for (std::size_t v = 0; v < 6; ++v) CHECK(m.source_vertex[v] == Index(v));
+    // Each triangle still names its file vertices, through the map, in Zahir's (reversed) winding.
+    for (std::size_t f = 0; f < 4; ++f) {
+        const Triangle& t = s.triangles()[f];
+        CHECK(m.source_vertex[t[0]] == Index(tris[f][0]));
+        CHECK(m.source_vertex[t[1]] == Index(tris[f][2]));
+        CHECK(m.source_vertex[t[2]] == Index(tris[f][1]));
+    }
+    // Only the shared edge's ends need copies; a copy moves with its file vertex in every frame.
+    for (std::size_t v = 6; v < s.num_vertices(); ++v) {
+        CHECK(m.source_vertex[v] <= 1);
+        for (const auto& key : m.frames) CHECK(key.positions[v] == key.positions[m.source_vertex[v]]);
+    }
+    s.set_time(0.15);  // between frames 1 and 2: copies stay on their file vertex
+    for (std::size_t v = 6; v < s.num_vertices(); ++v) CHECK(s.positions()[v] == s.positions()[m.source_vertex[v]]);
+    const std::string added = std::to_string(s.num_vertices() - 6) + " vertices duplicated so that 2 triangles are kept";
+    CHECK(std::any_of(loaded.warnings.begin(), loaded.warnings.end(),
+                      [&](const std::string& w) { return w.find(added) != std::string::npos; }));
+
+    // A manifold file is left alone: no copies, no map, no warning.
+    const auto plain = io::md2_keyframes(io::parse_md2(tiny_md2(xyz, {{0, 1, 2}, {1, 0, 3}}, 1), "plain.md2"));
+    CHECK(plain.source_vertex.empty());
+    CHECK(plain.frames[0].positions.size() == 6);
+    CHECK(plain.warnings.empty());
+}
+
+TEST_CASE("split_non_manifold: three faces on an edge, a flipped neighbour, a repeated triangle") {
+    // Copies fit as few corners as they can: one per refused triangle here, reused where an earlier copy fits.
+    const std::vector<Triangle> tris = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {0, 2, 3}, {0, 1, 2}, {5, 5, 6}};
+    const mesh::ManifoldSplit split = mesh::split_non_manifold(tris, 7);
+    REQUIRE(split.triangles.size() == tris.size());
+    CHECK(split.num_input == 7);
+    CHECK(split.triangles_changed >= 2);
+    CHECK(split.triangles[0] == tris[0]);  // accepted as they are
+    CHECK(split.triangles[1] == tris[1]);
+    CHECK(split.triangles[5] == tris[5]);  // names a vertex twice: left for build_mesh to drop
+    for (std::size_t f = 0; f < tris.size(); ++f)
+        for (std::size_t c = 0; c < 3; ++c) CHECK(split.source[split.triangles[f][c]] == tris[f][c]);
+    // A mesh built from the result refuses nothing but the repeated-vertex triangle.
+    mesh::PolygonSoup soup;
+    soup.positions.resize(split.source.size(), Vec3(0.0f));
+    for (std::size_t v = 0; v < split.source.size(); ++v) soup.positions[v] = Vec3(float(split.source[v]), float(v % 3), 0.0f);
+    for (const Triangle& t : split.triangles) soup.add_polygon(t);
+    const auto built = mesh::build_mesh(soup);
+    CHECK(built.report.dropped_non_manifold == 0);
+    CHECK(built.report.dropped_repeated_vertex == 1);
+    CHECK(built.triangles.size() == tris.size() - 1);
+    // Every vertex is used: no spare copy survives.
+    std::vector<bool> seen(split.source.size(), false);
+    for (const Triangle& t : split.triangles)
+        for (Index v : t) seen[v] = true;
+    for (std::size_t v = 7; v < seen.size(); ++v) CHECK(seen[v]);
+}
+
 TEST_CASE("MD2 normal table order agrees with real files: recomputed normals, averaged per index") {
     if (!test::has_shared_data()) return;
     // For each index, the mean direction of the normals Zahir recomputes from the decoded frames at every vertex
@@ -383,7 +492,9 @@ TEST_CASE("MD2 normal table order agrees with real files: recomputed normals, av
         KeyframeSurface<LinearInterpolation, RecomputedNormals> s(loaded.model);
         for (Index k = 0; k < loaded.file.frames.size(); ++k) {
             s.set_frame(k);
-            for (std::size_t v = 0; v < s.num_vertices(); ++v) sum[loaded.file.frames[k].vertices[v][3]] += s.normals()[v];
+            // The file's own vertices (the copies that keep non-manifold triangles follow them).
+            for (std::size_t v = 0; v < loaded.file.frames[k].vertices.size(); ++v)
+                sum[loaded.file.frames[k].vertices[v][3]] += s.normals()[v];
         }
     }
     // Each mean must lie closer to its own entry than the table's two closest entries lie to each other (14.5

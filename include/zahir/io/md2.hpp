@@ -21,6 +21,7 @@
 #include "zahir/io/detail/text.hpp"
 #include "zahir/io/md2_normals.hpp"
 #include "zahir/io/skin_image.hpp"
+#include "zahir/mesh/split_non_manifold.hpp"
 #include "zahir/surface/keyframes.hpp"
 #include "zahir/surface/normals.hpp"
 
@@ -242,7 +243,8 @@ struct Md2Options {
 };
 
 /// The keyframe model of a parsed file, on the file's vertices (so topology and curvature see one connected
-/// surface), with a texture coordinate per triangle corner: st / skin size with v flipped (v = 1 - t / height,
+/// surface) plus the copies split_non_manifold makes so that no triangle is dropped (source_vertex maps every
+/// vertex to the file's), with a texture coordinate per triangle corner: st / skin size with v flipped (v = 1 - t / height,
 /// the OBJ convention; the skin image keeps its rows top to bottom). Renderers that need one UV per vertex split
 /// the seams with split_uv_seams (surface/uv_seams.hpp), which keeps the map back to these vertices.
 /// Triangles are reversed: Quake II's front faces are clockwise, Zahir's counter-clockwise.
@@ -254,20 +256,31 @@ inline KeyframeModel md2_keyframes(const Md2File& file, const Md2Options& option
     auto& soup = model.connectivity;
     for (const auto& st : file.st)
         soup.uvs.emplace_back(float(st[0]) / float(h.skin_width), 1.0f - float(st[1]) / float(h.skin_height));
-    std::vector<Triangle> triangles;
-    for (const auto& t : file.triangles) {
-        const Index reversed[3] = {t.xyz[0], t.xyz[2], t.xyz[1]};
-        soup.add_polygon(reversed);
-        triangles.push_back({reversed[0], reversed[1], reversed[2]});
+    std::vector<Triangle> reversed;
+    for (const auto& t : file.triangles) reversed.push_back({t.xyz[0], t.xyz[2], t.xyz[1]});
+    // Triangles a half-edge mesh cannot hold (an edge of three faces, flipped neighbours...) get copies of the
+    // vertices they need instead of being dropped; every copy moves with its file vertex (source_vertex).
+    const mesh::ManifoldSplit split = mesh::split_non_manifold(reversed, std::size_t(h.num_xyz));
+    const std::vector<Triangle>& triangles = split.triangles;
+    for (std::size_t i = 0; i < triangles.size(); ++i) {
+        soup.add_polygon(triangles[i]);
+        const auto& t = file.triangles[i];
         if (!file.st.empty()) soup.corner_uv.insert(soup.corner_uv.end(), {Index{t.st[0]}, Index{t.st[2]}, Index{t.st[1]}});
     }
+    if (split.added_vertices() > 0) {
+        model.source_vertex = split.source;
+        model.warnings.push_back(std::to_string(split.added_vertices()) + " vertices duplicated so that " +
+                                 std::to_string(split.triangles_changed) +
+                                 " triangles are kept that a half-edge mesh cannot join to their neighbours "
+                                 "(an edge of three or more triangles, or neighbours facing opposite ways)");
+    }
     const auto axis = [&](Vec3 p) { return options.y_up ? Vec3(p.x, p.z, -p.y) : p; };
-    const std::size_t nv = std::size_t(h.num_xyz);
+    const std::size_t nv = split.source.size();
     for (const auto& fr : file.frames) {
         Keyframe key{fr.name, std::vector<Vec3>(nv), std::vector<Vec3>(nv)};
         bool bad_normal = false;
         for (std::size_t v = 0; v < nv; ++v) {
-            const auto& b = fr.vertices[v];
+            const auto& b = fr.vertices[split.source[v]];
             key.positions[v] = axis(Vec3(b[0], b[1], b[2]) * fr.scale + fr.translate);
             if (b[3] < md2_normal_count) key.normals[v] = axis(md2_normal(b[3]));
             else bad_normal = true;
@@ -276,7 +289,7 @@ inline KeyframeModel md2_keyframes(const Md2File& file, const Md2Options& option
             std::vector<Vec3> computed(nv);
             compute_vertex_normals(key.positions, triangles, computed);
             for (std::size_t v = 0; v < nv; ++v)
-                if (fr.vertices[v][3] >= md2_normal_count) key.normals[v] = computed[v];
+                if (fr.vertices[split.source[v]][3] >= md2_normal_count) key.normals[v] = computed[v];
         }
         model.frames.push_back(std::move(key));
     }

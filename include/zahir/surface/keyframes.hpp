@@ -34,6 +34,9 @@ struct KeyframeModel {
     std::vector<Animation> animations;
     double fps = 10.0;  // of the whole frame sequence, and of animations formed from it
     std::vector<std::string> warnings;
+    // For each vertex, the file's vertex it is (or copies), when the loader duplicated some (MD2 triangles a
+    // half-edge mesh cannot join); empty when the vertices are the file's own, in order.
+    std::vector<Index> source_vertex;
 };
 
 namespace detail {
