@@ -6,13 +6,14 @@ set -eu
 
 # build tools; meshes and math; offscreen OpenGL (EGL + Mesa's llvmpipe, loaded through libepoxy);
 # images (PNG through libpng, stb for the other formats); glTF (tinygltf and the JSON it parses with);
-# tests and benchmarks
+# tests and benchmarks (gifsicle: a second GIF decoder for the animate tests)
 packages="cmake g++ make pkg-config
 libopenmesh-dev libeigen3-dev libglm-dev
 libegl-dev libegl1-mesa-dev libgl1-mesa-dri libepoxy-dev
 libpng-dev libstb-dev
 libtinygltf-dev nlohmann-json3-dev
-doctest-dev libbenchmark-dev"
+doctest-dev libbenchmark-dev
+gifsicle"
 
 missing=""
 for p in $packages; do

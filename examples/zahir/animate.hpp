@@ -21,16 +21,17 @@
 #include "render.hpp"
 #include "skinned_input.hpp"
 #include "zahir/io/apng.hpp"
+#include "zahir/io/gif.hpp"
 #include "zahir/io/gltf.hpp"
 #include "zahir/io/write_mesh.hpp"
 
 namespace zahir::cli {
 
-inline const std::string animate_help = std::string(R"(usage: zahir animate FILE (-o DIR | --apng OUT.png) [options]
+inline const std::string animate_help = std::string(R"(usage: zahir animate FILE (-o DIR | --apng OUT.png | --gif OUT.gif) [options]
        zahir animate FILE -o DIR --mesh ply|obj|off [options]
 
 Steps FILE through time and renders each frame offscreen (EGL) in one style: DIR/frame_0000.png,
-frame_0001.png, ..., and/or one animated PNG (APNG) with every frame. With --mesh each frame is written as a
+frame_0001.png, ..., and/or one animated PNG (APNG) or GIF with every frame. With --mesh each frame is written as a
 mesh instead. A progress bar goes to stderr when it is a terminal.
 FILE is a .md2 model, a .gltf/.glb with a skinned mesh, a folder of frame files with identical connectivity
 (.obj/.off/.ply/.stl in name order), or a single mesh file (one keyframe).
@@ -44,6 +45,9 @@ used by --style textured.
 options:
   -o, --output DIR            folder for the frames (created when missing)
   --apng OUT.png              also (or instead of DIR) write the frames as one animated PNG that loops
+  --gif OUT.gif               also (or instead of DIR) write the frames as one looping GIF: 256 colours a
+                              frame (median cut when a frame has more), delays in 1/100 s (browsers slow
+                              rates above 50 fps)
   --style STYLE               phong (default), gooch, toon, textured, normals, depth, edges, lines (as render)
   --mesh EXT                  write each frame as a .ply, .obj or .off mesh instead of rendering
   --animation NAME            MD2: one of the model's animations (default: every frame);
@@ -54,13 +58,14 @@ options:
   --skinning lbs|dqs          glTF: linear blend (default) or dual-quaternion skinning
   --clamp                     hold the last key instead of looping
   --source-fps N              frame rate of a folder of frame files (default 24)
-  --force                     replace existing frame files and OUT.png
+  --force                     replace existing frame files, OUT.png and OUT.gif
 )") + std::string(render_common_help);
 
 /// What `zahir animate` writes, and how it draws.
 struct AnimateOutputs {
     std::optional<std::filesystem::path> dir;   // frame files
     std::optional<std::filesystem::path> apng;  // one animated PNG
+    std::optional<std::filesystem::path> gif;   // one animated GIF
     std::optional<std::string> mesh;            // ply|obj|off: meshes instead of pictures
     Style style = Style::phong;
     RenderOptions render;
@@ -132,6 +137,7 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
         pipeline = make_line_pipeline(backend, out.style, out.render, LineDrawing{stroke_builder(out.lines, s), {}});
     // Opened at the first frame, after run_frames has made DIR (so --apng DIR/anim.png works).
     std::optional<io::ApngWriter> apng;
+    std::optional<io::GifWriter> gif;
     const auto draw = [&](double t) {
         s.set_time(t);
         mesh.update(backend, s);
@@ -147,6 +153,10 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
             if (!apng) apng.emplace(*out.apng, out.render.width, out.render.height, schedule.count, schedule.fps);
             apng->add(image);
         }
+        if (out.gif) {
+            if (!gif) gif.emplace(*out.gif, out.render.width, out.render.height, schedule.fps);
+            gif->add(image);
+        }
         return image;
     };
     if (out.dir) {
@@ -159,6 +169,7 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
         }
     }
     if (apng) apng->finish();
+    if (gif) gif->finish();
 }
 
 inline int run_animate(std::span<const std::string_view> argv) {
@@ -171,6 +182,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     if (const auto o = args.value("-o")) out.dir = *o;
     if (const auto o = args.value("--output")) out.dir = *o;
     if (const auto a = args.value("--apng")) out.apng = *a;
+    if (const auto g = args.value("--gif")) out.gif = *g;
     out.mesh = args.value("--mesh");
     const auto style_name = args.value("--style");
     out.render = parse_render_options("animate", args);
@@ -193,10 +205,11 @@ inline int run_animate(std::span<const std::string_view> argv) {
             throw UsageError("animate: --mesh must be ply, obj or off, got '" + *out.mesh + "'");
         if (!out.dir) throw UsageError("animate: --mesh needs -o DIR");
         if (out.apng) throw UsageError("animate: --apng draws pictures; it does not go with --mesh");
+        if (out.gif) throw UsageError("animate: --gif draws pictures; it does not go with --mesh");
         if (style_name) throw UsageError("animate: --style draws pictures; it does not go with --mesh");
         if (out.lines.any()) throw UsageError("animate: --lines draws pictures; it does not go with --mesh");
-    } else if (!out.dir && !out.apng) {
-        throw UsageError("animate: missing -o DIR or --apng OUT.png");
+    } else if (!out.dir && !out.apng && !out.gif) {
+        throw UsageError("animate: missing -o DIR, --apng OUT.png or --gif OUT.gif");
     }
     if (style_name) {
         const auto it = std::find(style_names.begin(), style_names.end(), *style_name);
@@ -215,6 +228,9 @@ inline int run_animate(std::span<const std::string_view> argv) {
     std::vector<std::filesystem::path> inputs{file};
     if (out.render.texture) inputs.emplace_back(*out.render.texture);
     if (out.apng) check_output(*out.apng, inputs, out.force);
+    if (out.gif) check_output(*out.gif, inputs, out.force);
+    if (out.apng && out.gif && std::filesystem::absolute(*out.apng) == std::filesystem::absolute(*out.gif))
+        throw UsageError("animate: --apng and --gif name the same file");
 
     // Warnings come before any drawing, so a textured run that fails on a skin that did not load says why.
     const auto print_warnings = [&](const std::vector<std::string>& ws) {
@@ -267,6 +283,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     std::cout << "wrote " << count << " frames of '" << written << "'";
     if (out.dir) std::cout << " to " << out.dir->string();
     if (out.apng) std::cout << (out.dir ? " and " : " to ") << out.apng->string();
+    if (out.gif) std::cout << (out.dir || out.apng ? " and " : " to ") << out.gif->string();
     std::cout << " (" << rate << " fps)\n";
     return exit_ok;
 }

@@ -105,7 +105,7 @@ inline int run_export(std::span<const std::string_view> argv) {
                       << " faces, '" << s.animation().name << "' at t = " << s.time() << " s\n";
         },
         any);
-    for (const auto& w : warnings) std::cerr << "zahir: warning: " << w << "\n";
+    for (const auto& w : warnings) std::cerr << "zahir: " << input.string() << ": warning: " << w << "\n";
     return exit_ok;
 }
 

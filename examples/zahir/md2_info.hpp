@@ -34,6 +34,10 @@ inline int run_info_md2(const std::string& file) {
     json.begin_object();
     json.field("file", file).field("format", "md2");
     json.field("vertices", report.vertices).field("faces", report.faces);
+    // Vertices beyond the file's are copies made so that no triangle is dropped (their count is in warnings).
+    json.field("file_vertices", std::size_t(f.header.num_xyz));
+    json.field("duplicated_vertices", loaded.model.source_vertex.empty() ? std::size_t{0}
+                                                                          : loaded.model.source_vertex.size() - std::size_t(f.header.num_xyz));
     json.field("file_triangles", f.triangles.size());
     json.field("boundary_edges", report.boundary_edges).field("components", report.components);
     json.field("has_uvs", s.has_uvs()).field("texture_coordinates", f.st.size());

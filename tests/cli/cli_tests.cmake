@@ -120,7 +120,7 @@ zahir_cli_test(curvature_missing_file ARGS curvature /nonexistent/cow.obj -o x.c
     STDERR "/nonexistent/cow.obj: no such file")
 # --- vertex-animated surfaces: MD2 info and export (tests/data/md2/tetra.md2 is test_md2.cpp's synthetic file) ---
 zahir_cli_test(info_md2_tetra ARGS info ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 0
-    JSON "format=md2;vertices=4;faces=4;frames=3;frame_names.2=run1;animations.0.name=wave;animations.0.frames=2;animations.1.name=run;animations.1.first_frame=2;skins.0=models/test/skin.pcx;skin_decoded=OFF;gl_commands.strips=1;gl_commands.fans=1")
+    JSON "format=md2;vertices=4;file_vertices=4;duplicated_vertices=0;faces=4;frames=3;frame_names.2=run1;animations.0.name=wave;animations.0.frames=2;animations.1.name=run;animations.1.first_frame=2;skins.0=models/test/skin.pcx;skin_decoded=OFF;gl_commands.strips=1;gl_commands.fans=1")
 zahir_cli_test(info_md2_truncated ARGS info ${ZAHIR_TEST_DATA_DIR}/bad/truncated.md2 CODE 2
     STDERR "truncated.md2: byte 100: truncated: the header says the file ends at byte 448")
 zahir_cli_test(export_help ARGS export --help CODE 0 STDOUT "--interpolation")
@@ -144,19 +144,26 @@ zahir_cli_test(export_md2_frame ARGS export ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2
 if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/md2)
     set(d ${ZAHIR_SHARED_DATA_DIR}/md2)
     zahir_cli_test(shared_sydney ARGS info ${d}/sydney/sydney.md2 CODE 0
-        JSON "vertices=342;file_triangles=679;texture_coordinates=456;frames=198;gl_commands.words=3326;animations.0.name=stand;animations.0.frames=40;animations.15.name=death;skin_decoded=ON;frame_names.0=stand1")
+        JSON "vertices=352;file_vertices=342;duplicated_vertices=10;faces=679;file_triangles=679;texture_coordinates=456;frames=198;gl_commands.words=3326;animations.0.name=stand;animations.0.frames=40;animations.15.name=death;skin_decoded=ON;frame_names.0=stand1")
     zahir_cli_test(shared_faerie ARGS info ${d}/faerie/faerie.md2 CODE 0
-        JSON "vertices=366;file_triangles=654;texture_coordinates=487;frames=198;animations.3.name=pain;animations.3.frames=12;animations.15.name=death;skin_decoded=ON")
+        JSON "vertices=376;file_vertices=366;duplicated_vertices=10;faces=654;file_triangles=654;texture_coordinates=487;frames=198;animations.3.name=pain;animations.3.frames=12;animations.15.name=death;skin_decoded=ON")
     zahir_cli_test(shared_sydney_export ARGS export ${d}/sydney/sydney.md2 --animation run --time 0.25 --force
-        -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/sydney_run.ply CODE 0 STDOUT "342 vertices, 673 faces, 'run' at t = 0.25 s")
+        -o ${CMAKE_CURRENT_BINARY_DIR}/cli_out/sydney_run.ply CODE 0 STDOUT "352 vertices, 679 faces, 'run' at t = 0.25 s"
+        STDERR "sydney.md2: warning: 10 vertices duplicated so that 6 triangles are kept")
 endif()
 
 # --- zahir animate: the time-stepping loop, writing meshes (here) or pictures (render_tests.cmake) ---------------
-zahir_cli_test(animate_help ARGS animate --help CODE 0 STDOUT "--apng OUT.png.*--duration S.*--size WxH")
+zahir_cli_test(animate_help ARGS animate --help CODE 0 STDOUT "--apng OUT.png.*--gif OUT.gif.*--duration S.*--size WxH")
 zahir_cli_test(animate_no_output ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 2
-    STDERR "missing -o DIR or --apng OUT.png")
+    STDERR "missing -o DIR, --apng OUT.png or --gif OUT.gif")
 zahir_cli_test(animate_mesh_and_apng ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 -o x --mesh ply --apng x.png
     CODE 2 STDERR "--apng draws pictures")
+zahir_cli_test(animate_mesh_and_gif ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 -o x --mesh ply --gif x.gif
+    CODE 2 STDERR "--gif draws pictures")
+zahir_cli_test(animate_refuses_gif ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2
+    --gif ${ZAHIR_TEST_DATA_DIR}/../cli/existing.json CODE 2 STDERR "exists; pass --force")
+zahir_cli_test(animate_gif_is_apng ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --apng same.out --gif same.out
+    CODE 2 STDERR "--apng and --gif name the same file")
 zahir_cli_test(animate_mesh_and_style ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 -o x --mesh ply --style toon
     CODE 2 STDERR "--style draws pictures")
 zahir_cli_test(animate_mesh_no_dir ARGS animate ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --mesh ply CODE 2

@@ -94,11 +94,14 @@ zahir_cli_gl_test(gallery_spot_lines ARGS gallery ${spot} -o ${out}/gallery-line
 zahir_cli_gl_test(lines_svg_depth ARGS lines ${spot} -o ${out}/spot-depth.svg --lines silhouette
     --visibility depth --hidden faint --size 96x96 --force CODE 0 OUTPUT ${out}/spot-depth.svg
     EXPECT_OUTPUT "<g id=\"silhouette_hidden\".*<g id=\"silhouette\"")
-# zahir animate rendering PNG frames and an APNG (run_animate.cmake checks sizes, that frames differ, the chunks).
+# zahir animate rendering PNG frames, an APNG and a GIF (run_animate.cmake checks sizes, that frames differ, the
+# chunks and blocks; gifsicle, when installed, decodes the GIF).
+find_program(ZAHIR_GIFSICLE gifsicle)
 function(zahir_animate_test name input frames)
     string(REPLACE ";" "|" extra "${ARGN}")
     add_test(NAME cli.${name} COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli> -DINPUT=${input}
              -DOUT_DIR=${out}/${name} -DFRAMES=${frames} -DWIDTH=64 -DHEIGHT=48 "-DEXTRA=${extra}"
+             "-DGIFSICLE=$<$<BOOL:${ZAHIR_GIFSICLE}>:${ZAHIR_GIFSICLE}>"
              -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_animate.cmake)
     set_tests_properties(cli.${name} PROPERTIES LABELS "cli;gl" SKIP_REGULAR_EXPRESSION "cannot render: no")
     if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")

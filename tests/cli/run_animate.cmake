@@ -1,10 +1,13 @@
 # zahir animate end to end, rendering: the frames are PNG files of the size asked for, consecutive frames
-# differ (the animation shows), and the APNG announces every frame (acTL) and ends with IEND.
+# differ (the animation shows), the APNG announces every frame (acTL) and ends with IEND, and the GIF has its
+# screen size, the NETSCAPE2.0 loop and the trailer (and, with gifsicle, decodes to that many frames).
 #   -DZAHIR=path -DINPUT=file -DOUT_DIR=folder -DFRAMES=n -DWIDTH=w -DHEIGHT=h -DEXTRA="a|b"  (more arguments)
+#   -DGIFSICLE=path (optional)
 string(REPLACE "|" ";" EXTRA "${EXTRA}")
 file(REMOVE_RECURSE ${OUT_DIR})
 set(apng ${OUT_DIR}/frames/animation.png)  # inside the frames' folder, which animate creates
-execute_process(COMMAND ${ZAHIR} animate ${INPUT} -o ${OUT_DIR}/frames --apng ${apng} --frames ${FRAMES}
+set(gif ${OUT_DIR}/animation.gif)
+execute_process(COMMAND ${ZAHIR} animate ${INPUT} -o ${OUT_DIR}/frames --apng ${apng} --gif ${gif} --frames ${FRAMES}
                         --size ${WIDTH}x${HEIGHT} ${EXTRA}
                 RESULT_VARIABLE code OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT code EQUAL 0)
@@ -63,4 +66,48 @@ math(EXPR tail_at "${size} - 12")
 file(READ ${apng} tail OFFSET ${tail_at} HEX)
 if(NOT tail STREQUAL "0000000049454e44ae426082")
     message(FATAL_ERROR "${apng}: does not end with an IEND chunk (got '${tail}')")
+endif()
+
+# GIF: "GIF89a", the screen's width and height (little-endian 16-bit), no global table; the NETSCAPE2.0 loop
+# extension (loop count 0: forever) right after; the trailer 3b last.
+function(le16 value out)
+    math(EXPR lo "${value} % 256" OUTPUT_FORMAT HEXADECIMAL)
+    math(EXPR hi "${value} / 256" OUTPUT_FORMAT HEXADECIMAL)
+    foreach(v lo hi)
+        string(SUBSTRING "${${v}}" 2 -1 d)
+        string(LENGTH "${d}" n)
+        if(n EQUAL 1)
+            set(d "0${d}")
+        endif()
+        string(TOLOWER "${d}" ${v})
+    endforeach()
+    set(${out} "${lo}${hi}" PARENT_SCOPE)
+endfunction()
+le16(${WIDTH} w_le)
+le16(${HEIGHT} h_le)
+file(READ ${gif} head LIMIT 32 HEX)
+set(want "474946383961${w_le}${h_le}000000" "21ff0b4e45545343415045322e30" "0301000000")
+string(CONCAT want ${want})
+if(NOT head STREQUAL want)
+    message(FATAL_ERROR "${gif}: starts '${head}', expected a ${WIDTH}x${HEIGHT} looping GIF89a ('${want}')")
+endif()
+file(SIZE ${gif} size)
+math(EXPR last_at "${size} - 1")
+file(READ ${gif} tail OFFSET ${last_at} HEX)
+if(NOT tail STREQUAL "3b")
+    message(FATAL_ERROR "${gif}: does not end with the GIF trailer 3b (got '${tail}')")
+endif()
+if(GIFSICLE)
+    # Resizing makes gifsicle decode every frame: an LZW or structure error fails it ("image corrupted, code out
+    # of range", "missing N pixels of image data" on stderr; checked by hand on a corrupted copy).
+    execute_process(COMMAND ${GIFSICLE} --info ${gif} OUTPUT_VARIABLE info ERROR_VARIABLE info_err RESULT_VARIABLE code)
+    if(NOT code EQUAL 0 OR NOT info MATCHES " ${FRAMES} images" OR NOT info MATCHES "logical screen ${WIDTH}x${HEIGHT}"
+       OR NOT info MATCHES "loop forever" OR NOT info_err STREQUAL "")
+        message(FATAL_ERROR "gifsicle --info ${gif}: exit ${code}\n${info}${info_err}")
+    endif()
+    execute_process(COMMAND ${GIFSICLE} --resize 32x24 ${gif} -o ${OUT_DIR}/resized.gif
+                    ERROR_VARIABLE resize_err RESULT_VARIABLE code)
+    if(NOT code EQUAL 0 OR resize_err MATCHES "error")  # (a warning about its own output's colours is fine)
+        message(FATAL_ERROR "gifsicle --resize ${gif}: exit ${code}\n${resize_err}")
+    endif()
 endif()
