@@ -1,8 +1,10 @@
 // Per-frame line extraction cost over several views, on a torus of about 100k and 1M faces, one and two threads:
-// `silhouette_frame` is n.v, silhouettes and chaining; `frame` (the measure, RTSC's loop) adds kr and
-// Dw kr per vertex and the suggestive contours. The floor is the triad bandwidth: the silhouette frame must read
-// positions and normals (24 bytes per vertex) and the triangles (12 bytes per face) once; the full frame also
-// reads d1, d2, k1, k2 and C (48 bytes per vertex).
+// `silhouette_frame` is silhouettes chained (ContourExtractor<Silhouette> without view terms: the frame path);
+// `frame` (the measure, RTSC's loop) is silhouettes and suggestive contours chained, through the
+// library's FrameExtractor: one sign pass over the vertices (position, normal, d1, k1, k2: 44 bytes per vertex),
+// one scan of the triangles (12 bytes per face), n.v, kr and Dw kr only at the vertices of crossed faces.
+// `frame_generic` is the same lines from the full view terms (n.v, kr, Dw kr at every vertex, reading 72 bytes
+// per vertex), as before the frame path. The floor is those bytes at the triad bandwidth.
 
 #include <map>
 #include <vector>
@@ -39,25 +41,51 @@ void silhouette_frame(benchmark::State& state) {
     const auto vs = views();
     ContourExtractor<Silhouette> extractor;
     std::size_t k = 0, points = 0;
-    ViewTerms terms;
     for (auto _ : state) {
         const LineView& view = vs[k++ % vs.size()];
-        compute_view_terms(s, view, terms, static_cast<unsigned>(state.range(1)));
-        const auto lines = extractor.extract(s, view, terms);
+        const auto lines = extractor.extract(s, view);
         points = 0;
         for (const auto& l : lines) points += l.points.size();
         benchmark::DoNotOptimize(lines.data());
     }
     state.counters["faces"] = static_cast<double>(s.num_faces());
     state.counters["points"] = static_cast<double>(points);
-    // Bytes the frame must read at least once: positions + normals per vertex, three indices per face.
+    // Bytes the frame must read at least once: positions + normals per vertex, three indices per face (the sign
+    // pass writes a byte per vertex and the face scan reads it back, from cache).
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
                             static_cast<std::int64_t>(24 * s.num_vertices() + 12 * s.num_faces()));
     set_default_threads(0);
 }
 
-/// The frame: view terms (n.v, kr, Dw kr), silhouettes, suggestive contours, both chained.
+/// The frame through the library's frame path: silhouettes and suggestive contours, both chained.
 void frame(benchmark::State& state) {
+    const StaticSurface& s = torus_of(static_cast<int>(state.range(0)));
+    const unsigned threads = static_cast<unsigned>(state.range(1));
+    set_default_threads(threads);
+    (void)s.curvature_derivatives();  // cached before the loop, as in frame_generic
+    const auto vs = views();
+    const FrameExtractor<> extractor({Silhouette{}, SuggestiveContour{s.feature_size()}});
+    std::size_t k = 0, points = 0, sc_points = 0;
+    std::vector<std::vector<Polyline>> lines;
+    for (auto _ : state) {
+        const LineView& view = vs[k++ % vs.size()];
+        extractor.extract(s, view, lines);
+        points = sc_points = 0;
+        for (const auto& l : lines[0]) points += l.points.size();
+        for (const auto& l : lines[1]) sc_points += l.points.size();
+        benchmark::DoNotOptimize(lines.data());
+    }
+    state.counters["faces"] = static_cast<double>(s.num_faces());
+    state.counters["points"] = static_cast<double>(points);
+    state.counters["sc_points"] = static_cast<double>(sc_points);
+    // Bytes the frame must read at least once: position, normal, d1, k1, k2 per vertex, three indices per face.
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(44 * s.num_vertices() + 12 * s.num_faces()));
+    set_default_threads(0);
+}
+
+/// The same lines from the full view terms (n.v, kr, Dw kr at every vertex): the path before FrameExtractor.
+void frame_generic(benchmark::State& state) {
     const StaticSurface& s = torus_of(static_cast<int>(state.range(0)));
     const unsigned threads = static_cast<unsigned>(state.range(1));
     set_default_threads(threads);
@@ -96,6 +124,10 @@ int main(int argc, char** argv) {
         ->ArgNames({"n", "threads"})
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("contours/frame", frame)
+        ->ArgsProduct({{224, 732}, {1, 2}})
+        ->ArgNames({"n", "threads"})
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("contours/frame_generic", frame_generic)
         ->ArgsProduct({{224, 732}, {1, 2}})
         ->ArgNames({"n", "threads"})
         ->Unit(benchmark::kMillisecond);

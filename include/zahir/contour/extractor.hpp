@@ -5,14 +5,18 @@
 #include <algorithm>
 #include <cstdint>
 #include <mutex>
-#include <utility>
 #include <span>
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include <glm/geometric.hpp>
 
 #include "zahir/contour/functions.hpp"
 #include "zahir/contour/polyline.hpp"
+#include "zahir/contour/sign_pass.hpp"
 #include "zahir/contour/view.hpp"
 #include "zahir/core/parallel.hpp"
 
@@ -84,8 +88,6 @@ inline void split_by_test(Polyline&& line, std::vector<Polyline>& out) {
 
 }  // namespace detail
 
-/// The plain core: zero crossings on edges, chained face to face. Each crossing is computed from the edge's
-/// lower-numbered vertex, so the two faces of an edge agree on it bit for bit.
 /// Buffers an extraction reuses from frame to frame.
 struct ZeroSetScratch {
     std::vector<std::uint8_t> signs;
@@ -93,60 +95,93 @@ struct ZeroSetScratch {
     std::vector<std::uint8_t> visited;
 };
 
-template <ZeroCrossing Z>
-std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing, ZeroSetScratch& scratch) {
-    auto& signs_ = scratch.signs;
-    auto& crossed_ = scratch.crossed;
-    auto& visited_ = scratch.visited;
-    const auto& tri = in.triangles;
-    const auto& nb = in.neighbors;
-    const std::size_t nf = tri.size();
-    // A vertex is "positive" when f >= 0, so a face has either no crossed edge or exactly two. The sign bytes
-    // make the face scan read a quarter of what the values would take.
-    signs_.resize(in.values.size());
-    parallel_for(in.values.size(), 0, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) signs_[v] = in.values[v] >= 0.0f;
-    }, 32768);
-    const std::uint8_t* sign = signs_.data();
-    // Bit i of a face's mask: edge (v_i, v_i+1) carries a crossing. Computed again where needed, never stored
-    // for every face: only the (few) crossed faces are listed.
-    const auto face_mask = [&](std::size_t f) -> std::uint8_t {
-        const std::uint8_t s0 = sign[tri[f][0]], s1 = sign[tri[f][1]], s2 = sign[tri[f][2]];
-        if (s0 == s1 && s1 == s2) return 0;
-        if (in.cull_back_faces && in.ndotv[tri[f][0]] <= 0.0f && in.ndotv[tri[f][1]] <= 0.0f &&
-            in.ndotv[tri[f][2]] <= 0.0f)
-            return 0;
-        return static_cast<std::uint8_t>((s0 != s1) | ((s1 != s2) << 1) | ((s2 != s0) << 2));
-    };
-    // The face scan reads every triangle: split over threads, each block listing its crossed faces in order,
-    // the lists joined in block order (the same list for any thread count).
-    crossed_.clear();
+/// Where one family reads its sign in the per-vertex byte, and whether it culls back faces.
+struct SignSelect {
+    std::uint8_t positive = sign_bits::value;
+    bool cull_back_faces = false;
+};
+
+namespace detail {
+
+/// Bit i: edge (v_i, v_i+1) of the face carries a crossing of the family. A vertex is "positive" when its bit
+/// is set (f >= 0), so a face has either no crossed edge or exactly two. Culled (0) when no corner is in front.
+inline std::uint8_t face_mask(const std::uint8_t* sign, const Triangle& t, const SignSelect& sel) {
+    const std::uint8_t s0 = sign[t[0]], s1 = sign[t[1]], s2 = sign[t[2]];
+    const unsigned p0 = s0 & sel.positive, p1 = s1 & sel.positive, p2 = s2 & sel.positive;
+    if (p0 == p1 && p1 == p2) return 0;
+    if (sel.cull_back_faces && !((s0 | s1 | s2) & sign_bits::front)) return 0;
+    return static_cast<std::uint8_t>((p0 != p1) | ((p1 != p2) << 1) | ((p2 != p0) << 2));
+}
+
+/// One scan of the triangles for every family at once: crossed[k] lists, in increasing order, the faces that
+/// family k's zero set crosses. Split over threads in blocks joined in block order (the same lists for any
+/// thread count).
+inline void scan_faces(std::span<const Triangle> tri, const std::uint8_t* sign, std::span<const SignSelect> families,
+                       std::span<std::vector<Index>* const> crossed, unsigned threads = 0) {
+    const std::size_t nf = tri.size(), nk = families.size();
+    std::uint8_t any = 0;
+    for (const SignSelect& sel : families) any = static_cast<std::uint8_t>(any | sel.positive);
+    for (auto* c : crossed) c->clear();
     std::mutex blocks_mutex;
-    std::vector<std::pair<std::size_t, std::vector<Index>>> blocks;
-    parallel_for(nf, 0, [&](std::size_t begin, std::size_t end) {
-        std::vector<Index> local;
-        local.reserve((end - begin) / 64 + 16);
-        for (std::size_t f = begin; f < end; ++f) {
-            const std::uint8_t s0 = sign[tri[f][0]], s1 = sign[tri[f][1]], s2 = sign[tri[f][2]];
-            if ((s0 != s1 || s1 != s2) && face_mask(f)) local.push_back(static_cast<Index>(f));
+    std::vector<std::pair<std::size_t, std::vector<std::vector<Index>>>> blocks;
+    parallel_for(nf, threads, [&](std::size_t begin, std::size_t end) {
+        std::vector<std::vector<Index>> local(nk);
+        for (auto& l : local) l.reserve((end - begin) / 256 + 16);
+        const auto changes = [&](std::size_t f) {
+            const Triangle& t = tri[f];
+            const unsigned s0 = sign[t[0]], s1 = sign[t[1]], s2 = sign[t[2]];
+            return (s0 ^ s1) | (s0 ^ s2);
+        };
+        const auto test = [&](std::size_t f) {
+            for (std::size_t k = 0; k < nk; ++k)
+                if (face_mask(sign, tri[f], families[k])) local[k].push_back(static_cast<Index>(f));
+        };
+        // Four faces per branch: the common case is that no family changes sign on any of them.
+        std::size_t f = begin;
+        for (; f + 4 <= end; f += 4) {
+            if (!((changes(f) | changes(f + 1) | changes(f + 2) | changes(f + 3)) & any)) continue;
+            for (std::size_t j = f; j < f + 4; ++j)
+                if (changes(j) & any) test(j);
         }
+        for (; f < end; ++f)
+            if (changes(f) & any) test(f);
         const std::lock_guard<std::mutex> lock(blocks_mutex);
         blocks.emplace_back(begin, std::move(local));
     }, 32768);
     std::sort(blocks.begin(), blocks.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-    for (const auto& [begin, local] : blocks) crossed_.insert(crossed_.end(), local.begin(), local.end());
-    visited_.assign(crossed_.size(), 0);
+    for (const auto& [begin, local] : blocks)
+        for (std::size_t k = 0; k < nk; ++k) crossed[k]->insert(crossed[k]->end(), local[k].begin(), local[k].end());
+}
+
+/// A family's value, test and n.v at one vertex, as the chaining reads them.
+struct VertexSample {
+    float value = 0.0f, test = 0.0f, ndotv = 0.0f;
+};
+
+/// Chains one family's crossed faces (from scan_faces) into polylines, splitting them by the test when there
+/// is one. `sample(v)` gives the value, test and n.v at a vertex of a crossed face (read from arrays by the
+/// generic path, computed on demand by the frame path); `in` gives the topology, positions and normals. Each
+/// crossing is computed from the edge's lower-numbered vertex, so the two faces of an edge agree on it bit for
+/// bit.
+template <ZeroCrossing Z, class Sampler>
+std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& crossing, const Sampler& sample,
+                                          bool has_test, const std::uint8_t* sign, const SignSelect& sel,
+                                          const std::vector<Index>& crossed, std::vector<std::uint8_t>& visited_flags) {
+    const auto& tri = in.triangles;
+    const auto& nb = in.neighbors;
+    const auto face_mask = [&](std::size_t f) { return detail::face_mask(sign, tri[f], sel); };
+    visited_flags.assign(crossed.size(), 0);
     // Crossed faces are listed in increasing order: a visited flag is a binary search away.
     const auto visited = [&](std::size_t f) -> std::uint8_t& {
-        const auto it = std::lower_bound(crossed_.begin(), crossed_.end(), static_cast<Index>(f));
-        return visited_[static_cast<std::size_t>(it - crossed_.begin())];
+        const auto it = std::lower_bound(crossed.begin(), crossed.end(), static_cast<Index>(f));
+        return visited_flags[static_cast<std::size_t>(it - crossed.begin())];
     };
 
-    const bool has_test = !in.tests.empty();
     const auto point_on = [&](std::size_t f, int e) {
         Index a = tri[f][e], b = tri[f][(e + 1) % 3];
         if (a > b) std::swap(a, b);
-        const float fa = in.values[a], fb = in.values[b];
+        const VertexSample sa = sample(a), sb = sample(b);
+        const float fa = sa.value, fb = sb.value;
         float t = 0.0f;
         if constexpr (HermiteZeroCrossing<Z>) {
             const Vec3 edge = in.positions[b] - in.positions[a];
@@ -164,8 +199,8 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
         const float len = glm::length(n);
         p.normal = len > 0.0f ? n / len : in.normals[a];
         p.value = fa + t * (fb - fa);
-        p.test = has_test ? in.tests[a] + t * (in.tests[b] - in.tests[a]) : 0.0f;
-        p.ndotv = in.ndotv[a] + t * (in.ndotv[b] - in.ndotv[a]);
+        p.test = has_test ? sa.test + t * (sb.test - sa.test) : 0.0f;
+        p.ndotv = sa.ndotv + t * (sb.ndotv - sa.ndotv);
         p.depth = glm::distance(in.eye, p.position);
         return p;
     };
@@ -208,10 +243,10 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
 
     std::vector<Polyline> lines;
     std::vector<LinePoint> backward;
-    for (std::size_t k = 0; k < crossed_.size(); ++k) {
-        if (visited_[k]) continue;
-        visited_[k] = 1;
-        const std::size_t f = crossed_[k];
+    for (std::size_t k = 0; k < crossed.size(); ++k) {
+        if (visited_flags[k]) continue;
+        visited_flags[k] = 1;
+        const std::size_t f = crossed[k];
         const int ea = other_edge(f, -1);
         const int eb = other_edge(f, ea);
         Polyline line{in.family, false, {}};
@@ -227,6 +262,187 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
     }
     return lines;
 }
+
+}  // namespace detail
+
+/// The plain core: the zero set of `in.values` (every vertex's value given), found on edges and chained face
+/// to face. The frame extractor (contour/frame.hpp) shares its face scan and chaining but computes only signs
+/// for every vertex.
+template <ZeroCrossing Z>
+std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing, ZeroSetScratch& scratch) {
+    auto& signs = scratch.signs;
+    // The sign bytes make the face scan read a quarter of what the values would take.
+    signs.resize(in.values.size());
+    const bool cull = in.cull_back_faces;
+    parallel_for(in.values.size(), 0, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v)
+            signs[v] = static_cast<std::uint8_t>((in.values[v] >= 0.0f ? sign_bits::value : 0) |
+                                                 (cull && in.ndotv[v] > 0.0f ? sign_bits::front : 0));
+    }, 32768);
+    const SignSelect sel{sign_bits::value, cull};
+    std::vector<Index>* crossed[1] = {&scratch.crossed};
+    detail::scan_faces(in.triangles, signs.data(), std::span<const SignSelect>(&sel, 1), crossed);
+    const bool has_test = !in.tests.empty();
+    const auto sample = [&](Index v) {
+        return detail::VertexSample{in.values[v], has_test ? in.tests[v] : 0.0f, in.ndotv[v]};
+    };
+    return detail::chain_crossed_faces(in, crossing, sample, has_test, signs.data(), sel, scratch.crossed,
+                                       scratch.visited);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The frame path: every family of a frame from one sign pass and one face scan, with n.v, kr and D_w kr
+// computed only at the vertices of crossed faces (a few thousand of a million). Same lines as extract_zero_set
+// given the full view terms: the sign bytes are the values' signs (sign_pass.hpp), the per-vertex values are the
+// same expressions (SignPassFunction), and the face scan and chaining are the same code.
+
+/// The families the frame path draws: those whose value and test are per-vertex expressions of n.v, kr and
+/// D_w kr (contour/functions.hpp's SignPassFunction).
+using FrameFamily = std::variant<Silhouette, LocallyVisibleSilhouette, SuggestiveContour, SuggestiveHighlight>;
+
+template <class F>
+inline constexpr bool is_frame_family = false;
+template <>
+inline constexpr bool is_frame_family<Silhouette> = true;
+template <>
+inline constexpr bool is_frame_family<LocallyVisibleSilhouette> = true;
+template <>
+inline constexpr bool is_frame_family<SuggestiveContour> = true;
+template <>
+inline constexpr bool is_frame_family<SuggestiveHighlight> = true;
+
+/// Buffers the frame path reuses from frame to frame.
+struct FrameScratch {
+    std::vector<std::uint8_t> signs;
+    std::vector<std::vector<Index>> crossed;
+    std::vector<std::uint8_t> visited;
+};
+
+namespace detail {
+
+inline bool frame_needs_curvature(std::span<const FrameFamily> families) {
+    bool any = false;
+    for (const auto& f : families) any |= std::visit([](const auto& g) { return needs_curvature<std::decay_t<decltype(g)>>; }, f);
+    return any;
+}
+
+/// The frame path for `families` (one list of polylines per family, in order). `with_curvature` makes n.v that
+/// of the curvature view terms (surface.view_terms(eye)) even when no family needs kr, for callers that mix
+/// these lines with families computed from those terms.
+template <TopologicalSurface S, ZeroCrossing Z>
+    requires(!HermiteZeroCrossing<Z>)
+void extract_frame(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing,
+                   FrameScratch& scratch, std::vector<std::vector<Polyline>>& out, bool with_curvature = false,
+                   unsigned threads = 0) {
+    const std::span<const Vec3> positions = surface.positions(), normals = surface.normals();
+    const std::size_t nv = positions.size(), nk = families.size();
+    out.assign(nk, {});
+    if (nk == 0) return;
+    SignPassInput in{positions, normals, nullptr, nullptr, view.eye};
+    if (with_curvature || frame_needs_curvature(families)) {
+        // A surface that caches its curvature (SurfaceBase; contour/ridges.hpp's CurvedSurface).
+        if constexpr (requires {
+                          { surface.curvature() } -> std::convertible_to<const PrincipalCurvatures&>;
+                          { surface.curvature_derivatives() } -> std::convertible_to<const CurvatureDerivatives&>;
+                      }) {
+            in.curvature = &surface.curvature();
+            in.derivatives = &surface.curvature_derivatives();
+        } else {
+            throw std::invalid_argument("zahir: this line family needs curvature, which this surface type does not "
+                                        "provide (curvature() and curvature_derivatives())");
+        }
+    }
+    // 1. One byte of signs per vertex.
+    scratch.signs.resize(nv);
+    sign_pass(in, scratch.signs, threads);
+    // 2. One scan of the triangles for every family.
+    std::vector<SignSelect> sel(nk);
+    for (std::size_t k = 0; k < nk; ++k)
+        sel[k] = std::visit([](const auto& g) {
+            using F = std::decay_t<decltype(g)>;
+            return SignSelect{F::sign_source == SignSource::ndotv ? sign_bits::ndotv_nonnegative
+                                                                  : sign_bits::kr_sin2_nonnegative,
+                              F::cull_back_faces};
+        }, families[k]);
+    scratch.crossed.resize(nk);
+    std::vector<std::vector<Index>*> crossed(nk);
+    for (std::size_t k = 0; k < nk; ++k) crossed[k] = &scratch.crossed[k];
+    scan_faces(surface.triangles(), scratch.signs.data(), sel, crossed, threads);
+    // 3. Chaining, family by family, as extract_zero_set does, with each family's value, test and n.v computed
+    // at the vertices of crossed faces only, when the chaining reaches them (a vertex is shared by a few
+    // crossings; recomputing is cheaper than storing per vertex and reading back scattered entries).
+    const std::span<const Triangle> tri = surface.triangles();
+    for (std::size_t k = 0; k < nk; ++k) {
+        std::visit([&](const auto& g) {
+            using F = std::decay_t<decltype(g)>;
+            const auto sample = [&](Index v) {
+                VertexViewTerms t;
+                if constexpr (needs_curvature<F>) {
+                    t = vertex_view_terms(v, positions, normals, *in.curvature, *in.derivatives, view.eye);
+                } else {
+                    t.ndotv = in.curvature ? glm::dot(normals[v], unit_view(positions[v], normals[v], view.eye))
+                                           : vertex_ndotv(positions[v], normals[v], view.eye);
+                }
+                VertexSample out_v{g.value_at(t), 0.0f, t.ndotv};
+                if constexpr (FilteredSignPassFunction<F>) out_v.test = g.test_at(t);
+                return out_v;
+            };
+            const ZeroSetInput zin{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
+                                   view.eye,  F::cull_back_faces, F::family, {}};
+            out[k] = chain_crossed_faces(zin, crossing, sample, FilteredSignPassFunction<F>, scratch.signs.data(),
+                                         sel[k], scratch.crossed[k], scratch.visited);
+        }, families[k]);
+    }
+}
+
+}  // namespace detail
+
+/// Extracts several families of one view together: silhouettes, locally visible silhouettes, suggestive
+/// contours and highlights (FrameFamily), from one sign pass over the vertices (n.v and kr signs from position,
+/// normal, d1, k1, k2) and one scan of the triangles, with the view terms computed only where lines are. The
+/// lines are those ContourExtractor gives each family from the full view terms (surface.view_terms(eye) when a
+/// family needs curvature, compute_view_terms(surface, view) otherwise), without visibility: apply a policy
+/// to each list. Not shared between threads (it keeps scratch).
+template <ZeroCrossing Crossing = LinearCrossing>
+    requires(!HermiteZeroCrossing<Crossing>)
+class FrameExtractor {
+public:
+    explicit FrameExtractor(std::vector<FrameFamily> families, Crossing crossing = {})
+        : families_(std::move(families)), crossing_(std::move(crossing)) {}
+
+    /// n.v from the curvature view terms even without a curvature family (to match lines of other families
+    /// extracted from surface.view_terms(eye)).
+    FrameExtractor& with_curvature_terms(bool on = true) {
+        with_curvature_ = on;
+        return *this;
+    }
+    /// Threads for the sign pass and the face scan (0: default_threads()).
+    FrameExtractor& threads(unsigned n) {
+        threads_ = n;
+        return *this;
+    }
+
+    /// One list of polylines per family, in the order of `families()`.
+    template <TopologicalSurface S>
+    std::vector<std::vector<Polyline>> extract(const S& surface, const LineView& view) const {
+        std::vector<std::vector<Polyline>> out;
+        extract(surface, view, out);
+        return out;
+    }
+    template <TopologicalSurface S>
+    void extract(const S& surface, const LineView& view, std::vector<std::vector<Polyline>>& out) const {
+        detail::extract_frame(surface, view, families_, crossing_, scratch_, out, with_curvature_, threads_);
+    }
+
+    const std::vector<FrameFamily>& families() const { return families_; }
+
+private:
+    std::vector<FrameFamily> families_;
+    [[no_unique_address]] Crossing crossing_;
+    bool with_curvature_ = false;
+    unsigned threads_ = 0;
+    mutable FrameScratch scratch_;
+};
 
 namespace detail {
 
@@ -282,11 +498,24 @@ public:
         return lines;
     }
 
-    /// Computes the view terms itself: for a single family. Extract several from one compute_view_terms().
+    /// Without view terms: the frame path (n.v, kr and D_w kr only where the lines are; see FrameExtractor) for
+    /// the families it knows with a linear crossing, else the full view terms (with curvature when the family
+    /// needs it). Extract several families of one view with one FrameExtractor, or from one ViewTerms.
     template <TopologicalSurface S>
         requires(ContourFunction<Function, S> || SegmentFamily<Function, S>) && VisibilityPolicy<Visibility, S>
     std::vector<Polyline> extract(const S& surface, const LineView& view) const {
-        return extract(surface, view, compute_view_terms(surface, view));
+        if constexpr (is_frame_family<Function> && !HermiteZeroCrossing<Crossing>) {
+            const FrameFamily family = function_;
+            detail::extract_frame(surface, view, std::span<const FrameFamily>(&family, 1), crossing_, frame_scratch_,
+                                  frame_out_);
+            std::vector<Polyline> lines = std::move(frame_out_[0]);
+            visibility_.apply(surface, view, lines);
+            return lines;
+        } else if constexpr (needs_curvature<Function> && requires { surface.view_terms(view.eye); }) {
+            return extract(surface, view, surface.view_terms(view.eye));
+        } else {
+            return extract(surface, view, compute_view_terms(surface, view));
+        }
     }
 
     const Function& function() const { return function_; }
@@ -319,6 +548,8 @@ private:
     mutable std::vector<float> values_, tests_;
     mutable std::vector<Vec3> gradients_;
     mutable ZeroSetScratch scratch_;
+    mutable FrameScratch frame_scratch_;
+    mutable std::vector<std::vector<Polyline>> frame_out_;
 };
 
 }  // namespace zahir

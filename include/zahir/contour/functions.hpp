@@ -41,16 +41,21 @@ concept SegmentFamily = Surface<S> && requires(const F& f, const S& s, const Vie
     { f.lines(s, terms) } -> std::same_as<std::vector<Polyline>>;
 };
 
-/// Occluding contours, all of them: the zero set of n.v, with no cull and no test ("contour_all").
-/// The locally visible part (kr >= 0) needs curvature and is a filtered variant of this.
-struct Silhouette {
-    static constexpr LineFamily family = LineFamily::silhouette;
-    static constexpr bool cull_back_faces = false;
+/// Which sign of the frame extractor's per-vertex sign pass (contour/frame.hpp) decides where a family's
+/// value is >= 0: that of n.v, or that of kr sin^2 theta.
+enum class SignSource { ndotv, kr_sin2 };
 
-    template <Surface S>
-    void values(const S&, const ViewTerms& terms, std::span<float> out) const {
-        std::copy(terms.ndotv.begin(), terms.ndotv.end(), out.begin());
-    }
+/// A contour function the frame extractor can take: its value (and test, if it has one) at a vertex from that
+/// vertex's n.v, kr and D_w kr alone, with the sign of the value given by `sign_source`. Its `values` and
+/// `tests` over all vertices are these same per-vertex expressions, so both paths give the same bits.
+template <class F>
+concept SignPassFunction = requires(const F& f, const VertexViewTerms& t) {
+    { F::sign_source } -> std::convertible_to<SignSource>;
+    { f.value_at(t) } -> std::convertible_to<float>;
+};
+template <class F>
+concept FilteredSignPassFunction = SignPassFunction<F> && requires(const F& f, const VertexViewTerms& t) {
+    { f.test_at(t) } -> std::convertible_to<float>;
 };
 
 /// The view terms a family needs beyond n.v: curvature-based families ask for kr and D_w kr, which the caller
@@ -65,25 +70,41 @@ inline void require_curvature_terms(const ViewTerms& terms, std::size_t n) {
                                     "surface.view_terms(eye), not the n.v-only compute_view_terms()");
 }
 
-/// kr sin^2 theta per vertex (RTSC's kr_s), split over default_threads().
-inline void radial_curvature_sin2(const ViewTerms& terms, std::span<float> out) {
-    parallel_for(out.size(), 0, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) out[v] = terms.kr[v] * (1.0f - terms.ndotv[v] * terms.ndotv[v]);
-    }, 16384);
+/// kr sin^2 theta (RTSC's kr_s): the suggestive contours' and highlights' value, the locally visible
+/// contour's test.
+inline float kr_sin2(const VertexViewTerms& t) { return t.kr * (1.0f - t.ndotv * t.ndotv); }
+
+/// sign sin(theta) Dw kr - t cos(theta): suggestive contours (sign +1) and highlights (-1).
+inline float suggestive_test(const VertexViewTerms& t, float sign, float threshold) {
+    const float c = t.ndotv;
+    const float s = std::sqrt(std::max(0.0f, 1.0f - c * c));
+    return sign * s * t.dwkr - threshold * c;
 }
 
-/// sign sin(theta) Dw kr - t cos(theta) per vertex: suggestive contours (sign +1) and highlights (-1).
-inline void suggestive_test(const ViewTerms& terms, float sign, float t, std::span<float> out) {
+/// out[v] = f(n.v, kr, Dw kr at v) for every vertex, split over default_threads().
+template <class F>
+void per_vertex_terms(const ViewTerms& terms, std::span<float> out, F&& f) {
+    require_curvature_terms(terms, out.size());
     parallel_for(out.size(), 0, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) {
-            const float c = terms.ndotv[v];
-            const float s = std::sqrt(std::max(0.0f, 1.0f - c * c));
-            out[v] = sign * s * terms.dwkr[v] - t * c;
-        }
+        for (std::size_t v = begin; v < end; ++v) out[v] = f(VertexViewTerms{terms.ndotv[v], terms.kr[v], terms.dwkr[v]});
     }, 16384);
 }
 
 }  // namespace detail
+
+/// Occluding contours, all of them: the zero set of n.v, with no cull and no test ("contour_all").
+/// The locally visible part (kr >= 0) needs curvature and is a filtered variant of this.
+struct Silhouette {
+    static constexpr LineFamily family = LineFamily::silhouette;
+    static constexpr bool cull_back_faces = false;
+    static constexpr SignSource sign_source = SignSource::ndotv;
+
+    template <Surface S>
+    void values(const S&, const ViewTerms& terms, std::span<float> out) const {
+        std::copy(terms.ndotv.begin(), terms.ndotv.end(), out.begin());
+    }
+    float value_at(const VertexViewTerms& t) const { return t.ndotv; }
+};
 
 /// Occluding contours where they can be seen locally: n.v = 0 kept where kr >= 0 (the interpolated kr sin^2
 /// theta, as RTSC's "contour"). Contour points with kr < 0 are always hidden by the surface next to them.
@@ -91,6 +112,7 @@ struct LocallyVisibleSilhouette {
     static constexpr LineFamily family = LineFamily::silhouette;
     static constexpr bool cull_back_faces = false;
     static constexpr bool needs_curvature = true;
+    static constexpr SignSource sign_source = SignSource::ndotv;
 
     template <Surface S>
     void values(const S&, const ViewTerms& terms, std::span<float> out) const {
@@ -98,33 +120,35 @@ struct LocallyVisibleSilhouette {
     }
     template <Surface S>
     void tests(const S&, const ViewTerms& terms, std::span<float> out) const {
-        detail::require_curvature_terms(terms, out.size());
-        detail::radial_curvature_sin2(terms, out);
+        detail::per_vertex_terms(terms, out, detail::kr_sin2);
     }
+    float value_at(const VertexViewTerms& t) const { return t.ndotv; }
+    float test_at(const VertexViewTerms& t) const { return detail::kr_sin2(t); }
 };
 
-/// Suggestive contours (DeCarlo et al. 2003): kr = 0 where D_w kr > 0, on front faces. As in RTSC, the zero
-/// set is taken of kr sin^2 theta (the same curve, better conditioned) and the test is
-/// sin(theta) D_w kr - (threshold / fs^2) cos(theta) >= 0, i.e. tan(theta) D_w kr > threshold / fs^2 where
-/// the surface faces the eye, with RTSC's default threshold 0.01 and fs the surface's feature size.
-/// (RTSC also keeps, on partly back-facing faces, pieces where both that numerator and cos(theta) are
-/// negative; those are not kept here.)
-struct SuggestiveContour {
-    static constexpr LineFamily family = LineFamily::suggestive;
+/// The zero set of kr sin^2 theta on front faces, kept where Sign sin(theta) D_w kr - (threshold / fs^2)
+/// cos(theta) >= 0: suggestive contours for Sign = +1, suggestive highlights for Sign = -1 (the two aliases
+/// below), fs the surface's feature size.
+template <LineFamily Family, int Sign>
+struct SuggestiveLine {
+    static constexpr LineFamily family = Family;
     static constexpr bool cull_back_faces = true;
     static constexpr bool needs_curvature = true;
+    static constexpr SignSource sign_source = SignSource::kr_sin2;
     float feature_size = 1.0f;
-    float threshold = 0.01f;
+    float threshold = Sign > 0 ? 0.01f : 0.02f;  // RTSC's defaults
 
     template <Surface S>
     void values(const S&, const ViewTerms& terms, std::span<float> out) const {
-        detail::require_curvature_terms(terms, out.size());
-        detail::radial_curvature_sin2(terms, out);
+        detail::per_vertex_terms(terms, out, detail::kr_sin2);
     }
     template <Surface S>
     void tests(const S&, const ViewTerms& terms, std::span<float> out) const {
-        const float t = threshold / (feature_size * feature_size);
-        detail::suggestive_test(terms, 1.0f, t, out);
+        detail::per_vertex_terms(terms, out, [this](const VertexViewTerms& t) { return test_at(t); });
+    }
+    float value_at(const VertexViewTerms& t) const { return detail::kr_sin2(t); }
+    float test_at(const VertexViewTerms& t) const {
+        return detail::suggestive_test(t, static_cast<float>(Sign), threshold / (feature_size * feature_size));
     }
 
     /// DeCarlo et al. 2004's fade, as RTSC computes it: alpha = r / (r + 0.03 / fs^2) with r = tan(theta) D_w kr
@@ -137,29 +161,18 @@ struct SuggestiveContour {
     }
 };
 
+/// Suggestive contours (DeCarlo et al. 2003): kr = 0 where D_w kr > 0, on front faces. As in RTSC, the zero
+/// set is taken of kr sin^2 theta (the same curve, better conditioned) and the test is
+/// sin(theta) D_w kr - (threshold / fs^2) cos(theta) >= 0, i.e. tan(theta) D_w kr > threshold / fs^2 where
+/// the surface faces the eye, with RTSC's default threshold 0.01.
+/// (RTSC also keeps, on partly back-facing faces, pieces where both that numerator and cos(theta) are
+/// negative; those are not kept here.)
+using SuggestiveContour = SuggestiveLine<LineFamily::suggestive, 1>;
+
 /// Suggestive highlights (DeCarlo and Rusinkiewicz 2007): kr = 0 where D_w kr < 0 (maxima of n.v along w), on
 /// front faces; the same zero set as suggestive contours (kr sin^2 theta), with RTSC's test
 /// -sin(theta) D_w kr - (threshold / fs^2) cos(theta) >= 0 and default threshold 0.02.
-struct SuggestiveHighlight {
-    static constexpr LineFamily family = LineFamily::suggestive_highlight;
-    static constexpr bool cull_back_faces = true;
-    static constexpr bool needs_curvature = true;
-    float feature_size = 1.0f;
-    float threshold = 0.02f;
-
-    template <Surface S>
-    void values(const S&, const ViewTerms& terms, std::span<float> out) const {
-        detail::require_curvature_terms(terms, out.size());
-        detail::radial_curvature_sin2(terms, out);
-    }
-    template <Surface S>
-    void tests(const S&, const ViewTerms& terms, std::span<float> out) const {
-        const float t = threshold / (feature_size * feature_size);
-        detail::suggestive_test(terms, -1.0f, t, out);
-    }
-    /// The suggestive contours' fade, on this test.
-    float fade(const LinePoint& p) const { return SuggestiveContour{feature_size, threshold}.fade(p); }
-};
+using SuggestiveHighlight = SuggestiveLine<LineFamily::suggestive_highlight, -1>;
 
 /// Isophotes: the zero set of n.l - level at the vertex normals, on front faces, with no test.
 struct Isophote {

@@ -22,6 +22,13 @@ struct LineView {
     std::optional<Vec3> light;  // unit direction towards the light, for isophotes and highlights
 };
 
+/// n.v at one vertex as compute_view_terms below computes it (0 at the eye itself).
+inline float vertex_ndotv(const Vec3& p, const Vec3& n, const Vec3& eye) {
+    const Vec3 d = eye - p;
+    const float len2 = glm::dot(d, d);
+    return len2 > 0.0f ? glm::dot(n, d) / std::sqrt(len2) : 0.0f;
+}
+
 /// n.v alone for every vertex (no curvature needed; kr and dwkr stay empty), into `terms` (its buffers are reused
 /// from frame to frame): one pass over flat arrays, split over `threads` (0: default_threads()).
 template <Surface S>
@@ -34,11 +41,7 @@ void compute_view_terms(const S& surface, const LineView& view, ViewTerms& terms
     terms.ndotv.resize(p.size());
     float* out = terms.ndotv.data();
     parallel_for(p.size(), threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) {
-            const Vec3 d = view.eye - p[v];
-            const float len2 = glm::dot(d, d);
-            out[v] = len2 > 0.0f ? glm::dot(n[v], d) / std::sqrt(len2) : 0.0f;
-        }
+        for (std::size_t v = begin; v < end; ++v) out[v] = vertex_ndotv(p[v], n[v], view.eye);
     }, 16384);
 }
 

@@ -75,5 +75,24 @@ inline void store_xyz4(float* p, F4 x, F4 y, F4 z) {
     store(p + 8, __builtin_shufflevector(z, hi, 2, 6, 7, 3));
 }
 
+/// Reads four points stored as 12 consecutive floats (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3) into coordinate
+/// vectors: three loads, six shuffles (store_xyz4's inverse).
+inline void load_xyz4(const float* p, F4& x, F4& y, F4& z) {
+    const F4 a = load(p), b = load(p + 4), c = load(p + 8);
+    x = __builtin_shufflevector(__builtin_shufflevector(a, b, 0, 3, 6, 0), c, 0, 1, 2, 5);
+    y = __builtin_shufflevector(__builtin_shufflevector(a, b, 1, 4, 7, 0), c, 0, 1, 2, 6);
+    z = __builtin_shufflevector(__builtin_shufflevector(a, b, 2, 5, 0, 0), c, 0, 1, 4, 7);
+}
+
+/// Lane-wise |x|.
+inline F4 abs(F4 x) { return std::bit_cast<F4>(std::bit_cast<I4>(x) & (I4{} + 0x7fffffff)); }
+
+/// Whether any lane of a comparison mask is set.
+inline bool any(I4 mask) {
+    unsigned long long h[2];
+    std::memcpy(h, &mask, sizeof h);
+    return (h[0] | h[1]) != 0;
+}
+
 }  // namespace zahir::simd
 #endif

@@ -1186,7 +1186,43 @@ inline void smooth_curvature_derivatives(std::span<const Vec3> positions, std::s
     }, 256);
 }
 
-/// kr, Dw kr and n.v for an eye point, per vertex (see ViewTerms). Cheap enough to run every frame.
+/// The unit view vector v = normalize(eye - p) the view terms use; the normal where p is the eye.
+inline Vec3 unit_view(const Vec3& p, const Vec3& n, const Vec3& eye) {
+    const Vec3 view = eye - p;
+    const float lv = glm::length(view);
+    return lv > 0.0f ? view / lv : n;
+}
+
+/// kr, Dw kr and n.v at vertex i for an eye point (see ViewTerms): compute_view_terms' per-vertex step, also
+/// what the frame extractor (contour/frame.hpp) evaluates at the few vertices its lines touch, so both give
+/// the same bits.
+inline VertexViewTerms vertex_view_terms(std::size_t i, std::span<const Vec3> positions, std::span<const Vec3> normals,
+                                         const PrincipalCurvatures& curv, const CurvatureDerivatives& deriv,
+                                         const Vec3& eye) {
+    const Vec3 view = unit_view(positions[i], normals[i], eye);
+    VertexViewTerms out;
+    out.ndotv = glm::dot(normals[i], view);
+    // In (d1, d2): w = (a, b) / sin(theta).
+    const float a = glm::dot(view, curv.d1[i]), b = glm::dot(view, curv.d2[i]);
+    const float s2 = a * a + b * b;
+    const float k1 = curv.k1[i], k2 = curv.k2[i];
+    if (!(s2 > 1e-12f)) {
+        out.kr = 0.5f * (k1 + k2);
+        out.dwkr = 0.0f;
+        return out;
+    }
+    const float s = std::sqrt(s2);
+    const float wa = a / s, wb = b / s;
+    const auto& c = deriv.c[i];
+    const float cwww = wa * wa * (wa * c[0] + 3.0f * wb * c[1]) + wb * wb * (3.0f * wa * c[2] + wb * c[3]);
+    const float tau = (k2 - k1) * wa * wb;
+    out.kr = k1 * wa * wa + k2 * wb * wb;
+    out.dwkr = cwww - 2.0f * tau * tau * out.ndotv / s;
+    return out;
+}
+
+/// kr, Dw kr and n.v for an eye point, per vertex (see ViewTerms). Cheap enough to run every frame, but a
+/// frame of lines needs them at few vertices: contour/frame.hpp's FrameExtractor computes them only there.
 inline void compute_view_terms(std::span<const Vec3> positions, std::span<const Vec3> normals,
                                const PrincipalCurvatures& curv, const CurvatureDerivatives& deriv, const Vec3& eye,
                                ViewTerms& out, unsigned threads = 0) {
@@ -1195,27 +1231,10 @@ inline void compute_view_terms(std::span<const Vec3> positions, std::span<const 
     out.ndotv.resize(nv), out.kr.resize(nv), out.dwkr.resize(nv);
     parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-            Vec3 view = eye - positions[i];
-            const float lv = glm::length(view);
-            view = lv > 0.0f ? view / lv : normals[i];
-            const float ndotv = glm::dot(normals[i], view);
-            // In (d1, d2): w = (a, b) / sin(theta).
-            const float a = glm::dot(view, curv.d1[i]), b = glm::dot(view, curv.d2[i]);
-            const float s2 = a * a + b * b;
-            const float k1 = curv.k1[i], k2 = curv.k2[i];
-            out.ndotv[i] = ndotv;
-            if (!(s2 > 1e-12f)) {
-                out.kr[i] = 0.5f * (k1 + k2);
-                out.dwkr[i] = 0.0f;
-                continue;
-            }
-            const float s = std::sqrt(s2);
-            const float wa = a / s, wb = b / s;
-            const auto& c = deriv.c[i];
-            const float cwww = wa * wa * (wa * c[0] + 3.0f * wb * c[1]) + wb * wb * (3.0f * wa * c[2] + wb * c[3]);
-            const float tau = (k2 - k1) * wa * wb;
-            out.kr[i] = k1 * wa * wa + k2 * wb * wb;
-            out.dwkr[i] = cwww - 2.0f * tau * tau * ndotv / s;
+            const VertexViewTerms t = vertex_view_terms(i, positions, normals, curv, deriv, eye);
+            out.ndotv[i] = t.ndotv;
+            out.kr[i] = t.kr;
+            out.dwkr[i] = t.dwkr;
         }
     });
 }

@@ -16,4 +16,12 @@ struct ViewTerms {
     std::vector<float> dwkr;   // its derivative along w, the projected view direction
 };
 
+/// The same three terms at one vertex: what a family's per-vertex value and test are made of (the frame
+/// extractor of contour/frame.hpp computes them only at the vertices its lines touch).
+struct VertexViewTerms {
+    float ndotv = 0.0f;
+    float kr = 0.0f;
+    float dwkr = 0.0f;
+};
+
 }  // namespace zahir
