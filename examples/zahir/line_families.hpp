@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "zahir/contour/apparent_ridges.hpp"
 #include "zahir/contour/edge_lines.hpp"
 #include "zahir/contour/extractor.hpp"
 #include "zahir/contour/ridges.hpp"
@@ -22,21 +23,31 @@ struct LineFamilyOptions {
     float sh_thresh = 0.02f;    // suggestive highlights, / fs^2
     float ph_thresh = 0.04f;    // principal highlights, / fs^2
     float ridge_thresh = 0.1f;  // ridges and valleys, / fs
+    float ar_thresh = 0.1f;     // apparent ridges, / fs^2
     float crease_angle = 30.0f;
     Vec3 light{0.0f, 0.0f, 1.0f};
     std::vector<float> isophote_levels;
 };
 
-/// The families append_family draws (apparent_ridge has a name but no extractor yet).
+/// The families append_family draws.
 inline bool family_available(const std::string& family) {
     return family == "silhouette" || family == "suggestive" || family == "suggestive_highlight" || family == "ridge" ||
            family == "valley" || family == "principal_highlight" || family == "boundary" || family == "crease" ||
-           family == "isophote";
+           family == "isophote" || family == "apparent_ridge";
 }
 
 inline bool family_needs_curvature(const std::string& family) {
     return family == "suggestive" || family == "suggestive_highlight" || family == "ridge" || family == "valley" ||
-           family == "principal_highlight";
+           family == "principal_highlight" || family == "apparent_ridge";
+}
+
+/// The library's frame path (FrameExtractor: one sign pass, one face scan, view terms only where the lines are)
+/// draws these families; the others go through append_family with the frame's view terms.
+inline std::optional<FrameFamily> frame_family(const std::string& family, float feature_size, const LineFamilyOptions& o) {
+    if (family == "silhouette") return Silhouette{};
+    if (family == "suggestive") return SuggestiveContour{feature_size, o.sug_thresh};
+    if (family == "suggestive_highlight") return SuggestiveHighlight{feature_size, o.sh_thresh};
+    return std::nullopt;
 }
 
 /// Appends the polylines of one family (by its CLI and JSON name) for this view; UsageError for a name it
@@ -60,6 +71,8 @@ void append_family(const std::string& family, const S& s, const LineView& view,
         append(ContourExtractor<Valley>(Valley{fs, o.ridge_thresh}).extract(s, view, terms));
     } else if (family == "principal_highlight") {
         append(ContourExtractor<PrincipalHighlight>(PrincipalHighlight{fs, o.ph_thresh}).extract(s, view, terms));
+    } else if (family == "apparent_ridge") {
+        append(ContourExtractor<ApparentRidge>(ApparentRidge{fs, o.ar_thresh}).extract(s, view, terms));
     } else if (family == "boundary") {
         append(boundary_lines(s, terms));
     } else if (family == "crease") {

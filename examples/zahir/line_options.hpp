@@ -30,6 +30,8 @@ inline constexpr std::string_view line_families_help = R"(  --lines LIST        
                             boundary    mesh boundary edges
                             crease      edges whose faces' normals differ by more than --crease-angle
                             isophote    n.l = c for each of --isophote-levels, on front faces
+                            apparent_ridge  apparent ridges (Judd 2007): maxima of the view-dependent
+                                        curvature where its square > --ar-thresh / fs^2 (needs curvature)
   --visibility MODE       none | raycast | depth (default raycast): raycast marks points the mesh hides by
                           casting rays; depth tests every stroke sample against the rendered surface's depth
                           (needs a GL context)
@@ -39,6 +41,7 @@ inline constexpr std::string_view line_families_help = R"(  --lines LIST        
   --sh-thresh T           suggestive highlight threshold (default 0.02, RTSC's)
   --ph-thresh T           principal highlight threshold (default 0.04, RTSC's)
   --ridge-thresh T        ridge and valley threshold (default 0.1, RTSC's)
+  --ar-thresh T           apparent ridge threshold (default 0.1, RTSC's)
   --crease-angle DEG      (default 30)
   --light X,Y,Z           direction towards the light, for isophotes (default: the view direction)
   --isophote-levels LIST  comma-separated n.l levels (default 0.25,0.5,0.75)
@@ -62,7 +65,7 @@ struct LineOptions {
     std::string visibility = "raycast";
     render::HiddenLines hidden = render::HiddenLines::none;
     float sug_thresh = 0.01f;
-    float sh_thresh = 0.02f, ph_thresh = 0.04f, ridge_thresh = 0.1f;
+    float sh_thresh = 0.02f, ph_thresh = 0.04f, ridge_thresh = 0.1f, ar_thresh = 0.1f;
     float crease_angle = 30.0f;
     std::optional<Vec3> light;
     std::vector<float> isophote_levels{0.25f, 0.5f, 0.75f};
@@ -129,6 +132,7 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
     if (const auto v = args.number<float>("--sh-thresh")) o.sh_thresh = *v;
     if (const auto v = args.number<float>("--ph-thresh")) o.ph_thresh = *v;
     if (const auto v = args.number<float>("--ridge-thresh")) o.ridge_thresh = *v;
+    if (const auto v = args.number<float>("--ar-thresh")) o.ar_thresh = *v;
     if (const auto v = args.number<float>("--crease-angle")) o.crease_angle = *v;
     if (const auto v = args.value("--light")) o.light = glm::normalize(detail::parse_vec3(command + ": --light", *v));
     if (const auto v = args.value("--isophote-levels")) {
@@ -188,20 +192,43 @@ std::vector<Polyline> extract_lines(const S& s, const LineOptions& o, Vec3 eye) 
     LineView view;
     view.eye = eye;
     const Vec3 light = o.light ? *o.light : glm::normalize(view.eye - s.bounding_sphere().center);
-    // n.v alone unless a family needs curvature (computed once, then kr and Dw kr for this view).
+    // Curvature-based view terms when a family needs curvature (so every family sees the same n.v), else n.v
+    // alone.
     bool curvature = false;
     for (const auto& family : o.families) curvature |= family_needs_curvature(family);
-    const ViewTerms terms = curvature ? s.view_terms(view.eye) : compute_view_terms(s, view);
     LineFamilyOptions fo;
     fo.sug_thresh = o.sug_thresh;
     fo.sh_thresh = o.sh_thresh;
     fo.ph_thresh = o.ph_thresh;
     fo.ridge_thresh = o.ridge_thresh;
+    fo.ar_thresh = o.ar_thresh;
     fo.crease_angle = o.crease_angle;
     fo.light = light;
     fo.isophote_levels = o.isophote_levels;
+    // Silhouettes and suggestive lines through one FrameExtractor (view terms only where its lines are); the
+    // other families from full view terms, computed only when one of them is asked for.
+    const float fs = curvature ? s.feature_size() : 1.0f;
+    std::vector<FrameFamily> frame_families;
+    std::vector<std::size_t> frame_slot(o.families.size(), o.families.size());
+    for (std::size_t i = 0; i < o.families.size(); ++i)
+        if (auto f = frame_family(o.families[i], fs, fo)) {
+            frame_slot[i] = frame_families.size();
+            frame_families.push_back(*f);
+        }
+    std::vector<std::vector<Polyline>> frame_lines;
+    if (!frame_families.empty())
+        FrameExtractor<>(std::move(frame_families)).with_curvature_terms(curvature).extract(s, view, frame_lines);
+    std::optional<ViewTerms> terms;
     std::vector<Polyline> lines;
-    for (const auto& family : o.families) append_family(family, s, view, terms, fo, lines);
+    for (std::size_t i = 0; i < o.families.size(); ++i) {
+        if (frame_slot[i] < o.families.size()) {
+            auto& more = frame_lines[frame_slot[i]];
+            lines.insert(lines.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
+            continue;
+        }
+        if (!terms) terms = curvature ? s.view_terms(view.eye) : compute_view_terms(s, view);
+        append_family(o.families[i], s, view, *terms, fo, lines);
+    }
     if (o.visibility == "raycast") RayCastVisibility(s).apply(s, view, lines);
     return lines;
 }

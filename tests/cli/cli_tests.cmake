@@ -64,8 +64,11 @@ zahir_cli_test(lines_ridges_json ARGS lines ${spot} -o ${lines_out}/spot-ridges.
     OUTPUT ${lines_out}/spot-ridges.json EXPECT_OUTPUT "\"type\": \"ridge\".*\"type\": \"valley\"")
 zahir_cli_test(lines_bad_visibility ARGS lines ${spot} -o ${lines_out}/x.json --visibility zbuffer CODE 2
     STDERR "--visibility must be none, raycast or depth, got 'zbuffer'")
-zahir_cli_test(lines_apparent_ridge_planned ARGS lines ${spot} -o ${lines_out}/x.json --lines apparent_ridge CODE 2
-    STDERR "'apparent_ridge' is not available yet")
+zahir_cli_test(lines_apparent_ridge_json ARGS lines ${spot} -o ${lines_out}/spot-apparent.json
+    --lines silhouette,apparent_ridge CODE 0
+    OUTPUT ${lines_out}/spot-apparent.json EXPECT_OUTPUT "\"type\": \"silhouette\".*\"type\": \"apparent_ridge\"")
+zahir_cli_test(lines_apparent_ridge_svg ARGS lines ${spot} -o ${lines_out}/spot-apparent.svg
+    --lines silhouette,apparent_ridge --ar-thresh 0.2 CODE 0 OUTPUT ${lines_out}/spot-apparent.svg EXPECT_OUTPUT "<svg")
 # Every static model under ../shared/data: every family, valid JSON and SVG (skips when the folder is absent).
 find_program(ZAHIR_XMLLINT xmllint)
 add_test(NAME cli.lines_every_model COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli>
