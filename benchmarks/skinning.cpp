@@ -5,7 +5,15 @@
 // 8 B) and 4 weights (float, 16 B); write position and normal (24 B): 72 B, so 72 MB per frame at 1M vertices.
 // The joint table (50 x 64 B) stays in L1. SetBytesProcessed counts those 72 B, so "bytes_per_second" compares
 // directly with the triad's.
+//
+// Each 1M row also carries its floor, measured in the same invocation: a triad on the same thread count just
+// before the timed loop gives floor_ms = 72 MB at that rate, and x_floor = the row's wall time per frame / floor_ms
+// (the goal: LBS x_floor <= 2, DQS <= 3). The rows named by a path (v2_plain, v2_stream, avx2_plain) force
+// one loop and store kind, to show what each change gives; the unnamed rows run what skin() picks
+// (default_skin_path: AVX2 + FMA where the CPU has it, streaming stores at this size).
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <random>
 
@@ -56,25 +64,69 @@ const Synthetic& synthetic() {
     return s;
 }
 
+/// Seconds per byte of a STREAM triad (a = b + s c, 3 x 64 MiB of doubles, bytes counted as STREAM does) on
+/// `threads` threads through parallel_for, the median of 5 passes after one warm-up.
+double triad_seconds_per_byte(unsigned threads) {
+    static std::vector<double> a(bench::triad_elements, 0.0), b(bench::triad_elements, 1.0), c(bench::triad_elements, 2.0);
+    std::vector<double> t;
+    for (int pass = 0; pass < 6; ++pass) {
+        const auto start = std::chrono::steady_clock::now();
+        parallel_for(
+            bench::triad_elements, threads,
+            [&](std::size_t lo, std::size_t hi) {
+                double* __restrict pa = a.data();
+                const double* __restrict pb = b.data();
+                const double* __restrict pc = c.data();
+                for (std::size_t i = lo; i < hi; ++i) pa[i] = pb[i] + 3.0 * pc[i];
+            },
+            2);
+        benchmark::DoNotOptimize(a.data());
+        benchmark::ClobberMemory();
+        if (pass > 0) t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    }
+    std::nth_element(t.begin(), t.begin() + 2, t.end());
+    return t[2] / static_cast<double>(3 * bench::triad_elements * sizeof(double));
+}
+
+/// How a row chooses its loop: what skin() picks, or one forced path.
+enum class Choice { automatic, v2_plain, v2_stream, avx2_plain };
+
 template <class M>
-void skin_arrays(benchmark::State& state, const SkinningArrays& a, std::span<const glm::mat4> joints) {
+void skin_arrays(benchmark::State& state, const SkinningArrays& a, std::span<const glm::mat4> joints, Choice choice) {
     const unsigned threads = static_cast<unsigned>(state.range(0));
-    std::vector<Vec3> p(a.num_vertices()), n(a.num_vertices());
+    const std::size_t nv = a.num_vertices();
+    SkinPath path = default_skin_path(nv);
+    if (choice == Choice::v2_plain) path = {SkinIsa::baseline, SkinStores::plain};
+    if (choice == Choice::v2_stream) path = {SkinIsa::baseline, SkinStores::streaming};
+    if (choice == Choice::avx2_plain) path = {SkinIsa::avx2_fma, SkinStores::plain};
+    if (path.isa == SkinIsa::avx2_fma && !skin_avx2_available()) {
+        state.SkipWithError("this CPU has no AVX2 + FMA");
+        return;
+    }
+    std::vector<Vec3> p(nv), n(nv);
     std::vector<typename M::JointData> d;
+    const double floor_s = triad_seconds_per_byte(threads) * static_cast<double>(nv * bytes_per_vertex);
+    const auto start = std::chrono::steady_clock::now();
     for (auto _ : state) {
         M::prepare(joints, d);  // per frame, as SkinnedSurface does
-        skin_vertices<M>(a, d, p, n, threads);
+        // skin_vertices' split (the same parallel_for) with the row's path.
+        parallel_for(nv, threads, [&](std::size_t b, std::size_t e) { M::skin(a, d, b, e, p.data(), n.data(), path); },
+                     2 * 16384);
         benchmark::DoNotOptimize(p.data());
         benchmark::ClobberMemory();
     }
-    state.counters["vertices"] = static_cast<double>(a.num_vertices());
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() /
+                        static_cast<double>(state.iterations());
+    state.counters["vertices"] = static_cast<double>(nv);
+    state.counters["floor_ms"] = 1e3 * floor_s;
+    state.counters["x_floor"] = wall / floor_s;
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
-                            static_cast<std::int64_t>(a.num_vertices() * bytes_per_vertex));
+                            static_cast<std::int64_t>(nv * bytes_per_vertex));
 }
 
-template <class M>
+template <class M, Choice C>
 void synthetic_1m(benchmark::State& state) {
-    skin_arrays<M>(state, synthetic().arrays, synthetic().joints);
+    skin_arrays<M>(state, synthetic().arrays, synthetic().joints, C);
 }
 
 /// The whole frame on the Fox: sample the clip, pose the skeleton, skin (welded mesh), invalidate caches.
@@ -101,10 +153,16 @@ void fox_frame(benchmark::State& state) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    benchmark::RegisterBenchmark("skinning/lbs/1M", synthetic_1m<LinearBlend>)->Arg(1)->Arg(2)->ArgName("threads")
-        ->UseRealTime()->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("skinning/dqs/1M", synthetic_1m<DualQuaternion>)->Arg(1)->Arg(2)->ArgName("threads")
-        ->UseRealTime()->Unit(benchmark::kMillisecond);
+    const auto rows = [](const std::string& method, auto automatic, auto v2_plain, auto v2_stream, auto avx2_plain) {
+        for (const auto& [suffix, fn] : {std::pair<std::string, void (*)(benchmark::State&)>{"", automatic},
+                                         {"/v2_plain", v2_plain}, {"/v2_stream", v2_stream}, {"/avx2_plain", avx2_plain}})
+            benchmark::RegisterBenchmark(("skinning/" + method + "/1M" + suffix).c_str(), fn)
+                ->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
+    };
+    rows("lbs", synthetic_1m<LinearBlend, Choice::automatic>, synthetic_1m<LinearBlend, Choice::v2_plain>,
+         synthetic_1m<LinearBlend, Choice::v2_stream>, synthetic_1m<LinearBlend, Choice::avx2_plain>);
+    rows("dqs", synthetic_1m<DualQuaternion, Choice::automatic>, synthetic_1m<DualQuaternion, Choice::v2_plain>,
+         synthetic_1m<DualQuaternion, Choice::v2_stream>, synthetic_1m<DualQuaternion, Choice::avx2_plain>);
     benchmark::RegisterBenchmark("skinning/lbs/fox_frame", fox_frame<LinearBlend>)->Arg(1)->Arg(2)->ArgName("threads")
         ->UseRealTime()->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark("skinning/dqs/fox_frame", fox_frame<DualQuaternion>)->Arg(1)->Arg(2)->ArgName("threads")

@@ -193,55 +193,164 @@ TEST_CASE("skinning: one thread and two threads give identical results") {
     CHECK(n1 == n2);
 }
 
-TEST_CASE("skinning: the four-vertex loop matches the one-vertex loop, for any influence count and range") {
-    // skin() runs four vertices per step (a padded copy for a last partial block); skin_scalar() is the same
-    // arithmetic one vertex at a time. Same IEEE operations in the same order, so equal up to the compiler's
-    // freedom to contract a * b + c into one FMA in one loop and not the other (only with -march that has FMA
-    // and -ffp-contract=fast): 2e-6 on values of size ~3, a few float ulps, far below a wrong lane or slot
-    // (errors of order 1). Ranges start and end off the 4-vertex grid, as thread blocks do.
-    std::mt19937 rng(3);
+namespace {
+
+/// Random skins for the loop comparisons: `joints` joint matrices (rotations and translations; joint 3 also
+/// scales by (1, 2, -0.5), a mirror), and SkinningArrays of n vertices with K sorted, normalised weights.
+struct RandomSkin {
+    std::vector<glm::mat4> mats, rigid;
+    SkinningArrays a;
+};
+
+RandomSkin random_skin(std::size_t joints, std::size_t K, std::size_t n, unsigned seed) {
+    std::mt19937 rng(seed);
     std::uniform_real_distribution<float> u(-1.0f, 1.0f);
-    std::vector<glm::mat4> mats;
-    for (int j = 0; j < 7; ++j)
-        mats.push_back(glm::translate(glm::mat4(1.0f), Vec3(u(rng), u(rng), u(rng))) *
-                       rotation_about(3.0 * u(rng), glm::normalize(Vec3(u(rng), u(rng), 1.0f))) *
-                       (j == 3 ? glm::scale(glm::mat4(1.0f), Vec3(1, 2, -0.5f)) : glm::mat4(1.0f)));  // one mirror
-    std::vector<glm::mat4> rigid = mats;
-    rigid[3] = glm::mat4(1.0f);
-    for (const std::size_t K : {1u, 2u, 3u, 4u, 5u, 8u}) {
-        SkinningArrays a;
-        a.influences = K;
-        const std::size_t n = 23;
-        for (std::size_t v = 0; v < n; ++v) {
-            a.px.push_back(u(rng)), a.py.push_back(u(rng)), a.pz.push_back(u(rng));
-            const Vec3 nn = glm::normalize(Vec3(u(rng), u(rng), 2.0f));
-            a.nx.push_back(nn.x), a.ny.push_back(nn.y), a.nz.push_back(nn.z);
-            std::vector<float> w(K);
-            float sum = 0.0f;
-            for (float& x : w) sum += x = u(rng) + 1.1f;
-            std::sort(w.begin(), w.end(), std::greater<>());
-            for (std::size_t k = 0; k < K; ++k)
-                a.weights.push_back(w[k] / sum), a.joints.push_back(static_cast<std::uint16_t>(rng() % 7));
+    RandomSkin r;
+    for (std::size_t j = 0; j < joints; ++j)
+        r.mats.push_back(glm::translate(glm::mat4(1.0f), Vec3(u(rng), u(rng), u(rng))) *
+                         rotation_about(3.0 * u(rng), glm::normalize(Vec3(u(rng), u(rng), 1.0f))) *
+                         (j == 3 ? glm::scale(glm::mat4(1.0f), Vec3(1, 2, -0.5f)) : glm::mat4(1.0f)));
+    r.rigid = r.mats;
+    r.rigid[3] = glm::mat4(1.0f);
+    SkinningArrays& a = r.a;
+    a.influences = K;
+    for (std::size_t v = 0; v < n; ++v) {
+        a.px.push_back(u(rng)), a.py.push_back(u(rng)), a.pz.push_back(u(rng));
+        const Vec3 nn = glm::normalize(Vec3(u(rng), u(rng), 2.0f));
+        a.nx.push_back(nn.x), a.ny.push_back(nn.y), a.nz.push_back(nn.z);
+        std::vector<float> w(K);
+        float sum = 0.0f;
+        for (float& x : w) sum += x = u(rng) + 1.1f;
+        std::sort(w.begin(), w.end(), std::greater<>());
+        for (std::size_t k = 0; k < K; ++k)
+            a.weights.push_back(w[k] / sum), a.joints.push_back(static_cast<std::uint16_t>(rng() % joints));
+    }
+    return r;
+}
+
+/// Negates every third joint's dual quaternion: the same transforms (q and -q), so that the hemisphere test has
+/// choices to make.
+void flip_some(std::vector<DualQuaternion::JointData>& d) {
+    for (std::size_t j = 0; j < d.size(); j += 3)
+        for (int i = 0; i < 4; ++i) d[j].q0[i] = -d[j].q0[i], d[j].qe[i] = -d[j].qe[i];
+}
+
+/// Runs M::skin on `path` over consecutive ranges and skin_scalar over the same ranges, into outputs at the
+/// given offsets (in floats) inside padded buffers, and checks that they agree within (tp, tn).
+template <class M>
+void compare_with_scalar(const SkinningArrays& a, const std::vector<typename M::JointData>& d, SkinPath path,
+                         std::span<const std::size_t> cuts, std::size_t pos_offset, std::size_t nrm_offset, double tp,
+                         double tn) {
+    const std::size_t n = a.num_vertices();
+    // Buffers of floats, so that the outputs can start 4 B off a Vec3 boundary (alignof(Vec3) is 4).
+    std::vector<float> pb(3 * n + 8, 9.0f), nb(3 * n + 8, 9.0f);
+    Vec3* p1 = reinterpret_cast<Vec3*>(pb.data() + pos_offset);
+    Vec3* n1 = reinterpret_cast<Vec3*>(nb.data() + nrm_offset);
+    std::vector<Vec3> p2(n, Vec3(7.0f)), n2(n, Vec3(7.0f));
+    for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+        M::skin(a, d, cuts[c], cuts[c + 1], p1, n1, path);
+        M::skin_scalar(a, d, cuts[c], cuts[c + 1], p2.data(), n2.data());
+    }
+    double ep = 0.0, en = 0.0;
+    for (std::size_t v = 0; v < n; ++v)
+        ep = std::max(ep, double(glm::length(p1[v] - p2[v]))), en = std::max(en, double(glm::length(n1[v] - n2[v])));
+    CHECK(ep < tp);
+    CHECK(en < tn);
+    // Nothing written outside the outputs (the padded buffers still hold 9 there).
+    CHECK(std::all_of(pb.begin(), pb.begin() + std::ptrdiff_t(pos_offset), [](float x) { return x == 9.0f; }));
+    CHECK(std::all_of(pb.begin() + std::ptrdiff_t(pos_offset + 3 * n), pb.end(), [](float x) { return x == 9.0f; }));
+    CHECK(std::all_of(nb.begin() + std::ptrdiff_t(nrm_offset + 3 * n), nb.end(), [](float x) { return x == 9.0f; }));
+}
+
+}  // namespace
+
+TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) matches the one-vertex loop") {
+    // skin() runs blocks of 4 (baseline) or 8 (AVX2 + FMA) vertices, with padded copies for partial blocks at
+    // either end of a range, and with streaming stores from the first vertex where both outputs are 16-byte
+    // aligned; skin_scalar() is the baseline loop's arithmetic one vertex at a time. Ranges start and end off the
+    // 8-vertex grid, as thread blocks do, and the outputs start at every offset modulo 16 B (4 B steps), in step
+    // and out of step (then streaming falls back to plain stores). Tolerances:
+    // - baseline loop: the same IEEE operations in the same order, so equal up to the compiler's freedom to
+    //   contract a * b + c into one FMA in one loop and not the other (only with -march that has FMA): 2e-6 on
+    //   values of size ~3, a few float ulps;
+    // - AVX2 loop: FMA rounds once where the scalar loop rounds twice, and the blend sums in another association,
+    //   so positions differ by a few ulps (seen up to 7e-7; allowed 2e-6), and normals by more where the blended
+    //   3 x 3 is nearly singular (a mirrored joint blended with proper ones: its cofactor amplifies rounding; seen
+    //   up to 4.2e-6 of a unit normal; allowed 2e-5).
+    // Both are far below a wrong lane, slot, sign or joint (errors of order 1).
+    const bool avx2 = skin_avx2_available();
+    if (!avx2) MESSAGE("this CPU has no AVX2 + FMA: the AVX2 loop falls back to the baseline loop here");
+    const std::size_t n = 45;
+    const std::vector<std::size_t> cuts = {0, 5, 6, 17, 40, 45};
+    for (const std::size_t joints : {7u, 70u}) {  // 70: above DualQuaternion::table_joints (dot per influence)
+        for (const std::size_t K : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
+            const RandomSkin r = random_skin(joints, K, n, unsigned(3 + K + joints));
+            std::vector<LinearBlend::JointData> dl;
+            std::vector<DualQuaternion::JointData> dd, dr;
+            LinearBlend::prepare(r.mats, dl);
+            DualQuaternion::prepare(r.mats, dd);   // the scale/shear pre-pass
+            DualQuaternion::prepare(r.rigid, dr);  // the rigid loop
+            flip_some(dd), flip_some(dr);
+            for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma})
+                for (const SkinStores stores : {SkinStores::plain, SkinStores::streaming})
+                    for (const auto& [po, no] : {std::pair<std::size_t, std::size_t>{0, 0}, {1, 1}, {2, 2}, {3, 3}, {0, 1}, {2, 0}}) {
+                        CAPTURE(joints);
+                        CAPTURE(K);
+                        CAPTURE(int(isa));
+                        CAPTURE(int(stores));
+                        CAPTURE(po);
+                        CAPTURE(no);
+                        const bool wide = isa == SkinIsa::avx2_fma && avx2;
+                        const double tp = 2e-6, tn = wide ? 2e-5 : 2e-6;
+                        compare_with_scalar<LinearBlend>(r.a, dl, {isa, stores}, cuts, po, no, tp, tn);
+                        compare_with_scalar<DualQuaternion>(r.a, dd, {isa, stores}, cuts, po, no, tp, tn);
+                        compare_with_scalar<DualQuaternion>(r.a, dr, {isa, stores}, cuts, po, no, tp, tn);
+                    }
         }
-        const auto compare = [&](const auto method, std::span<const glm::mat4> m) {
-            using M = decltype(method);
-            std::vector<typename M::JointData> d;
-            M::prepare(m, d);
-            std::vector<Vec3> p1(n, Vec3(9.0f)), n1(n, Vec3(9.0f)), p2(n, Vec3(9.0f)), n2(n, Vec3(9.0f));
-            for (const auto& [b, e] : {std::pair<std::size_t, std::size_t>{0, 5}, {5, 6}, {6, 17}, {17, 23}}) {
-                M::skin(a, d, b, e, p1.data(), n1.data());
-                M::skin_scalar(a, d, b, e, p2.data(), n2.data());
-            }
-            for (std::size_t v = 0; v < n; ++v) {
-                CAPTURE(K);
-                CAPTURE(v);
-                check_near(p1[v], p2[v], 2e-6);
-                check_near(n1[v], n2[v], 2e-6);
-            }
-        };
-        compare(LinearBlend{}, mats);
-        compare(DualQuaternion{}, mats);   // the scale/shear pre-pass
-        compare(DualQuaternion{}, rigid);  // the rigid loop
+    }
+}
+
+TEST_CASE("skinning: a mesh large enough to stream gives identical results on one and two threads") {
+    // From streaming_stores_from vertices on, skin() streams (and runs AVX2 where the CPU has it); each thread
+    // then aligns its own range. The split must not change any bit, and the result must agree with the one-vertex
+    // loop (tolerances of the test above).
+    const std::size_t n = streaming_stores_from + 1001;
+    CHECK(default_skin_path(n).stores == SkinStores::streaming);
+    CHECK(default_skin_path(streaming_stores_from - 1).stores == SkinStores::plain);
+    CHECK((default_skin_path(n).isa == SkinIsa::avx2_fma) == skin_avx2_available());
+    const RandomSkin r = random_skin(50, 4, n, 11);
+    const double tn = skin_avx2_available() ? 2e-5 : 2e-6;
+    const auto run = [&](auto method) {
+        using M = decltype(method);
+        std::vector<typename M::JointData> d;
+        M::prepare(r.rigid, d);
+        std::vector<Vec3> p1(n), n1(n), p2(n), n2(n), p3(n), n3(n);
+        skin_vertices<M>(r.a, d, p1, n1, 1);
+        skin_vertices<M>(r.a, d, p2, n2, 2);
+        CHECK(p1 == p2);
+        CHECK(n1 == n2);
+        M::skin_scalar(r.a, d, 0, n, p3.data(), n3.data());
+        double ep = 0.0, en = 0.0;
+        for (std::size_t v = 0; v < n; ++v)
+            ep = std::max(ep, double(glm::length(p1[v] - p3[v]))), en = std::max(en, double(glm::length(n1[v] - n3[v])));
+        CHECK(ep < 2e-6);
+        CHECK(en < tn);
+    };
+    run(LinearBlend{});
+    run(DualQuaternion{});
+}
+
+TEST_CASE("skinning: DQS with all-zero weights leaves a vertex at its bind pose on every loop") {
+    // n = |b0|^2 = 0: the blend is taken as the identity rather than divided by zero.
+    const std::vector<glm::mat4> mats = {glm::translate(glm::mat4(1.0f), Vec3(1, 2, 3))};
+    std::vector<DualQuaternion::JointData> d;
+    DualQuaternion::prepare(mats, d);
+    SkinningArrays a = one_vertex(Vec3(0.5f, -1, 2), Vec3(0, 1, 0), {{0, 0.0f}, {0, 0.0f}});
+    for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma}) {
+        Vec3 p, nn;
+        DualQuaternion::skin(a, d, 0, 1, &p, &nn, {isa, SkinStores::plain});
+        CHECK(p == Vec3(0.5f, -1, 2));
+        CHECK(nn == Vec3(0, 1, 0));
     }
 }
 

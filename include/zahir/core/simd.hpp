@@ -77,3 +77,130 @@ inline void store_xyz4(float* p, F4 x, F4 y, F4 z) {
 
 }  // namespace zahir::simd
 #endif
+
+// ---- Streaming stores and the 8-wide AVX2 + FMA path (skinning; issue 8) ----
+// Everything above is portable vector extensions for the baseline target. This block adds what the skinning
+// loop needs beyond it: non-temporal stores (an output line goes to memory without first being read for
+// ownership, so a loop that only writes it moves what it writes, not twice that), and 8-float vectors with FMA
+// in functions compiled for AVX2 + FMA alone (`ZAHIR_TARGET_AVX2_FMA`), which a caller runs only when
+// cpu_has_avx2_fma() says so. The rest of the program stays at the baseline target (x86-64-v2 in the release
+// preset): a function with the attribute works in a header, and choosing it is a plain branch on a flag read once.
+
+#if ZAHIR_HAS_SIMD && (defined(__x86_64__) || defined(__i386__))
+#include <immintrin.h>
+#define ZAHIR_HAS_AVX2_PATH 1
+#define ZAHIR_TARGET_AVX2_FMA __attribute__((target("avx2,fma")))
+#else
+#define ZAHIR_HAS_AVX2_PATH 0
+#define ZAHIR_TARGET_AVX2_FMA
+#endif
+
+#if ZAHIR_HAS_SIMD
+namespace zahir::simd {
+
+/// Non-temporal store of four floats to a 16-byte-aligned address; a plain store where SSE is missing.
+/// Callers end a run of them with stream_fence() (streaming stores are weakly ordered).
+inline void stream(float* p, F4 v) {
+#if defined(__SSE__)
+    _mm_stream_ps(p, v);
+#else
+    store(p, v);
+#endif
+}
+inline void stream_fence() {
+#if defined(__SSE__)
+    _mm_sfence();
+#endif
+}
+
+/// store_xyz4's interleave (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3), then plain or streaming stores
+/// (streaming: p 16-byte aligned).
+template <bool Stream>
+inline void put_xyz4(float* p, F4 x, F4 y, F4 z) {
+    const F4 lo = __builtin_shufflevector(x, y, 0, 4, 1, 5);
+    const F4 hi = __builtin_shufflevector(x, y, 2, 6, 3, 7);
+    const F4 yz1 = __builtin_shufflevector(lo, z, 3, 5, 3, 5);
+    const F4 a = __builtin_shufflevector(lo, z, 0, 1, 4, 2), b = __builtin_shufflevector(yz1, hi, 0, 1, 4, 5),
+             c = __builtin_shufflevector(z, hi, 2, 6, 7, 3);
+    if constexpr (Stream) stream(p, a), stream(p + 4, b), stream(p + 8, c);
+    else store(p, a), store(p + 4, b), store(p + 8, c);
+}
+
+#if ZAHIR_HAS_AVX2_PATH
+/// Whether this CPU runs AVX2 and FMA instructions (asked once).
+inline bool cpu_has_avx2_fma() {
+    static const bool yes = [] {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    }();
+    return yes;
+}
+
+using F8 = float __attribute__((vector_size(32)));
+using I8 = int __attribute__((vector_size(32)));
+
+ZAHIR_TARGET_AVX2_FMA inline F8 load8(const float* p) {
+    F8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+ZAHIR_TARGET_AVX2_FMA inline F8 splat8(float x) { return F8{} + x; }
+/// a * b + c with one rounding.
+ZAHIR_TARGET_AVX2_FMA inline F8 fma(F8 a, F8 b, F8 c) { return _mm256_fmadd_ps(a, b, c); }
+ZAHIR_TARGET_AVX2_FMA inline F4 fma(F4 a, F4 b, F4 c) { return _mm_fmadd_ps(a, b, c); }
+/// a * b - c with one rounding.
+ZAHIR_TARGET_AVX2_FMA inline F8 fms(F8 a, F8 b, F8 c) { return _mm256_fmsub_ps(a, b, c); }
+ZAHIR_TARGET_AVX2_FMA inline F8 sqrt(F8 x) { return _mm256_sqrt_ps(x); }
+// __builtin_bit_cast, not std::bit_cast: a library template would be compiled for the baseline target, where
+// passing 32-byte vectors changes the ABI.
+ZAHIR_TARGET_AVX2_FMA inline F8 select(I8 mask, F8 a, F8 b) {
+    return __builtin_bit_cast(F8, (mask & __builtin_bit_cast(I8, a)) | (~mask & __builtin_bit_cast(I8, b)));
+}
+ZAHIR_TARGET_AVX2_FMA inline F8 flip_sign(F8 x, I8 mask) { return __builtin_bit_cast(F8, __builtin_bit_cast(I8, x) ^ mask); }
+ZAHIR_TARGET_AVX2_FMA inline F4 low(F8 v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); }
+ZAHIR_TARGET_AVX2_FMA inline F4 high(F8 v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); }
+ZAHIR_TARGET_AVX2_FMA inline F8 concat(F4 a, F4 b) { return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7); }
+
+/// In-place transpose of the 8 x 8 matrix whose rows are r[0..7] (unpack, in-lane shuffle, lane swap: 24
+/// shuffles).
+ZAHIR_TARGET_AVX2_FMA inline void transpose8(F8 (&r)[8]) {
+    F8 t[8], u[8];
+    for (int i = 0; i < 4; ++i) {
+        t[2 * i] = __builtin_shufflevector(r[2 * i], r[2 * i + 1], 0, 8, 1, 9, 4, 12, 5, 13);
+        t[2 * i + 1] = __builtin_shufflevector(r[2 * i], r[2 * i + 1], 2, 10, 3, 11, 6, 14, 7, 15);
+    }
+    for (int h = 0; h < 2; ++h) {  // rows 0-3, then 4-7
+        F8* a = t + 4 * h;
+        u[4 * h + 0] = __builtin_shufflevector(a[0], a[2], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * h + 1] = __builtin_shufflevector(a[0], a[2], 2, 3, 10, 11, 6, 7, 14, 15);
+        u[4 * h + 2] = __builtin_shufflevector(a[1], a[3], 0, 1, 8, 9, 4, 5, 12, 13);
+        u[4 * h + 3] = __builtin_shufflevector(a[1], a[3], 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+    for (int i = 0; i < 4; ++i) {
+        r[i] = __builtin_shufflevector(u[i], u[4 + i], 0, 1, 2, 3, 8, 9, 10, 11);
+        r[4 + i] = __builtin_shufflevector(u[i], u[4 + i], 4, 5, 6, 7, 12, 13, 14, 15);
+    }
+}
+
+/// Given c[l] = (row l | row l + 4) of an 8 x 4 matrix, overwrites c[j] with its column j (lane = row).
+ZAHIR_TARGET_AVX2_FMA inline void transpose8x4(F8 (&c)[4]) {
+    const F8 t0 = __builtin_shufflevector(c[0], c[1], 0, 8, 1, 9, 4, 12, 5, 13);
+    const F8 t1 = __builtin_shufflevector(c[0], c[1], 2, 10, 3, 11, 6, 14, 7, 15);
+    const F8 t2 = __builtin_shufflevector(c[2], c[3], 0, 8, 1, 9, 4, 12, 5, 13);
+    const F8 t3 = __builtin_shufflevector(c[2], c[3], 2, 10, 3, 11, 6, 14, 7, 15);
+    c[0] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+    c[1] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+    c[2] = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
+    c[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+}
+
+/// Eight points as coordinate vectors to 24 consecutive floats, as two put_xyz4 (streaming: p 16-byte aligned).
+template <bool Stream>
+ZAHIR_TARGET_AVX2_FMA inline void put_xyz8(float* p, F8 x, F8 y, F8 z) {
+    put_xyz4<Stream>(p, low(x), low(y), low(z));
+    put_xyz4<Stream>(p + 12, high(x), high(y), high(z));
+}
+#endif  // ZAHIR_HAS_AVX2_PATH
+
+}  // namespace zahir::simd
+#endif  // ZAHIR_HAS_SIMD

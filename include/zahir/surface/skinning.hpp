@@ -3,6 +3,7 @@
 // over flat structure-of-arrays float inputs, with a parallel driver templated on the method.
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <concepts>
 #include <cstring>
@@ -71,35 +72,42 @@ inline Vec3 unit_or_placeholder(float x, float y, float z) {
 
 }  // namespace detail
 
-namespace detail {
+/// Which vector loop a skinning method runs: the baseline target's 4-wide loop (SSE without FMA at the release
+/// preset's x86-64-v2; the one-vertex loop where vector extensions are missing), or an 8-wide loop with FMA,
+/// compiled for AVX2 + FMA alone and run only where the CPU has them (elsewhere the baseline loop runs).
+enum class SkinIsa { baseline, avx2_fma };
 
-/// Runs kernel4(v) on every block of four vertices of [begin, end) and, for a last partial block, on a padded
-/// copy (the missing lanes repeat the last vertex and are not written back). Every vertex thus goes through
-/// the same lane arithmetic whatever the range's bounds, so results do not depend on the thread split.
-/// kernel4 gets pointers to the first of four vertices in each input array and 12 floats of output each.
-template <class Kernel>
-void for_each_block4(const SkinningArrays& in, std::size_t begin, std::size_t end, Vec3* pos, Vec3* nrm,
-                     Kernel&& kernel4) {
-    const std::size_t K = in.influences;
-    std::size_t v = begin;
-    for (; v + 4 <= end; v += 4)
-        kernel4(in.px.data() + v, in.py.data() + v, in.pz.data() + v, in.nx.data() + v, in.ny.data() + v,
-                in.nz.data() + v, in.joints.data() + v * K, in.weights.data() + v * K,
-                reinterpret_cast<float*>(pos + v), reinterpret_cast<float*>(nrm + v));
-    if (v == end) return;
-    const std::size_t count = end - v;
-    float px[4], py[4], pz[4], nx[4], ny[4], nz[4], op[12], on[12];
-    std::vector<std::uint16_t> J(4 * K);
-    std::vector<float> W(4 * K);
-    for (std::size_t l = 0; l < 4; ++l) {
-        const std::size_t s = v + std::min(l, count - 1);
-        px[l] = in.px[s], py[l] = in.py[s], pz[l] = in.pz[s], nx[l] = in.nx[s], ny[l] = in.ny[s], nz[l] = in.nz[s];
-        for (std::size_t k = 0; k < K; ++k) J[l * K + k] = in.joints[s * K + k], W[l * K + k] = in.weights[s * K + k];
-    }
-    kernel4(px, py, pz, nx, ny, nz, J.data(), W.data(), op, on);
-    std::memcpy(reinterpret_cast<float*>(pos + v), op, 3 * count * sizeof(float));
-    std::memcpy(reinterpret_cast<float*>(nrm + v), on, 3 * count * sizeof(float));
+/// How the loop writes positions and normals: plain stores, or non-temporal ones, which send each output line to
+/// memory without reading it first (a plain store of a line that is not cached reads it for ownership: 48 B of
+/// traffic for the 24 B a vertex writes). Streaming pays only when the outputs are far larger than the caches.
+enum class SkinStores { plain, streaming };
+
+struct SkinPath {
+    SkinIsa isa = SkinIsa::baseline;
+    SkinStores stores = SkinStores::plain;
+};
+
+/// From this many vertices on, skin() streams its outputs: 6 MB of positions and normals, beyond what a core's
+/// caches keep, so plain stores would only add the read-for-ownership and evict other data.
+inline constexpr std::size_t streaming_stores_from = std::size_t{1} << 18;
+
+/// Whether the AVX2 + FMA loop can run here (compiled in, and the CPU has both).
+inline bool skin_avx2_available() {
+#if ZAHIR_HAS_AVX2_PATH
+    return simd::cpu_has_avx2_fma();
+#else
+    return false;
+#endif
 }
+
+/// What skin() runs for a mesh of `num_vertices`: the AVX2 + FMA loop where the CPU has it, streaming stores from
+/// streaming_stores_from vertices on. It depends only on the mesh, so every thread of a frame takes the same path.
+inline SkinPath default_skin_path(std::size_t num_vertices) {
+    return {skin_avx2_available() ? SkinIsa::avx2_fma : SkinIsa::baseline,
+            num_vertices >= streaming_stores_from ? SkinStores::streaming : SkinStores::plain};
+}
+
+namespace detail {
 
 /// Calls f(std::integral_constant<std::size_t, K>) for the common influence counts 4 and 8 (so the slot
 /// loop unrolls) and f(std::integral_constant<std::size_t, 0>) (count known at run time) otherwise.
@@ -110,16 +118,93 @@ void with_influences(std::size_t k, F&& f) {
     else f(std::integral_constant<std::size_t, 0>{});
 }
 
+/// The dot product DQS's hemisphere test uses, in one fixed order (every loop makes the same choices).
+inline float dot4(const float* a, const float* b) { return (a[0] * b[0] + a[1] * b[1]) + (a[2] * b[2] + a[3] * b[3]); }
+
+/// w, negated when `negative` (the sign bit flipped: exact).
+inline float with_sign(float w, bool negative) {
+    return std::bit_cast<float>(std::bit_cast<std::uint32_t>(w) ^ (static_cast<std::uint32_t>(negative) << 31));
+}
+
 #if ZAHIR_HAS_SIMD
+static_assert(sizeof(Vec3) == 12, "the block loops write Vec3 arrays as packed floats");
+
+/// Pointers to the first vertex of a block in every input array.
+struct BlockInput {
+    const float *px, *py, *pz, *nx, *ny, *nz;
+    const std::uint16_t* joints;
+    const float* weights;
+};
+
+/// Runs blocks(input, count, pos, nrm, stream) on the whole blocks of W vertices of [begin, end) and, for a partial
+/// block at either end, on a padded copy (count 1; the missing lanes repeat the block's last vertex and are not
+/// written back). Every vertex thus goes through the same lane arithmetic whatever the range's bounds, so results
+/// do not depend on the thread split. With `stream` the whole blocks use streaming stores, from the first vertex
+/// at which both outputs are 16-byte aligned (a Vec3 is 12 B: one of any four consecutive vertices is, when the
+/// two arrays agree modulo 16 B; otherwise plain stores), and a fence ends them.
+template <std::size_t W, class Blocks>
+void run_blocks(const SkinningArrays& in, std::size_t begin, std::size_t end, Vec3* pos, Vec3* nrm, bool stream,
+                Blocks&& blocks) {
+    const std::size_t K = in.influences;
+    const auto padded = [&](std::size_t b, std::size_t e) {
+        const std::size_t count = e - b;
+        float c[6][W], op[3 * W], on[3 * W];
+        std::vector<std::uint16_t> J(W * K);
+        std::vector<float> Wt(W * K);
+        for (std::size_t l = 0; l < W; ++l) {
+            const std::size_t s = b + std::min(l, count - 1);
+            c[0][l] = in.px[s], c[1][l] = in.py[s], c[2][l] = in.pz[s];
+            c[3][l] = in.nx[s], c[4][l] = in.ny[s], c[5][l] = in.nz[s];
+            for (std::size_t k = 0; k < K; ++k) J[l * K + k] = in.joints[s * K + k], Wt[l * K + k] = in.weights[s * K + k];
+        }
+        blocks(BlockInput{c[0], c[1], c[2], c[3], c[4], c[5], J.data(), Wt.data()}, std::size_t{1}, op, on, false);
+        std::memcpy(reinterpret_cast<float*>(pos + b), op, 3 * count * sizeof(float));
+        std::memcpy(reinterpret_cast<float*>(nrm + b), on, 3 * count * sizeof(float));
+    };
+    std::size_t v = begin;
+    if (stream) {
+        const auto misaligned = [](const Vec3* p, std::size_t i) {
+            return (reinterpret_cast<std::uintptr_t>(p) + sizeof(Vec3) * i) % 16 != 0;
+        };
+        std::size_t head = 0;
+        while (head < 4 && (misaligned(pos, begin + head) || misaligned(nrm, begin + head))) ++head;
+        stream = head < 4 && head + W <= end - begin;
+        if (stream && head > 0) padded(begin, begin + head), v = begin + head;
+    }
+    const std::size_t count = (end - v) / W;
+    if (count > 0)
+        blocks(BlockInput{in.px.data() + v, in.py.data() + v, in.pz.data() + v, in.nx.data() + v, in.ny.data() + v,
+                          in.nz.data() + v, in.joints.data() + v * K, in.weights.data() + v * K},
+               count, reinterpret_cast<float*>(pos + v), reinterpret_cast<float*>(nrm + v), stream);
+    if (stream) simd::stream_fence();
+    v += count * W;
+    if (v < end) padded(v, end);
+}
+
 /// unit_or_placeholder on four vectors (x, y, z over lanes), stored as 12 floats.
+template <bool Stream>
 inline void store_unit_or_placeholder4(float* out, simd::F4 x, simd::F4 y, simd::F4 z) {
     const simd::F4 len2 = x * x + y * y + z * z;
     const simd::I4 ok = (len2 > 0.0f) & (len2 < std::numeric_limits<float>::infinity());
     const simd::F4 inv = simd::splat(1.0f) / simd::sqrt(len2);
-    simd::store_xyz4(out, simd::select(ok, x * inv, simd::F4{}), simd::select(ok, y * inv, simd::F4{}),
-                     simd::select(ok, z * inv, simd::splat(1.0f)));
+    simd::put_xyz4<Stream>(out, simd::select(ok, x * inv, simd::F4{}), simd::select(ok, y * inv, simd::F4{}),
+                           simd::select(ok, z * inv, simd::splat(1.0f)));
 }
+
+#if ZAHIR_HAS_AVX2_PATH
+/// The same on eight vectors, stored as 24 floats.
+template <bool Stream>
+ZAHIR_TARGET_AVX2_FMA inline void store_unit_or_placeholder8(float* out, simd::F8 x, simd::F8 y, simd::F8 z) {
+    using simd::F8;
+    const F8 len2 = simd::fma(x, x, simd::fma(y, y, z * z));
+    const simd::I8 ok = (len2 > 0.0f) & (len2 < std::numeric_limits<float>::infinity());
+    const F8 inv = simd::splat8(1.0f) / simd::sqrt(len2);
+    simd::put_xyz8<Stream>(out, simd::select(ok, x * inv, F8{}), simd::select(ok, y * inv, F8{}),
+                           simd::select(ok, z * inv, simd::splat8(1.0f)));
+}
+ZAHIR_TARGET_AVX2_FMA inline simd::I8 sign_bit8() { return simd::I8{} + static_cast<int>(0x80000000u); }
 #endif
+#endif  // ZAHIR_HAS_SIMD
 
 }  // namespace detail
 
@@ -127,11 +212,12 @@ inline void store_unit_or_placeholder4(float* out, simd::F4 x, simd::F4 y, simd:
 /// Normals go through the cofactor of the blended 3x3, i.e. its inverse transpose up to a positive factor
 /// (glTF's rule), then are normalised.
 ///
-/// The loop (Kavan 2007 and every GPU skinner blend the same way) runs four vertices at a time: each vertex's
-/// blended 3 x 4 matrix is summed row by row in 4-float vectors (three multiply-adds per influence), the four
-/// results are transposed so that lane l holds vertex l, and the transform, cofactor and normalisation then
-/// run on whole vectors. `skin_scalar` is the same arithmetic one vertex at a time (the reference the tests
-/// compare with, and the loop where vector extensions are missing).
+/// The loops (Kavan 2007 and every GPU skinner blend the same way) run a block of vertices at a time: each
+/// vertex's blended 3 x 4 matrix is summed row-wise in vectors (4-float rows in the baseline loop; rows 0-1 as one
+/// 8-float vector and row 2 as a 4-float one, with FMA, in the AVX2 loop), the block's matrices are transposed so
+/// that lane l holds vertex l, and the transform, cofactor and normalisation then run on whole vectors.
+/// `skin_scalar` is the baseline loop's arithmetic one vertex at a time (the reference the tests compare with, and
+/// the loop where vector extensions are missing).
 struct LinearBlend {
     /// A joint matrix M as its three rows (M[0][r], M[1][r], M[2][r], t_r): what the blend sums.
     struct alignas(16) JointData {
@@ -145,21 +231,44 @@ struct LinearBlend {
                 for (int c = 0; c < 4; ++c) out[j].r[4 * row + c] = mats[j][c][row];
     }
 
+    /// Vertices [begin, end) on default_skin_path(in.num_vertices()).
     static void skin(const SkinningArrays& in, std::span<const JointData> joints, std::size_t begin, std::size_t end,
                      Vec3* __restrict pos, Vec3* __restrict nrm) {
+        skin(in, joints, begin, end, pos, nrm, default_skin_path(in.num_vertices()));
+    }
+
+    /// Vertices [begin, end) on the given path.
+    static void skin(const SkinningArrays& in, std::span<const JointData> joints, std::size_t begin, std::size_t end,
+                     Vec3* __restrict pos, Vec3* __restrict nrm, SkinPath path) {
 #if ZAHIR_HAS_SIMD
+        const JointData* D = joints.data();
+        const bool stream = path.stores == SkinStores::streaming;
         detail::with_influences(in.influences, [&](auto kc) {
             constexpr std::size_t KC = decltype(kc)::value;
             const std::size_t K = KC ? KC : in.influences;
-            const JointData* __restrict D = joints.data();
-            detail::for_each_block4(in, begin, end, pos, nrm, [&](auto... a) { skin4<KC>(K, D, a...); });
+#if ZAHIR_HAS_AVX2_PATH
+            if (path.isa == SkinIsa::avx2_fma && simd::cpu_has_avx2_fma()) {
+                detail::run_blocks<8>(in, begin, end, pos, nrm, stream,
+                                      [&](detail::BlockInput b, std::size_t count, float* p, float* n, bool s) {
+                                          if (s) blocks8<KC, true>(K, D, b, count, p, n);
+                                          else blocks8<KC, false>(K, D, b, count, p, n);
+                                      });
+                return;
+            }
+#endif
+            detail::run_blocks<4>(in, begin, end, pos, nrm, stream,
+                                  [&](detail::BlockInput b, std::size_t count, float* p, float* n, bool s) {
+                                      if (s) blocks4<KC, true>(K, D, b, count, p, n);
+                                      else blocks4<KC, false>(K, D, b, count, p, n);
+                                  });
         });
 #else
+        (void)path;
         skin_scalar(in, joints, begin, end, pos, nrm);
 #endif
     }
 
-    /// One vertex at a time, the same operations in the same order as skin().
+    /// One vertex at a time, the same operations in the same order as the baseline loop.
     static void skin_scalar(const SkinningArrays& in, std::span<const JointData> joints, std::size_t begin,
                             std::size_t end, Vec3* __restrict pos, Vec3* __restrict nrm) {
         const std::size_t K = in.influences;
@@ -190,8 +299,19 @@ struct LinearBlend {
 
 private:
 #if ZAHIR_HAS_SIMD
+    template <std::size_t KC, bool Stream>
+    static void blocks4(std::size_t K, const JointData* __restrict D, detail::BlockInput in, std::size_t count,
+                        float* __restrict pos, float* __restrict nrm) {
+        if constexpr (KC != 0) K = KC;
+        for (std::size_t b = 0; b < count; ++b) {
+            const std::size_t o = 4 * b;
+            skin4<KC, Stream>(K, D, in.px + o, in.py + o, in.pz + o, in.nx + o, in.ny + o, in.nz + o,
+                              in.joints + o * K, in.weights + o * K, pos + 3 * o, nrm + 3 * o);
+        }
+    }
+
     /// Four vertices: inputs at their first vertex, outputs 12 floats each (x0 y0 z0 x1 ...).
-    template <std::size_t KC>
+    template <std::size_t KC, bool Stream>
     static void skin4(std::size_t K, const JointData* __restrict D, const float* px, const float* py, const float* pz,
                       const float* nx, const float* ny, const float* nz, const std::uint16_t* __restrict J,
                       const float* __restrict W, float* __restrict pos, float* __restrict nrm) {
@@ -216,8 +336,8 @@ private:
         simd::transpose(a10, a11, a12, t1);
         simd::transpose(a20, a21, a22, t2);
         const F4 x = simd::load(px), y = simd::load(py), z = simd::load(pz);
-        simd::store_xyz4(pos, a00 * x + a01 * y + a02 * z + t0, a10 * x + a11 * y + a12 * z + t1,
-                         a20 * x + a21 * y + a22 * z + t2);
+        simd::put_xyz4<Stream>(pos, a00 * x + a01 * y + a02 * z + t0, a10 * x + a11 * y + a12 * z + t1,
+                               a20 * x + a21 * y + a22 * z + t2);
         // Columns c0 = (a00, a10, a20), c1, c2; cofactor columns k0 = c1 x c2, k1 = c2 x c0, k2 = c0 x c1.
         const F4 k0x = a11 * a22 - a21 * a12, k0y = a21 * a02 - a01 * a22, k0z = a01 * a12 - a11 * a02;
         const F4 k1x = a12 * a20 - a22 * a10, k1y = a22 * a00 - a02 * a20, k1z = a02 * a10 - a12 * a00;
@@ -228,8 +348,61 @@ private:
         const F4 mx = simd::flip_sign(k0x * ux + k1x * uy + k2x * uz, flip);
         const F4 my = simd::flip_sign(k0y * ux + k1y * uy + k2y * uz, flip);
         const F4 mz = simd::flip_sign(k0z * ux + k1z * uy + k2z * uz, flip);
-        detail::store_unit_or_placeholder4(nrm, mx, my, mz);
+        detail::store_unit_or_placeholder4<Stream>(nrm, mx, my, mz);
     }
+
+#if ZAHIR_HAS_AVX2_PATH
+    /// Blocks of eight vertices with AVX2 + FMA: per vertex, rows 0-1 of the blend in one 8-float vector and row 2
+    /// in a 4-float one; an 8 x 8 and an 8 x 4 transpose put vertex l in lane l.
+    template <std::size_t KC, bool Stream>
+    ZAHIR_TARGET_AVX2_FMA static void blocks8(std::size_t K, const JointData* __restrict D, detail::BlockInput in,
+                                              std::size_t count, float* __restrict pos, float* __restrict nrm) {
+        using simd::F4;
+        using simd::F8;
+        if constexpr (KC != 0) K = KC;
+        for (std::size_t b = 0; b < count; ++b) {
+            const std::size_t o = 8 * b;
+            const std::uint16_t* __restrict J = in.joints + o * K;
+            const float* __restrict W = in.weights + o * K;
+            F8 r[8];
+            F4 row2[8];
+            for (std::size_t l = 0; l < 8; ++l) {
+                F8 a{};
+                F4 a2{};
+                for (std::size_t k = 0; k < K; ++k) {
+                    const float* m = D[J[l * K + k]].r;
+                    const float w = W[l * K + k];
+                    if (k == 0) a = simd::splat8(w) * simd::load8(m), a2 = simd::splat(w) * simd::load(m + 8);
+                    else a = simd::fma(simd::splat8(w), simd::load8(m), a), a2 = simd::fma(simd::splat(w), simd::load(m + 8), a2);
+                }
+                r[l] = a, row2[l] = a2;
+            }
+            F8 c[4] = {simd::concat(row2[0], row2[4]), simd::concat(row2[1], row2[5]), simd::concat(row2[2], row2[6]),
+                       simd::concat(row2[3], row2[7])};
+            simd::transpose8(r);    // a00 a01 a02 t0 a10 a11 a12 t1, lane = vertex
+            simd::transpose8x4(c);  // a20 a21 a22 t2
+            const F8 a00 = r[0], a01 = r[1], a02 = r[2], t0 = r[3], a10 = r[4], a11 = r[5], a12 = r[6], t1 = r[7];
+            const F8 a20 = c[0], a21 = c[1], a22 = c[2], t2 = c[3];
+            const F8 x = simd::load8(in.px + o), y = simd::load8(in.py + o), z = simd::load8(in.pz + o);
+            simd::put_xyz8<Stream>(pos + 3 * o, simd::fma(a00, x, simd::fma(a01, y, simd::fma(a02, z, t0))),
+                                   simd::fma(a10, x, simd::fma(a11, y, simd::fma(a12, z, t1))),
+                                   simd::fma(a20, x, simd::fma(a21, y, simd::fma(a22, z, t2))));
+            const F8 k0x = simd::fms(a11, a22, a21 * a12), k0y = simd::fms(a21, a02, a01 * a22),
+                     k0z = simd::fms(a01, a12, a11 * a02);
+            const F8 k1x = simd::fms(a12, a20, a22 * a10), k1y = simd::fms(a22, a00, a02 * a20),
+                     k1z = simd::fms(a02, a10, a12 * a00);
+            const F8 k2x = simd::fms(a10, a21, a20 * a11), k2y = simd::fms(a20, a01, a00 * a21),
+                     k2z = simd::fms(a00, a11, a10 * a01);
+            const F8 det = simd::fma(a00, k0x, simd::fma(a10, k0y, a20 * k0z));
+            const simd::I8 flip = (det < 0.0f) & detail::sign_bit8();
+            const F8 ux = simd::load8(in.nx + o), uy = simd::load8(in.ny + o), uz = simd::load8(in.nz + o);
+            detail::store_unit_or_placeholder8<Stream>(
+                nrm + 3 * o, simd::flip_sign(simd::fma(k0x, ux, simd::fma(k1x, uy, k2x * uz)), flip),
+                simd::flip_sign(simd::fma(k0y, ux, simd::fma(k1y, uy, k2y * uz)), flip),
+                simd::flip_sign(simd::fma(k0z, ux, simd::fma(k1z, uy, k2z * uz)), flip));
+        }
+    }
+#endif
 #endif
 };
 
@@ -237,23 +410,30 @@ private:
 /// TOG 2008). Each joint matrix is split as M = [R S | t] with R a rotation (Gram-Schmidt on M's columns) and S
 /// the residual scale/shear; the rigid part (R, t) becomes a unit dual quaternion q0 + e qe with
 /// qe = 1/2 (0, t) q0. Per vertex the dual quaternions are blended with each one's sign chosen to lie in the
-/// hemisphere of the pivot (the largest weight, slot 0), since q and -q are the same rotation (antipodality),
-/// then divided by |b0|. Scale and shear, which DQS cannot blend, go through a linear pre-pass
-/// p_s = (sum w_k S_k) p (Kavan 2008, sec. 4; as Blender does); when every S is the identity (the usual rigid
-/// skeleton) that pass is skipped.
+/// hemisphere of the pivot (the largest weight, slot 0), since q and -q are the same rotation (antipodality).
+/// The blend b0 + e be is then turned once into a 3 x 4 matrix: with n = |b0|^2, n R is quadratic in b0 and
+/// n t = 2 (w0 ve - we v0 + v0 x ve) (Kavan 2007, sec. 3.2, for the unit dual quaternion (b0 + e be) / sqrt(n)), so
+/// p' = (n R p + n t) / n takes one division and no square root, and the normal is n R u normalised. Scale and
+/// shear, which DQS cannot blend, go through a linear pre-pass p_s = (sum w_k S_k) p (Kavan 2008, sec. 4; as
+/// Blender does); when every S is the identity (the usual rigid skeleton) that pass is skipped.
 ///
-/// The loop runs four vertices at a time as LinearBlend's does: the blend (with the hemisphere test) in
-/// 4-float vectors per vertex, then a transpose and the normalisation and rigid transform on whole vectors.
+/// The loops run a block of vertices at a time as LinearBlend's do: the blend of [q0 | qe] per vertex (one 8-float
+/// vector with AVX2, two 4-float ones in the baseline loop), a transpose, then the matrix and the transform on whole
+/// vectors. The hemisphere test needs q0_k . q0_pivot per influence; for skeletons of up to 64 joints the loops
+/// look the sign up in a table of every pair made once per call (when that costs fewer dot products than it saves).
 struct DualQuaternion {
     struct alignas(16) JointData {
         float q0[4];  // real part, (w, x, y, z)
-        float qe[4];  // dual part, (w, x, y, z)
+        float qe[4];  // dual part, (w, x, y, z); follows q0, so [q0 | qe] loads as one 8-float vector
         float s[12];  // scale/shear S as its three rows (S[0][r], S[1][r], S[2][r], 0)
         bool rigid;   // S is the identity to float precision
     };
 
     /// |S - I| below this counts as rigid: products of float matrices carry errors of a few 1e-7.
     static constexpr float rigid_tolerance = 1e-6f;
+
+    /// Skeletons up to this many joints get the hemisphere table (one 64-bit mask per joint).
+    static constexpr std::size_t table_joints = 64;
 
     static JointData from_matrix(const glm::mat4& m) {
         JointData d{};
@@ -291,27 +471,67 @@ struct DualQuaternion {
         for (std::size_t j = 0; j < mats.size(); ++j) out[j] = from_matrix(mats[j]);
     }
 
+    /// Vertices [begin, end) on default_skin_path(in.num_vertices()).
     static void skin(const SkinningArrays& in, std::span<const JointData> joints, std::size_t begin, std::size_t end,
                      Vec3* __restrict pos, Vec3* __restrict nrm) {
+        skin(in, joints, begin, end, pos, nrm, default_skin_path(in.num_vertices()));
+    }
+
+    /// Vertices [begin, end) on the given path.
+    static void skin(const SkinningArrays& in, std::span<const JointData> joints, std::size_t begin, std::size_t end,
+                     Vec3* __restrict pos, Vec3* __restrict nrm, SkinPath path) {
         bool rigid = true;
         for (const auto& j : joints) rigid = rigid && j.rigid;
 #if ZAHIR_HAS_SIMD
-        detail::with_influences(in.influences, [&](auto kc) {
+        // The table costs N^2 dot products; the loop without it, (K - 1) per vertex. Decided on the whole mesh,
+        // so that every thread of a frame decides alike.
+        const std::size_t N = joints.size(), K = in.influences;
+        const bool table = N <= table_joints && K > 1 && N * N <= in.num_vertices() * (K - 1);
+        std::uint64_t opposite[table_joints];
+        if (table)
+            for (std::size_t j = 0; j < N; ++j) {
+                opposite[j] = 0;
+                for (std::size_t i = 0; i < N; ++i)
+                    if (detail::dot4(joints[i].q0, joints[j].q0) < 0.0f) opposite[j] |= std::uint64_t{1} << i;
+            }
+        const bool stream = path.stores == SkinStores::streaming;
+        const bool wide = path.isa == SkinIsa::avx2_fma && skin_avx2_available();
+        // Every combination of influence count (4, 8, any), rigid, table, stores and width is its own loop.
+        detail::with_influences(K, [&](auto kc) {
             constexpr std::size_t KC = decltype(kc)::value;
-            const std::size_t K = KC ? KC : in.influences;
-            const JointData* __restrict D = joints.data();
-            if (rigid)
-                detail::for_each_block4(in, begin, end, pos, nrm, [&](auto... a) { skin4<KC, true>(K, D, a...); });
-            else
-                detail::for_each_block4(in, begin, end, pos, nrm, [&](auto... a) { skin4<KC, false>(K, D, a...); });
+            const auto run = [&](auto rigid_c, auto table_c) {
+                constexpr bool R = decltype(rigid_c)::value, T = decltype(table_c)::value;
+                const JointData* D = joints.data();
+                const std::uint64_t* H = T ? opposite : nullptr;
+#if ZAHIR_HAS_AVX2_PATH
+                if (wide) {
+                    detail::run_blocks<8>(in, begin, end, pos, nrm, stream,
+                                          [&](detail::BlockInput b, std::size_t count, float* p, float* n, bool s) {
+                                              if (s) blocks8<KC, R, T, true>(K, D, H, b, count, p, n);
+                                              else blocks8<KC, R, T, false>(K, D, H, b, count, p, n);
+                                          });
+                    return;
+                }
+#endif
+                detail::run_blocks<4>(in, begin, end, pos, nrm, stream,
+                                      [&](detail::BlockInput b, std::size_t count, float* p, float* n, bool s) {
+                                          if (s) blocks4<KC, R, T, true>(K, D, H, b, count, p, n);
+                                          else blocks4<KC, R, T, false>(K, D, H, b, count, p, n);
+                                      });
+            };
+            using Yes = std::true_type;
+            using No = std::false_type;
+            if (rigid) table ? run(Yes{}, Yes{}) : run(Yes{}, No{});
+            else table ? run(No{}, Yes{}) : run(No{}, No{});
         });
 #else
+        (void)path;
         if (rigid) skin_range<true>(in, joints.data(), begin, end, pos, nrm);
         else skin_range<false>(in, joints.data(), begin, end, pos, nrm);
 #endif
     }
 
-    /// One vertex at a time, the same operations in the same order as skin().
+    /// One vertex at a time, the same operations in the same order as the baseline loop.
     static void skin_scalar(const SkinningArrays& in, std::span<const JointData> joints, std::size_t begin,
                             std::size_t end, Vec3* __restrict pos, Vec3* __restrict nrm) {
         bool rigid = true;
@@ -328,14 +548,12 @@ private:
         const std::uint16_t* __restrict J = in.joints.data();
         const float* __restrict W = in.weights.data();
         for (std::size_t v = begin; v < end; ++v) {
-            const float* pivot = D[J[v * K]].q0;
             float b[8] = {};
             float s[12] = {};
             for (std::size_t k = 0; k < K; ++k) {
                 const JointData& d = D[J[v * K + k]];
                 const float w = W[v * K + k];
-                const float dot = (d.q0[0] * pivot[0] + d.q0[1] * pivot[1]) + (d.q0[2] * pivot[2] + d.q0[3] * pivot[3]);
-                const float sw = k > 0 && dot < 0.0f ? -w : w;
+                const float sw = detail::with_sign(w, k > 0 && detail::dot4(d.q0, D[J[v * K]].q0) < 0.0f);
                 for (int i = 0; i < 4; ++i) b[i] = k == 0 ? sw * d.q0[i] : b[i] + sw * d.q0[i];
                 for (int i = 0; i < 4; ++i) b[4 + i] = k == 0 ? sw * d.qe[i] : b[4 + i] + sw * d.qe[i];
                 if constexpr (!Rigid)
@@ -354,111 +572,197 @@ private:
                 const Vec3 n2 = sg * (k0 * ux + k1 * uy + k2 * uz);
                 ux = n2.x, uy = n2.y, uz = n2.z;
             }
-            const float len2 = b[0] * b[0] + b[1] * b[1] + b[2] * b[2] + b[3] * b[3];
-            const float inv = len2 > 0.0f ? 1.0f / std::sqrt(len2) : 0.0f;  // 0 only for all-zero weights
-            const float w0 = b[0] * inv, x0 = b[1] * inv, y0 = b[2] * inv, z0 = b[3] * inv;
-            const float we = b[4] * inv, xe = b[5] * inv, ye = b[6] * inv, ze = b[7] * inv;
-            // Rotation of p by the unit quaternion c0: t = 2 v0 x p, p' = p + w0 t + v0 x t.
-            const auto rotate = [&](float px, float py, float pz, float& ox, float& oy, float& oz) {
-                const float tx = 2.0f * (y0 * pz - z0 * py), ty = 2.0f * (z0 * px - x0 * pz),
-                            tz = 2.0f * (x0 * py - y0 * px);
-                ox = px + w0 * tx + (y0 * tz - z0 * ty);
-                oy = py + w0 * ty + (z0 * tx - x0 * tz);
-                oz = pz + w0 * tz + (x0 * ty - y0 * tx);
-            };
-            float ox, oy, oz;
-            rotate(x, y, z, ox, oy, oz);
-            // Translation 2 vec(ce c0*) = 2 (w0 ve - we v0 + v0 x ve) (Kavan 2007, sec. 3.2).
-            ox += 2.0f * (w0 * xe - we * x0 + (y0 * ze - z0 * ye));
-            oy += 2.0f * (w0 * ye - we * y0 + (z0 * xe - x0 * ze));
-            oz += 2.0f * (w0 * ze - we * z0 + (x0 * ye - y0 * xe));
-            pos[v] = Vec3(ox, oy, oz);
-            float nx2, ny2, nz2;
-            rotate(ux, uy, uz, nx2, ny2, nz2);
-            nrm[v] = detail::unit_or_placeholder(nx2, ny2, nz2);
+            // n = |b0|^2; all-zero weights (n = 0) leave the vertex where it is (b0 taken as the identity).
+            float bw = b[0];
+            const float bx = b[1], by = b[2], bz = b[3], ew = b[4], ex = b[5], ey = b[6], ez = b[7];
+            float n = bw * bw + bx * bx + by * by + bz * bz;
+            if (!(n > 0.0f)) bw = 1.0f, n = 1.0f;
+            const float x2 = bx + bx, y2 = by + by, z2 = bz + bz;
+            const float xx = bx * x2, yy = by * y2, zz = bz * z2, xy = bx * y2, xz = bx * z2, yz = by * z2;
+            const float wx = bw * x2, wy = bw * y2, wz = bw * z2;
+            const float r00 = n - (yy + zz), r01 = xy - wz, r02 = xz + wy;
+            const float r10 = xy + wz, r11 = n - (xx + zz), r12 = yz - wx;
+            const float r20 = xz - wy, r21 = yz + wx, r22 = n - (xx + yy);
+            const float tx = 2.0f * (bw * ex - ew * bx + (by * ez - bz * ey));
+            const float ty = 2.0f * (bw * ey - ew * by + (bz * ex - bx * ez));
+            const float tz = 2.0f * (bw * ez - ew * bz + (bx * ey - by * ex));
+            const float inv = 1.0f / n;
+            pos[v] = Vec3((r00 * x + r01 * y + r02 * z + tx) * inv, (r10 * x + r11 * y + r12 * z + ty) * inv,
+                          (r20 * x + r21 * y + r22 * z + tz) * inv);
+            nrm[v] = detail::unit_or_placeholder(r00 * ux + r01 * uy + r02 * uz, r10 * ux + r11 * uy + r12 * uz,
+                                                 r20 * ux + r21 * uy + r22 * uz);
         }
     }
 
 #if ZAHIR_HAS_SIMD
-    template <std::size_t KC, bool Rigid>
-    static void skin4(std::size_t K, const JointData* __restrict D, const float* px, const float* py, const float* pz,
-                      const float* nx, const float* ny, const float* nz, const std::uint16_t* __restrict J,
-                      const float* __restrict W, float* __restrict pos, float* __restrict nrm) {
+    /// Whether influence k of a vertex (joint j, pivot joint p) is blended with a negated weight.
+    template <bool Table>
+    static bool opposite_of(const JointData* D, const std::uint64_t* H, std::uint16_t p, std::uint16_t j) {
+        if constexpr (Table) return (H[p] >> j) & 1u;
+        else return detail::dot4(D[j].q0, D[p].q0) < 0.0f;
+    }
+
+    template <std::size_t KC, bool Rigid, bool Table, bool Stream>
+    static void blocks4(std::size_t K, const JointData* __restrict D, const std::uint64_t* H, detail::BlockInput in,
+                        std::size_t count, float* __restrict pos, float* __restrict nrm) {
         using simd::F4;
         using simd::I4;
         if constexpr (KC != 0) K = KC;
-        F4 q[2][4];  // q[0][lane]: blended real part (w, x, y, z); q[1][lane]: dual part
-        F4 sr[3][4];  // rows of the blended S (non-rigid only)
-        const I4 sign_bit = simd::sign_bit();
-        for (std::size_t l = 0; l < 4; ++l) {
-            const F4 pivot = simd::load(D[J[l * K]].q0);
-            F4 b0{}, be{}, s0{}, s1{}, s2{};
-            for (std::size_t k = 0; k < K; ++k) {
-                const JointData& d = D[J[l * K + k]];
-                const F4 w = simd::splat(W[l * K + k]);
-                const F4 q0 = simd::load(d.q0);
-                if (k == 0) {  // the pivot itself: its dot product with itself is not negative
-                    b0 = w * q0, be = w * simd::load(d.qe);
-                } else {  // hemisphere test: the dot product with the pivot, summed into every lane
-                    F4 dot = q0 * pivot;
-                    dot += __builtin_shufflevector(dot, dot, 1, 0, 3, 2);
-                    dot += __builtin_shufflevector(dot, dot, 2, 3, 0, 1);
-                    const F4 sw = simd::flip_sign(w, (dot < 0.0f) & sign_bit);
-                    b0 += sw * q0, be += sw * simd::load(d.qe);
+        for (std::size_t blk = 0; blk < count; ++blk) {
+            const std::size_t o = 4 * blk;
+            const std::uint16_t* __restrict J = in.joints + o * K;
+            const float* __restrict W = in.weights + o * K;
+            F4 q[2][4];   // q[0][lane]: blended real part (w, x, y, z); q[1][lane]: dual part
+            F4 sr[3][4];  // rows of the blended S (non-rigid only)
+            for (std::size_t l = 0; l < 4; ++l) {
+                F4 b0{}, be{}, s0{}, s1{}, s2{};
+                for (std::size_t k = 0; k < K; ++k) {
+                    const std::uint16_t j = J[l * K + k];
+                    const JointData& d = D[j];
+                    const float w = W[l * K + k];
+                    if (k == 0) {
+                        b0 = simd::splat(w) * simd::load(d.q0), be = simd::splat(w) * simd::load(d.qe);
+                    } else {
+                        const F4 sw = simd::splat(detail::with_sign(w, opposite_of<Table>(D, H, J[l * K], j)));
+                        b0 += sw * simd::load(d.q0), be += sw * simd::load(d.qe);
+                    }
+                    if constexpr (!Rigid) {
+                        const F4 ws = simd::splat(w);
+                        if (k == 0) s0 = ws * simd::load(d.s), s1 = ws * simd::load(d.s + 4), s2 = ws * simd::load(d.s + 8);
+                        else s0 += ws * simd::load(d.s), s1 += ws * simd::load(d.s + 4), s2 += ws * simd::load(d.s + 8);
+                    }
                 }
-                if constexpr (!Rigid) {
-                    if (k == 0) s0 = w * simd::load(d.s), s1 = w * simd::load(d.s + 4), s2 = w * simd::load(d.s + 8);
-                    else s0 += w * simd::load(d.s), s1 += w * simd::load(d.s + 4), s2 += w * simd::load(d.s + 8);
-                }
+                q[0][l] = b0, q[1][l] = be;
+                if constexpr (!Rigid) sr[0][l] = s0, sr[1][l] = s1, sr[2][l] = s2;
             }
-            q[0][l] = b0, q[1][l] = be;
-            if constexpr (!Rigid) sr[0][l] = s0, sr[1][l] = s1, sr[2][l] = s2;
+            F4 bw = q[0][0], bx = q[0][1], by = q[0][2], bz = q[0][3];
+            F4 ew = q[1][0], ex = q[1][1], ey = q[1][2], ez = q[1][3];
+            simd::transpose(bw, bx, by, bz);
+            simd::transpose(ew, ex, ey, ez);
+            F4 x = simd::load(in.px + o), y = simd::load(in.py + o), z = simd::load(in.pz + o);
+            F4 ux = simd::load(in.nx + o), uy = simd::load(in.ny + o), uz = simd::load(in.nz + o);
+            if constexpr (!Rigid) {
+                F4 s00 = sr[0][0], s01 = sr[0][1], s02 = sr[0][2], s03 = sr[0][3];
+                F4 s10 = sr[1][0], s11 = sr[1][1], s12 = sr[1][2], s13 = sr[1][3];
+                F4 s20 = sr[2][0], s21 = sr[2][1], s22 = sr[2][2], s23 = sr[2][3];
+                simd::transpose(s00, s01, s02, s03);
+                simd::transpose(s10, s11, s12, s13);
+                simd::transpose(s20, s21, s22, s23);
+                const F4 x2 = s00 * x + s01 * y + s02 * z, y2 = s10 * x + s11 * y + s12 * z,
+                         z2 = s20 * x + s21 * y + s22 * z;
+                x = x2, y = y2, z = z2;
+                const F4 k0x = s11 * s22 - s21 * s12, k0y = s21 * s02 - s01 * s22, k0z = s01 * s12 - s11 * s02;
+                const F4 k1x = s12 * s20 - s22 * s10, k1y = s22 * s00 - s02 * s20, k1z = s02 * s10 - s12 * s00;
+                const F4 k2x = s10 * s21 - s20 * s11, k2y = s20 * s01 - s00 * s21, k2z = s00 * s11 - s10 * s01;
+                const I4 flip = (s00 * k0x + s10 * k0y + s20 * k0z < 0.0f) & simd::sign_bit();
+                const F4 mx = simd::flip_sign(k0x * ux + k1x * uy + k2x * uz, flip);
+                const F4 my = simd::flip_sign(k0y * ux + k1y * uy + k2y * uz, flip);
+                const F4 mz = simd::flip_sign(k0z * ux + k1z * uy + k2z * uz, flip);
+                ux = mx, uy = my, uz = mz;
+            }
+            F4 n = bw * bw + bx * bx + by * by + bz * bz;
+            const I4 ok = n > 0.0f;
+            bw = simd::select(ok, bw, simd::splat(1.0f)), n = simd::select(ok, n, simd::splat(1.0f));
+            const F4 x2 = bx + bx, y2 = by + by, z2 = bz + bz;
+            const F4 xx = bx * x2, yy = by * y2, zz = bz * z2, xy = bx * y2, xz = bx * z2, yz = by * z2;
+            const F4 wx = bw * x2, wy = bw * y2, wz = bw * z2;
+            const F4 r00 = n - (yy + zz), r01 = xy - wz, r02 = xz + wy;
+            const F4 r10 = xy + wz, r11 = n - (xx + zz), r12 = yz - wx;
+            const F4 r20 = xz - wy, r21 = yz + wx, r22 = n - (xx + yy);
+            const F4 tx = 2.0f * (bw * ex - ew * bx + (by * ez - bz * ey));
+            const F4 ty = 2.0f * (bw * ey - ew * by + (bz * ex - bx * ez));
+            const F4 tz = 2.0f * (bw * ez - ew * bz + (bx * ey - by * ex));
+            const F4 inv = simd::splat(1.0f) / n;
+            simd::put_xyz4<Stream>(pos + 3 * o, (r00 * x + r01 * y + r02 * z + tx) * inv,
+                                   (r10 * x + r11 * y + r12 * z + ty) * inv, (r20 * x + r21 * y + r22 * z + tz) * inv);
+            detail::store_unit_or_placeholder4<Stream>(nrm + 3 * o, r00 * ux + r01 * uy + r02 * uz,
+                                                       r10 * ux + r11 * uy + r12 * uz, r20 * ux + r21 * uy + r22 * uz);
         }
-        F4 bw = q[0][0], bx = q[0][1], by = q[0][2], bz = q[0][3];
-        F4 ew = q[1][0], ex = q[1][1], ey = q[1][2], ez = q[1][3];
-        simd::transpose(bw, bx, by, bz);
-        simd::transpose(ew, ex, ey, ez);
-        F4 x = simd::load(px), y = simd::load(py), z = simd::load(pz);
-        F4 ux = simd::load(nx), uy = simd::load(ny), uz = simd::load(nz);
-        if constexpr (!Rigid) {
-            F4 s00 = sr[0][0], s01 = sr[0][1], s02 = sr[0][2], s03 = sr[0][3];
-            F4 s10 = sr[1][0], s11 = sr[1][1], s12 = sr[1][2], s13 = sr[1][3];
-            F4 s20 = sr[2][0], s21 = sr[2][1], s22 = sr[2][2], s23 = sr[2][3];
-            simd::transpose(s00, s01, s02, s03);
-            simd::transpose(s10, s11, s12, s13);
-            simd::transpose(s20, s21, s22, s23);
-            const F4 x2 = s00 * x + s01 * y + s02 * z, y2 = s10 * x + s11 * y + s12 * z,
-                     z2 = s20 * x + s21 * y + s22 * z;
-            x = x2, y = y2, z = z2;
-            const F4 k0x = s11 * s22 - s21 * s12, k0y = s21 * s02 - s01 * s22, k0z = s01 * s12 - s11 * s02;
-            const F4 k1x = s12 * s20 - s22 * s10, k1y = s22 * s00 - s02 * s20, k1z = s02 * s10 - s12 * s00;
-            const F4 k2x = s10 * s21 - s20 * s11, k2y = s20 * s01 - s00 * s21, k2z = s00 * s11 - s10 * s01;
-            const I4 flip = (s00 * k0x + s10 * k0y + s20 * k0z < 0.0f) & sign_bit;
-            const F4 mx = simd::flip_sign(k0x * ux + k1x * uy + k2x * uz, flip);
-            const F4 my = simd::flip_sign(k0y * ux + k1y * uy + k2y * uz, flip);
-            const F4 mz = simd::flip_sign(k0z * ux + k1z * uy + k2z * uz, flip);
-            ux = mx, uy = my, uz = mz;
-        }
-        const F4 len2 = bw * bw + bx * bx + by * by + bz * bz;
-        const F4 inv = simd::select(len2 > 0.0f, simd::splat(1.0f) / simd::sqrt(len2), F4{});
-        const F4 w0 = bw * inv, x0 = bx * inv, y0 = by * inv, z0 = bz * inv;
-        const F4 we = ew * inv, xe = ex * inv, ye = ey * inv, ze = ez * inv;
-        const auto rotate = [&](F4 qx, F4 qy, F4 qz, F4& ox, F4& oy, F4& oz) {
-            const F4 tx = 2.0f * (y0 * qz - z0 * qy), ty = 2.0f * (z0 * qx - x0 * qz), tz = 2.0f * (x0 * qy - y0 * qx);
-            ox = qx + w0 * tx + (y0 * tz - z0 * ty);
-            oy = qy + w0 * ty + (z0 * tx - x0 * tz);
-            oz = qz + w0 * tz + (x0 * ty - y0 * tx);
-        };
-        F4 ox, oy, oz;
-        rotate(x, y, z, ox, oy, oz);
-        ox += 2.0f * (w0 * xe - we * x0 + (y0 * ze - z0 * ye));
-        oy += 2.0f * (w0 * ye - we * y0 + (z0 * xe - x0 * ze));
-        oz += 2.0f * (w0 * ze - we * z0 + (x0 * ye - y0 * xe));
-        simd::store_xyz4(pos, ox, oy, oz);
-        F4 mx, my, mz;
-        rotate(ux, uy, uz, mx, my, mz);
-        detail::store_unit_or_placeholder4(nrm, mx, my, mz);
     }
+
+#if ZAHIR_HAS_AVX2_PATH
+    /// Blocks of eight vertices with AVX2 + FMA: [q0 | qe] blended in one 8-float vector per vertex, an 8 x 8
+    /// transpose, then the baseline loop's matrix arithmetic on 8-float vectors with FMA.
+    template <std::size_t KC, bool Rigid, bool Table, bool Stream>
+    ZAHIR_TARGET_AVX2_FMA static void blocks8(std::size_t K, const JointData* __restrict D, const std::uint64_t* H,
+                                              detail::BlockInput in, std::size_t count, float* __restrict pos,
+                                              float* __restrict nrm) {
+        using simd::F4;
+        using simd::F8;
+        using simd::fma;
+        using simd::fms;
+        if constexpr (KC != 0) K = KC;
+        for (std::size_t blk = 0; blk < count; ++blk) {
+            const std::size_t o = 8 * blk;
+            const std::uint16_t* __restrict J = in.joints + o * K;
+            const float* __restrict W = in.weights + o * K;
+            F8 q[8];      // per vertex [b0 | be], then (after the transpose) bw bx by bz ew ex ey ez
+            F8 sa[8];     // rows 0-1 of the blended S (non-rigid only)
+            F4 sb[8];     // row 2
+            for (std::size_t l = 0; l < 8; ++l) {
+                F8 b{}, s01{};
+                F4 s2{};
+                for (std::size_t k = 0; k < K; ++k) {
+                    const std::uint16_t j = J[l * K + k];
+                    const JointData& d = D[j];
+                    const float w = W[l * K + k];
+                    if (k == 0) b = simd::splat8(w) * simd::load8(d.q0);
+                    else b = fma(simd::splat8(detail::with_sign(w, opposite_of<Table>(D, H, J[l * K], j))),
+                                 simd::load8(d.q0), b);
+                    if constexpr (!Rigid) {
+                        if (k == 0) s01 = simd::splat8(w) * simd::load8(d.s), s2 = simd::splat(w) * simd::load(d.s + 8);
+                        else s01 = fma(simd::splat8(w), simd::load8(d.s), s01), s2 = fma(simd::splat(w), simd::load(d.s + 8), s2);
+                    }
+                }
+                q[l] = b;
+                if constexpr (!Rigid) sa[l] = s01, sb[l] = s2;
+            }
+            simd::transpose8(q);
+            F8 bw = q[0];
+            const F8 bx = q[1], by = q[2], bz = q[3], ew = q[4], ex = q[5], ey = q[6], ez = q[7];
+            F8 x = simd::load8(in.px + o), y = simd::load8(in.py + o), z = simd::load8(in.pz + o);
+            F8 ux = simd::load8(in.nx + o), uy = simd::load8(in.ny + o), uz = simd::load8(in.nz + o);
+            if constexpr (!Rigid) {
+                F8 c[4] = {simd::concat(sb[0], sb[4]), simd::concat(sb[1], sb[5]), simd::concat(sb[2], sb[6]),
+                           simd::concat(sb[3], sb[7])};
+                simd::transpose8(sa);
+                simd::transpose8x4(c);
+                const F8 s00 = sa[0], s01 = sa[1], s02 = sa[2], s10 = sa[4], s11 = sa[5], s12 = sa[6];
+                const F8 s20 = c[0], s21 = c[1], s22 = c[2];
+                const F8 x2 = fma(s00, x, fma(s01, y, s02 * z)), y2 = fma(s10, x, fma(s11, y, s12 * z)),
+                         z2 = fma(s20, x, fma(s21, y, s22 * z));
+                x = x2, y = y2, z = z2;
+                const F8 k0x = fms(s11, s22, s21 * s12), k0y = fms(s21, s02, s01 * s22), k0z = fms(s01, s12, s11 * s02);
+                const F8 k1x = fms(s12, s20, s22 * s10), k1y = fms(s22, s00, s02 * s20), k1z = fms(s02, s10, s12 * s00);
+                const F8 k2x = fms(s10, s21, s20 * s11), k2y = fms(s20, s01, s00 * s21), k2z = fms(s00, s11, s10 * s01);
+                const simd::I8 flip = (fma(s00, k0x, fma(s10, k0y, s20 * k0z)) < 0.0f) & detail::sign_bit8();
+                const F8 mx = simd::flip_sign(fma(k0x, ux, fma(k1x, uy, k2x * uz)), flip);
+                const F8 my = simd::flip_sign(fma(k0y, ux, fma(k1y, uy, k2y * uz)), flip);
+                const F8 mz = simd::flip_sign(fma(k0z, ux, fma(k1z, uy, k2z * uz)), flip);
+                ux = mx, uy = my, uz = mz;
+            }
+            F8 n = fma(bw, bw, fma(bx, bx, fma(by, by, bz * bz)));
+            const simd::I8 ok = n > 0.0f;
+            bw = simd::select(ok, bw, simd::splat8(1.0f)), n = simd::select(ok, n, simd::splat8(1.0f));
+            const F8 x2 = bx + bx, y2 = by + by, z2 = bz + bz;
+            const F8 xx = bx * x2, yy = by * y2, zz = bz * z2, xy = bx * y2, xz = bx * z2, yz = by * z2;
+            const F8 wx = bw * x2, wy = bw * y2, wz = bw * z2;
+            const F8 r00 = n - (yy + zz), r01 = xy - wz, r02 = xz + wy;
+            const F8 r10 = xy + wz, r11 = n - (xx + zz), r12 = yz - wx;
+            const F8 r20 = xz - wy, r21 = yz + wx, r22 = n - (xx + yy);
+            const F8 tx = 2.0f * (fms(bw, ex, ew * bx) + fms(by, ez, bz * ey));
+            const F8 ty = 2.0f * (fms(bw, ey, ew * by) + fms(bz, ex, bx * ez));
+            const F8 tz = 2.0f * (fms(bw, ez, ew * bz) + fms(bx, ey, by * ex));
+            const F8 inv = simd::splat8(1.0f) / n;
+            simd::put_xyz8<Stream>(pos + 3 * o, fma(r00, x, fma(r01, y, fma(r02, z, tx))) * inv,
+                                   fma(r10, x, fma(r11, y, fma(r12, z, ty))) * inv,
+                                   fma(r20, x, fma(r21, y, fma(r22, z, tz))) * inv);
+            detail::store_unit_or_placeholder8<Stream>(nrm + 3 * o, fma(r00, ux, fma(r01, uy, r02 * uz)),
+                                                       fma(r10, ux, fma(r11, uy, r12 * uz)),
+                                                       fma(r20, ux, fma(r21, uy, r22 * uz)));
+        }
+    }
+#endif
 #endif
 };
 
