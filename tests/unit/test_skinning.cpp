@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <numbers>
 #include <random>
+#include <span>
 
 #include <doctest/doctest.h>
 
@@ -242,8 +244,13 @@ void compare_with_scalar(const SkinningArrays& a, const std::vector<typename M::
                          std::span<const std::size_t> cuts, std::size_t pos_offset, std::size_t nrm_offset, double tp,
                          double tn) {
     const std::size_t n = a.num_vertices();
-    // Buffers of floats, so that the outputs can start 4 B off a Vec3 boundary (alignof(Vec3) is 4).
-    std::vector<float> pb(3 * n + 8, 9.0f), nb(3 * n + 8, 9.0f);
+    // One buffer of floats holds both outputs, from a 64-byte boundary, positions at pos_offset floats and normals
+    // a multiple of 64 B further plus nrm_offset: so the two agree modulo 64 B exactly when the offsets agree
+    // modulo 16 floats, whatever the allocator returns, and can start 4 B off a Vec3 boundary (alignof(Vec3) is 4).
+    const std::size_t region = (3 * n + 16 + 15) / 16 * 16;  // floats per output, a multiple of 64 B
+    std::vector<float> buf(2 * region + 16, 9.0f);
+    float* base = buf.data() + (16 - reinterpret_cast<std::uintptr_t>(buf.data()) % 64 / 4) % 16;
+    const std::span<float> pb(base, region), nb(base + region, region);
     Vec3* p1 = reinterpret_cast<Vec3*>(pb.data() + pos_offset);
     Vec3* n1 = reinterpret_cast<Vec3*>(nb.data() + nrm_offset);
     std::vector<Vec3> p2(n, Vec3(7.0f)), n2(n, Vec3(7.0f));
@@ -259,6 +266,7 @@ void compare_with_scalar(const SkinningArrays& a, const std::vector<typename M::
     // Nothing written outside the outputs (the padded buffers still hold 9 there).
     CHECK(std::all_of(pb.begin(), pb.begin() + std::ptrdiff_t(pos_offset), [](float x) { return x == 9.0f; }));
     CHECK(std::all_of(pb.begin() + std::ptrdiff_t(pos_offset + 3 * n), pb.end(), [](float x) { return x == 9.0f; }));
+    CHECK(std::all_of(nb.begin(), nb.begin() + std::ptrdiff_t(nrm_offset), [](float x) { return x == 9.0f; }));
     CHECK(std::all_of(nb.begin() + std::ptrdiff_t(nrm_offset + 3 * n), nb.end(), [](float x) { return x == 9.0f; }));
 }
 
@@ -266,10 +274,11 @@ void compare_with_scalar(const SkinningArrays& a, const std::vector<typename M::
 
 TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) matches the one-vertex loop") {
     // skin() runs blocks of 4 (baseline) or 8 (AVX2 + FMA) vertices, with padded copies for partial blocks at
-    // either end of a range, and with streaming stores from the first vertex where both outputs are 16-byte
-    // aligned; skin_scalar() is the baseline loop's arithmetic one vertex at a time. Ranges start and end off the
-    // 8-vertex grid, as thread blocks do, and the outputs start at every offset modulo 16 B (4 B steps), in step
-    // and out of step (then streaming falls back to plain stores). Tolerances:
+    // the end of a range, and with streaming stores in groups of 16 vertices from the first vertex where both
+    // outputs are 64-byte aligned; skin_scalar() is the baseline loop's arithmetic one vertex at a time. Ranges
+    // start and end off the 8-vertex grid, as thread blocks do (the 63-vertex range holds at least one streamed
+    // group wherever the alignment falls), and the outputs start at several offsets, in step and out of step
+    // (then streaming falls back to plain stores). Tolerances:
     // - baseline loop: the same IEEE operations in the same order, so equal up to the compiler's freedom to
     //   contract a * b + c into one FMA in one loop and not the other (only with -march that has FMA): 2e-6 on
     //   values of size ~3, a few float ulps;
@@ -280,8 +289,8 @@ TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) 
     // Both are far below a wrong lane, slot, sign or joint (errors of order 1).
     const bool avx2 = skin_avx2_available();
     if (!avx2) MESSAGE("this CPU has no AVX2 + FMA: the AVX2 loop falls back to the baseline loop here");
-    const std::size_t n = 45;
-    const std::vector<std::size_t> cuts = {0, 5, 6, 17, 40, 45};
+    const std::size_t n = 100;
+    const std::vector<std::size_t> cuts = {0, 5, 6, 17, 80, 100};
     for (const std::size_t joints : {7u, 70u}) {  // 70: above DualQuaternion::table_joints (dot per influence)
         for (const std::size_t K : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
             const RandomSkin r = random_skin(joints, K, n, unsigned(3 + K + joints));
@@ -312,7 +321,7 @@ TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) 
 
 TEST_CASE("skinning: a mesh large enough to stream gives identical results on one and two threads") {
     // From streaming_stores_from vertices on, skin() streams (and runs AVX2 where the CPU has it); each thread
-    // then aligns its own range. The split must not change any bit, and the result must agree with the one-vertex
+    // then finds its own aligned start. The split must not change any bit, and the result must agree with the one-vertex
     // loop (tolerances of the test above).
     const std::size_t n = streaming_stores_from + 1001;
     CHECK(default_skin_path(n).stores == SkinStores::streaming);

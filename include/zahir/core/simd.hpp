@@ -113,19 +113,6 @@ inline void stream_fence() {
 #endif
 }
 
-/// store_xyz4's interleave (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3), then plain or streaming stores
-/// (streaming: p 16-byte aligned).
-template <bool Stream>
-inline void put_xyz4(float* p, F4 x, F4 y, F4 z) {
-    const F4 lo = __builtin_shufflevector(x, y, 0, 4, 1, 5);
-    const F4 hi = __builtin_shufflevector(x, y, 2, 6, 3, 7);
-    const F4 yz1 = __builtin_shufflevector(lo, z, 3, 5, 3, 5);
-    const F4 a = __builtin_shufflevector(lo, z, 0, 1, 4, 2), b = __builtin_shufflevector(yz1, hi, 0, 1, 4, 5),
-             c = __builtin_shufflevector(z, hi, 2, 6, 7, 3);
-    if constexpr (Stream) stream(p, a), stream(p + 4, b), stream(p + 8, c);
-    else store(p, a), store(p + 4, b), store(p + 8, c);
-}
-
 #if ZAHIR_HAS_AVX2_PATH
 /// Whether this CPU runs AVX2 and FMA instructions (asked once).
 inline bool cpu_has_avx2_fma() {
@@ -194,11 +181,10 @@ ZAHIR_TARGET_AVX2_FMA inline void transpose8x4(F8 (&c)[4]) {
     c[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
 }
 
-/// Eight points as coordinate vectors to 24 consecutive floats, as two put_xyz4 (streaming: p 16-byte aligned).
-template <bool Stream>
-ZAHIR_TARGET_AVX2_FMA inline void put_xyz8(float* p, F8 x, F8 y, F8 z) {
-    put_xyz4<Stream>(p, low(x), low(y), low(z));
-    put_xyz4<Stream>(p + 12, high(x), high(y), high(z));
+/// Eight points as coordinate vectors to 24 consecutive floats, as two store_xyz4.
+ZAHIR_TARGET_AVX2_FMA inline void store_xyz8(float* p, F8 x, F8 y, F8 z) {
+    store_xyz4(p, low(x), low(y), low(z));
+    store_xyz4(p + 12, high(x), high(y), high(z));
 }
 #endif  // ZAHIR_HAS_AVX2_PATH
 

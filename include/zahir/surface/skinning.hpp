@@ -136,70 +136,86 @@ struct BlockInput {
     const float* weights;
 };
 
-/// Runs blocks(input, count, pos, nrm, stream) on the whole blocks of W vertices of [begin, end) and, for a partial
-/// block at either end, on a padded copy (count 1; the missing lanes repeat the block's last vertex and are not
-/// written back). Every vertex thus goes through the same lane arithmetic whatever the range's bounds, so results
-/// do not depend on the thread split. With `stream` the whole blocks use streaming stores, from the first vertex
-/// at which both outputs are 16-byte aligned (a Vec3 is 12 B: one of any four consecutive vertices is, when the
-/// two arrays agree modulo 16 B; otherwise plain stores), and a fence ends them.
+/// Runs blocks(input, count, pos, nrm) on the whole blocks of W vertices of [begin, end) and, for a partial
+/// block, on a padded copy (count 1; the missing lanes repeat the block's last vertex and are not written back).
+/// Every vertex thus goes through the same lane arithmetic whatever the range's bounds, so results do not depend on
+/// the thread split or on the kind of store.
+///
+/// With `stream`, groups of 16 vertices (192 B of positions and of normals: three whole cache lines each) are
+/// computed into an L1 buffer and copied out with streaming stores, line by line, from the first vertex at which
+/// both outputs are 64-byte aligned (a Vec3 is 12 B: one of any 16 consecutive vertices is, when the two arrays
+/// agree modulo 64 B; otherwise plain stores). Writing each line whole and at once keeps the write-combining
+/// buffers from flushing partial lines (which would cost a read at the memory controller after all); the
+/// vertices before and after the groups take plain stores, and a fence ends the streaming.
 template <std::size_t W, class Blocks>
 void run_blocks(const SkinningArrays& in, std::size_t begin, std::size_t end, Vec3* pos, Vec3* nrm, bool stream,
                 Blocks&& blocks) {
     const std::size_t K = in.influences;
-    const auto padded = [&](std::size_t b, std::size_t e) {
-        const std::size_t count = e - b;
+    const auto at = [&](std::size_t v) {
+        return BlockInput{in.px.data() + v, in.py.data() + v, in.pz.data() + v, in.nx.data() + v, in.ny.data() + v,
+                          in.nz.data() + v, in.joints.data() + v * K, in.weights.data() + v * K};
+    };
+    const auto plain = [&](std::size_t b, std::size_t e) {
+        const std::size_t count = (e - b) / W;
+        if (count > 0) blocks(at(b), count, reinterpret_cast<float*>(pos + b), reinterpret_cast<float*>(nrm + b));
+        b += count * W;
+        if (b == e) return;
+        const std::size_t rest = e - b;
         float c[6][W], op[3 * W], on[3 * W];
         std::vector<std::uint16_t> J(W * K);
         std::vector<float> Wt(W * K);
         for (std::size_t l = 0; l < W; ++l) {
-            const std::size_t s = b + std::min(l, count - 1);
+            const std::size_t s = b + std::min(l, rest - 1);
             c[0][l] = in.px[s], c[1][l] = in.py[s], c[2][l] = in.pz[s];
             c[3][l] = in.nx[s], c[4][l] = in.ny[s], c[5][l] = in.nz[s];
             for (std::size_t k = 0; k < K; ++k) J[l * K + k] = in.joints[s * K + k], Wt[l * K + k] = in.weights[s * K + k];
         }
-        blocks(BlockInput{c[0], c[1], c[2], c[3], c[4], c[5], J.data(), Wt.data()}, std::size_t{1}, op, on, false);
-        std::memcpy(reinterpret_cast<float*>(pos + b), op, 3 * count * sizeof(float));
-        std::memcpy(reinterpret_cast<float*>(nrm + b), on, 3 * count * sizeof(float));
+        blocks(BlockInput{c[0], c[1], c[2], c[3], c[4], c[5], J.data(), Wt.data()}, std::size_t{1}, op, on);
+        std::memcpy(reinterpret_cast<float*>(pos + b), op, 3 * rest * sizeof(float));
+        std::memcpy(reinterpret_cast<float*>(nrm + b), on, 3 * rest * sizeof(float));
     };
-    std::size_t v = begin;
+    constexpr std::size_t G = 16;  // vertices per group: 3 cache lines of each output
+    static_assert(G % W == 0);
+    std::size_t head = G;
     if (stream) {
         const auto misaligned = [](const Vec3* p, std::size_t i) {
-            return (reinterpret_cast<std::uintptr_t>(p) + sizeof(Vec3) * i) % 16 != 0;
+            return (reinterpret_cast<std::uintptr_t>(p) + sizeof(Vec3) * i) % 64 != 0;
         };
-        std::size_t head = 0;
-        while (head < 4 && (misaligned(pos, begin + head) || misaligned(nrm, begin + head))) ++head;
-        stream = head < 4 && head + W <= end - begin;
-        if (stream && head > 0) padded(begin, begin + head), v = begin + head;
+        head = 0;
+        while (head < G && (misaligned(pos, begin + head) || misaligned(nrm, begin + head))) ++head;
     }
-    const std::size_t count = (end - v) / W;
-    if (count > 0)
-        blocks(BlockInput{in.px.data() + v, in.py.data() + v, in.pz.data() + v, in.nx.data() + v, in.ny.data() + v,
-                          in.nz.data() + v, in.joints.data() + v * K, in.weights.data() + v * K},
-               count, reinterpret_cast<float*>(pos + v), reinterpret_cast<float*>(nrm + v), stream);
-    if (stream) simd::stream_fence();
-    v += count * W;
-    if (v < end) padded(v, end);
+    if (head == G || head + G > end - begin) return plain(begin, end);
+    plain(begin, begin + head);
+    std::size_t v = begin + head;
+    alignas(64) float bp[3 * G], bn[3 * G];
+    for (; v + G <= end; v += G) {
+        blocks(at(v), G / W, bp, bn);
+        float* dp = reinterpret_cast<float*>(pos + v);
+        float* dn = reinterpret_cast<float*>(nrm + v);
+        for (std::size_t i = 0; i < 3 * G; i += 4) simd::stream(dp + i, simd::load(bp + i));
+        for (std::size_t i = 0; i < 3 * G; i += 4) simd::stream(dn + i, simd::load(bn + i));
+    }
+    simd::stream_fence();
+    plain(v, end);
 }
 
 /// unit_or_placeholder on four vectors (x, y, z over lanes), stored as 12 floats.
-template <bool Stream>
 inline void store_unit_or_placeholder4(float* out, simd::F4 x, simd::F4 y, simd::F4 z) {
     const simd::F4 len2 = x * x + y * y + z * z;
     const simd::I4 ok = (len2 > 0.0f) & (len2 < std::numeric_limits<float>::infinity());
     const simd::F4 inv = simd::splat(1.0f) / simd::sqrt(len2);
-    simd::put_xyz4<Stream>(out, simd::select(ok, x * inv, simd::F4{}), simd::select(ok, y * inv, simd::F4{}),
+    simd::store_xyz4(out, simd::select(ok, x * inv, simd::F4{}), simd::select(ok, y * inv, simd::F4{}),
                            simd::select(ok, z * inv, simd::splat(1.0f)));
 }
 
 #if ZAHIR_HAS_AVX2_PATH
 /// The same on eight vectors, stored as 24 floats.
-template <bool Stream>
 ZAHIR_TARGET_AVX2_FMA inline void store_unit_or_placeholder8(float* out, simd::F8 x, simd::F8 y, simd::F8 z) {
     using simd::F8;
     const F8 len2 = simd::fma(x, x, simd::fma(y, y, z * z));
     const simd::I8 ok = (len2 > 0.0f) & (len2 < std::numeric_limits<float>::infinity());
     const F8 inv = simd::splat8(1.0f) / simd::sqrt(len2);
-    simd::put_xyz8<Stream>(out, simd::select(ok, x * inv, F8{}), simd::select(ok, y * inv, F8{}),
+    simd::store_xyz8(out, simd::select(ok, x * inv, F8{}), simd::select(ok, y * inv, F8{}),
                            simd::select(ok, z * inv, simd::splat8(1.0f)));
 }
 ZAHIR_TARGET_AVX2_FMA inline simd::I8 sign_bit8() { return simd::I8{} + static_cast<int>(0x80000000u); }
@@ -249,17 +265,15 @@ struct LinearBlend {
 #if ZAHIR_HAS_AVX2_PATH
             if (path.isa == SkinIsa::avx2_fma && simd::cpu_has_avx2_fma()) {
                 detail::run_blocks<8>(in, begin, end, pos, nrm, stream,
-                                      [&](detail::BlockInput b, std::size_t count, float* p, float* n, bool s) {
-                                          if (s) blocks8<KC, true>(K, D, b, count, p, n);
-                                          else blocks8<KC, false>(K, D, b, count, p, n);
+                                      [&](detail::BlockInput b, std::size_t count, float* p, float* n) {
+                                          blocks8<KC>(K, D, b, count, p, n);
                                       });
                 return;
             }
 #endif
             detail::run_blocks<4>(in, begin, end, pos, nrm, stream,
-                                  [&](detail::BlockInput b, std::size_t count, float* p, float* n, bool s) {
-                                      if (s) blocks4<KC, true>(K, D, b, count, p, n);
-                                      else blocks4<KC, false>(K, D, b, count, p, n);
+                                  [&](detail::BlockInput b, std::size_t count, float* p, float* n) {
+                                      blocks4<KC>(K, D, b, count, p, n);
                                   });
         });
 #else
@@ -299,19 +313,19 @@ struct LinearBlend {
 
 private:
 #if ZAHIR_HAS_SIMD
-    template <std::size_t KC, bool Stream>
+    template <std::size_t KC>
     static void blocks4(std::size_t K, const JointData* __restrict D, detail::BlockInput in, std::size_t count,
                         float* __restrict pos, float* __restrict nrm) {
         if constexpr (KC != 0) K = KC;
         for (std::size_t b = 0; b < count; ++b) {
             const std::size_t o = 4 * b;
-            skin4<KC, Stream>(K, D, in.px + o, in.py + o, in.pz + o, in.nx + o, in.ny + o, in.nz + o,
+            skin4<KC>(K, D, in.px + o, in.py + o, in.pz + o, in.nx + o, in.ny + o, in.nz + o,
                               in.joints + o * K, in.weights + o * K, pos + 3 * o, nrm + 3 * o);
         }
     }
 
     /// Four vertices: inputs at their first vertex, outputs 12 floats each (x0 y0 z0 x1 ...).
-    template <std::size_t KC, bool Stream>
+    template <std::size_t KC>
     static void skin4(std::size_t K, const JointData* __restrict D, const float* px, const float* py, const float* pz,
                       const float* nx, const float* ny, const float* nz, const std::uint16_t* __restrict J,
                       const float* __restrict W, float* __restrict pos, float* __restrict nrm) {
@@ -336,7 +350,7 @@ private:
         simd::transpose(a10, a11, a12, t1);
         simd::transpose(a20, a21, a22, t2);
         const F4 x = simd::load(px), y = simd::load(py), z = simd::load(pz);
-        simd::put_xyz4<Stream>(pos, a00 * x + a01 * y + a02 * z + t0, a10 * x + a11 * y + a12 * z + t1,
+        simd::store_xyz4(pos, a00 * x + a01 * y + a02 * z + t0, a10 * x + a11 * y + a12 * z + t1,
                                a20 * x + a21 * y + a22 * z + t2);
         // Columns c0 = (a00, a10, a20), c1, c2; cofactor columns k0 = c1 x c2, k1 = c2 x c0, k2 = c0 x c1.
         const F4 k0x = a11 * a22 - a21 * a12, k0y = a21 * a02 - a01 * a22, k0z = a01 * a12 - a11 * a02;
@@ -348,13 +362,13 @@ private:
         const F4 mx = simd::flip_sign(k0x * ux + k1x * uy + k2x * uz, flip);
         const F4 my = simd::flip_sign(k0y * ux + k1y * uy + k2y * uz, flip);
         const F4 mz = simd::flip_sign(k0z * ux + k1z * uy + k2z * uz, flip);
-        detail::store_unit_or_placeholder4<Stream>(nrm, mx, my, mz);
+        detail::store_unit_or_placeholder4(nrm, mx, my, mz);
     }
 
 #if ZAHIR_HAS_AVX2_PATH
     /// Blocks of eight vertices with AVX2 + FMA: per vertex, rows 0-1 of the blend in one 8-float vector and row 2
     /// in a 4-float one; an 8 x 8 and an 8 x 4 transpose put vertex l in lane l.
-    template <std::size_t KC, bool Stream>
+    template <std::size_t KC>
     ZAHIR_TARGET_AVX2_FMA static void blocks8(std::size_t K, const JointData* __restrict D, detail::BlockInput in,
                                               std::size_t count, float* __restrict pos, float* __restrict nrm) {
         using simd::F4;
@@ -384,7 +398,7 @@ private:
             const F8 a00 = r[0], a01 = r[1], a02 = r[2], t0 = r[3], a10 = r[4], a11 = r[5], a12 = r[6], t1 = r[7];
             const F8 a20 = c[0], a21 = c[1], a22 = c[2], t2 = c[3];
             const F8 x = simd::load8(in.px + o), y = simd::load8(in.py + o), z = simd::load8(in.pz + o);
-            simd::put_xyz8<Stream>(pos + 3 * o, simd::fma(a00, x, simd::fma(a01, y, simd::fma(a02, z, t0))),
+            simd::store_xyz8(pos + 3 * o, simd::fma(a00, x, simd::fma(a01, y, simd::fma(a02, z, t0))),
                                    simd::fma(a10, x, simd::fma(a11, y, simd::fma(a12, z, t1))),
                                    simd::fma(a20, x, simd::fma(a21, y, simd::fma(a22, z, t2))));
             const F8 k0x = simd::fms(a11, a22, a21 * a12), k0y = simd::fms(a21, a02, a01 * a22),
@@ -396,7 +410,7 @@ private:
             const F8 det = simd::fma(a00, k0x, simd::fma(a10, k0y, a20 * k0z));
             const simd::I8 flip = (det < 0.0f) & detail::sign_bit8();
             const F8 ux = simd::load8(in.nx + o), uy = simd::load8(in.ny + o), uz = simd::load8(in.nz + o);
-            detail::store_unit_or_placeholder8<Stream>(
+            detail::store_unit_or_placeholder8(
                 nrm + 3 * o, simd::flip_sign(simd::fma(k0x, ux, simd::fma(k1x, uy, k2x * uz)), flip),
                 simd::flip_sign(simd::fma(k0y, ux, simd::fma(k1y, uy, k2y * uz)), flip),
                 simd::flip_sign(simd::fma(k0z, ux, simd::fma(k1z, uy, k2z * uz)), flip));
@@ -506,17 +520,15 @@ struct DualQuaternion {
 #if ZAHIR_HAS_AVX2_PATH
                 if (wide) {
                     detail::run_blocks<8>(in, begin, end, pos, nrm, stream,
-                                          [&](detail::BlockInput b, std::size_t count, float* p, float* n, bool s) {
-                                              if (s) blocks8<KC, R, T, true>(K, D, H, b, count, p, n);
-                                              else blocks8<KC, R, T, false>(K, D, H, b, count, p, n);
+                                          [&](detail::BlockInput b, std::size_t count, float* p, float* n) {
+                                              blocks8<KC, R, T>(K, D, H, b, count, p, n);
                                           });
                     return;
                 }
 #endif
                 detail::run_blocks<4>(in, begin, end, pos, nrm, stream,
-                                      [&](detail::BlockInput b, std::size_t count, float* p, float* n, bool s) {
-                                          if (s) blocks4<KC, R, T, true>(K, D, H, b, count, p, n);
-                                          else blocks4<KC, R, T, false>(K, D, H, b, count, p, n);
+                                      [&](detail::BlockInput b, std::size_t count, float* p, float* n) {
+                                          blocks4<KC, R, T>(K, D, H, b, count, p, n);
                                       });
             };
             using Yes = std::true_type;
@@ -602,7 +614,7 @@ private:
         else return detail::dot4(D[j].q0, D[p].q0) < 0.0f;
     }
 
-    template <std::size_t KC, bool Rigid, bool Table, bool Stream>
+    template <std::size_t KC, bool Rigid, bool Table>
     static void blocks4(std::size_t K, const JointData* __restrict D, const std::uint64_t* H, detail::BlockInput in,
                         std::size_t count, float* __restrict pos, float* __restrict nrm) {
         using simd::F4;
@@ -673,9 +685,9 @@ private:
             const F4 ty = 2.0f * (bw * ey - ew * by + (bz * ex - bx * ez));
             const F4 tz = 2.0f * (bw * ez - ew * bz + (bx * ey - by * ex));
             const F4 inv = simd::splat(1.0f) / n;
-            simd::put_xyz4<Stream>(pos + 3 * o, (r00 * x + r01 * y + r02 * z + tx) * inv,
+            simd::store_xyz4(pos + 3 * o, (r00 * x + r01 * y + r02 * z + tx) * inv,
                                    (r10 * x + r11 * y + r12 * z + ty) * inv, (r20 * x + r21 * y + r22 * z + tz) * inv);
-            detail::store_unit_or_placeholder4<Stream>(nrm + 3 * o, r00 * ux + r01 * uy + r02 * uz,
+            detail::store_unit_or_placeholder4(nrm + 3 * o, r00 * ux + r01 * uy + r02 * uz,
                                                        r10 * ux + r11 * uy + r12 * uz, r20 * ux + r21 * uy + r22 * uz);
         }
     }
@@ -683,7 +695,7 @@ private:
 #if ZAHIR_HAS_AVX2_PATH
     /// Blocks of eight vertices with AVX2 + FMA: [q0 | qe] blended in one 8-float vector per vertex, an 8 x 8
     /// transpose, then the baseline loop's matrix arithmetic on 8-float vectors with FMA.
-    template <std::size_t KC, bool Rigid, bool Table, bool Stream>
+    template <std::size_t KC, bool Rigid, bool Table>
     ZAHIR_TARGET_AVX2_FMA static void blocks8(std::size_t K, const JointData* __restrict D, const std::uint64_t* H,
                                               detail::BlockInput in, std::size_t count, float* __restrict pos,
                                               float* __restrict nrm) {
@@ -754,10 +766,10 @@ private:
             const F8 ty = 2.0f * (fms(bw, ey, ew * by) + fms(bz, ex, bx * ez));
             const F8 tz = 2.0f * (fms(bw, ez, ew * bz) + fms(bx, ey, by * ex));
             const F8 inv = simd::splat8(1.0f) / n;
-            simd::put_xyz8<Stream>(pos + 3 * o, fma(r00, x, fma(r01, y, fma(r02, z, tx))) * inv,
+            simd::store_xyz8(pos + 3 * o, fma(r00, x, fma(r01, y, fma(r02, z, tx))) * inv,
                                    fma(r10, x, fma(r11, y, fma(r12, z, ty))) * inv,
                                    fma(r20, x, fma(r21, y, fma(r22, z, tz))) * inv);
-            detail::store_unit_or_placeholder8<Stream>(nrm + 3 * o, fma(r00, ux, fma(r01, uy, r02 * uz)),
+            detail::store_unit_or_placeholder8(nrm + 3 * o, fma(r00, ux, fma(r01, uy, r02 * uz)),
                                                        fma(r10, ux, fma(r11, uy, r12 * uz)),
                                                        fma(r20, ux, fma(r21, uy, r22 * uz)));
         }
@@ -771,6 +783,8 @@ static_assert(SkinningMethod<DualQuaternion>);
 
 /// Deforms every vertex of `in` with the per-joint data of method M, on `threads` threads (0: all), writing
 /// positions and normals. Vertices are split into contiguous ranges, so the result does not depend on threads.
+/// Each range runs M::skin, i.e. for LinearBlend and DualQuaternion default_skin_path(in.num_vertices()): the
+/// result depends on whether the CPU has AVX2 + FMA (rounding only; see the tests' tolerances), not on threads.
 template <SkinningMethod M>
 void skin_vertices(const SkinningArrays& in, std::span<const typename M::JointData> joints, std::span<Vec3> positions,
                    std::span<Vec3> normals, unsigned threads = 0) {
