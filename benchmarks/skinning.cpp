@@ -8,9 +8,9 @@
 //
 // Each 1M row also carries its floor, measured in the same invocation: a triad on the same thread count just
 // before the timed loop gives floor_ms = 72 MB at that rate, and x_floor = the row's wall time per frame / floor_ms
-// (the goal: LBS x_floor <= 2, DQS <= 3). The rows named by a path (v2_plain, v2_stream, avx2_plain) force
+// (the goal: LBS x_floor <= 2, DQS <= 3). The rows named by a path (v2_plain, v2_stream, avx2_stream) force
 // one loop and store kind, to show what each change gives; the unnamed rows run what skin() picks
-// (default_skin_path: AVX2 + FMA where the CPU has it, streaming stores at this size).
+// (default_skin_path: AVX2 + FMA where the CPU has it, plain stores).
 
 #include <algorithm>
 #include <chrono>
@@ -89,16 +89,16 @@ double triad_seconds_per_byte(unsigned threads) {
 }
 
 /// How a row chooses its loop: what skin() picks, or one forced path.
-enum class Choice { automatic, v2_plain, v2_stream, avx2_plain };
+enum class Choice { automatic, v2_plain, v2_stream, avx2_stream };
 
 template <class M>
 void skin_arrays(benchmark::State& state, const SkinningArrays& a, std::span<const glm::mat4> joints, Choice choice) {
     const unsigned threads = static_cast<unsigned>(state.range(0));
     const std::size_t nv = a.num_vertices();
-    SkinPath path = default_skin_path(nv);
+    SkinPath path = default_skin_path();
     if (choice == Choice::v2_plain) path = {SkinIsa::baseline, SkinStores::plain};
     if (choice == Choice::v2_stream) path = {SkinIsa::baseline, SkinStores::streaming};
-    if (choice == Choice::avx2_plain) path = {SkinIsa::avx2_fma, SkinStores::plain};
+    if (choice == Choice::avx2_stream) path = {SkinIsa::avx2_fma, SkinStores::streaming};
     if (path.isa == SkinIsa::avx2_fma && !skin_avx2_available()) {
         state.SkipWithError("this CPU has no AVX2 + FMA");
         return;
@@ -109,9 +109,7 @@ void skin_arrays(benchmark::State& state, const SkinningArrays& a, std::span<con
     const auto start = std::chrono::steady_clock::now();
     for (auto _ : state) {
         M::prepare(joints, d);  // per frame, as SkinnedSurface does
-        // skin_vertices' split (the same parallel_for) with the row's path.
-        parallel_for(nv, threads, [&](std::size_t b, std::size_t e) { M::skin(a, d, b, e, p.data(), n.data(), path); },
-                     2 * 16384);
+        skin_vertices<M>(a, d, p, n, threads, path);
         benchmark::DoNotOptimize(p.data());
         benchmark::ClobberMemory();
     }
@@ -153,16 +151,16 @@ void fox_frame(benchmark::State& state) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const auto rows = [](const std::string& method, auto automatic, auto v2_plain, auto v2_stream, auto avx2_plain) {
+    const auto rows = [](const std::string& method, auto automatic, auto v2_plain, auto v2_stream, auto avx2_stream) {
         for (const auto& [suffix, fn] : {std::pair<std::string, void (*)(benchmark::State&)>{"", automatic},
-                                         {"/v2_plain", v2_plain}, {"/v2_stream", v2_stream}, {"/avx2_plain", avx2_plain}})
+                                         {"/v2_plain", v2_plain}, {"/v2_stream", v2_stream}, {"/avx2_stream", avx2_stream}})
             benchmark::RegisterBenchmark(("skinning/" + method + "/1M" + suffix).c_str(), fn)
                 ->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
     };
     rows("lbs", synthetic_1m<LinearBlend, Choice::automatic>, synthetic_1m<LinearBlend, Choice::v2_plain>,
-         synthetic_1m<LinearBlend, Choice::v2_stream>, synthetic_1m<LinearBlend, Choice::avx2_plain>);
+         synthetic_1m<LinearBlend, Choice::v2_stream>, synthetic_1m<LinearBlend, Choice::avx2_stream>);
     rows("dqs", synthetic_1m<DualQuaternion, Choice::automatic>, synthetic_1m<DualQuaternion, Choice::v2_plain>,
-         synthetic_1m<DualQuaternion, Choice::v2_stream>, synthetic_1m<DualQuaternion, Choice::avx2_plain>);
+         synthetic_1m<DualQuaternion, Choice::v2_stream>, synthetic_1m<DualQuaternion, Choice::avx2_stream>);
     benchmark::RegisterBenchmark("skinning/lbs/fox_frame", fox_frame<LinearBlend>)->Arg(1)->Arg(2)->ArgName("threads")
         ->UseRealTime()->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark("skinning/dqs/fox_frame", fox_frame<DualQuaternion>)->Arg(1)->Arg(2)->ArgName("threads")

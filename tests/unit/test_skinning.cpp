@@ -319,23 +319,23 @@ TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) 
     }
 }
 
-TEST_CASE("skinning: a mesh large enough to stream gives identical results on one and two threads") {
-    // From streaming_stores_from vertices on, skin() streams (and runs AVX2 where the CPU has it); each thread
-    // then finds its own aligned start. The split must not change any bit, and the result must agree with the one-vertex
-    // loop (tolerances of the test above).
-    const std::size_t n = streaming_stores_from + 1001;
-    CHECK(default_skin_path(n).stores == SkinStores::streaming);
-    CHECK(default_skin_path(streaming_stores_from - 1).stores == SkinStores::plain);
-    CHECK((default_skin_path(n).isa == SkinIsa::avx2_fma) == skin_avx2_available());
+TEST_CASE("skinning: a large mesh gives identical results on one and two threads, on every path") {
+    // Each thread finds its own aligned start for streaming and its own partial blocks: the split must not change
+    // any bit, and the result must agree with the one-vertex loop (tolerances of the test above). skin() itself
+    // takes default_skin_path(): AVX2 + FMA where the CPU has it, plain stores.
+    CHECK((default_skin_path().isa == SkinIsa::avx2_fma) == skin_avx2_available());
+    CHECK(default_skin_path().stores == SkinStores::plain);
+    const std::size_t n = 200003;
     const RandomSkin r = random_skin(50, 4, n, 11);
-    const double tn = skin_avx2_available() ? 2e-5 : 2e-6;
-    const auto run = [&](auto method) {
+    const auto run = [&](auto method, SkinPath path) {
         using M = decltype(method);
+        CAPTURE(int(path.isa));
+        CAPTURE(int(path.stores));
         std::vector<typename M::JointData> d;
         M::prepare(r.rigid, d);
         std::vector<Vec3> p1(n), n1(n), p2(n), n2(n), p3(n), n3(n);
-        skin_vertices<M>(r.a, d, p1, n1, 1);
-        skin_vertices<M>(r.a, d, p2, n2, 2);
+        skin_vertices<M>(r.a, d, p1, n1, 1, path);
+        skin_vertices<M>(r.a, d, p2, n2, 2, path);
         CHECK(p1 == p2);
         CHECK(n1 == n2);
         M::skin_scalar(r.a, d, 0, n, p3.data(), n3.data());
@@ -343,10 +343,13 @@ TEST_CASE("skinning: a mesh large enough to stream gives identical results on on
         for (std::size_t v = 0; v < n; ++v)
             ep = std::max(ep, double(glm::length(p1[v] - p3[v]))), en = std::max(en, double(glm::length(n1[v] - n3[v])));
         CHECK(ep < 2e-6);
-        CHECK(en < tn);
+        CHECK(en < (path.isa == SkinIsa::avx2_fma && skin_avx2_available() ? 2e-5 : 2e-6));
     };
-    run(LinearBlend{});
-    run(DualQuaternion{});
+    for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma})
+        for (const SkinStores stores : {SkinStores::plain, SkinStores::streaming}) {
+            run(LinearBlend{}, {isa, stores});
+            run(DualQuaternion{}, {isa, stores});
+        }
 }
 
 TEST_CASE("skinning: DQS with all-zero weights leaves a vertex at its bind pose on every loop") {

@@ -78,18 +78,17 @@ inline Vec3 unit_or_placeholder(float x, float y, float z) {
 enum class SkinIsa { baseline, avx2_fma };
 
 /// How the loop writes positions and normals: plain stores, or non-temporal ones, which send each output line to
-/// memory without reading it first (a plain store of a line that is not cached reads it for ownership: 48 B of
-/// traffic for the 24 B a vertex writes). Streaming pays only when the outputs are far larger than the caches.
+/// memory without reading it first (a plain store to a line that is not cached reads it for ownership: 48 B of
+/// traffic for the 24 B a vertex writes). Streaming is not the default: on this project's machine kind it measured
+/// slower than plain stores at 1M vertices (benchmarks/README.md, Skinning), since plain stores leave the outputs
+/// in the large last-level cache for the next frame and for the passes that read them; it is there for outputs far
+/// beyond the caches that nothing reads soon.
 enum class SkinStores { plain, streaming };
 
 struct SkinPath {
     SkinIsa isa = SkinIsa::baseline;
     SkinStores stores = SkinStores::plain;
 };
-
-/// From this many vertices on, skin() streams its outputs: 6 MB of positions and normals, beyond what a core's
-/// caches keep, so plain stores would only add the read-for-ownership and evict other data.
-inline constexpr std::size_t streaming_stores_from = std::size_t{1} << 18;
 
 /// Whether the AVX2 + FMA loop can run here (compiled in, and the CPU has both).
 inline bool skin_avx2_available() {
@@ -100,11 +99,10 @@ inline bool skin_avx2_available() {
 #endif
 }
 
-/// What skin() runs for a mesh of `num_vertices`: the AVX2 + FMA loop where the CPU has it, streaming stores from
-/// streaming_stores_from vertices on. It depends only on the mesh, so every thread of a frame takes the same path.
-inline SkinPath default_skin_path(std::size_t num_vertices) {
-    return {skin_avx2_available() ? SkinIsa::avx2_fma : SkinIsa::baseline,
-            num_vertices >= streaming_stores_from ? SkinStores::streaming : SkinStores::plain};
+/// What skin() runs: the AVX2 + FMA loop where the CPU has it, plain stores. The same for every call in a
+/// process, so every thread of a frame takes the same path.
+inline SkinPath default_skin_path() {
+    return {skin_avx2_available() ? SkinIsa::avx2_fma : SkinIsa::baseline, SkinStores::plain};
 }
 
 namespace detail {
@@ -247,10 +245,10 @@ struct LinearBlend {
                 for (int c = 0; c < 4; ++c) out[j].r[4 * row + c] = mats[j][c][row];
     }
 
-    /// Vertices [begin, end) on default_skin_path(in.num_vertices()).
+    /// Vertices [begin, end) on default_skin_path().
     static void skin(const SkinningArrays& in, std::span<const JointData> joints, std::size_t begin, std::size_t end,
                      Vec3* __restrict pos, Vec3* __restrict nrm) {
-        skin(in, joints, begin, end, pos, nrm, default_skin_path(in.num_vertices()));
+        skin(in, joints, begin, end, pos, nrm, default_skin_path());
     }
 
     /// Vertices [begin, end) on the given path.
@@ -485,10 +483,10 @@ struct DualQuaternion {
         for (std::size_t j = 0; j < mats.size(); ++j) out[j] = from_matrix(mats[j]);
     }
 
-    /// Vertices [begin, end) on default_skin_path(in.num_vertices()).
+    /// Vertices [begin, end) on default_skin_path().
     static void skin(const SkinningArrays& in, std::span<const JointData> joints, std::size_t begin, std::size_t end,
                      Vec3* __restrict pos, Vec3* __restrict nrm) {
-        skin(in, joints, begin, end, pos, nrm, default_skin_path(in.num_vertices()));
+        skin(in, joints, begin, end, pos, nrm, default_skin_path());
     }
 
     /// Vertices [begin, end) on the given path.
@@ -783,8 +781,8 @@ static_assert(SkinningMethod<DualQuaternion>);
 
 /// Deforms every vertex of `in` with the per-joint data of method M, on `threads` threads (0: all), writing
 /// positions and normals. Vertices are split into contiguous ranges, so the result does not depend on threads.
-/// Each range runs M::skin, i.e. for LinearBlend and DualQuaternion default_skin_path(in.num_vertices()): the
-/// result depends on whether the CPU has AVX2 + FMA (rounding only; see the tests' tolerances), not on threads.
+/// Each range runs M::skin, i.e. for LinearBlend and DualQuaternion default_skin_path(): the result depends on
+/// whether the CPU has AVX2 + FMA (rounding only; see the tests' tolerances), not on threads.
 template <SkinningMethod M>
 void skin_vertices(const SkinningArrays& in, std::span<const typename M::JointData> joints, std::span<Vec3> positions,
                    std::span<Vec3> normals, unsigned threads = 0) {
@@ -794,6 +792,22 @@ void skin_vertices(const SkinningArrays& in, std::span<const typename M::JointDa
     // Below ~16k vertices per thread, a thread's start-up (tens of microseconds) costs more than it saves.
     parallel_for(
         n, threads, [&](std::size_t b, std::size_t e) { M::skin(in, joints, b, e, positions.data(), normals.data()); },
+        2 * 16384);
+}
+
+/// The same on a chosen path (for methods whose skin() takes one, as LinearBlend and DualQuaternion do).
+template <SkinningMethod M>
+    requires requires(const SkinningArrays& in, std::span<const typename M::JointData> d, Vec3* p, SkinPath path) {
+        M::skin(in, d, std::size_t{0}, std::size_t{0}, p, p, path);
+    }
+void skin_vertices(const SkinningArrays& in, std::span<const typename M::JointData> joints, std::span<Vec3> positions,
+                   std::span<Vec3> normals, unsigned threads, SkinPath path) {
+    const std::size_t n = in.num_vertices();
+    if (positions.size() != n || normals.size() != n)
+        throw std::invalid_argument("skin_vertices: output size differs from the vertex count");
+    parallel_for(
+        n, threads,
+        [&](std::size_t b, std::size_t e) { M::skin(in, joints, b, e, positions.data(), normals.data(), path); },
         2 * 16384);
 }
 
