@@ -142,8 +142,8 @@ struct BlockInput {
 /// With `stream`, groups of 16 vertices (192 B of positions and of normals: three whole cache lines each) are
 /// computed into an L1 buffer and copied out with streaming stores, line by line, from the first vertex at which
 /// both outputs are 64-byte aligned (a Vec3 is 12 B: one of any 16 consecutive vertices is, when the two arrays
-/// agree modulo 64 B; otherwise plain stores). Writing each line whole and at once keeps the write-combining
-/// buffers from flushing partial lines (which would cost a read at the memory controller after all); the
+/// agree modulo 64 B; otherwise plain stores). Writing each line whole and at once is meant to keep the
+/// write-combining buffers from flushing partial lines (which would cost a read at the memory controller); the
 /// vertices before and after the groups take plain stores, and a fence ends the streaming.
 template <std::size_t W, class Blocks>
 void run_blocks(const SkinningArrays& in, std::size_t begin, std::size_t end, Vec3* pos, Vec3* nrm, bool stream,
