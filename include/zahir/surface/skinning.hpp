@@ -6,6 +6,7 @@
 #include <bit>
 #include <cmath>
 #include <concepts>
+#include <cstddef>
 #include <cstring>
 #include <cstdint>
 #include <limits>
@@ -440,6 +441,7 @@ struct DualQuaternion {
         float s[12];  // scale/shear S as its three rows (S[0][r], S[1][r], S[2][r], 0)
         bool rigid;   // S is the identity to float precision
     };
+    static_assert(offsetof(JointData, qe) == offsetof(JointData, q0) + 4 * sizeof(float), "[q0 | qe] is one load");
 
     /// |S - I| below this counts as rigid: products of float matrices carry errors of a few 1e-7.
     static constexpr float rigid_tolerance = 1e-6f;
