@@ -381,3 +381,24 @@ TEST_CASE("GIF: bad sizes, rates and frames are errors naming the file, and an u
     }
     CHECK_FALSE(std::filesystem::exists(path));  // not finished: removed
 }
+
+TEST_CASE("changed_rectangle bounds exactly the pixels that differ, by colour or with alpha") {
+    using io::detail::changed_rectangle;
+    Image a(7, 5), b(7, 5);
+    CHECK(changed_rectangle(a, b).width == 1);  // nothing differs: a 1 x 1 frame at the origin
+    CHECK(changed_rectangle(a, b).x == 0);
+    b.pixel(2, 1)[0] = 9;
+    b.pixel(5, 3)[2] = 9;
+    const io::detail::PixelRect r = changed_rectangle(b, a);
+    CHECK(r.x == 2);
+    CHECK(r.y == 1);
+    CHECK(r.width == 4);
+    CHECK(r.height == 3);
+    // An alpha-only change counts with 4 channels and not with 3.
+    Image c(7, 5);
+    c.pixel(6, 4)[3] = 200;
+    CHECK(changed_rectangle(c, a, 4).x == 6);
+    CHECK(changed_rectangle(c, a, 4).y == 4);
+    CHECK(changed_rectangle(c, a, 3).width == 1);
+    CHECK(changed_rectangle(c, a, 3).x == 0);
+}

@@ -20,6 +20,7 @@
 #include <stb_image_write.h>
 
 #include "zahir/core/error.hpp"
+#include "zahir/io/detail/changed_rect.hpp"
 #include "zahir/io/image.hpp"
 
 // Compiled into libstb (stb_image_write's implementation) but declared by stb_image_write.h only inside that
@@ -153,7 +154,10 @@ public:
                              std::to_string(height_));
         if (added_ == frames_) throw WriteError(path_.string() + ": more APNG frames than announced");
         int x0 = 0, y0 = 0, w = width_, h = height_;
-        if (added_ > 0) changed_rectangle(image, x0, y0, w, h);
+        if (added_ > 0) {
+            const detail::PixelRect r = detail::changed_rectangle(image, previous_, 4);
+            x0 = r.x, y0 = r.y, w = r.width, h = r.height;
+        }
         std::vector<std::uint8_t> d;
         detail::put_u32(d, sequence_++);
         detail::put_u32(d, std::uint32_t(w)), detail::put_u32(d, std::uint32_t(h));
@@ -192,19 +196,6 @@ private:
         out_.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
         if (!out_) throw WriteError(path_.string() + ": write failed (disk full?)");
     }
-    // The smallest rectangle holding every pixel that differs from the previous frame (1 x 1 when none does).
-    void changed_rectangle(const Image& image, int& x0, int& y0, int& w, int& h) const {
-        int xmin = width_, ymin = height_, xmax = -1, ymax = -1;
-        for (int y = 0; y < height_; ++y)
-            for (int x = 0; x < width_; ++x)
-                if (!std::equal(image.pixel(x, y), image.pixel(x, y) + 4, previous_.pixel(x, y))) {
-                    xmin = std::min(xmin, x), xmax = std::max(xmax, x);
-                    ymin = std::min(ymin, y), ymax = std::max(ymax, y);
-                }
-        if (xmax < 0) xmin = xmax = ymin = ymax = 0;
-        x0 = xmin, y0 = ymin, w = xmax - xmin + 1, h = ymax - ymin + 1;
-    }
-
     std::filesystem::path path_;
     int width_, height_;
     std::size_t frames_, added_ = 0;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "zahir/core/error.hpp"
+#include "zahir/io/detail/changed_rect.hpp"
 #include "zahir/io/image.hpp"
 
 namespace zahir::io {
@@ -241,7 +242,10 @@ public:
             for (std::size_t i = 3; i < image.rgba.size(); i += 4) transparent_ = transparent_ || image.rgba[i] < 128;
         }
         int x0 = 0, y0 = 0, w = width_, h = height_;
-        if (added_ > 0 && !transparent_) changed_rectangle(image, x0, y0, w, h);
+        if (added_ > 0 && !transparent_) {
+            const detail::PixelRect r = detail::changed_rectangle(image, previous_, 3);
+            x0 = r.x, y0 = r.y, w = r.width, h = r.height;
+        }
         const auto clear_pixel = [&](int x, int y) { return transparent_ && image.pixel(x, y)[3] < 128; };
         const auto rgb = [&](int x, int y) {
             const std::uint8_t* q = image.pixel(x, y);
@@ -308,19 +312,6 @@ private:
         out_.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
         if (!out_) throw WriteError(path_.string() + ": write failed (disk full?)");
     }
-    // The smallest rectangle holding every pixel whose colour differs from the previous frame (1 x 1 when none).
-    void changed_rectangle(const Image& image, int& x0, int& y0, int& w, int& h) const {
-        int xmin = width_, ymin = height_, xmax = -1, ymax = -1;
-        for (int y = 0; y < height_; ++y)
-            for (int x = 0; x < width_; ++x)
-                if (!std::equal(image.pixel(x, y), image.pixel(x, y) + 3, previous_.pixel(x, y))) {
-                    xmin = std::min(xmin, x), xmax = std::max(xmax, x);
-                    ymin = std::min(ymin, y), ymax = std::max(ymax, y);
-                }
-        if (xmax < 0) xmin = xmax = ymin = ymax = 0;
-        x0 = xmin, y0 = ymin, w = xmax - xmin + 1, h = ymax - ymin + 1;
-    }
-
     std::filesystem::path path_;
     int width_, height_;
     double fps_;
