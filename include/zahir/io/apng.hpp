@@ -20,7 +20,7 @@
 #include <stb_image_write.h>
 
 #include "zahir/core/error.hpp"
-#include "zahir/io/detail/changed_rect.hpp"
+#include "zahir/io/detail/animation_file.hpp"
 #include "zahir/io/image.hpp"
 
 // Compiled into libstb (stb_image_write's implementation) but declared by stb_image_write.h only inside that
@@ -116,16 +116,15 @@ inline std::vector<std::uint8_t> zlib_compress(std::vector<std::uint8_t>& raw, c
 class ApngWriter {
 public:
     ApngWriter(std::filesystem::path path, int width, int height, std::size_t frames, double fps, std::uint32_t plays = 0)
-        : path_(std::move(path)), width_(width), height_(height), frames_(frames) {
-        if (width <= 0 || height <= 0) throw WriteError(path_.string() + ": APNG size is not positive");
+        : file_(std::move(path), "APNG"), width_(width), height_(height), frames_(frames) {
+        if (width <= 0 || height <= 0) throw WriteError(file_.name() + ": APNG size is not positive");
         if (frames == 0 || frames > std::numeric_limits<std::uint32_t>::max())
-            throw WriteError(path_.string() + ": an APNG needs 1 to 2^32 - 1 frames");
-        if (!(fps > 0.0) || !std::isfinite(fps)) throw WriteError(path_.string() + ": APNG frame rate is not positive");
+            throw WriteError(file_.name() + ": an APNG needs 1 to 2^32 - 1 frames");
+        if (!(fps > 0.0) || !std::isfinite(fps)) throw WriteError(file_.name() + ": APNG frame rate is not positive");
         // The frame delay as a fraction of a second: 1/fps exactly for whole rates, else milliseconds.
         if (fps == std::floor(fps) && fps <= 65535.0) delay_num_ = 1, delay_den_ = std::uint16_t(fps);
         else delay_num_ = std::uint16_t(std::clamp(std::lround(1000.0 / fps), 1L, 65535L)), delay_den_ = 1000;
-        out_.open(path_, std::ios::binary | std::ios::trunc);
-        if (!out_) throw WriteError(path_.string() + ": cannot write (does the folder exist and is it writable?)");
+        file_.open();
         static constexpr std::uint8_t signature[] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
         write(signature);
         std::vector<std::uint8_t> d;
@@ -138,21 +137,11 @@ public:
     }
     ApngWriter(const ApngWriter&) = delete;
     ApngWriter& operator=(const ApngWriter&) = delete;
-    ~ApngWriter() {
-        if (!finished_) {
-            out_.close();
-            std::error_code ec;
-            std::filesystem::remove(path_, ec);
-        }
-    }
 
     /// Appends the next frame (width x height, like every frame).
     void add(const Image& image) {
-        if (image.width != width_ || image.height != height_ || image.rgba.size() != std::size_t(width_) * height_ * 4)
-            throw WriteError(path_.string() + ": APNG frame of " + std::to_string(image.width) + "x" +
-                             std::to_string(image.height) + " in an animation of " + std::to_string(width_) + "x" +
-                             std::to_string(height_));
-        if (added_ == frames_) throw WriteError(path_.string() + ": more APNG frames than announced");
+        file_.check_frame(image, width_, height_);
+        if (added_ == frames_) throw WriteError(file_.name() + ": more APNG frames than announced");
         int x0 = 0, y0 = 0, w = width_, h = height_;
         if (added_ > 0) {
             const detail::PixelRect r = detail::changed_rectangle(image, previous_, 4);
@@ -166,7 +155,7 @@ public:
         d.insert(d.end(), {0, 0});  // dispose none, blend source
         write(detail::png_chunk("fcTL", d));
         auto raw = detail::filtered_rows(image, x0, y0, w, h);
-        const auto z = detail::zlib_compress(raw, path_.string());
+        const auto z = detail::zlib_compress(raw, file_.name());
         if (added_ == 0) {
             write(detail::png_chunk("IDAT", z));  // the default image is the first frame
         } else {
@@ -182,28 +171,21 @@ public:
     /// Ends the file (IEND). Throws when fewer frames were added than announced.
     void finish() {
         if (added_ != frames_)
-            throw WriteError(path_.string() + ": " + std::to_string(added_) + " APNG frames of " + std::to_string(frames_));
+            throw WriteError(file_.name() + ": " + std::to_string(added_) + " APNG frames of " + std::to_string(frames_));
         write(detail::png_chunk("IEND", {}));
-        out_.close();
-        if (!out_) throw WriteError(path_.string() + ": write failed");
-        finished_ = true;
+        file_.close();
     }
 
-    const std::filesystem::path& path() const { return path_; }
+    const std::filesystem::path& path() const { return file_.path(); }
 
 private:
-    void write(std::span<const std::uint8_t> bytes) {
-        out_.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-        if (!out_) throw WriteError(path_.string() + ": write failed (disk full?)");
-    }
-    std::filesystem::path path_;
+    void write(std::span<const std::uint8_t> bytes) { file_.write(bytes); }
+    detail::AnimationFile file_;
     int width_, height_;
     std::size_t frames_, added_ = 0;
     std::uint32_t sequence_ = 0;
     std::uint16_t delay_num_ = 1, delay_den_ = 10;
-    std::ofstream out_;
     Image previous_;
-    bool finished_ = false;
 };
 
 }  // namespace zahir::io

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "zahir/core/error.hpp"
-#include "zahir/io/detail/changed_rect.hpp"
+#include "zahir/io/detail/animation_file.hpp"
 #include "zahir/io/image.hpp"
 
 namespace zahir::io {
@@ -206,13 +206,12 @@ inline void put_le16(std::vector<std::uint8_t>& out, int v) {
 class GifWriter {
 public:
     GifWriter(std::filesystem::path path, int width, int height, double fps, std::uint16_t loops = 0)
-        : path_(std::move(path)), width_(width), height_(height), fps_(fps) {
+        : file_(std::move(path), "GIF"), width_(width), height_(height), fps_(fps) {
         if (width <= 0 || height <= 0 || width > 65535 || height > 65535)
-            throw WriteError(path_.string() + ": GIF size " + std::to_string(width) + "x" + std::to_string(height) +
+            throw WriteError(file_.name() + ": GIF size " + std::to_string(width) + "x" + std::to_string(height) +
                              " is not within 1 to 65535");
-        if (!(fps > 0.0) || !std::isfinite(fps)) throw WriteError(path_.string() + ": GIF frame rate is not positive");
-        out_.open(path_, std::ios::binary | std::ios::trunc);
-        if (!out_) throw WriteError(path_.string() + ": cannot write (does the folder exist and is it writable?)");
+        if (!(fps > 0.0) || !std::isfinite(fps)) throw WriteError(file_.name() + ": GIF frame rate is not positive");
+        file_.open();
         std::vector<std::uint8_t> d{'G', 'I', 'F', '8', '9', 'a'};
         detail::put_le16(d, width), detail::put_le16(d, height);
         d.insert(d.end(), {0x00, 0, 0});  // no global colour table (every frame has its own), background 0, aspect 0
@@ -224,20 +223,10 @@ public:
     }
     GifWriter(const GifWriter&) = delete;
     GifWriter& operator=(const GifWriter&) = delete;
-    ~GifWriter() {
-        if (!finished_) {
-            out_.close();
-            std::error_code ec;
-            std::filesystem::remove(path_, ec);
-        }
-    }
 
     /// Appends the next frame (width x height, like every frame).
     void add(const Image& image) {
-        if (image.width != width_ || image.height != height_ || image.rgba.size() != std::size_t(width_) * height_ * 4)
-            throw WriteError(path_.string() + ": GIF frame of " + std::to_string(image.width) + "x" +
-                             std::to_string(image.height) + " in an animation of " + std::to_string(width_) + "x" +
-                             std::to_string(height_));
+        file_.check_frame(image, width_, height_);
         if (added_ == 0) {
             for (std::size_t i = 3; i < image.rgba.size(); i += 4) transparent_ = transparent_ || image.rgba[i] < 128;
         }
@@ -294,32 +283,25 @@ public:
 
     /// Ends the file (the trailer). Throws when no frame was added.
     void finish() {
-        if (added_ == 0) throw WriteError(path_.string() + ": a GIF needs at least one frame");
+        if (added_ == 0) throw WriteError(file_.name() + ": a GIF needs at least one frame");
         const std::uint8_t trailer[] = {0x3B};
         write(trailer);
-        out_.close();
-        if (!out_) throw WriteError(path_.string() + ": write failed");
-        finished_ = true;
+        file_.close();
     }
 
-    const std::filesystem::path& path() const { return path_; }
+    const std::filesystem::path& path() const { return file_.path(); }
     std::size_t frames() const { return added_; }
     /// Whether the frames are written with transparency (the first frame had a pixel with alpha < 128).
     bool transparent() const { return transparent_; }
 
 private:
-    void write(std::span<const std::uint8_t> bytes) {
-        out_.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-        if (!out_) throw WriteError(path_.string() + ": write failed (disk full?)");
-    }
-    std::filesystem::path path_;
+    void write(std::span<const std::uint8_t> bytes) { file_.write(bytes); }
+    detail::AnimationFile file_;
     int width_, height_;
     double fps_;
     std::size_t added_ = 0;
     bool transparent_ = false;
-    std::ofstream out_;
     Image previous_;
-    bool finished_ = false;
 };
 
 }  // namespace zahir::io
