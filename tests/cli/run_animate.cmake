@@ -61,12 +61,18 @@ string(SUBSTRING "${head}" 66 32 actl)  # IHDR is 25 bytes with its CRC: acTL st
 if(NOT start STREQUAL header OR NOT actl STREQUAL "000000086163544c${n_be}00000000")
     message(FATAL_ERROR "${apng}: starts '${head}', expected a ${WIDTH}x${HEIGHT} APNG of ${FRAMES} frames")
 endif()
-file(SIZE ${apng} size)
-math(EXPR tail_at "${size} - 12")
-file(READ ${apng} tail OFFSET ${tail_at} HEX)
-if(NOT tail STREQUAL "0000000049454e44ae426082")
-    message(FATAL_ERROR "${apng}: does not end with an IEND chunk (got '${tail}')")
-endif()
+# Fails unless `path` ends with the bytes `hex` (lower-case hex digits); `what` names them in the message.
+function(expect_tail path hex what)
+    string(LENGTH "${hex}" digits)
+    math(EXPR bytes "${digits} / 2")
+    file(SIZE ${path} size)
+    math(EXPR at "${size} - ${bytes}")
+    file(READ ${path} tail OFFSET ${at} HEX)
+    if(NOT tail STREQUAL hex)
+        message(FATAL_ERROR "${path}: does not end with ${what} (got '${tail}')")
+    endif()
+endfunction()
+expect_tail(${apng} "0000000049454e44ae426082" "an IEND chunk")
 
 # GIF: "GIF89a", the screen's width and height (little-endian 16-bit), no global table; the NETSCAPE2.0 loop
 # extension (loop count 0: forever) right after; the trailer 3b last.
@@ -91,12 +97,7 @@ string(CONCAT want ${want})
 if(NOT head STREQUAL want)
     message(FATAL_ERROR "${gif}: starts '${head}', expected a ${WIDTH}x${HEIGHT} looping GIF89a ('${want}')")
 endif()
-file(SIZE ${gif} size)
-math(EXPR last_at "${size} - 1")
-file(READ ${gif} tail OFFSET ${last_at} HEX)
-if(NOT tail STREQUAL "3b")
-    message(FATAL_ERROR "${gif}: does not end with the GIF trailer 3b (got '${tail}')")
-endif()
+expect_tail(${gif} "3b" "the GIF trailer 3b")
 if(GIFSICLE)
     # Resizing makes gifsicle decode every frame: an LZW or structure error fails it ("image corrupted, code out
     # of range", "missing N pixels of image data" on stderr; checked by hand on a corrupted copy).
