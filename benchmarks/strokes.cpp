@@ -44,8 +44,8 @@ void build(benchmark::State& state) {
     StrokeBuilder<Curve> b;
     b.style.fade = true;
     b.style.feature_size = sc.loaded.surface.feature_size();
-    std::size_t samples = 0, points = 0;
-    for (const auto& l : sc.lines) points += l.points.size();
+    std::size_t samples = 0;
+    const std::size_t points = count_points(sc.lines);
     for (auto _ : state) {
         const StrokeSet set = b.build(sc.lines, sc.view);
         samples = 0;

@@ -6,6 +6,17 @@ set(ZAHIR_BUNDLED_DATA_DIR ${PROJECT_SOURCE_DIR}/data)
 # Large real meshes stay in ../shared/data; tests that use them skip when it is absent.
 get_filename_component(ZAHIR_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 
+# The test executables compile their files in batches (CMake's unity build): one compile of Zahir's headers per
+# batch instead of per file, which is most of CI's build time. File-scope names of the test files therefore share
+# a batch: keep them distinct (CI's warnings-as-errors reports a clash or a shadowing). -DZAHIR_UNITY_TESTS=OFF
+# compiles one file at a time, for quick rebuilds while editing one test.
+option(ZAHIR_UNITY_TESTS "Compile the unit and GL test files in batches" ON)
+function(zahir_unity_tests target)
+    if(ZAHIR_UNITY_TESTS)
+        set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    endif()
+endfunction()
+
 # --- unit tests: no GL context ------------------------------------------------------------------------------
 # Every tests/unit/test_*.cpp joins the one executable (one PCH, one link).
 file(GLOB zahir_unit_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
@@ -20,7 +31,8 @@ target_compile_definitions(zahir_unit PRIVATE
 target_precompile_headers(zahir_unit PRIVATE <doctest/doctest.h> <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
     <glm/glm.hpp> <vector> <string> <span> <filesystem> <algorithm>)
 # main.cpp defines doctest's implementation macro before including it: it cannot share the header.
-set_source_files_properties(unit/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+set_source_files_properties(unit/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
+zahir_unity_tests(zahir_unit)
 # Test names must not contain ';' or '[': CTest would split them into entries that run nothing, or lose them.
 foreach(src IN LISTS zahir_unit_sources)
     file(STRINGS ${src} bad_names REGEX "TEST_CASE\\(\"[^\"]*[];[]")

@@ -115,9 +115,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
         if (builder.depth_test) depth = surface_depth(s, view);
         io::write_strokes_svg(*out, builder.build(lines, view, depth ? &*depth : nullptr));
     }
-    std::size_t points = 0;
-    for (const auto& l : lines) points += l.points.size();
-    std::cerr << "lines: " << lines.size() << " polylines, " << points << " points -> " << *out << "\n";
+    std::cerr << "lines: " << lines.size() << " polylines, " << count_points(lines) << " points -> " << *out << "\n";
     return exit_ok;
 }
 

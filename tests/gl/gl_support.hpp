@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include <doctest/doctest.h>
 
@@ -58,6 +59,42 @@ inline ImageDifference compare(const Image& a, const Image& b, int per_pixel) {
     d.mean = sum / double(a.rgba.size());
     d.over = double(over) / double(a.rgba.size() / 4);
     return d;
+}
+
+/// ZAHIR_UPDATE_GOLDEN=1: the golden tests write this run's images as the new goldens instead of comparing.
+inline bool update_golden() {
+    const char* e = std::getenv("ZAHIR_UPDATE_GOLDEN");
+    return e && std::string_view(e) == "1";
+}
+
+/// How far an image may be from its golden: a channel may differ by more than `per_pixel` (0-255) on at most
+/// `outliers` of the pixels, and the mean channel difference is at most `mean`. Each test states why its
+/// numbers are what they are.
+struct GoldenTolerance {
+    int per_pixel = 6;
+    double outliers = 0.01;
+    double mean = 0.75;
+};
+
+/// Compares `image` with golden_dir()/name within `tol` (or writes it there under ZAHIR_UPDATE_GOLDEN=1); on a
+/// failure this run's image is written to the temporary directory as zahir-failed-NAME and its path printed.
+inline void check_golden(const Image& image, const std::string& name, const GoldenTolerance& tol) {
+    const auto path = golden_dir() / name;
+    if (update_golden()) {
+        io::write_png(path, image);
+        MESSAGE("wrote " << path.string());
+        return;
+    }
+    REQUIRE_MESSAGE(std::filesystem::exists(path), path.string() << " missing: run with ZAHIR_UPDATE_GOLDEN=1");
+    const auto d = compare(image, io::read_png(path), tol.per_pixel);
+    CHECK_MESSAGE(d.over <= tol.outliers, name << ": " << d.over * 100 << "% of pixels off by more than "
+                                               << tol.per_pixel << " (max " << d.max << ")");
+    CHECK_MESSAGE(d.mean <= tol.mean, name << ": mean difference " << d.mean);
+    if (d.over > tol.outliers || d.mean > tol.mean) {
+        const auto failed = std::filesystem::temp_directory_path() / ("zahir-failed-" + name);
+        io::write_png(failed, image);
+        MESSAGE("this run's image: " << failed.string());
+    }
 }
 
 }  // namespace zahir::test

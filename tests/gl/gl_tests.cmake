@@ -8,9 +8,14 @@ target_compile_definitions(zahir_gl_tests PRIVATE
     ZAHIR_TEST_DATA_DIR="${ZAHIR_TEST_DATA_DIR}"
     ZAHIR_BUNDLED_DATA_DIR="${ZAHIR_BUNDLED_DATA_DIR}"
     ZAHIR_SHARED_DATA_DIR="${ZAHIR_SHARED_DATA_DIR}")
-target_precompile_headers(zahir_gl_tests PRIVATE <doctest/doctest.h> <zahir/zahir.hpp> <zahir/gl/egl_backend.hpp>
-    <zahir/render/pipeline.hpp>)
-set_source_files_properties(gl/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+if(NOT ZAHIR_UNITY_TESTS)
+    # One file at a time: parse Zahir's headers once. (Batched, the one batch parses them once anyway, faster
+    # than building the precompiled header.)
+    target_precompile_headers(zahir_gl_tests PRIVATE <doctest/doctest.h> <zahir/zahir.hpp> <zahir/gl/egl_backend.hpp>
+        <zahir/render/pipeline.hpp>)
+endif()
+set_source_files_properties(gl/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON SKIP_UNITY_BUILD_INCLUSION ON)
+zahir_unity_tests(zahir_gl_tests)
 set(zahir_gl_env "")
 if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
     # Mesa's llvmpipe keeps about 112 bytes from shader compilation to process exit. Mesa is built without frame

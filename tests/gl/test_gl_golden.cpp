@@ -17,9 +17,7 @@ using namespace zahir::render;
 
 namespace {
 
-constexpr int per_pixel_tolerance = 6;
-constexpr double outlier_fraction = 0.01;
-constexpr double mean_tolerance = 0.75;
+constexpr test::GoldenTolerance style_tolerance{6, 0.01, 0.75};  // the reasons: the file's first comment
 
 struct Spot {
     io::LoadedSurface loaded = io::load_surface(test::bundled_data("spot/spot_triangulated.obj"));
@@ -60,11 +58,6 @@ Image draw_style(test::Egl& b, std::string_view style, const Spot& spot) {
     return {};
 }
 
-bool update_golden() {
-    const char* e = std::getenv("ZAHIR_UPDATE_GOLDEN");
-    return e && std::string_view(e) == "1";
-}
-
 }  // namespace
 
 TEST_CASE_FIXTURE(test::GlTest, "golden images: every style of Spot within the stated tolerances") {
@@ -72,33 +65,18 @@ TEST_CASE_FIXTURE(test::GlTest, "golden images: every style of Spot within the s
     for (const char* style : {"phong", "gooch", "toon", "textured", "normals", "depth", "edges", "lines"}) {
         const Image image = draw_style(b, style, spot);
         const auto path = test::golden_dir() / (std::string("spot-") + style + ".png");
-        if (update_golden()) {
-            io::write_png(path, image);
-            MESSAGE("wrote " << path.string());
-            continue;
-        }
-        REQUIRE_MESSAGE(std::filesystem::exists(path), path.string() << " missing: run with ZAHIR_UPDATE_GOLDEN=1");
-        const Image golden = io::read_png(path);
-        const auto d = test::compare(image, golden, per_pixel_tolerance);
-        CHECK_MESSAGE(d.over <= outlier_fraction, style << ": " << d.over * 100 << "% of pixels off by more than "
-                                                        << per_pixel_tolerance << " (max " << d.max << ")");
-        CHECK_MESSAGE(d.mean <= mean_tolerance, style << ": mean difference " << d.mean);
-        if (d.over > outlier_fraction || d.mean > mean_tolerance) {
-            const auto failed = std::filesystem::temp_directory_path() / (std::string("zahir-failed-spot-") + style + ".png");
-            io::write_png(failed, image);
-            MESSAGE("this run's image: " << failed.string());
-        }
+        test::check_golden(image, std::string("spot-") + style + ".png", style_tolerance);
     }
 }
 
 TEST_CASE_FIXTURE(test::GlTest, "golden comparison can fail: each style is far from the others' goldens") {
-    if (update_golden()) return;
+    if (test::update_golden()) return;
     const Spot spot;
     const Image phong = draw_style(b, "phong", spot);
     for (const char* other : {"gooch", "toon", "edges"}) {
         const Image golden = io::read_png(test::golden_dir() / (std::string("spot-") + other + ".png"));
-        const auto d = test::compare(phong, golden, per_pixel_tolerance);
-        CHECK_MESSAGE((d.over > outlier_fraction && d.mean > mean_tolerance), "phong vs " << other);
+        const auto d = test::compare(phong, golden, style_tolerance.per_pixel);
+        CHECK_MESSAGE((d.over > style_tolerance.outliers && d.mean > style_tolerance.mean), "phong vs " << other);
     }
     // A camera turned by 2 degrees is caught too.
     Spot turned;
@@ -107,6 +85,6 @@ TEST_CASE_FIXTURE(test::GlTest, "golden comparison can fail: each style is far f
     v.camera = frame_sphere(turned.loaded.surface.bounding_sphere(), 1.0f, -148.0f, 15.0f);
     test::Shaded<PhongShading> p{ShadePass<test::Egl, PhongShading>(b)};
     const auto d = test::compare(p.run(b, mesh, v, 4, gl::Vec4(1)), io::read_png(test::golden_dir() / "spot-phong.png"),
-                                 per_pixel_tolerance);
-    CHECK(d.over > outlier_fraction);
+                                 style_tolerance.per_pixel);
+    CHECK(d.over > style_tolerance.outliers);
 }

@@ -21,9 +21,7 @@ using namespace zahir::render;
 
 namespace {
 
-constexpr int per_pixel_tolerance = 8;
-constexpr double outlier_fraction = 0.03;
-constexpr double mean_tolerance = 1.5;
+constexpr test::GoldenTolerance hatching_tolerance{8, 0.03, 1.5};  // the reasons: the file's first comment
 
 using Hatched = test::Shaded<HatchingShading>;
 
@@ -73,29 +71,7 @@ struct LatLongSphere {
     LatLongSphere(int rings = 48, int segments = 96) : surface(soup(rings, segments)) {}
 };
 
-bool update_golden() {
-    const char* e = std::getenv("ZAHIR_UPDATE_GOLDEN");
-    return e && std::string_view(e) == "1";
-}
-
-void check_golden(const Image& image, const std::string& name) {
-    const auto path = test::golden_dir() / name;
-    if (update_golden()) {
-        io::write_png(path, image);
-        MESSAGE("wrote " << path.string());
-        return;
-    }
-    REQUIRE_MESSAGE(std::filesystem::exists(path), path.string() << " missing: run with ZAHIR_UPDATE_GOLDEN=1");
-    const auto d = test::compare(image, io::read_png(path), per_pixel_tolerance);
-    CHECK_MESSAGE(d.over <= outlier_fraction, name << ": " << d.over * 100 << "% of pixels off by more than "
-                                                   << per_pixel_tolerance << " (max " << d.max << ")");
-    CHECK_MESSAGE(d.mean <= mean_tolerance, name << ": mean difference " << d.mean);
-    if (d.over > outlier_fraction || d.mean > mean_tolerance) {
-        const auto failed = std::filesystem::temp_directory_path() / ("zahir-failed-" + name);
-        io::write_png(failed, image);
-        MESSAGE("this run's image: " << failed.string());
-    }
-}
+void check_golden(const Image& image, const std::string& name) { test::check_golden(image, name, hatching_tolerance); }
 
 struct SphereDrawing {
     test::SphereScene scene;  // camera and exact ray-sphere hits
@@ -140,6 +116,7 @@ TEST_CASE_FIXTURE(test::GlTest, "hatching: mean darkness follows the light, regi
     std::array<double, bins> ink{}, want{};
     std::array<int, bins> count{};
     const Vec3 l = glm::normalize(d.view.light.direction);
+    const float darkest = d.shading.tones().back();  // measured over the finest level: once, not per pixel
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x) {
             const Vec3 ray = test::SphereScene::ray(d.view, x, y);
@@ -150,7 +127,7 @@ TEST_CASE_FIXTURE(test::GlTest, "hatching: mean darkness follows the light, regi
             const float ndl = glm::dot(n, l);
             const int k = std::clamp(int((ndl + 1.0f) / 2.0f * bins), 0, bins - 1);
             ink[std::size_t(k)] += 1.0 - image.pixel(x, y)[0] / 255.0;
-            want[std::size_t(k)] += std::min(d.shading.darkness(ndl), d.shading.tones().back());
+            want[std::size_t(k)] += std::min(d.shading.darkness(ndl), darkest);
             ++count[std::size_t(k)];
         }
     int used = 0;
@@ -172,14 +149,14 @@ TEST_CASE_FIXTURE(test::GlTest, "hatching: mean darkness follows the light, regi
 }
 
 TEST_CASE_FIXTURE(test::GlTest, "hatching golden comparison can fail: another light, another model") {
-    if (update_golden()) return;
+    if (test::update_golden()) return;
     SphereDrawing relit;
     relit.view.light.direction = glm::normalize(Vec3(0.4f, 0.5f, 0.77f));  // from the upper right instead
     const auto golden = io::read_png(test::golden_dir() / "sphere-hatching.png");
-    const auto d = test::compare(relit.draw(b), golden, per_pixel_tolerance);
-    CHECK(d.over > outlier_fraction);
-    CHECK(d.mean > mean_tolerance);
+    const auto d = test::compare(relit.draw(b), golden, hatching_tolerance.per_pixel);
+    CHECK(d.over > hatching_tolerance.outliers);
+    CHECK(d.mean > hatching_tolerance.mean);
     const auto e = test::compare(SphereDrawing().draw(b), io::read_png(test::golden_dir() / "spot-hatching.png"),
-                                 per_pixel_tolerance);
-    CHECK(e.over > outlier_fraction);
+                                 hatching_tolerance.per_pixel);
+    CHECK(e.over > hatching_tolerance.outliers);
 }

@@ -18,9 +18,7 @@ using namespace zahir::render;
 
 namespace {
 
-constexpr int per_pixel_tolerance = 6;
-constexpr double outlier_fraction = 0.01;
-constexpr double mean_tolerance = 0.75;
+constexpr test::GoldenTolerance lapped_tolerance{6, 0.01, 0.75};  // the reasons: the file's first comment
 
 struct LappedSphere {
     StaticSurface surface{test::icosphere(4, 1.0f)};  // 5120 faces
@@ -41,11 +39,6 @@ struct LappedSphere {
     }
 };
 
-bool update_golden() {
-    const char* e = std::getenv("ZAHIR_UPDATE_GOLDEN");
-    return e && std::string_view(e) == "1";
-}
-
 }  // namespace
 
 TEST_CASE_FIXTURE(test::GlTest, "lapped sphere: golden image within the stated tolerances") {
@@ -53,26 +46,14 @@ TEST_CASE_FIXTURE(test::GlTest, "lapped sphere: golden image within the stated t
     const auto lapped = scene.lapped(1);
     LappedRenderer<test::Egl> renderer(b, scene.surface, lapped, scene.texture);
     const Image image = renderer.render(scene.view(), 4, gl::Vec4(1.0f));
+    test::check_golden(image, "lapped-sphere.png", lapped_tolerance);
+    if (test::update_golden()) return;
     const auto path = test::golden_dir() / "lapped-sphere.png";
-    if (update_golden()) {
-        io::write_png(path, image);
-        MESSAGE("wrote " << path.string());
-        return;
-    }
-    REQUIRE_MESSAGE(std::filesystem::exists(path), path.string() << " missing: run with ZAHIR_UPDATE_GOLDEN=1");
-    const auto d = test::compare(image, io::read_png(path), per_pixel_tolerance);
-    CHECK_MESSAGE(d.over <= outlier_fraction, d.over * 100 << "% of pixels off by more than " << per_pixel_tolerance);
-    CHECK_MESSAGE(d.mean <= mean_tolerance, "mean difference " << d.mean);
-    if (d.over > outlier_fraction || d.mean > mean_tolerance) {
-        const auto failed = std::filesystem::temp_directory_path() / "zahir-failed-lapped-sphere.png";
-        io::write_png(failed, image);
-        MESSAGE("this run's image: " << failed.string());
-    }
     // The comparison can fail: another seed places other patches.
     LappedRenderer<test::Egl> other(b, scene.surface, scene.lapped(2), scene.texture);
-    const auto e = test::compare(other.render(scene.view(), 4, gl::Vec4(1.0f)), io::read_png(path), per_pixel_tolerance);
-    CHECK(e.over > outlier_fraction);
-    CHECK(e.mean > mean_tolerance);
+    const auto e = test::compare(other.render(scene.view(), 4, gl::Vec4(1.0f)), io::read_png(path), lapped_tolerance.per_pixel);
+    CHECK(e.over > lapped_tolerance.outliers);
+    CHECK(e.mean > lapped_tolerance.mean);
 }
 
 TEST_CASE_FIXTURE(test::GlTest, "lapped sphere: every surface pixel is painted by an opaque patch") {

@@ -25,7 +25,7 @@ namespace {
 
 using E = test::Egl;
 using LinesOnly = Pipeline<E, LinePass<E>, CompositePass<E>>;
-constexpr double golden_outliers = 0.003;
+constexpr test::GoldenTolerance strokes_tolerance{6, 0.003, 0.75};  // the reasons: the file's first comment
 
 /// A StrokeSet drawn alone into a target with `samples`, read back top row first (premultiplied over
 /// transparent black: alpha is the coverage).
@@ -88,11 +88,6 @@ std::vector<Polyline> silhouettes(const StaticSurface& s, Vec3 eye, bool raycast
     auto lines = ContourExtractor<Silhouette>().extract(s, lv, compute_view_terms(s, lv));
     if (raycast) RayCastVisibility(s).apply(s, lv, lines);
     return lines;
-}
-
-bool update_golden() {
-    const char* e = std::getenv("ZAHIR_UPDATE_GOLDEN");
-    return e && std::string_view(e) == "1";
 }
 
 }  // namespace
@@ -341,29 +336,15 @@ TEST_CASE_FIXTURE(test::GlTest, "strokes: golden images of Spot for each curve p
             image = p.run(b, mesh, spot.view(), 4, gl::Vec4(1));
         }
         images.push_back(image);
-        const auto path = test::golden_dir() / (std::string("spot-strokes-") + c.name + ".png");
-        if (update_golden()) {
-            io::write_png(path, image);
-            MESSAGE("wrote " << path.string());
-            continue;
-        }
-        REQUIRE_MESSAGE(std::filesystem::exists(path), path.string() << " missing: run with ZAHIR_UPDATE_GOLDEN=1");
-        const auto d = test::compare(image, io::read_png(path), 6);
-        CHECK_MESSAGE(d.over <= golden_outliers, std::string(c.name) << ": " << d.over * 100 << "% of pixels off (max " << d.max << ")");
-        CHECK_MESSAGE(d.mean <= 0.75, std::string(c.name) << ": mean difference " << d.mean);
-        if (d.over > golden_outliers || d.mean > 0.75) {
-            const auto failed = std::filesystem::temp_directory_path() / (std::string("zahir-failed-strokes-") + c.name + ".png");
-            io::write_png(failed, image);
-            MESSAGE("this run's image: " << failed.string());
-        }
+        test::check_golden(image, std::string("spot-strokes-") + c.name + ".png", strokes_tolerance);
     }
     // The curve policies draw different strokes, so each golden tests its own policy: between any two of them
     // (0.7% to 1.0% measured on llvmpipe), more than twice the golden's outlier budget of pixels differ.
     for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j) {
-            const double over = test::compare(images[std::size_t(i)], images[std::size_t(j)], 6).over;
+            const double over = test::compare(images[std::size_t(i)], images[std::size_t(j)], strokes_tolerance.per_pixel).over;
             MESSAGE(std::string(cases[std::size_t(i)].name) << " vs " << std::string(cases[std::size_t(j)].name) << ": "
                                                            << over * 100 << "% of pixels differ");
-            CHECK(over > 2.0 * golden_outliers);
+            CHECK(over > 2.0 * strokes_tolerance.outliers);
         }
 }

@@ -35,12 +35,6 @@ mesh::PolygonSoup parabolic_cylinder(int n, double s) {
     return soup;
 }
 
-std::size_t count_points(const std::vector<Polyline>& lines) {
-    std::size_t n = 0;
-    for (const auto& l : lines) n += l.points.size();
-    return n;
-}
-
 /// Consecutive points lie on one face: the vertices of their two edges (a centre node carries an edge of its
 /// face) are all corners of one triangle, the face recorded at either point or, for a node first made by the
 /// face across its edge, another.

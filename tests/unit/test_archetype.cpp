@@ -52,15 +52,15 @@ public:
 };
 static_assert(Surface<CachedArchetype>);
 
-const std::vector<Vec3> points = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {2, 2, 0}};
-const std::vector<Vec3> normals(4, Vec3(0, 0, 1));
-const std::vector<Triangle> tris = {{0, 1, 2}, {2, 1, 3}};
-const std::vector<FaceNeighbors> nbs = {{{invalid_index, 1, invalid_index}}, {{0, invalid_index, invalid_index}}};
+const std::vector<Vec3> quad_points = {{0, 0, 0}, {2, 0, 0}, {0, 2, 0}, {2, 2, 0}};
+const std::vector<Vec3> quad_normals(4, Vec3(0, 0, 1));
+const std::vector<Triangle> quad_tris = {{0, 1, 2}, {2, 1, 3}};
+const std::vector<FaceNeighbors> quad_nbs = {{{invalid_index, 1, invalid_index}}, {{0, invalid_index, invalid_index}}};
 
 }  // namespace
 
 TEST_CASE("Generic algorithms instantiate with the Surface archetype") {
-    const SurfaceArchetype s(points, normals, tris);
+    const SurfaceArchetype s(quad_points, quad_normals, quad_tris);
     CHECK(num_vertices(s) == 4);
     CHECK(num_faces(s) == 2);
     CHECK(median_edge_length(s) == doctest::Approx(2.0));
@@ -68,7 +68,7 @@ TEST_CASE("Generic algorithms instantiate with the Surface archetype") {
 }
 
 TEST_CASE("analyze instantiates with the TopologicalSurface archetype") {
-    const TopologicalArchetype s(points, normals, tris, nbs);
+    const TopologicalArchetype s(quad_points, quad_normals, quad_tris, quad_nbs);
     const auto r = analyze(s);
     CHECK(r.boundary_edges == 4);
     CHECK(r.components == 1);
@@ -77,9 +77,9 @@ TEST_CASE("analyze instantiates with the TopologicalSurface archetype") {
 
 TEST_CASE("SurfaceBase caches work over any Derived that provides the primitives") {
     CachedArchetype s;
-    s.p_ = points;
-    s.n_ = normals;
-    s.t_ = tris;
+    s.p_ = quad_points;
+    s.n_ = quad_normals;
+    s.t_ = quad_tris;
     CHECK(s.num_vertices() == 4);
     // Flat, so curvature is 0 and the feature size is its cap, 0.05 * bounding radius.
     CHECK(s.feature_size() == doctest::Approx(0.05 * std::sqrt(2.0)).epsilon(1e-5));

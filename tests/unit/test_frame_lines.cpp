@@ -51,12 +51,6 @@ void check_same_lines(const std::vector<Polyline>& a, const std::vector<Polyline
     }
 }
 
-std::size_t count_points(const std::vector<Polyline>& lines) {
-    std::size_t n = 0;
-    for (const auto& l : lines) n += l.points.size();
-    return n;
-}
-
 /// Every family of the frame path against ContourExtractor on the full curvature view terms, for each eye.
 /// Returns the number of points compared per family, so the caller can check the comparison is not vacuous.
 std::vector<std::size_t> compare_frame_with_generic(const StaticSurface& s) {

@@ -119,7 +119,7 @@ std::string gltf_error(const TempDir& dir, const std::string& name, const std::s
         CHECK_MESSAGE(message_.find(expected) != std::string::npos, message_); \
     } while (0)
 
-void load_or_error(const std::filesystem::path& path) {
+void load_skinned_or_error(const std::filesystem::path& path) {
     try {
         auto s = io::load_skinned_surface(path);
         s.set_time(0.5);
@@ -206,7 +206,7 @@ TEST_CASE("gltf hostile: a .glb truncated at every byte offset, and with flipped
     for (int i = 0; i < 300; ++i) {
         std::string bad = glb;
         for (int k = 0; k < 3; ++k) bad[rng() % bad.size()] = char(rng());
-        load_or_error(dir.write("flip.glb", bad));
+        load_skinned_or_error(dir.write("flip.glb", bad));
     }
 }
 

@@ -34,7 +34,7 @@ std::string load_error(const TempDir& dir, const std::string& name, std::string_
     } while (0)
 
 /// Either loads or throws LoadError: the contract for arbitrary bytes.
-void load_or_error(const std::filesystem::path& path) {
+void load_surface_or_error(const std::filesystem::path& path) {
     try {
         const auto loaded = io::load_surface(path);
         CHECK(loaded.surface.num_faces() > 0);  // a success is never an empty mesh
@@ -163,7 +163,7 @@ TEST_CASE("Every truncation of a valid file loads or fails cleanly") {
     const std::pair<std::string, std::string_view> files[] = {
         {"t.off", good_off}, {"t.ply", good_ply}, {"t.obj", good_obj}, {"t.stl", good_stl}};
     for (const auto& [name, content] : files) {
-        for (std::size_t n = 0; n < content.size(); ++n) load_or_error(dir.write(name, content.substr(0, n)));
+        for (std::size_t n = 0; n < content.size(); ++n) load_surface_or_error(dir.write(name, content.substr(0, n)));
     }
     // The binary PLY too, cut at every byte.
     std::string bin = binary_ply_header(3, 1);
@@ -172,7 +172,7 @@ TEST_CASE("Every truncation of a valid file loads or fails cleanly") {
     bin.push_back(3);
     const std::int32_t idx[3] = {0, 1, 2};
     bin.append(reinterpret_cast<const char*>(idx), sizeof idx);
-    load_or_error(dir.write("whole.ply", bin));
+    load_surface_or_error(dir.write("whole.ply", bin));
     for (std::size_t n = 0; n < bin.size(); ++n) {
         const auto path = dir.write("cut.ply", std::string_view(bin).substr(0, n));
         CHECK_THROWS_AS(io::load_surface(path), LoadError);
@@ -189,7 +189,7 @@ TEST_CASE("Random byte corruption loads or fails cleanly (fixed seed, 2000 varia
             std::string s(content);
             const int flips = 1 + static_cast<int>(rng() % 4);
             for (int k = 0; k < flips; ++k) s[rng() % s.size()] = static_cast<char>(rng() % 256);
-            load_or_error(dir.write(name, s));
+            load_surface_or_error(dir.write(name, s));
         }
     }
 }

@@ -39,12 +39,6 @@ mesh::PolygonSoup elliptic_cylinder(int nt, int nz, double a, double b, double h
     return soup;
 }
 
-std::size_t count_points(const std::vector<Polyline>& lines) {
-    std::size_t n = 0;
-    for (const auto& l : lines) n += l.points.size();
-    return n;
-}
-
 /// Consecutive points lie on two edges of one face (edges that share a vertex); each point's edge is a mesh edge.
 template <class S>
 void check_segment_chain(const S& s, const Polyline& line) {

@@ -25,7 +25,7 @@ glm::mat4 rotation_about(double radians, Vec3 axis) { return glm::rotate(glm::ma
 
 /// Float error allowed on unit-sized results: a few float roundings (2^-24 each) through quaternion products,
 /// sin/cos and normalisation; 1e-5 is about 100 ulps, far below any skinning mistake (which is O(0.1)).
-constexpr double tol = 1e-5;
+constexpr double skin_tol = 1e-5;
 
 SkinningArrays one_vertex(Vec3 p, Vec3 n, std::initializer_list<std::pair<std::uint16_t, float>> influences) {
     SkinningArrays a;
@@ -44,7 +44,7 @@ std::pair<Vec3, Vec3> skin_one(const SkinningArrays& a, std::span<const glm::mat
     return {p[0], n[0]};
 }
 
-void check_near(Vec3 a, Vec3 b, double t = tol) {
+void check_near(Vec3 a, Vec3 b, double t = skin_tol) {
     CHECK_MESSAGE(glm::length(a - b) < t, "(" << a.x << ", " << a.y << ", " << a.z << ") vs (" << b.x << ", " << b.y
                                               << ", " << b.z << ")");
 }
@@ -135,7 +135,7 @@ TEST_CASE("skinning: candy wrapper, twist between two joints (fact sheet sec. 7)
         CHECK(rd == doctest::Approx(1.0).epsilon(1e-6));
         // DQS rotates the ring by theta / 2.
         CHECK(std::atan2(pd.z, pd.y) == doctest::Approx(theta / 2).epsilon(1e-5));
-        CHECK(std::abs(pd.x) < tol);
+        CHECK(std::abs(pd.x) < skin_tol);
         CHECK(glm::length(nd) == doctest::Approx(1.0).epsilon(1e-6));
     }
     // At 90 deg the numbers the fact sheet gives.

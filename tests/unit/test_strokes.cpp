@@ -20,7 +20,7 @@ using gl::NullBackend;
 
 namespace {
 
-std::vector<StrokePoint> points(std::initializer_list<Vec2> ps) {
+std::vector<StrokePoint> stroke_points(std::initializer_list<Vec2> ps) {
     std::vector<StrokePoint> out;
     for (Vec2 p : ps) {
         StrokePoint q;
@@ -74,7 +74,7 @@ std::vector<Vec2> hull(std::vector<Vec2> p) {
 
 TEST_CASE("strokes: Catmull-Rom passes through its control points, uniform and centripetal") {
     // Uneven spacing and a sharp turn: where uniform and centripetal differ most.
-    const auto control = points({{10, 10}, {12, 11}, {40, 30}, {41, 60}, {90, 62}, {95, 20}});
+    const auto control = stroke_points({{10, 10}, {12, 11}, {40, 30}, {41, 60}, {90, 62}, {95, 20}});
     for (const float alpha : {0.0f, 0.5f}) {
         const CatmullRomCurve c{alpha};
         const auto s = resample(c, std::span<const StrokePoint>(control), false, 0.5f);
@@ -104,7 +104,7 @@ TEST_CASE("strokes: the B-spline reproduces a straight line and stays in the con
     // Collinear points unevenly spaced: every sample on the line (1e-3 px: float evaluation), in order.
     const Vec2 o(5, 7), d = glm::normalize(Vec2(3, 1));
     std::vector<StrokePoint> line;
-    for (float t : {0.0f, 3.0f, 4.0f, 20.0f, 21.0f, 50.0f}) line.push_back(points({o + t * d})[0]);
+    for (float t : {0.0f, 3.0f, 4.0f, 20.0f, 21.0f, 50.0f}) line.push_back(stroke_points({o + t * d})[0]);
     const auto s = resample(BSplineCurve{}, std::span<const StrokePoint>(line), false, 1.0f);
     REQUIRE(s.size() > 40);
     float last = -1.0f;
@@ -119,7 +119,7 @@ TEST_CASE("strokes: the B-spline reproduces a straight line and stays in the con
 
     // A zigzag: every sample inside the hull of the control points (1e-3 px), and not through the corners
     // (it approximates: the middle corner is missed by more than a pixel).
-    const auto zig = points({{0, 0}, {10, 30}, {20, 0}, {30, 30}, {40, 0}, {50, 30}});
+    const auto zig = stroke_points({{0, 0}, {10, 30}, {20, 0}, {30, 30}, {40, 0}, {50, 30}});
     std::vector<Vec2> ps;
     for (const auto& q : zig) ps.push_back(q.p);
     const auto h = hull(ps);
@@ -138,7 +138,7 @@ TEST_CASE("strokes: resampling respects the spacing") {
     std::vector<StrokePoint> ring;
     for (int i = 0; i < 12; ++i) {
         const float a = 2.0f * std::numbers::pi_v<float> * float(i) / 12.0f;
-        ring.push_back(points({Vec2(100, 100) + 60.0f * Vec2(std::cos(a), std::sin(a))})[0]);
+        ring.push_back(stroke_points({Vec2(100, 100) + 60.0f * Vec2(std::cos(a), std::sin(a))})[0]);
     }
     const float spacing = 3.0f;
     const auto s = resample(CatmullRomCurve{}, std::span<const StrokePoint>(ring), true, spacing);
@@ -152,7 +152,7 @@ TEST_CASE("strokes: resampling respects the spacing") {
     CHECK(glm::length(s.back().p - s[s.size() - 2].p) <= spacing * 1.25f + 1e-3f);
 
     // The polyline keeps every control point and splits segments longer than the spacing.
-    const auto poly = points({{0, 0}, {10, 0}, {10, 1}, {30, 1}});
+    const auto poly = stroke_points({{0, 0}, {10, 0}, {10, 1}, {30, 1}});
     const auto p = resample(PolylineCurve{}, std::span<const StrokePoint>(poly), false, spacing);
     for (const auto& q : poly)
         CHECK(std::any_of(p.begin(), p.end(), [&](const StrokePoint& r) { return glm::length(r.p - q.p) < 1e-5f; }));
@@ -162,7 +162,7 @@ TEST_CASE("strokes: resampling respects the spacing") {
 TEST_CASE("strokes: a horizontal stroke has its width, caps as asked") {
     for (const Cap cap : {Cap::round, Cap::flat}) {
         const RibbonStroke k{cap};
-        const auto piece = k.build(points({{10, 20}, {30, 20}, {50, 20}}), false, LineFamily::silhouette, false);
+        const auto piece = k.build(stroke_points({{10, 20}, {30, 20}, {50, 20}}), false, LineFamily::silhouette, false);
         for (std::size_t i = 0; i < 3; ++i) {
             CHECK(std::abs(std::abs(piece.left_in[i].y - 20.0f) - 2.0f) < 1e-5f);
             CHECK(std::abs(std::abs(piece.right_out[i].y - 20.0f) - 2.0f) < 1e-5f);
@@ -186,8 +186,8 @@ TEST_CASE("strokes: joins leave no gaps at sharp corners") {
         const float a = glm::radians(180.0f - turn);
         const Vec2 c(100, 100), p0 = c + Vec2(-40, 0), p2 = c + 40.0f * Vec2(-std::cos(a), std::sin(a));
         std::vector<StrokePoint> run;
-        for (int i = 0; i <= 20; ++i) run.push_back(points({p0 + (c - p0) * (float(i) / 20.0f)})[0]);
-        for (int i = 1; i <= 20; ++i) run.push_back(points({c + (p2 - c) * (float(i) / 20.0f)})[0]);
+        for (int i = 0; i <= 20; ++i) run.push_back(stroke_points({p0 + (c - p0) * (float(i) / 20.0f)})[0]);
+        for (int i = 1; i <= 20; ++i) run.push_back(stroke_points({c + (p2 - c) * (float(i) / 20.0f)})[0]);
         for (auto& q : run) q.width = 6.0f;
         const auto piece = RibbonStroke{}.build(run, false, LineFamily::silhouette, false);
         std::vector<float> tris;
@@ -303,7 +303,7 @@ TEST_CASE("strokes: width by curvature thins a tight circle more than a wide one
         const int n = int(2.0f * std::numbers::pi_v<float> * radius);
         for (int i = 0; i <= n; ++i) {
             const float a = float(i) / radius;
-            s.push_back(points({Vec2(200, 200) + radius * Vec2(std::cos(a), std::sin(a))})[0]);
+            s.push_back(stroke_points({Vec2(200, 200) + radius * Vec2(std::cos(a), std::sin(a))})[0]);
         }
         AttributeStyle style;
         style.width = 4.0f;
@@ -316,10 +316,10 @@ TEST_CASE("strokes: width by curvature thins a tight circle more than a wide one
 
 TEST_CASE("strokes: the SVG writes the ribbons' own points, once each") {
     StrokeSet set{100, 50, {}};
-    auto grey = points({{10, 20}, {30, 20}, {50, 25}});
+    auto grey = stroke_points({{10, 20}, {30, 20}, {50, 25}});
     for (auto& q : grey) q.color = Vec3(0.125f);
     set.pieces.push_back(RibbonStroke{}.build(grey, false, LineFamily::suggestive, false));
-    set.pieces.push_back(RibbonStroke{Cap::flat}.build(points({{10, 40}, {90, 40}}), false, LineFamily::silhouette, false));
+    set.pieces.push_back(RibbonStroke{Cap::flat}.build(stroke_points({{10, 40}, {90, 40}}), false, LineFamily::silhouette, false));
     std::ostringstream out;
     io::write_strokes_svg(out, set);
     const std::string svg = out.str();

@@ -2,6 +2,8 @@
 // Line families and the polylines an extraction returns: owning, ordered points with their attributes.
 
 #include <array>
+#include <cstddef>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -63,5 +65,12 @@ struct Polyline {
     bool closed = false;  // the last point connects back to the first
     std::vector<LinePoint> points;
 };
+
+/// The number of points of a set of polylines.
+inline std::size_t count_points(std::span<const Polyline> lines) {
+    std::size_t n = 0;
+    for (const Polyline& l : lines) n += l.points.size();
+    return n;
+}
 
 }  // namespace zahir
