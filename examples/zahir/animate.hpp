@@ -267,7 +267,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
         AnyKeyframes any = make_keyframe_surface(std::move(model), interpolation);
         std::visit(
             [&](auto& s) {
-                select_animation(s, animation);
+                select_animation(s, animation, "animate", file);
                 s.set_time_mode(clamp ? TimeMode::clamp : TimeMode::loop);
                 const FrameSchedule schedule =
                     make_schedule(s.duration(), clamp, s.animation().fps, fps, duration, frames);

@@ -100,6 +100,9 @@ public:
         return v;
     }
 
+    /// The command these arguments are for (messages start with it).
+    const std::string& command() const { return command_; }
+
     /// The positionals in command-line order (an option's value, once asked for, is not one), after checking
     /// that no option went unasked.
     std::vector<std::string> finish() {

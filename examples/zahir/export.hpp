@@ -90,7 +90,7 @@ inline int run_export(std::span<const std::string_view> argv) {
     AnyKeyframes any = make_keyframe_surface(load_keyframe_input(input, fps, warnings), interpolation);
     std::visit(
         [&](auto& s) {
-            select_animation(s, animation);
+            select_animation(s, animation, "export", input);
             s.set_time_mode(clamp ? TimeMode::clamp : TimeMode::loop);
             if (frame) {
                 if (static_cast<unsigned long long>(*frame) >= s.animation().frame_count)

@@ -54,14 +54,16 @@ inline AnyKeyframes make_keyframe_surface(KeyframeModel model, std::string_view 
     throw UsageError("--interpolation must be linear or catmull-rom, got '" + std::string(interpolation) + "'");
 }
 
-/// Selects --animation NAME (or every frame), turning the surface's range errors into usage errors.
+/// Selects --animation NAME (or every frame), turning the surface's range errors into usage errors that name
+/// the command and the file.
 template <class S>
-void select_animation(S& surface, const std::optional<std::string>& name) {
+void select_animation(S& surface, const std::optional<std::string>& name, const std::string& command,
+                      const std::filesystem::path& file) {
     if (!name) return surface.select_all_frames();
     try {
         surface.select_animation(*name);
     } catch (const std::out_of_range& e) {
-        throw UsageError(std::string("--animation: ") + e.what());
+        throw UsageError(command + ": " + file.string() + ": --animation: " + e.what());
     }
 }
 

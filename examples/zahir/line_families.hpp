@@ -91,8 +91,9 @@ void append_family(const std::string& family, const S& s, const LineView& view,
 /// Marks the lines' visibility: ray casting against the mesh, or the depth buffer of the mesh rendered
 /// offscreen (EGL) with `camera` at width x height (render::DepthBufferVisibility, for the points a JSON file
 /// lists; strokes drawn to SVG or PNG are depth-tested per sample by the stroke builder instead).
-inline void apply_visibility(const std::string& mode, const StaticSurface& s, const LineView& view,
-                             const render::Camera& camera, int width, int height, std::vector<Polyline>& lines) {
+template <class S>
+void apply_visibility(const std::string& mode, const S& s, const LineView& view, const render::Camera& camera,
+                      int width, int height, std::vector<Polyline>& lines) {
     if (mode == "raycast") {
         RayCastVisibility(s).apply(s, view, lines);
     } else if (mode == "depth") {

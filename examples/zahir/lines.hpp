@@ -5,12 +5,12 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "instant_input.hpp"
 #include "line_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
 #include "zahir/io/lines_json.hpp"
 #include "zahir/io/svg.hpp"
 
-#include "zahir/io/load.hpp"
 #include "zahir/render/camera.hpp"
 #include "zahir/render/line_renderer.hpp"
 
@@ -18,7 +18,9 @@ namespace zahir::cli {
 
 inline const std::string lines_help = std::string(R"(usage: zahir lines [options] FILE -o OUT.json|OUT.svg
 
-Extracts line families for one view, each polyline chained across the mesh (open or closed), and writes
+FILE is a mesh (.obj, .off, .ply, .stl), or an animated model (.md2, .gltf/.glb with a skin, a folder of
+frame files) at one instant (--animation, --time). Extracts line families for one view, each polyline
+chained across the mesh (open or closed), and writes
   .json  {"eye", "feature_size", "bounding_sphere", "lines": [{"type", "closed", "points": [[x, y, z], ...],
          "visible": [bool, ...]}]}, points in object space;
   .svg   the lines' strokes as zahir render --lines draws them (the same curves, widths and visibility, for
@@ -27,7 +29,7 @@ Extracts line families for one view, each polyline chained across the mesh (open
 options:
   -o, --output PATH       where to write (.json or .svg)
   (--lines defaults to silhouette,boundary)
-)") + std::string(line_families_help) + R"(
+)") + std::string(line_families_help) + std::string(instant_help) + R"(
   The camera is zahir render's (the same options and defaults give the same view):
   --eye X,Y,Z             eye point in object space; otherwise an orbit framing the bounding sphere:
   --azimuth DEG           about +y: 0 looks from +z, 90 from +x (default 30)
@@ -41,7 +43,8 @@ options:
 )";
 
 /// The surface's depth for --visibility depth, from a GL context made for it.
-inline render::DepthImage surface_depth(const StaticSurface& s, const render::View& view) {
+template <class S>
+render::DepthImage surface_depth(const S& s, const render::View& view) {
     std::optional<gl::EglBackend> b;
     try {
         b.emplace();
@@ -74,6 +77,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const float fov = args.number<float>("--fov").value_or(30.0f);
     const std::string size_text = args.value("--size").value_or("800x800");
     const bool force = args.flag("--force");
+    const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
     if (!out) throw UsageError("lines: missing -o OUT.json");
@@ -87,35 +91,38 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const std::filesystem::path input = files[0];
     check_output(*out, std::span(&input, 1), force);
 
-    const auto loaded = io::load_surface(input);
-    const auto& s = loaded.surface;
-    const float aspect = static_cast<float>(width) / static_cast<float>(height);
-    render::Camera camera = render::frame_sphere(s.bounding_sphere(), aspect, azimuth, elevation, fov);
-    if (eye_text) camera.eye = detail::parse_vec3("lines: --eye", *eye_text);
-    if (target_text) camera.target = detail::parse_vec3("lines: --target", *target_text);
-    if (up_text) camera.up = detail::parse_vec3("lines: --up", *up_text);
-    camera.fit_depth(s.bounding_sphere());
-    auto lines = extract_lines(s, line_options, camera.eye);
-    // JSON lists points: with --visibility depth they are marked against the rendered depth here (strokes get
-    // their own per-sample depth test below).
-    if (ext == ".json" && line_options.visibility == "depth") {
-        LineView line_view;
-        line_view.eye = camera.eye;
-        apply_visibility("depth", s, line_view, camera, width, height, lines);
-    }
-    if (ext == ".json") {
-        io::write_lines_json(*out, lines, camera.eye, s.feature_size(), s.bounding_sphere());
-    } else {
-        render::View view;
-        view.camera = camera;
-        view.width = width;
-        view.height = height;
-        const auto builder = stroke_builder(line_options, s);
-        std::optional<render::DepthImage> depth;
-        if (builder.depth_test) depth = surface_depth(s, view);
-        io::write_strokes_svg(*out, builder.build(lines, view, depth ? &*depth : nullptr));
-    }
-    std::cerr << "lines: " << lines.size() << " polylines, " << count_points(lines) << " points -> " << *out << "\n";
+    std::size_t polylines = 0, points = 0;
+    visit_instant(input, instant, "lines", [&](const auto& s) {
+        const float aspect = static_cast<float>(width) / static_cast<float>(height);
+        render::Camera camera = render::frame_sphere(s.bounding_sphere(), aspect, azimuth, elevation, fov);
+        if (eye_text) camera.eye = detail::parse_vec3("lines: --eye", *eye_text);
+        if (target_text) camera.target = detail::parse_vec3("lines: --target", *target_text);
+        if (up_text) camera.up = detail::parse_vec3("lines: --up", *up_text);
+        camera.fit_depth(s.bounding_sphere());
+        auto lines = extract_lines(s, line_options, camera.eye);
+        // JSON lists points: with --visibility depth they are marked against the rendered depth here (strokes get
+        // their own per-sample depth test below).
+        if (ext == ".json" && line_options.visibility == "depth") {
+            LineView line_view;
+            line_view.eye = camera.eye;
+            apply_visibility("depth", s, line_view, camera, width, height, lines);
+        }
+        if (ext == ".json") {
+            io::write_lines_json(*out, lines, camera.eye, s.feature_size(), s.bounding_sphere());
+        } else {
+            render::View view;
+            view.camera = camera;
+            view.width = width;
+            view.height = height;
+            const auto builder = stroke_builder(line_options, s);
+            std::optional<render::DepthImage> depth;
+            if (builder.depth_test) depth = surface_depth(s, view);
+            io::write_strokes_svg(*out, builder.build(lines, view, depth ? &*depth : nullptr));
+        }
+        polylines = lines.size();
+        points = count_points(lines);
+    });
+    std::cerr << "lines: " << polylines << " polylines, " << points << " points -> " << *out << "\n";
     return exit_ok;
 }
 

@@ -69,10 +69,29 @@ zahir_cli_test(lines_apparent_ridge_json ARGS lines ${spot} -o ${lines_out}/spot
     OUTPUT ${lines_out}/spot-apparent.json EXPECT_OUTPUT "\"type\": \"silhouette\".*\"type\": \"apparent_ridge\"")
 zahir_cli_test(lines_apparent_ridge_svg ARGS lines ${spot} -o ${lines_out}/spot-apparent.svg
     --lines silhouette,apparent_ridge --ar-thresh 0.2 CODE 0 OUTPUT ${lines_out}/spot-apparent.svg EXPECT_OUTPUT "<svg")
-# Every static model under ../shared/data: every family, valid JSON and SVG (skips when the folder is absent).
+# Animated inputs at one instant: tetra.md2's 'wave' lifts the model by 1 between its two keys (10 fps), so half-way
+# (t = 0.05 s) the silhouette's bottom corners are at y = 5.5 instead of 5.
+set(tetra ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2)
+zahir_cli_test(lines_md2_start ARGS lines ${tetra} --animation wave -o ${lines_out}/tetra-0.json --lines silhouette
+    --force CODE 0 OUTPUT ${lines_out}/tetra-0.json EXPECT_OUTPUT "\"silhouette\".*, 5, -9\\.[0-9]+\\].*, 5, 0\\]")
+zahir_cli_test(lines_md2_halfway ARGS lines ${tetra} --animation wave --time 0.05 -o ${lines_out}/tetra-half.json
+    --lines silhouette --force CODE 0 OUTPUT ${lines_out}/tetra-half.json
+    EXPECT_OUTPUT "\"silhouette\".*, 5\\.5, -9\\.[0-9]+\\].*, 5\\.5, 0\\]")
+zahir_cli_test(lines_gltf_svg ARGS lines ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --time 1.5 --lines boundary
+    -o ${lines_out}/simpleskin.svg --force CODE 0 OUTPUT ${lines_out}/simpleskin.svg EXPECT_OUTPUT "<g id=\"boundary\"[^<]*<path d=\"M")
+zahir_cli_test(lines_time_on_static ARGS lines ${spot} --time 1 -o ${lines_out}/x.json CODE 2
+    STDERR "--animation and --time are for animated inputs")
+zahir_cli_test(lines_gltf_no_such_clip ARGS lines ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --animation 3
+    -o ${lines_out}/x.json CODE 2 STDERR "has no animation '3'")
+zahir_cli_test(lines_md2_no_such_animation ARGS lines ${tetra} --animation jump -o ${lines_out}/x.json CODE 2
+    STDERR "lines: [^ ]*tetra.md2: --animation: no animation 'jump'")
+zahir_cli_test(lines_time_not_finite ARGS lines ${tetra} --time nan -o ${lines_out}/x.json CODE 2
+    STDERR "--time must be finite")
+# Every model under ../shared/data that Zahir reads (meshes, MD2, skinned .glb): every family, valid JSON and SVG
+# (skips when the folder is absent).
 find_program(ZAHIR_XMLLINT xmllint)
 add_test(NAME cli.lines_every_model COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli>
-    -DDATA=${ZAHIR_SHARED_DATA_DIR}/static -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-lines-all
+    -DDATA=${ZAHIR_SHARED_DATA_DIR} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-lines-all
     "-DXMLLINT=${ZAHIR_XMLLINT}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_lines_all.cmake)
 set_tests_properties(cli.lines_every_model PROPERTIES LABELS cli)
 zahir_cli_test(lines_svg_strokes ARGS lines ${spot} -o ${lines_out}/spot-strokes.svg --lines silhouette,suggestive

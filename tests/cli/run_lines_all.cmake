@@ -1,4 +1,4 @@
-# zahir lines on every static model under DATA: every family, JSON and SVG, each output checked.
+# zahir lines on every model under DATA that Zahir reads: every family, JSON and SVG, each output checked.
 #   -DZAHIR=path -DDATA=folder -DOUT_DIR=folder [-DXMLLINT=path]
 # JSON: parsed with CMake's parser; every polyline's type is a family name, it has points, and no number is
 # NaN or infinite. SVG: well-formed XML (xmllint when there is one) with a path per polyline group.
@@ -8,7 +8,10 @@ if(NOT IS_DIRECTORY "${DATA}")
     return()
 endif()
 file(MAKE_DIRECTORY ${OUT_DIR})
-file(GLOB_RECURSE models "${DATA}/*.obj" "${DATA}/*.off" "${DATA}/*.ply" "${DATA}/*.stl")
+# Static meshes, MD2 models and skinned glTF binaries (both at time 0 of their first animation). SimpleSkin.gltf
+# is left out: a flat strip, it has no silhouette at time 0 (its lines are tested by the animate tests).
+file(GLOB_RECURSE models "${DATA}/*.obj" "${DATA}/*.off" "${DATA}/*.ply" "${DATA}/*.stl" "${DATA}/*.md2"
+    "${DATA}/*.glb")
 list(LENGTH models count)
 if(count EQUAL 0)
     message(FATAL_ERROR "no models under ${DATA}")

@@ -1,0 +1,79 @@
+#pragma once
+// Any input of the zahir tool as one surface at one instant: a static mesh as it is, an MD2 model or a folder
+// of frames at --time of --animation, a skinned glTF at --time of its clip. Commands that draw one picture
+// (zahir lines) take what they need from the surface and never ask which kind it was.
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "cli.hpp"
+#include "gltf_info.hpp"
+#include "keyframe_input.hpp"
+#include "skinned_input.hpp"
+#include "zahir/io/load.hpp"
+
+namespace zahir::cli {
+
+/// Which instant of an animated input: --animation NAME|INDEX and --time SECONDS (looping past the end).
+struct Instant {
+    std::optional<std::string> animation;
+    std::optional<double> time;
+
+    static Instant parse(Args& args) {
+        Instant i;
+        i.animation = args.value("--animation");
+        i.time = args.number<double>("--time");
+        if (i.time && !std::isfinite(*i.time)) throw UsageError(args.command() + ": --time must be finite");
+        return i;
+    }
+    bool given() const { return animation || time; }
+};
+
+inline constexpr std::string_view instant_help =
+    R"(  --animation NAME|INDEX  for an .md2 or a .gltf/.glb: the animation (see zahir info; default: an MD2's
+                          frames in order, a glTF's clip 0); a folder of frame files is an animation too
+  --time SECONDS          for an animated input: seconds into the animation (default 0), looping
+)";
+
+/// Calls f(surface) with FILE's surface at `at`: a StaticSurface for a mesh file, a KeyframeSurface (linear
+/// interpolation, MD2 turned Y-up so that it stands as the pictures show it) for .md2 or a folder, a
+/// linear-blend SkinnedSurface (vertices of identical position and skin welded, so lines chain across UV seams)
+/// for .gltf/.glb. Warnings of the loaders go to stderr, naming the file.
+template <class F>
+void visit_instant(const std::filesystem::path& file, const Instant& at, const std::string& command, F&& f) {
+    const auto warn = [&](const std::vector<std::string>& ws) {
+        for (const auto& w : ws) std::cerr << "zahir: " << file.string() << ": warning: " << w << "\n";
+    };
+    std::error_code ec;
+    if (is_gltf_path(file)) {
+        io::GltfFile g = io::load_gltf(file);
+        const std::size_t clip = find_clip(g.model, at.animation, command, file.string());
+        warn(g.model.warnings);  // after the usage checks: a refused command prints its one error line only
+        const bool has_clips = !g.model.clips.empty();
+        SkinnedSurface<LinearBlend> s(std::move(g.model), Welding::exact);
+        if (has_clips) s.select_clip(clip);
+        s.set_time(at.time.value_or(0.0));
+        f(s);
+    } else if (is_md2_path(file) || std::filesystem::is_directory(file, ec)) {
+        std::vector<std::string> warnings;
+        io::Md2Options md2;
+        md2.y_up = true;
+        LinearKeyframes s(load_keyframe_input(file, 24.0, warnings, md2));
+        select_animation(s, at.animation, command, file);
+        warn(warnings);
+        s.set_time(at.time.value_or(0.0));
+        f(s);
+    } else {
+        if (at.given())
+            throw UsageError(command + ": --animation and --time are for animated inputs (.md2, .gltf, .glb, a "
+                             "folder of frames); " + file.string() + " is one mesh");
+        const auto loaded = io::load_surface(file);
+        f(loaded.surface);
+    }
+}
+
+}  // namespace zahir::cli
