@@ -8,9 +8,10 @@
 //
 // Each 1M row also carries its floor, measured in the same invocation: a triad on the same thread count just
 // before the timed loop gives floor_ms = 72 MB at that rate, and x_floor = the row's wall time per frame / floor_ms
-// (the goal: LBS x_floor <= 2, DQS <= 3). The rows named by a path (v2_plain, v2_stream, avx2_stream) force
-// one loop and store kind, to show what each change gives; the unnamed rows run what skin() picks
-// (default_skin_path: AVX2 + FMA where the CPU has it, plain stores).
+// (the goal: LBS x_floor <= 2, DQS <= 3). The rows named by a path (v2_plain, v2_stream, avx2_plain,
+// avx2_stream) force one loop and store kind, to show what each change gives; the unnamed rows run what skin()
+// picks (default_skin_path: AVX-512 where the CPU has it, else AVX2 + FMA, plain stores; DQS has no AVX-512 loop,
+// so its unnamed and avx2_plain rows run the same loop).
 
 #include <algorithm>
 #include <chrono>
@@ -89,7 +90,7 @@ double triad_seconds_per_byte(unsigned threads) {
 }
 
 /// How a row chooses its loop: what skin() picks, or one forced path.
-enum class Choice { automatic, v2_plain, v2_stream, avx2_stream };
+enum class Choice { automatic, v2_plain, v2_stream, avx2_plain, avx2_stream };
 
 template <class M>
 void skin_arrays(benchmark::State& state, const SkinningArrays& a, std::span<const glm::mat4> joints, Choice choice) {
@@ -98,6 +99,7 @@ void skin_arrays(benchmark::State& state, const SkinningArrays& a, std::span<con
     SkinPath path = default_skin_path();
     if (choice == Choice::v2_plain) path = {SkinIsa::baseline, SkinStores::plain};
     if (choice == Choice::v2_stream) path = {SkinIsa::baseline, SkinStores::streaming};
+    if (choice == Choice::avx2_plain) path = {SkinIsa::avx2_fma, SkinStores::plain};
     if (choice == Choice::avx2_stream) path = {SkinIsa::avx2_fma, SkinStores::streaming};
     if (path.isa == SkinIsa::avx2_fma && !skin_avx2_available()) {
         state.SkipWithError("this CPU has no AVX2 + FMA");
@@ -151,16 +153,20 @@ void fox_frame(benchmark::State& state) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    const auto rows = [](const std::string& method, auto automatic, auto v2_plain, auto v2_stream, auto avx2_stream) {
+    const auto rows = [](const std::string& method, auto automatic, auto v2_plain, auto v2_stream, auto avx2_plain,
+                         auto avx2_stream) {
         for (const auto& [suffix, fn] : {std::pair<std::string, void (*)(benchmark::State&)>{"", automatic},
-                                         {"/v2_plain", v2_plain}, {"/v2_stream", v2_stream}, {"/avx2_stream", avx2_stream}})
+                                         {"/v2_plain", v2_plain}, {"/v2_stream", v2_stream}, {"/avx2_plain", avx2_plain},
+                                         {"/avx2_stream", avx2_stream}})
             benchmark::RegisterBenchmark(("skinning/" + method + "/1M" + suffix).c_str(), fn)
                 ->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
     };
     rows("lbs", synthetic_1m<LinearBlend, Choice::automatic>, synthetic_1m<LinearBlend, Choice::v2_plain>,
-         synthetic_1m<LinearBlend, Choice::v2_stream>, synthetic_1m<LinearBlend, Choice::avx2_stream>);
+         synthetic_1m<LinearBlend, Choice::v2_stream>, synthetic_1m<LinearBlend, Choice::avx2_plain>,
+         synthetic_1m<LinearBlend, Choice::avx2_stream>);
     rows("dqs", synthetic_1m<DualQuaternion, Choice::automatic>, synthetic_1m<DualQuaternion, Choice::v2_plain>,
-         synthetic_1m<DualQuaternion, Choice::v2_stream>, synthetic_1m<DualQuaternion, Choice::avx2_stream>);
+         synthetic_1m<DualQuaternion, Choice::v2_stream>, synthetic_1m<DualQuaternion, Choice::avx2_plain>,
+         synthetic_1m<DualQuaternion, Choice::avx2_stream>);
     benchmark::RegisterBenchmark("skinning/lbs/fox_frame", fox_frame<LinearBlend>)->Arg(1)->Arg(2)->ArgName("threads")
         ->UseRealTime()->Unit(benchmark::kMicrosecond);
     benchmark::RegisterBenchmark("skinning/dqs/fox_frame", fox_frame<DualQuaternion>)->Arg(1)->Arg(2)->ArgName("threads")

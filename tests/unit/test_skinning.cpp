@@ -272,23 +272,28 @@ void compare_with_scalar(const SkinningArrays& a, const std::vector<typename M::
 
 }  // namespace
 
-TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) matches the one-vertex loop") {
-    // skin() runs blocks of 4 (baseline) or 8 (AVX2 + FMA) vertices, with padded copies for partial blocks at
-    // the end of a range, and with streaming stores in groups of 16 vertices from the first vertex where both
-    // outputs are 64-byte aligned; skin_scalar() is the baseline loop's arithmetic one vertex at a time. Ranges
-    // start and end off the 8-vertex grid, as thread blocks do (the 63-vertex range holds at least one streamed
-    // group wherever the alignment falls), and the outputs start at several offsets, in step and out of step
-    // (then streaming falls back to plain stores). Tolerances:
+TEST_CASE("skinning: every loop (baseline, AVX2 and AVX-512, plain and streaming stores) matches the one-vertex loop") {
+    // skin() runs blocks of 4 (baseline), 8 (AVX2 + FMA) or 16 (AVX-512, LBS only) vertices, with padded copies
+    // for partial blocks at the end of a range, and with streaming stores in groups of 16 vertices from the first
+    // vertex where both outputs are 64-byte aligned; skin_scalar() is the baseline loop's arithmetic one vertex at
+    // a time. Ranges start and end off the 8- and 16-vertex grids, as thread blocks do (the 63-vertex range holds
+    // three whole 16-vertex blocks and a partial one, and at least one streamed group wherever the alignment
+    // falls), and the outputs start at several offsets, in step and out of step (then streaming falls back to
+    // plain stores). Tolerances:
     // - baseline loop: the same IEEE operations in the same order, so equal up to the compiler's freedom to
     //   contract a * b + c into one FMA in one loop and not the other (only with -march that has FMA): 2e-6 on
     //   values of size ~3, a few float ulps;
     // - AVX2 loop: FMA rounds once where the scalar loop rounds twice, and the blend sums in another association,
     //   so positions differ by a few ulps (seen up to 7e-7; allowed 2e-6), and normals by more where the blended
     //   3 x 3 is nearly singular (a mirrored joint blended with proper ones: its cofactor amplifies rounding; seen
-    //   up to 4.2e-6 of a unit normal; allowed 2e-5).
+    //   up to 4.2e-6 of a unit normal; allowed 2e-5);
+    // - AVX-512 loop: the AVX2 loop's operations in the same order (checked bitwise in the next test), so the
+    //   AVX2 tolerances.
     // Both are far below a wrong lane, slot, sign or joint (errors of order 1).
     const bool avx2 = skin_avx2_available();
     if (!avx2) MESSAGE("this CPU has no AVX2 + FMA: the AVX2 loop falls back to the baseline loop here");
+    if (!skin_avx512_available())
+        MESSAGE("this CPU has no AVX-512: the AVX-512 request runs the " << (avx2 ? "AVX2" : "baseline") << " loop here");
     const std::size_t n = 100;
     const std::vector<std::size_t> cuts = {0, 5, 6, 17, 80, 100};
     for (const std::size_t joints : {7u, 70u}) {  // 70: above DualQuaternion::table_joints (dot per influence)
@@ -300,7 +305,7 @@ TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) 
             DualQuaternion::prepare(r.mats, dd);   // the scale/shear pre-pass
             DualQuaternion::prepare(r.rigid, dr);  // the rigid loop
             flip_some(dd), flip_some(dr);
-            for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma})
+            for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma, SkinIsa::avx512})
                 for (const SkinStores stores : {SkinStores::plain, SkinStores::streaming})
                     for (const auto& [po, no] : {std::pair<std::size_t, std::size_t>{0, 0}, {1, 1}, {2, 2}, {3, 3}, {0, 1}, {2, 0}}) {
                         CAPTURE(joints);
@@ -309,7 +314,7 @@ TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) 
                         CAPTURE(int(stores));
                         CAPTURE(po);
                         CAPTURE(no);
-                        const bool wide = isa == SkinIsa::avx2_fma && avx2;
+                        const bool wide = runnable_isa(isa) != SkinIsa::baseline;
                         const double tp = 2e-6, tn = wide ? 2e-5 : 2e-6;
                         compare_with_scalar<LinearBlend>(r.a, dl, {isa, stores}, cuts, po, no, tp, tn);
                         compare_with_scalar<DualQuaternion>(r.a, dd, {isa, stores}, cuts, po, no, tp, tn);
@@ -319,11 +324,42 @@ TEST_CASE("skinning: every loop (baseline and AVX2, plain and streaming stores) 
     }
 }
 
+TEST_CASE("skinning: the AVX-512 LBS loop gives bitwise the AVX2 loop's results") {
+    // The same FMA chains in the same order (blend slot by slot from w_0 M_0, transform, cofactor, determinant,
+    // |m|^2, correctly rounded sqrt and division); only the sign of a mirrored blend goes on 1 / |m| instead of
+    // on m, and a sign flip is exact. So equality is exact, at every influence count, on both joint counts,
+    // over ranges off the 16-vertex grid (partial blocks through the padded copy).
+    if (!skin_avx512_available() || !skin_avx2_available()) {
+        MESSAGE("this CPU lacks AVX-512 or AVX2: nothing to compare (the test above checks the loops that exist)");
+        return;
+    }
+    REQUIRE(runnable_isa(SkinIsa::avx512) == SkinIsa::avx512);  // both loops really run, no fallback
+    const std::size_t n = 100;
+    const std::vector<std::size_t> cuts = {0, 5, 6, 17, 80, 100};
+    for (const std::size_t joints : {7u, 70u})
+        for (const std::size_t K : {1u, 2u, 3u, 4u, 5u, 6u, 7u, 8u}) {
+            CAPTURE(joints);
+            CAPTURE(K);
+            const RandomSkin r = random_skin(joints, K, n, unsigned(5 + K + joints));
+            std::vector<LinearBlend::JointData> d;
+            LinearBlend::prepare(r.mats, d);
+            std::vector<Vec3> p1(n), n1(n), p2(n), n2(n);
+            for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
+                LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p1.data(), n1.data(), {SkinIsa::avx2_fma, SkinStores::plain});
+                LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p2.data(), n2.data(), {SkinIsa::avx512, SkinStores::plain});
+            }
+            CHECK(p1 == p2);
+            CHECK(n1 == n2);
+        }
+}
+
 TEST_CASE("skinning: a large mesh gives identical results on one and two threads, on every path") {
     // Each thread finds its own aligned start for streaming and its own partial blocks: the split must not change
     // any bit, and the result must agree with the one-vertex loop (tolerances of the test above). skin() itself
-    // takes default_skin_path(): AVX2 + FMA where the CPU has it, plain stores.
-    CHECK((default_skin_path().isa == SkinIsa::avx2_fma) == skin_avx2_available());
+    // takes default_skin_path(): the widest loop the CPU has (AVX-512, AVX2 + FMA, baseline), plain stores.
+    CHECK(default_skin_path().isa == (skin_avx512_available() ? SkinIsa::avx512
+                                      : skin_avx2_available() ? SkinIsa::avx2_fma
+                                                              : SkinIsa::baseline));
     CHECK(default_skin_path().stores == SkinStores::plain);
     const std::size_t n = 200003;
     const RandomSkin r = random_skin(50, 4, n, 11);
@@ -343,9 +379,9 @@ TEST_CASE("skinning: a large mesh gives identical results on one and two threads
         for (std::size_t v = 0; v < n; ++v)
             ep = std::max(ep, double(glm::length(p1[v] - p3[v]))), en = std::max(en, double(glm::length(n1[v] - n3[v])));
         CHECK(ep < 2e-6);
-        CHECK(en < (path.isa == SkinIsa::avx2_fma && skin_avx2_available() ? 2e-5 : 2e-6));
+        CHECK(en < (runnable_isa(path.isa) != SkinIsa::baseline ? 2e-5 : 2e-6));
     };
-    for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma})
+    for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma, SkinIsa::avx512})
         for (const SkinStores stores : {SkinStores::plain, SkinStores::streaming}) {
             run(LinearBlend{}, {isa, stores});
             run(DualQuaternion{}, {isa, stores});
@@ -358,7 +394,7 @@ TEST_CASE("skinning: DQS with all-zero weights leaves a vertex at its bind pose 
     std::vector<DualQuaternion::JointData> d;
     DualQuaternion::prepare(mats, d);
     SkinningArrays a = one_vertex(Vec3(0.5f, -1, 2), Vec3(0, 1, 0), {{0, 0.0f}, {0, 0.0f}});
-    for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma}) {
+    for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma, SkinIsa::avx512}) {
         Vec3 p, nn;
         DualQuaternion::skin(a, d, 0, 1, &p, &nn, {isa, SkinStores::plain});
         CHECK(p == Vec3(0.5f, -1, 2));

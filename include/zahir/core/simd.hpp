@@ -209,3 +209,97 @@ ZAHIR_TARGET_AVX2_FMA inline void store_xyz8(float* p, F8 x, F8 y, F8 z) {
 
 }  // namespace zahir::simd
 #endif  // ZAHIR_HAS_SIMD
+
+// ---- The 16-wide AVX-512 path (skinning; issue 8) ----
+// 16-float vectors in functions compiled for AVX-512 F/DQ/VL/BW with FMA (`ZAHIR_TARGET_AVX512`), run only when
+// cpu_has_avx512() says so, like the AVX2 block above. What it buys over AVX2 is fewer instructions (a 3 x 4
+// matrix in one register, two-source permutes, mask registers), not wider arithmetic: Zen 4 runs a 512-bit
+// operation as two 256-bit halves.
+
+#if ZAHIR_HAS_AVX2_PATH
+#define ZAHIR_HAS_AVX512_PATH 1
+#define ZAHIR_TARGET_AVX512 __attribute__((target("avx512f,avx512dq,avx512vl,avx512bw,avx2,fma")))
+#else
+#define ZAHIR_HAS_AVX512_PATH 0
+#define ZAHIR_TARGET_AVX512
+#endif
+
+#if ZAHIR_HAS_AVX512_PATH
+namespace zahir::simd {
+
+/// Whether this CPU (and the OS, which must save the 512-bit registers; libgcc's check includes that) runs
+/// AVX-512 F/DQ/VL/BW and FMA instructions (asked once).
+inline bool cpu_has_avx512() {
+    static const bool yes = [] {
+        __builtin_cpu_init();
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+               __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bw") &&
+               __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    }();
+    return yes;
+}
+
+/// In place: r[l] holds row l (l < 16) of a 16 x 16 matrix of which only columns 0-11 matter (three 4-float
+/// chunks); afterwards r[j] (j < 12) holds column j, lane l = row l (r[12..15] are left undefined). Two 4 x 4
+/// transposes, one of 128-bit chunks (vshuff32x4, 7 per four rows) and one of floats within chunks (unpacks,
+/// 8 per chunk): 52 permutes instead of the 64 of a whole 16 x 16 transpose.
+ZAHIR_TARGET_AVX512 inline void transpose16x12(__m512 (&r)[16]) {
+    __m512 s[4][3];  // s[g][c]: chunk i = chunk c of row g + 4 i
+    // Shuffles written as __builtin_shufflevector (vshuff32x4 for these): GCC 12's _mm512_shuffle_f32x4 and unpack
+    // intrinsics trip -Wmaybe-uninitialized in its own header.
+    for (int g = 0; g < 4; ++g) {
+        const __m512 a = r[g], b = r[g + 4], c = r[g + 8], e = r[g + 12];
+        const __m512 ab01 = __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+        const __m512 ab2 = __builtin_shufflevector(a, b, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+        const __m512 ce01 = __builtin_shufflevector(c, e, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23);
+        const __m512 ce2 = __builtin_shufflevector(c, e, 8, 9, 10, 11, 12, 13, 14, 15, 24, 25, 26, 27, 28, 29, 30, 31);
+        // chunks 0 and 2 of each source, then chunks 1 and 3; ab2 / ce2 hold chunk 2 of a, b / c, e at 0 and 2
+        s[g][0] = __builtin_shufflevector(ab01, ce01, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
+        s[g][1] = __builtin_shufflevector(ab01, ce01, 4, 5, 6, 7, 12, 13, 14, 15, 20, 21, 22, 23, 28, 29, 30, 31);
+        s[g][2] = __builtin_shufflevector(ab2, ce2, 0, 1, 2, 3, 8, 9, 10, 11, 16, 17, 18, 19, 24, 25, 26, 27);
+    }
+    for (int c = 0; c < 3; ++c) {  // within chunk i, float j of s[g][c] is entry 4 c + j of row g + 4 i
+        // unpacklo_ps / unpackhi_ps, then unpacklo_pd / unpackhi_pd (in-chunk shuffles)
+        const __m512 s0 = s[0][c], s1 = s[1][c], s2 = s[2][c], s3 = s[3][c];
+        const __m512 u0 = __builtin_shufflevector(s0, s1, 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, 28, 13, 29);
+        const __m512 u1 = __builtin_shufflevector(s0, s1, 2, 18, 3, 19, 6, 22, 7, 23, 10, 26, 11, 27, 14, 30, 15, 31);
+        const __m512 u2 = __builtin_shufflevector(s2, s3, 0, 16, 1, 17, 4, 20, 5, 21, 8, 24, 9, 25, 12, 28, 13, 29);
+        const __m512 u3 = __builtin_shufflevector(s2, s3, 2, 18, 3, 19, 6, 22, 7, 23, 10, 26, 11, 27, 14, 30, 15, 31);
+        r[4 * c + 0] = __builtin_shufflevector(u0, u2, 0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, 12, 13, 28, 29);
+        r[4 * c + 1] = __builtin_shufflevector(u0, u2, 2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, 27, 14, 15, 30, 31);
+        r[4 * c + 2] = __builtin_shufflevector(u1, u3, 0, 1, 16, 17, 4, 5, 20, 21, 8, 9, 24, 25, 12, 13, 28, 29);
+        r[4 * c + 3] = __builtin_shufflevector(u1, u3, 2, 3, 18, 19, 6, 7, 22, 23, 10, 11, 26, 27, 14, 15, 30, 31);
+    }
+}
+
+/// Lane-wise square root, correctly rounded (vsqrtps; _mm512_sqrt_ps trips GCC 12's -Wmaybe-uninitialized).
+ZAHIR_TARGET_AVX512 inline __m512 sqrt16(__m512 x) { return _mm512_mask_sqrt_ps(x, static_cast<__mmask16>(0xffff), x); }
+
+/// Permute indices for store_xyz16: for output vector q, lane m is float 16 q + m of x0 y0 z0 x1 ...; `xy`
+/// picks x (index v) or y (16 + v) of vertex v = (16 q + m) / 3 (z lanes: anything), `z` keeps that lane (m) or
+/// takes z (16 + v).
+struct Xyz16Index {
+    alignas(64) int xy[3][16];
+    alignas(64) int z[3][16];
+};
+inline constexpr Xyz16Index xyz16_index = [] {
+    Xyz16Index t{};
+    for (int q = 0; q < 3; ++q)
+        for (int m = 0; m < 16; ++m) {
+            const int f = 16 * q + m, v = f / 3, c = f % 3;
+            t.xy[q][m] = c == 1 ? 16 + v : v;
+            t.z[q][m] = c == 2 ? 16 + v : m;
+        }
+    return t;
+}();
+
+/// Sixteen points as coordinate vectors to 48 consecutive floats: six two-source permutes, three stores.
+ZAHIR_TARGET_AVX512 inline void store_xyz16(float* p, __m512 x, __m512 y, __m512 z) {
+    for (int q = 0; q < 3; ++q) {
+        const __m512 xy = _mm512_permutex2var_ps(x, _mm512_load_si512(xyz16_index.xy[q]), y);
+        _mm512_storeu_ps(p + 16 * q, _mm512_permutex2var_ps(xy, _mm512_load_si512(xyz16_index.z[q]), z));
+    }
+}
+
+}  // namespace zahir::simd
+#endif  // ZAHIR_HAS_AVX512_PATH

@@ -74,9 +74,11 @@ inline Vec3 unit_or_placeholder(float x, float y, float z) {
 }  // namespace detail
 
 /// Which vector loop a skinning method runs: the baseline target's 4-wide loop (SSE without FMA at the release
-/// preset's x86-64-v2; the one-vertex loop where vector extensions are missing), or an 8-wide loop with FMA,
-/// compiled for AVX2 + FMA alone and run only where the CPU has them (elsewhere the baseline loop runs).
-enum class SkinIsa { baseline, avx2_fma };
+/// preset's x86-64-v2; the one-vertex loop where vector extensions are missing), an 8-wide loop with FMA,
+/// compiled for AVX2 + FMA alone and run only where the CPU has them (elsewhere the baseline loop runs), or a
+/// 16-wide one compiled for AVX-512 (F/DQ/VL/BW) + FMA, run only where the CPU has those (elsewhere the AVX2 loop,
+/// or the baseline one). DualQuaternion has no 16-wide loop: `avx512` runs its AVX2 loop.
+enum class SkinIsa { baseline, avx2_fma, avx512 };
 
 /// How the loop writes positions and normals: plain stores, or non-temporal ones, which send each output line to
 /// memory without reading it first (a plain store to a line that is not cached reads it for ownership: 48 B of
@@ -100,11 +102,25 @@ inline bool skin_avx2_available() {
 #endif
 }
 
-/// What skin() runs: the AVX2 + FMA loop where the CPU has it, plain stores. The same for every call in a
-/// process, so every thread of a frame takes the same path.
-inline SkinPath default_skin_path() {
-    return {skin_avx2_available() ? SkinIsa::avx2_fma : SkinIsa::baseline, SkinStores::plain};
+/// Whether the AVX-512 loop can run here (compiled in, and the CPU has AVX-512 F/DQ/VL/BW and FMA).
+inline bool skin_avx512_available() {
+#if ZAHIR_HAS_AVX512_PATH
+    return simd::cpu_has_avx512();
+#else
+    return false;
+#endif
 }
+
+/// The widest of `isa` and below that can run here (what a SkinPath asking for `isa` actually runs).
+inline SkinIsa runnable_isa(SkinIsa isa) {
+    if (isa == SkinIsa::avx512 && !skin_avx512_available()) isa = SkinIsa::avx2_fma;
+    if (isa == SkinIsa::avx2_fma && !skin_avx2_available()) isa = SkinIsa::baseline;
+    return isa;
+}
+
+/// What skin() runs: the widest loop the CPU has (AVX-512, else AVX2 + FMA, else the baseline), plain stores.
+/// The same for every call in a process, so every thread of a frame takes the same path.
+inline SkinPath default_skin_path() { return {runnable_isa(SkinIsa::avx512), SkinStores::plain}; }
 
 namespace detail {
 
@@ -229,21 +245,25 @@ ZAHIR_TARGET_AVX2_FMA inline simd::I8 sign_bit8() { return simd::I8{} + static_c
 ///
 /// The loops (Kavan 2007 and every GPU skinner blend the same way) run a block of vertices at a time: each
 /// vertex's blended 3 x 4 matrix is summed row-wise in vectors (4-float rows in the baseline loop; rows 0-1 as one
-/// 8-float vector and row 2 as a 4-float one, with FMA, in the AVX2 loop), the block's matrices are transposed so
-/// that lane l holds vertex l, and the transform, cofactor and normalisation then run on whole vectors.
+/// 8-float vector and row 2 as a 4-float one, with FMA, in the AVX2 loop; the whole padded 3 x 4 in one 16-float
+/// vector in the AVX-512 loop, 16 vertices a block), the block's matrices are transposed so that lane l holds
+/// vertex l, and the transform, cofactor and normalisation then run on whole vectors.
 /// `skin_scalar` is the baseline loop's arithmetic one vertex at a time (the reference the tests compare with, and
 /// the loop where vector extensions are missing).
 struct LinearBlend {
-    /// A joint matrix M as its three rows (M[0][r], M[1][r], M[2][r], t_r): what the blend sums.
-    struct alignas(16) JointData {
-        float r[12];
+    /// A joint matrix M as its three rows (M[0][r], M[1][r], M[2][r], t_r): what the blend sums. Padded with
+    /// four zeros to one aligned 64-byte line, so that the AVX-512 loop reads a matrix in one load.
+    struct alignas(64) JointData {
+        float r[16];
     };
 
     static void prepare(std::span<const glm::mat4> mats, std::vector<JointData>& out) {
         out.resize(mats.size());
-        for (std::size_t j = 0; j < mats.size(); ++j)
+        for (std::size_t j = 0; j < mats.size(); ++j) {
             for (int row = 0; row < 3; ++row)
                 for (int c = 0; c < 4; ++c) out[j].r[4 * row + c] = mats[j][c][row];
+            std::fill(out[j].r + 12, out[j].r + 16, 0.0f);
+        }
     }
 
     /// Vertices [begin, end) on default_skin_path().
@@ -261,8 +281,18 @@ struct LinearBlend {
         detail::with_influences(in.influences, [&](auto kc) {
             constexpr std::size_t KC = decltype(kc)::value;
             const std::size_t K = KC ? KC : in.influences;
+            const SkinIsa isa = runnable_isa(path.isa);
+#if ZAHIR_HAS_AVX512_PATH
+            if (isa == SkinIsa::avx512) {
+                detail::run_blocks<16>(in, begin, end, pos, nrm, stream,
+                                       [&](detail::BlockInput b, std::size_t count, float* p, float* n) {
+                                           blocks16<KC>(K, D, b, count, p, n);
+                                       });
+                return;
+            }
+#endif
 #if ZAHIR_HAS_AVX2_PATH
-            if (path.isa == SkinIsa::avx2_fma && simd::cpu_has_avx2_fma()) {
+            if (isa == SkinIsa::avx2_fma) {
                 detail::run_blocks<8>(in, begin, end, pos, nrm, stream,
                                       [&](detail::BlockInput b, std::size_t count, float* p, float* n) {
                                           blocks8<KC>(K, D, b, count, p, n);
@@ -416,6 +446,63 @@ private:
         }
     }
 #endif
+
+#if ZAHIR_HAS_AVX512_PATH
+    /// Blocks of sixteen vertices with AVX-512: per vertex, the whole blended 3 x 4 (plus its zero padding) in one
+    /// 16-float register, one FMA per influence; a 16 x 12 transpose puts vertex l in lane l; the normal's sign
+    /// and the placeholder go through mask registers; two-source permutes write the AoS outputs.
+    template <std::size_t KC>
+    ZAHIR_TARGET_AVX512 static void blocks16(std::size_t K, const JointData* __restrict D, detail::BlockInput in,
+                                             std::size_t count, float* __restrict pos, float* __restrict nrm) {
+        if constexpr (KC != 0) K = KC;
+        const __m512 one = _mm512_set1_ps(1.0f), zero = _mm512_setzero_ps();
+        const __m512 sign = _mm512_set1_ps(-0.0f), inf = _mm512_set1_ps(std::numeric_limits<float>::infinity());
+        for (std::size_t b = 0; b < count; ++b) {
+            const std::size_t o = 16 * b;
+            const std::uint16_t* __restrict J = in.joints + o * K;
+            const float* __restrict W = in.weights + o * K;
+            __m512 r[16];
+            for (std::size_t l = 0; l < 16; ++l) {
+                __m512 a = zero;
+                for (std::size_t k = 0; k < K; ++k) {
+                    const __m512 m = _mm512_load_ps(D[J[l * K + k]].r);
+                    const __m512 w = _mm512_set1_ps(W[l * K + k]);
+                    a = k == 0 ? _mm512_mul_ps(w, m) : _mm512_fmadd_ps(w, m, a);
+                }
+                r[l] = a;
+            }
+            simd::transpose16x12(r);  // a00 a01 a02 t0 a10 a11 a12 t1 a20 a21 a22 t2, lane = vertex
+            const __m512 a00 = r[0], a01 = r[1], a02 = r[2], t0 = r[3], a10 = r[4], a11 = r[5], a12 = r[6], t1 = r[7];
+            const __m512 a20 = r[8], a21 = r[9], a22 = r[10], t2 = r[11];
+            const __m512 x = _mm512_loadu_ps(in.px + o), y = _mm512_loadu_ps(in.py + o), z = _mm512_loadu_ps(in.pz + o);
+            simd::store_xyz16(pos + 3 * o, _mm512_fmadd_ps(a00, x, _mm512_fmadd_ps(a01, y, _mm512_fmadd_ps(a02, z, t0))),
+                              _mm512_fmadd_ps(a10, x, _mm512_fmadd_ps(a11, y, _mm512_fmadd_ps(a12, z, t1))),
+                              _mm512_fmadd_ps(a20, x, _mm512_fmadd_ps(a21, y, _mm512_fmadd_ps(a22, z, t2))));
+            const __m512 k0x = _mm512_fmsub_ps(a11, a22, _mm512_mul_ps(a21, a12));
+            const __m512 k0y = _mm512_fmsub_ps(a21, a02, _mm512_mul_ps(a01, a22));
+            const __m512 k0z = _mm512_fmsub_ps(a01, a12, _mm512_mul_ps(a11, a02));
+            const __m512 k1x = _mm512_fmsub_ps(a12, a20, _mm512_mul_ps(a22, a10));
+            const __m512 k1y = _mm512_fmsub_ps(a22, a00, _mm512_mul_ps(a02, a20));
+            const __m512 k1z = _mm512_fmsub_ps(a02, a10, _mm512_mul_ps(a12, a00));
+            const __m512 k2x = _mm512_fmsub_ps(a10, a21, _mm512_mul_ps(a20, a11));
+            const __m512 k2y = _mm512_fmsub_ps(a20, a01, _mm512_mul_ps(a00, a21));
+            const __m512 k2z = _mm512_fmsub_ps(a00, a11, _mm512_mul_ps(a10, a01));
+            const __m512 det = _mm512_fmadd_ps(a00, k0x, _mm512_fmadd_ps(a10, k0y, _mm512_mul_ps(a20, k0z)));
+            const __m512 ux = _mm512_loadu_ps(in.nx + o), uy = _mm512_loadu_ps(in.ny + o), uz = _mm512_loadu_ps(in.nz + o);
+            const __m512 mx = _mm512_fmadd_ps(k0x, ux, _mm512_fmadd_ps(k1x, uy, _mm512_mul_ps(k2x, uz)));
+            const __m512 my = _mm512_fmadd_ps(k0y, ux, _mm512_fmadd_ps(k1y, uy, _mm512_mul_ps(k2y, uz)));
+            const __m512 mz = _mm512_fmadd_ps(k0z, ux, _mm512_fmadd_ps(k1z, uy, _mm512_mul_ps(k2z, uz)));
+            // unit_or_placeholder: (s m) / |m| = s (m / |m|) exactly, so the sign s goes on 1 / |m| (one op,
+            // not three); lanes with |m|^2 zero or not finite get (0, 0, 1).
+            const __m512 len2 = _mm512_fmadd_ps(mx, mx, _mm512_fmadd_ps(my, my, _mm512_mul_ps(mz, mz)));
+            const __mmask16 ok = _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(len2, zero, _CMP_GT_OQ), len2, inf, _CMP_LT_OQ);
+            __m512 inv = _mm512_div_ps(one, simd::sqrt16(len2));
+            inv = _mm512_mask_xor_ps(inv, _mm512_cmp_ps_mask(det, zero, _CMP_LT_OQ), inv, sign);
+            simd::store_xyz16(nrm + 3 * o, _mm512_maskz_mul_ps(ok, mx, inv), _mm512_maskz_mul_ps(ok, my, inv),
+                              _mm512_mask_mul_ps(one, ok, mz, inv));
+        }
+    }
+#endif
 #endif
 };
 
@@ -509,7 +596,7 @@ struct DualQuaternion {
                     if (detail::dot4(joints[i].q0, joints[j].q0) < 0.0f) opposite[j] |= std::uint64_t{1} << i;
             }
         const bool stream = path.stores == SkinStores::streaming;
-        const bool wide = path.isa == SkinIsa::avx2_fma && skin_avx2_available();
+        const bool wide = runnable_isa(path.isa) != SkinIsa::baseline;  // avx512 runs the AVX2 loop
         // Every combination of influence count (4, 8, any), rigid, table, stores and width is its own loop.
         detail::with_influences(K, [&](auto kc) {
             constexpr std::size_t KC = decltype(kc)::value;
@@ -784,7 +871,8 @@ static_assert(SkinningMethod<DualQuaternion>);
 /// Deforms every vertex of `in` with the per-joint data of method M, on `threads` threads (0: all), writing
 /// positions and normals. Vertices are split into contiguous ranges, so the result does not depend on threads.
 /// Each range runs M::skin, i.e. for LinearBlend and DualQuaternion default_skin_path(): the result depends on
-/// whether the CPU has AVX2 + FMA (rounding only; see the tests' tolerances), not on threads.
+/// whether the CPU has AVX2 + FMA (rounding only; see the tests' tolerances; the AVX-512 LBS loop gives bitwise
+/// the AVX2 one's results), not on threads.
 template <SkinningMethod M>
 void skin_vertices(const SkinningArrays& in, std::span<const typename M::JointData> joints, std::span<Vec3> positions,
                    std::span<Vec3> normals, unsigned threads = 0) {
