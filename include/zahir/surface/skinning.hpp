@@ -802,6 +802,7 @@ private:
             F8 q[8];      // per vertex [b0 | be], then (after the transpose) bw bx by bz ew ex ey ez
             F8 sa[8];     // rows 0-1 of the blended S (non-rigid only)
             F4 sb[8];     // row 2
+            // Weights broadcast with _mm256_set1_ps (splat8, F8{} + w, costs an add: 0 + w is not w when w is -0).
             for (std::size_t l = 0; l < 8; ++l) {
                 F8 b{}, s01{};
                 F4 s2{};
@@ -809,12 +810,12 @@ private:
                     const std::uint16_t j = J[l * K + k];
                     const JointData& d = D[j];
                     const float w = W[l * K + k];
-                    if (k == 0) b = simd::splat8(w) * simd::load8(d.q0);
-                    else b = fma(simd::splat8(detail::with_sign(w, opposite_of<Table>(D, H, J[l * K], j))),
+                    if (k == 0) b = _mm256_set1_ps(w) * simd::load8(d.q0);
+                    else b = fma(_mm256_set1_ps(detail::with_sign(w, opposite_of<Table>(D, H, J[l * K], j))),
                                  simd::load8(d.q0), b);
                     if constexpr (!Rigid) {
-                        if (k == 0) s01 = simd::splat8(w) * simd::load8(d.s), s2 = simd::splat(w) * simd::load(d.s + 8);
-                        else s01 = fma(simd::splat8(w), simd::load8(d.s), s01), s2 = fma(simd::splat(w), simd::load(d.s + 8), s2);
+                        if (k == 0) s01 = _mm256_set1_ps(w) * simd::load8(d.s), s2 = simd::low(_mm256_set1_ps(w)) * simd::load(d.s + 8);
+                        else s01 = fma(_mm256_set1_ps(w), simd::load8(d.s), s01), s2 = fma(simd::low(_mm256_set1_ps(w)), simd::load(d.s + 8), s2);
                     }
                 }
                 q[l] = b;
