@@ -803,6 +803,7 @@ private:
             F8 sa[8];     // rows 0-1 of the blended S (non-rigid only)
             F4 sb[8];     // row 2
             // Weights broadcast with _mm256_set1_ps (splat8, F8{} + w, costs an add: 0 + w is not w when w is -0).
+#pragma GCC unroll 8  // whole (measured: ~14% less time)
             for (std::size_t l = 0; l < 8; ++l) {
                 F8 b{}, s01{};
                 F4 s2{};
