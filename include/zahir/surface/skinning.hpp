@@ -281,7 +281,7 @@ struct LinearBlend {
         detail::with_influences(in.influences, [&](auto kc) {
             constexpr std::size_t KC = decltype(kc)::value;
             const std::size_t K = KC ? KC : in.influences;
-            const SkinIsa isa = runnable_isa(path.isa);
+            [[maybe_unused]] const SkinIsa isa = runnable_isa(path.isa);  // unused without the x86 loops
 #if ZAHIR_HAS_AVX512_PATH
             if (isa == SkinIsa::avx512) {
                 detail::run_blocks<16>(in, begin, end, pos, nrm, stream,
@@ -600,7 +600,7 @@ struct DualQuaternion {
                     if (detail::dot4(joints[i].q0, joints[j].q0) < 0.0f) opposite[j] |= std::uint64_t{1} << i;
             }
         const bool stream = path.stores == SkinStores::streaming;
-        const bool wide = runnable_isa(path.isa) != SkinIsa::baseline;  // avx512 runs the AVX2 loop
+        [[maybe_unused]] const bool wide = runnable_isa(path.isa) != SkinIsa::baseline;  // avx512: the AVX2 loop
         // Every combination of influence count (4, 8, any), rigid, table, stores and width is its own loop.
         detail::with_influences(K, [&](auto kc) {
             constexpr std::size_t KC = decltype(kc)::value;
