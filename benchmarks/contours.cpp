@@ -4,7 +4,8 @@
 // library's FrameExtractor: one sign pass over the vertices (position, normal, d1, k1, k2: 44 bytes per vertex),
 // one scan of the triangles (12 bytes per face), n.v, kr and Dw kr only at the vertices of crossed faces.
 // `frame_generic` is the same lines from the full view terms (n.v, kr, Dw kr at every vertex, reading 72 bytes
-// per vertex), as before the frame path. The floor is those bytes at the triad bandwidth.
+// per vertex), as before the frame path. `frame_phase` times the frame's three phases apart. The floor is those
+// bytes at the triad bandwidth.
 
 #include <map>
 #include <vector>
@@ -115,6 +116,47 @@ void frame_generic(benchmark::State& state) {
     set_default_threads(0);
 }
 
+/// The frame's phases on their own, on the same views, for the breakdown: 0 sign pass, 1 face scan, 2 chaining
+/// (both families; on two threads, one family each), with the previous phases' results computed before the loop
+/// for each of the 8 views (so the chaining finds its inputs colder in cache than right after the scan).
+void frame_phase(benchmark::State& state) {
+    const StaticSurface& s = torus_of(static_cast<int>(state.range(0)));
+    const unsigned threads = static_cast<unsigned>(state.range(1));
+    const int phase = static_cast<int>(state.range(2));
+    set_default_threads(threads);
+    (void)s.curvature_derivatives();
+    const auto vs = views();
+    const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{s.feature_size()}};
+    const std::vector<SignSelect> sel = detail::frame_selects(families);
+    std::vector<FrameScratch> per_view(vs.size());
+    std::vector<SignPassInput> inputs;
+    for (std::size_t v = 0; v < vs.size(); ++v) {
+        inputs.push_back(detail::frame_sign_input(s, vs[v], families, false));
+        detail::frame_signs_and_faces(s, inputs[v], sel, per_view[v], threads);
+    }
+    FrameScratch scratch;
+    std::vector<std::vector<Polyline>> lines;
+    detail::CrossedFaces c0, c1;
+    detail::CrossedFaces* crossed[2] = {&c0, &c1};
+    std::size_t k = 0;
+    for (auto _ : state) {
+        const std::size_t v = k++ % vs.size();
+        if (phase == 0) {
+            scratch.signs.resize(s.num_vertices());
+            sign_pass(inputs[v], scratch.signs, threads);
+            benchmark::DoNotOptimize(scratch.signs.data());
+        } else if (phase == 1) {
+            detail::scan_faces(s.triangles(), per_view[v].signs.data(), sel, crossed, threads);
+            benchmark::DoNotOptimize(c0.faces.data());
+        } else {
+            detail::frame_chain(s, vs[v], families, LinearCrossing{}, inputs[v], per_view[v], lines, threads);
+            benchmark::DoNotOptimize(lines.data());
+        }
+    }
+    state.counters["faces"] = static_cast<double>(s.num_faces());
+    set_default_threads(0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -130,6 +172,10 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark("contours/frame_generic", frame_generic)
         ->ArgsProduct({{224, 732}, {1, 2}})
         ->ArgNames({"n", "threads"})
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("contours/frame_phase", frame_phase)
+        ->ArgsProduct({{732}, {1, 2}, {0, 1, 2}})
+        ->ArgNames({"n", "threads", "phase"})
         ->Unit(benchmark::kMillisecond);
     return zahir::bench::run_with_floor(argc, argv);
 }

@@ -4,7 +4,10 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -86,6 +89,147 @@ std::vector<std::size_t> compare_frame_with_generic(const StaticSurface& s) {
     return points;
 }
 
+/// The same lines exactly (every field of every point bitwise equal).
+void check_identical_lines(const std::vector<Polyline>& a, const std::vector<Polyline>& b) {
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        CHECK(a[i].closed == b[i].closed);
+        REQUIRE(a[i].points.size() == b[i].points.size());
+        for (std::size_t j = 0; j < a[i].points.size(); ++j) {
+            const LinePoint &p = a[i].points[j], &q = b[i].points[j];
+            CHECK(p.edge == q.edge);
+            CHECK(p.face == q.face);
+            CHECK(p.position == q.position);
+            CHECK(p.normal == q.normal);
+            CHECK(p.value == q.value);
+            CHECK(p.test == q.test);
+            CHECK(p.ndotv == q.ndotv);
+            CHECK(p.depth == q.depth);
+        }
+    }
+}
+
+/// A reference chaining written directly on the mesh topology (the walk before the compact per-frame records:
+/// neighbour faces from face_neighbors, their vertices from triangles, a visited flag per face), for one family
+/// given its per-vertex values, tests (empty: none) and n.v. The library's chaining must give these lines.
+std::vector<Polyline> reference_chain(const StaticSurface& s, const LineView& view, LineFamily family,
+                                      const std::vector<float>& value, const std::vector<float>& test,
+                                      const std::vector<float>& ndotv, bool cull) {
+    const auto tri = s.triangles();
+    const auto nb = s.face_neighbors();
+    const auto pos = s.positions();
+    const auto nrm = s.normals();
+    const auto mask = [&](std::size_t f) -> int {
+        const Triangle& t = tri[f];
+        const bool p0 = value[t[0]] >= 0.0f, p1 = value[t[1]] >= 0.0f, p2 = value[t[2]] >= 0.0f;
+        if (p0 == p1 && p1 == p2) return 0;
+        if (cull && !(ndotv[t[0]] > 0.0f || ndotv[t[1]] > 0.0f || ndotv[t[2]] > 0.0f)) return 0;
+        return int(p0 != p1) | int(p1 != p2) << 1 | int(p2 != p0) << 2;
+    };
+    const auto other = [&](std::size_t f, int e) {
+        for (int j = 0; j < 3; ++j)
+            if (j != e && (mask(f) >> j & 1)) return j;
+        return -1;
+    };
+    const auto point = [&](std::size_t f, int e) {
+        Index a = tri[f][static_cast<std::size_t>(e)], b = tri[f][static_cast<std::size_t>((e + 1) % 3)];
+        if (a > b) std::swap(a, b);
+        const float t = std::clamp(static_cast<float>(LinearCrossing{}(value[a], value[b])), 0.0f, 1.0f);
+        LinePoint p;
+        p.edge = {a, b};
+        p.t = t;
+        p.face = static_cast<Index>(f);
+        p.position = pos[a] + t * (pos[b] - pos[a]);
+        const Vec3 n = nrm[a] + t * (nrm[b] - nrm[a]);
+        p.normal = glm::length(n) > 0.0f ? n / glm::length(n) : nrm[a];
+        p.value = value[a] + t * (value[b] - value[a]);
+        p.test = test.empty() ? 0.0f : test[a] + t * (test[b] - test[a]);
+        p.ndotv = ndotv[a] + t * (ndotv[b] - ndotv[a]);
+        p.depth = glm::distance(view.eye, p.position);
+        return p;
+    };
+    std::vector<std::uint8_t> visited(tri.size(), 0);
+    const auto walk = [&](std::size_t start, int e, std::vector<LinePoint>& out) {
+        std::size_t f = start;
+        for (;;) {
+            out.push_back(point(f, e));
+            const Index g = nb[f][static_cast<std::size_t>(e)];
+            if (g == invalid_index || !mask(g)) return false;
+            if (g == start) return true;
+            if (visited[g]) return false;
+            const Index a = tri[f][static_cast<std::size_t>(e)], b = tri[f][static_cast<std::size_t>((e + 1) % 3)];
+            int j = 0;
+            while (j < 3 && !((tri[g][static_cast<std::size_t>(j)] == a && tri[g][static_cast<std::size_t>((j + 1) % 3)] == b) ||
+                              (tri[g][static_cast<std::size_t>(j)] == b && tri[g][static_cast<std::size_t>((j + 1) % 3)] == a)))
+                ++j;
+            if (j == 3 || !(mask(g) >> j & 1)) return false;
+            visited[g] = 1;
+            const int next = other(g, j);
+            if (next < 0) return false;
+            f = g;
+            e = next;
+        }
+    };
+    std::vector<Polyline> lines;
+    for (std::size_t f = 0; f < tri.size(); ++f) {
+        if (!mask(f) || visited[f]) continue;
+        visited[f] = 1;
+        const int ea = other(f, -1), eb = other(f, ea);
+        Polyline line{family, false, {}};
+        if (walk(f, eb, line.points)) {
+            line.closed = true;
+        } else {
+            std::vector<LinePoint> back;
+            walk(f, ea, back);
+            line.points.insert(line.points.begin(), back.rbegin(), back.rend());
+        }
+        if (!test.empty()) detail::split_by_test(std::move(line), lines);
+        else lines.push_back(std::move(line));
+    }
+    return lines;
+}
+
+/// The frame path's silhouettes and suggestive contours against reference_chain on the full view terms, for
+/// each eye; returns the points compared.
+std::size_t compare_with_reference(const StaticSurface& s) {
+    const float fs = s.feature_size();
+    const SuggestiveContour sc{fs};
+    const FrameExtractor<> frame({Silhouette{}, sc});
+    std::size_t points = 0;
+    for (const LineView& view : eyes_around(s)) {
+        const ViewTerms terms = s.view_terms(view.eye);
+        std::vector<float> value(terms.ndotv.size()), test(terms.ndotv.size());
+        sc.values(s, terms, std::span<float>(value));
+        sc.tests(s, terms, std::span<float>(test));
+        const auto fast = frame.extract(s, view);
+        const auto sil = reference_chain(s, view, LineFamily::silhouette, terms.ndotv, {}, terms.ndotv, false);
+        const auto sug = reference_chain(s, view, LineFamily::suggestive, value, test, terms.ndotv, true);
+        check_identical_lines(fast[0], sil);
+        check_identical_lines(fast[1], sug);
+        points += count_points(sil) + count_points(sug);
+    }
+    return points;
+}
+
+/// The soup with its vertices and polygons in a random order (a fixed seed): no locality for the chaining to use.
+mesh::PolygonSoup shuffled(const mesh::PolygonSoup& in, unsigned seed) {
+    std::mt19937 rng(seed);
+    const std::size_t nv = in.positions.size(), np = in.num_polygons();
+    std::vector<Index> vperm(nv), fperm(np);
+    std::iota(vperm.begin(), vperm.end(), Index{0});
+    std::iota(fperm.begin(), fperm.end(), Index{0});
+    std::shuffle(vperm.begin(), vperm.end(), rng);
+    std::shuffle(fperm.begin(), fperm.end(), rng);
+    mesh::PolygonSoup out;
+    out.positions.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) out.positions[vperm[v]] = in.positions[v];
+    for (const Index f : fperm) {
+        for (Index c = in.offsets[f]; c < in.offsets[f + 1]; ++c) out.corner_vertex.push_back(vperm[in.corner_vertex[c]]);
+        out.offsets.push_back(static_cast<Index>(out.corner_vertex.size()));
+    }
+    return out;
+}
+
 }  // namespace
 
 TEST_CASE("Frame path: the same lines as the generic path on a torus, every family, six eyes") {
@@ -110,6 +254,48 @@ TEST_CASE("Frame path: the same lines as the generic path on Spot") {
     CHECK(points[0] > 300);
     CHECK(points[2] > 50);
     CHECK(points[3] > 20);
+}
+
+TEST_CASE("Frame path: the lines of a direct walk over the mesh topology (torus, Spot)") {
+    // The chaining gathers crossed faces into compact records first; the lines must be exactly those of the plain
+    // walk from face to face (same start faces, order, points: bitwise, the same expressions).
+    CHECK(compare_with_reference(StaticSurface(test::torus(96, 64))) > 1000);
+    const auto loaded = io::load_surface(test::bundled_data("spot/spot_triangulated.obj"));
+    CHECK(compare_with_reference(loaded.surface) > 500);
+}
+
+TEST_CASE("Frame path: a randomly ordered mesh gives the lines of the direct walk and of the generic path") {
+    // Vertices and faces shuffled: neighbouring faces are far apart in the face list (the record search cannot
+    // start near its answer) and the corners' vertex numbers are random (the radix sort does all the work).
+    const StaticSurface s(shuffled(test::torus(96, 64), 7));
+    CHECK(compare_with_reference(s) > 1000);
+    const auto points = compare_frame_with_generic(s);
+    CHECK(points[0] > 500);
+    CHECK(points[2] > 50);
+}
+
+TEST_CASE("Frame path: two threads give exactly the lines of one thread") {
+    const auto loaded = io::load_surface(test::bundled_data("spot/spot_triangulated.obj"));
+    const StaticSurface torus(test::torus(96, 64));
+    for (const StaticSurface* s : {&torus, &loaded.surface}) {
+        const float fs = s->feature_size();
+        const std::vector<FrameFamily> families{Silhouette{}, LocallyVisibleSilhouette{}, SuggestiveContour{fs},
+                                                SuggestiveHighlight{fs}};
+        FrameExtractor<> one(families), two(families);
+        one.threads(1);
+        two.threads(2);
+        std::size_t points = 0;
+        for (const LineView& view : eyes_around(*s)) {
+            const auto a = one.extract(*s, view), b = two.extract(*s, view);
+            REQUIRE(a.size() == 4);
+            REQUIRE(b.size() == 4);
+            for (std::size_t k = 0; k < 4; ++k) {
+                check_identical_lines(a[k], b[k]);
+                points += count_points(a[k]);
+            }
+        }
+        CHECK(points > 1000);
+    }
 }
 
 TEST_CASE("Frame path without curvature: silhouettes equal those from compute_view_terms") {

@@ -3,6 +3,8 @@
 // across shared edges to adjacent faces (the Zahir paper's MeshTraversal through the 1-ring).
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <cstdint>
 #include <mutex>
 #include <span>
@@ -88,13 +90,6 @@ inline void split_by_test(Polyline&& line, std::vector<Polyline>& out) {
 
 }  // namespace detail
 
-/// Buffers an extraction reuses from frame to frame.
-struct ZeroSetScratch {
-    std::vector<std::uint8_t> signs;
-    std::vector<Index> crossed;
-    std::vector<std::uint8_t> visited;
-};
-
 /// Where one family reads its sign in the per-vertex byte, and whether it culls back faces.
 struct SignSelect {
     std::uint8_t positive = sign_bits::value;
@@ -113,20 +108,44 @@ inline std::uint8_t face_mask(const std::uint8_t* sign, const Triangle& t, const
     return static_cast<std::uint8_t>((p0 != p1) | ((p1 != p2) << 1) | ((p2 != p0) << 2));
 }
 
+/// One family's crossed faces as the face scan finds them: the faces in increasing order, with their corners
+/// and masks (the scan has them at hand; the chaining would otherwise read them again from scattered places).
+struct CrossedFaces {
+    std::vector<Index> faces;
+    std::vector<Triangle> corners;
+    std::vector<std::uint8_t> masks;
+
+    std::size_t size() const { return faces.size(); }
+    void clear() {
+        faces.clear();
+        corners.clear();
+        masks.clear();
+    }
+    void push_back(Index f, const Triangle& t, std::uint8_t m) {
+        faces.push_back(f);
+        corners.push_back(t);
+        masks.push_back(m);
+    }
+    void append(const CrossedFaces& o) {
+        faces.insert(faces.end(), o.faces.begin(), o.faces.end());
+        corners.insert(corners.end(), o.corners.begin(), o.corners.end());
+        masks.insert(masks.end(), o.masks.begin(), o.masks.end());
+    }
+};
+
 /// One scan of the triangles for every family at once: crossed[k] lists, in increasing order, the faces that
 /// family k's zero set crosses. Split over threads in blocks joined in block order (the same lists for any
 /// thread count).
 inline void scan_faces(std::span<const Triangle> tri, const std::uint8_t* sign, std::span<const SignSelect> families,
-                       std::span<std::vector<Index>* const> crossed, unsigned threads = 0) {
+                       std::span<CrossedFaces* const> crossed, unsigned threads = 0) {
     const std::size_t nf = tri.size(), nk = families.size();
     std::uint8_t any = 0;
     for (const SignSelect& sel : families) any = static_cast<std::uint8_t>(any | sel.positive);
     for (auto* c : crossed) c->clear();
     std::mutex blocks_mutex;
-    std::vector<std::pair<std::size_t, std::vector<std::vector<Index>>>> blocks;
+    std::vector<std::pair<std::size_t, std::vector<CrossedFaces>>> blocks;
     parallel_for(nf, threads, [&](std::size_t begin, std::size_t end) {
-        std::vector<std::vector<Index>> local(nk);
-        for (auto& l : local) l.reserve((end - begin) / 256 + 16);
+        std::vector<CrossedFaces> local(nk);
         const auto changes = [&](std::size_t f) {
             const Triangle& t = tri[f];
             const unsigned s0 = sign[t[0]], s1 = sign[t[1]], s2 = sign[t[2]];
@@ -134,7 +153,8 @@ inline void scan_faces(std::span<const Triangle> tri, const std::uint8_t* sign, 
         };
         const auto test = [&](std::size_t f) {
             for (std::size_t k = 0; k < nk; ++k)
-                if (face_mask(sign, tri[f], families[k])) local[k].push_back(static_cast<Index>(f));
+                if (const std::uint8_t m = face_mask(sign, tri[f], families[k]))
+                    local[k].push_back(static_cast<Index>(f), tri[f], m);
         };
         // Four faces per branch: the common case is that no family changes sign on any of them.
         std::size_t f = begin;
@@ -148,9 +168,36 @@ inline void scan_faces(std::span<const Triangle> tri, const std::uint8_t* sign, 
         const std::lock_guard<std::mutex> lock(blocks_mutex);
         blocks.emplace_back(begin, std::move(local));
     }, 32768);
-    std::sort(blocks.begin(), blocks.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::sort(blocks.begin(), blocks.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [begin, local] : blocks)
-        for (std::size_t k = 0; k < nk; ++k) crossed[k]->insert(crossed[k]->end(), local[k].begin(), local[k].end());
+        for (std::size_t k = 0; k < nk; ++k) crossed[k]->append(local[k]);
+}
+
+/// Hint to the processor that `p` will be read soon (a no-op without GCC/Clang builtins).
+inline void prefetch(const void* p) {
+#if defined(__GNUC__) || defined(__clang__)
+    __builtin_prefetch(p);
+#else
+    (void)p;
+#endif
+}
+
+/// Sorts `keys` by their high 32 bits, whose values are below 2^key_bits (LSD radix sort, 11 bits a pass,
+/// stable); `tmp` is scratch.
+inline void radix_sort_high(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& tmp, int key_bits) {
+    tmp.resize(keys.size());
+    for (int shift = 32; shift < 32 + key_bits; shift += 11) {
+        std::array<std::uint32_t, 2048> count{};
+        for (const std::uint64_t x : keys) ++count[(x >> shift) & 2047u];
+        std::uint32_t sum = 0;
+        for (auto& c : count) {
+            const std::uint32_t n = c;
+            c = sum;
+            sum += n;
+        }
+        for (const std::uint64_t x : keys) tmp[count[(x >> shift) & 2047u]++] = x;
+        keys.swap(tmp);
+    }
 }
 
 /// A family's value, test and n.v at one vertex, as the chaining reads them.
@@ -158,33 +205,139 @@ struct VertexSample {
     float value = 0.0f, test = 0.0f, ndotv = 0.0f;
 };
 
+/// A vertex of a crossed face as the walk reads it: gathered once per family and frame, so the walk reads one
+/// compact table instead of scattered per-vertex arrays (position, normal and the curvature terms of vertices
+/// a few kilobytes apart in the mesh: a dependent cache miss per step otherwise).
+struct ChainVertex {
+    Vec3 position{0.0f};
+    Vec3 normal{0.0f};
+    Index id = 0;
+    VertexSample sample;
+};
+
+inline constexpr std::uint32_t no_record = 0xffffffffu;
+
+/// A crossed face as the walk reads it: its corners' entries in the vertex table and, across each crossed edge,
+/// the record of the neighbour (no_record at a boundary or when the neighbour has no crossing) and the
+/// number of that edge in the neighbour (-1 when the neighbour does not carry it as a crossed edge).
+struct ChainFace {
+    std::array<std::uint32_t, 3> slot{};
+    std::array<std::uint32_t, 3> next{no_record, no_record, no_record};
+    std::array<std::int8_t, 3> entry{-1, -1, -1};
+    std::uint8_t mask = 0;
+};
+
+/// Buffers of one family's chaining, reused from frame to frame.
+struct ChainScratch {
+    std::vector<std::uint64_t> keys, tmp;  // (vertex << 32 | corner), sorted to give each vertex one entry
+    std::vector<ChainVertex> vertices;
+    std::vector<ChainFace> faces;
+    std::vector<std::uint8_t> visited;
+};
+
+/// Position of x in the increasing list v, searched outward from `hint` (neighbouring faces of a crossed face
+/// are usually a few entries away), or no_record.
+inline std::uint32_t find_record(const std::vector<Index>& v, Index x, std::size_t hint) {
+    const std::size_t n = v.size();
+    std::size_t lo = 0, hi = n;  // the first entry >= x lies in [lo, hi]
+    if (v[hint] == x) return static_cast<std::uint32_t>(hint);
+    std::size_t step = 1;
+    if (v[hint] < x) {
+        lo = hint + 1;
+        while (lo + step - 1 < n && v[lo + step - 1] < x) lo += step, step <<= 1;
+        hi = std::min(lo + step - 1, n);
+    } else {
+        hi = hint;
+        while (hi >= step && v[hi - step] > x) hi -= step, step <<= 1;
+        lo = hi >= step ? hi - step : 0;
+    }
+    const auto it = std::lower_bound(v.begin() + static_cast<std::ptrdiff_t>(lo),
+                                     v.begin() + static_cast<std::ptrdiff_t>(hi), x);
+    return it != v.end() && *it == x ? static_cast<std::uint32_t>(it - v.begin()) : no_record;
+}
+
 /// Chains one family's crossed faces (from scan_faces) into polylines, splitting them by the test when there
 /// is one. `sample(v)` gives the value, test and n.v at a vertex of a crossed face (read from arrays by the
-/// generic path, computed on demand by the frame path); `in` gives the topology, positions and normals. Each
-/// crossing is computed from the edge's lower-numbered vertex, so the two faces of an edge agree on it bit for
-/// bit.
+/// generic path, computed on demand by the frame path), called once per such vertex, in increasing vertex
+/// order (and `sample.prefetch(v)` a few vertices ahead when the sampler has it); `in` gives the topology,
+/// positions and normals. The crossed faces and their vertices are first gathered into compact records (the
+/// vertices by a radix sort of the corners, no scattered access; their data read in increasing order with
+/// prefetching, so the cache misses overlap), then the walk goes from record to record. Each crossing is
+/// computed from the edge's lower-numbered vertex, so the two faces of an edge agree on it bit for bit.
 template <ZeroCrossing Z, class Sampler>
 std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& crossing, const Sampler& sample,
-                                          bool has_test, const std::uint8_t* sign, const SignSelect& sel,
-                                          const std::vector<Index>& crossed, std::vector<std::uint8_t>& visited_flags) {
-    const auto& tri = in.triangles;
+                                          bool has_test, const CrossedFaces& crossed, ChainScratch& cs) {
     const auto& nb = in.neighbors;
-    const auto face_mask = [&](std::size_t f) { return detail::face_mask(sign, tri[f], sel); };
-    visited_flags.assign(crossed.size(), 0);
-    // Crossed faces are listed in increasing order: a visited flag is a binary search away.
-    const auto visited = [&](std::size_t f) -> std::uint8_t& {
-        const auto it = std::lower_bound(crossed.begin(), crossed.end(), static_cast<Index>(f));
-        return visited_flags[static_cast<std::size_t>(it - crossed.begin())];
-    };
+    const std::size_t nc = crossed.size();
+    constexpr std::size_t ahead = 32;  // prefetch distance, in records or vertices
+    // 1. Records, and each distinct vertex once (sorted corners).
+    auto& verts = cs.vertices;
+    auto& faces = cs.faces;
+    auto& keys = cs.keys;
+    faces.resize(nc);
+    keys.resize(3 * nc);
+    for (std::size_t r = 0; r < nc; ++r) {
+        faces[r] = ChainFace{};
+        faces[r].mask = crossed.masks[r];
+        for (std::size_t c = 0; c < 3; ++c)
+            keys[3 * r + c] = std::uint64_t{crossed.corners[r][c]} << 32 | (3 * r + c);
+    }
+    radix_sort_high(keys, cs.tmp, std::max(1, static_cast<int>(std::bit_width(in.positions.size()))));
+    verts.clear();
+    for (const std::uint64_t k : keys) {
+        const auto v = static_cast<Index>(k >> 32);
+        const auto corner = static_cast<std::size_t>(k & 0xffffffffu);
+        if (verts.empty() || verts.back().id != v) verts.push_back(ChainVertex{{}, {}, v, {}});
+        faces[corner / 3].slot[corner % 3] = static_cast<std::uint32_t>(verts.size() - 1);
+    }
+    // 2. Positions, normals and samples in increasing vertex order.
+    for (std::size_t i = 0; i < verts.size(); ++i) {
+        if (i + ahead < verts.size()) {
+            const Index w = verts[i + ahead].id;
+            prefetch(&in.positions[w]);
+            prefetch(&in.normals[w]);
+            if constexpr (requires { sample.prefetch(w); }) sample.prefetch(w);
+        }
+        ChainVertex& x = verts[i];
+        x.position = in.positions[x.id];
+        x.normal = in.normals[x.id];
+        x.sample = sample(x.id);
+    }
+    // 3. Across each crossed edge: the neighbour's record and the edge's number there.
+    for (std::size_t r = 0; r < nc; ++r) {
+        if (r + ahead < nc) prefetch(&nb[crossed.faces[r + ahead]]);
+        ChainFace& rec = faces[r];
+        const FaceNeighbors& around = nb[crossed.faces[r]];
+        for (std::size_t e = 0; e < 3; ++e) {
+            if (!(rec.mask >> e & 1)) continue;
+            const Index g = around[e];
+            if (g == invalid_index) continue;
+            const std::uint32_t q = find_record(crossed.faces, g, r);
+            if (q == no_record) continue;
+            rec.next[e] = q;
+            const std::uint32_t a = rec.slot[e], b = rec.slot[(e + 1) % 3];
+            const ChainFace& h = faces[q];
+            for (std::size_t j = 0; j < 3; ++j) {
+                const std::uint32_t c = h.slot[j], d = h.slot[(j + 1) % 3];
+                if ((c == b && d == a) || (c == a && d == b)) {
+                    if (h.mask >> j & 1) rec.entry[e] = static_cast<std::int8_t>(j);
+                    break;
+                }
+            }
+        }
+    }
 
-    const auto point_on = [&](std::size_t f, int e) {
-        Index a = tri[f][e], b = tri[f][(e + 1) % 3];
-        if (a > b) std::swap(a, b);
-        const VertexSample sa = sample(a), sb = sample(b);
+    const auto point_on = [&](std::size_t r, int e) {
+        const auto ue = static_cast<std::size_t>(e);
+        const ChainVertex* va = &verts[faces[r].slot[ue]];
+        const ChainVertex* vb = &verts[faces[r].slot[(ue + 1) % 3]];
+        if (va->id > vb->id) std::swap(va, vb);
+        const Index a = va->id, b = vb->id;
+        const VertexSample &sa = va->sample, &sb = vb->sample;
         const float fa = sa.value, fb = sb.value;
         float t = 0.0f;
         if constexpr (HermiteZeroCrossing<Z>) {
-            const Vec3 edge = in.positions[b] - in.positions[a];
+            const Vec3 edge = vb->position - va->position;
             t = static_cast<float>(crossing(fa, fb, glm::dot(in.gradients[a], edge), glm::dot(in.gradients[b], edge)));
         } else {
             t = static_cast<float>(crossing(fa, fb));
@@ -193,68 +346,59 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
         LinePoint p;
         p.edge = {a, b};
         p.t = t;
-        p.face = static_cast<Index>(f);
-        p.position = in.positions[a] + t * (in.positions[b] - in.positions[a]);
-        const Vec3 n = in.normals[a] + t * (in.normals[b] - in.normals[a]);
+        p.face = crossed.faces[r];
+        p.position = va->position + t * (vb->position - va->position);
+        const Vec3 n = va->normal + t * (vb->normal - va->normal);
         const float len = glm::length(n);
-        p.normal = len > 0.0f ? n / len : in.normals[a];
+        p.normal = len > 0.0f ? n / len : va->normal;
         p.value = fa + t * (fb - fa);
         p.test = has_test ? sa.test + t * (sb.test - sa.test) : 0.0f;
         p.ndotv = sa.ndotv + t * (sb.ndotv - sa.ndotv);
         p.depth = glm::distance(in.eye, p.position);
         return p;
     };
-    // The edge of face g that is edge e of face f (same two vertices), or -1.
-    const auto entry_edge = [&](std::size_t f, int e, std::size_t g) {
-        const Index a = tri[f][e], b = tri[f][(e + 1) % 3];
-        for (int j = 0; j < 3; ++j) {
-            const Index c = tri[g][j], d = tri[g][(j + 1) % 3];
-            if ((c == b && d == a) || (c == a && d == b)) return j;
-        }
-        return -1;
-    };
-    const auto other_edge = [&](std::size_t f, int e) {
-        const std::uint8_t m = face_mask(f);
+    const auto other_edge = [&](std::size_t r, int e) {
+        const std::uint8_t m = faces[r].mask;
         for (int j = 0; j < 3; ++j)
             if (j != e && (m >> j & 1)) return j;
         return -1;
     };
-    // Walks out of `start` through edge `e`, appending crossings until a boundary, a face without a crossing,
-    // or `start` again (then the line is closed).
+    auto& visited = cs.visited;
+    visited.assign(nc, 0);
+    // Walks out of record `start` through edge `e`, appending crossings until a boundary, a face without a
+    // crossing, or `start` again (then the line is closed).
     const auto walk = [&](std::size_t start, int e, std::vector<LinePoint>& out) {
-        std::size_t f = start;
+        std::size_t r = start;
         for (;;) {
-            out.push_back(point_on(f, e));
-            const Index g = nb[f][e];
-            if (g == invalid_index) return false;
-            const std::uint8_t mg = face_mask(g);
-            if (!mg) return false;
-            if (g == start) return true;
-            if (visited(g)) return false;  // only on inconsistent topology
-            const int j = entry_edge(f, e, g);
-            if (j < 0 || !(mg >> j & 1)) return false;
-            visited(g) = 1;
-            const int next = other_edge(g, j);
+            out.push_back(point_on(r, e));
+            const auto ue = static_cast<std::size_t>(e);
+            const std::uint32_t q = faces[r].next[ue];
+            if (q == no_record) return false;
+            if (q == start) return true;
+            if (visited[q]) return false;  // only on inconsistent topology
+            const int j = faces[r].entry[ue];
+            if (j < 0) return false;
+            visited[q] = 1;
+            const int next = other_edge(q, j);
             if (next < 0) return false;
-            f = g;
+            r = q;
             e = next;
         }
     };
 
     std::vector<Polyline> lines;
     std::vector<LinePoint> backward;
-    for (std::size_t k = 0; k < crossed.size(); ++k) {
-        if (visited_flags[k]) continue;
-        visited_flags[k] = 1;
-        const std::size_t f = crossed[k];
-        const int ea = other_edge(f, -1);
-        const int eb = other_edge(f, ea);
+    for (std::size_t k = 0; k < nc; ++k) {
+        if (visited[k]) continue;
+        visited[k] = 1;
+        const int ea = other_edge(k, -1);
+        const int eb = other_edge(k, ea);
         Polyline line{in.family, false, {}};
-        if (walk(f, eb, line.points)) {
+        if (walk(k, eb, line.points)) {
             line.closed = true;
         } else {
             backward.clear();
-            walk(f, ea, backward);
+            walk(k, ea, backward);
             line.points.insert(line.points.begin(), backward.rbegin(), backward.rend());
         }
         if (has_test) detail::split_by_test(std::move(line), lines);
@@ -264,6 +408,13 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
 }
 
 }  // namespace detail
+
+/// Buffers an extraction reuses from frame to frame.
+struct ZeroSetScratch {
+    std::vector<std::uint8_t> signs;
+    detail::CrossedFaces crossed;
+    detail::ChainScratch chain;
+};
 
 /// The plain core: the zero set of `in.values` (every vertex's value given), found on edges and chained face
 /// to face. The frame extractor (contour/frame.hpp) shares its face scan and chaining but computes only signs
@@ -280,14 +431,13 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
                                                  (cull && in.ndotv[v] > 0.0f ? sign_bits::front : 0));
     }, 32768);
     const SignSelect sel{sign_bits::value, cull};
-    std::vector<Index>* crossed[1] = {&scratch.crossed};
+    detail::CrossedFaces* crossed[1] = {&scratch.crossed};
     detail::scan_faces(in.triangles, signs.data(), std::span<const SignSelect>(&sel, 1), crossed);
     const bool has_test = !in.tests.empty();
     const auto sample = [&](Index v) {
         return detail::VertexSample{in.values[v], has_test ? in.tests[v] : 0.0f, in.ndotv[v]};
     };
-    return detail::chain_crossed_faces(in, crossing, sample, has_test, signs.data(), sel, scratch.crossed,
-                                       scratch.visited);
+    return detail::chain_crossed_faces(in, crossing, sample, has_test, scratch.crossed, scratch.chain);
 }
 
 // ---------------------------------------------------------------------------------------------------------------
@@ -314,8 +464,8 @@ inline constexpr bool is_frame_family<SuggestiveHighlight> = true;
 /// Buffers the frame path reuses from frame to frame.
 struct FrameScratch {
     std::vector<std::uint8_t> signs;
-    std::vector<std::vector<Index>> crossed;
-    std::vector<std::uint8_t> visited;
+    std::vector<detail::CrossedFaces> crossed;
+    std::vector<detail::ChainScratch> chains;  // one per block of families chained together
 };
 
 namespace detail {
@@ -326,19 +476,11 @@ inline bool frame_needs_curvature(std::span<const FrameFamily> families) {
     return any;
 }
 
-/// The frame path for `families` (one list of polylines per family, in order). `with_curvature` makes n.v that
-/// of the curvature view terms (surface.view_terms(eye)) even when no family needs kr, for callers that mix
-/// these lines with families computed from those terms.
-template <TopologicalSurface S, ZeroCrossing Z>
-    requires(!HermiteZeroCrossing<Z>)
-void extract_frame(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing,
-                   FrameScratch& scratch, std::vector<std::vector<Polyline>>& out, bool with_curvature = false,
-                   unsigned threads = 0) {
-    const std::span<const Vec3> positions = surface.positions(), normals = surface.normals();
-    const std::size_t nv = positions.size(), nk = families.size();
-    out.assign(nk, {});
-    if (nk == 0) return;
-    SignPassInput in{positions, normals, nullptr, nullptr, view.eye};
+/// What the sign pass of a frame reads: curvature when a family needs it or `with_curvature`.
+template <TopologicalSurface S>
+SignPassInput frame_sign_input(const S& surface, const LineView& view, std::span<const FrameFamily> families,
+                               bool with_curvature) {
+    SignPassInput in{surface.positions(), surface.normals(), nullptr, nullptr, view.eye};
     if (with_curvature || frame_needs_curvature(families)) {
         // A surface that caches its curvature (SurfaceBase; contour/ridges.hpp's CurvedSurface).
         if constexpr (requires {
@@ -352,47 +494,109 @@ void extract_frame(const S& surface, const LineView& view, std::span<const Frame
                                         "provide (curvature() and curvature_derivatives())");
         }
     }
-    // 1. One byte of signs per vertex.
-    scratch.signs.resize(nv);
-    sign_pass(in, scratch.signs, threads);
-    // 2. One scan of the triangles for every family.
-    std::vector<SignSelect> sel(nk);
-    for (std::size_t k = 0; k < nk; ++k)
+    return in;
+}
+
+/// Where each family reads its sign in the sign byte, and whether it culls back faces.
+inline std::vector<SignSelect> frame_selects(std::span<const FrameFamily> families) {
+    std::vector<SignSelect> sel(families.size());
+    for (std::size_t k = 0; k < families.size(); ++k)
         sel[k] = std::visit([](const auto& g) {
             using F = std::decay_t<decltype(g)>;
             return SignSelect{F::sign_source == SignSource::ndotv ? sign_bits::ndotv_nonnegative
                                                                   : sign_bits::kr_sin2_nonnegative,
                               F::cull_back_faces};
         }, families[k]);
+    return sel;
+}
+
+/// Steps 1 and 2 of the frame path: the sign bytes (scratch.signs) and every family's crossed faces
+/// (scratch.crossed).
+template <TopologicalSurface S>
+void frame_signs_and_faces(const S& surface, const SignPassInput& in, std::span<const SignSelect> sel,
+                           FrameScratch& scratch, unsigned threads) {
+    const std::size_t nk = sel.size();
+    scratch.signs.resize(in.positions.size());
+    sign_pass(in, scratch.signs, threads);
     scratch.crossed.resize(nk);
-    std::vector<std::vector<Index>*> crossed(nk);
+    std::vector<CrossedFaces*> crossed(nk);
     for (std::size_t k = 0; k < nk; ++k) crossed[k] = &scratch.crossed[k];
     scan_faces(surface.triangles(), scratch.signs.data(), sel, crossed, threads);
-    // 3. Chaining, family by family, as extract_zero_set does, with each family's value, test and n.v computed
-    // at the vertices of crossed faces only, when the chaining reaches them (a vertex is shared by a few
-    // crossings; recomputing is cheaper than storing per vertex and reading back scattered entries).
-    const std::span<const Triangle> tri = surface.triangles();
-    for (std::size_t k = 0; k < nk; ++k) {
-        std::visit([&](const auto& g) {
-            using F = std::decay_t<decltype(g)>;
-            const auto sample = [&](Index v) {
-                VertexViewTerms t;
-                if constexpr (needs_curvature<F>) {
-                    t = vertex_view_terms(v, positions, normals, *in.curvature, *in.derivatives, view.eye);
-                } else {
-                    t.ndotv = in.curvature ? glm::dot(normals[v], unit_view(positions[v], normals[v], view.eye))
-                                           : vertex_ndotv(positions[v], normals[v], view.eye);
-                }
-                VertexSample out_v{g.value_at(t), 0.0f, t.ndotv};
-                if constexpr (FilteredSignPassFunction<F>) out_v.test = g.test_at(t);
-                return out_v;
-            };
-            const ZeroSetInput zin{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
-                                   view.eye,  F::cull_back_faces, F::family, {}};
-            out[k] = chain_crossed_faces(zin, crossing, sample, FilteredSignPassFunction<F>, scratch.signs.data(),
-                                         sel[k], scratch.crossed[k], scratch.visited);
-        }, families[k]);
+}
+
+/// A frame family's value, test and n.v at a vertex, from the view terms computed there (what
+/// compute_view_terms would store for it, or n.v alone for a family without curvature).
+template <class F>
+struct FrameSampler {
+    const F& family;
+    const SignPassInput& in;
+
+    VertexSample operator()(Index v) const {
+        VertexViewTerms t;
+        if constexpr (needs_curvature<F>) {
+            t = vertex_view_terms(v, in.positions, in.normals, *in.curvature, *in.derivatives, in.eye);
+        } else {
+            t.ndotv = in.curvature ? glm::dot(in.normals[v], unit_view(in.positions[v], in.normals[v], in.eye))
+                                   : vertex_ndotv(in.positions[v], in.normals[v], in.eye);
+        }
+        VertexSample out{family.value_at(t), 0.0f, t.ndotv};
+        if constexpr (FilteredSignPassFunction<F>) out.test = family.test_at(t);
+        return out;
     }
+    /// The curvature data operator() will read at v (positions and normals are the chaining's).
+    void prefetch(Index v) const {
+        if constexpr (needs_curvature<F>) {
+            detail::prefetch(&in.curvature->d1[v]);
+            detail::prefetch(&in.curvature->d2[v]);
+            detail::prefetch(&in.curvature->k1[v]);
+            detail::prefetch(&in.curvature->k2[v]);
+            detail::prefetch(&in.derivatives->c[v]);
+        }
+    }
+};
+
+/// Step 3 of the frame path: each family's crossed faces chained (chain_crossed_faces), with its value, test
+/// and n.v computed at the vertices of its crossed faces only. Families are independent: with threads > 1
+/// they are chained on several threads, each list the same as on one.
+template <TopologicalSurface S, ZeroCrossing Z>
+    requires(!HermiteZeroCrossing<Z>)
+void frame_chain(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing, const SignPassInput& in, FrameScratch& scratch,
+                 std::vector<std::vector<Polyline>>& out, unsigned threads) {
+    const std::size_t nk = families.size();
+    const std::span<const Vec3> positions = in.positions, normals = in.normals;
+    const std::span<const Triangle> tri = surface.triangles();
+    out.resize(nk);
+    if (scratch.chains.size() < nk) scratch.chains.resize(nk);
+    parallel_for(nk, threads, [&](std::size_t begin, std::size_t end) {
+        ChainScratch& cs = scratch.chains[begin];  // one per block: blocks start at distinct families
+        for (std::size_t k = begin; k < end; ++k) {
+            std::visit([&](const auto& g) {
+                using F = std::decay_t<decltype(g)>;
+                const FrameSampler<F> sample{g, in};
+                const ZeroSetInput zin{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
+                                       view.eye,  F::cull_back_faces, F::family, {}};
+                out[k] = chain_crossed_faces(zin, crossing, sample, FilteredSignPassFunction<F>, scratch.crossed[k], cs);
+            }, families[k]);
+        }
+    }, 2);
+}
+
+/// The frame path for `families` (one list of polylines per family, in order). `with_curvature` makes n.v that
+/// of the curvature view terms (surface.view_terms(eye)) even when no family needs kr, for callers that mix
+/// these lines with families computed from those terms.
+template <TopologicalSurface S, ZeroCrossing Z>
+    requires(!HermiteZeroCrossing<Z>)
+void extract_frame(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing,
+                   FrameScratch& scratch, std::vector<std::vector<Polyline>>& out, bool with_curvature = false,
+                   unsigned threads = 0) {
+    out.assign(families.size(), {});
+    if (families.empty()) return;
+    const SignPassInput in = frame_sign_input(surface, view, families, with_curvature);
+    const std::vector<SignSelect> sel = frame_selects(families);
+    // 1. One byte of signs per vertex; 2. one scan of the triangles for every family.
+    frame_signs_and_faces(surface, in, sel, scratch, threads);
+    // 3. Chaining, family by family, as extract_zero_set does.
+    frame_chain(surface, view, families, crossing, in, scratch, out, threads);
 }
 
 }  // namespace detail
@@ -416,7 +620,8 @@ public:
         with_curvature_ = on;
         return *this;
     }
-    /// Threads for the sign pass and the face scan (0: default_threads()).
+    /// Threads for the sign pass, the face scan and the chaining (families on separate threads; 0:
+    /// default_threads()). The lines are the same for any count.
     FrameExtractor& threads(unsigned n) {
         threads_ = n;
         return *this;
