@@ -230,6 +230,18 @@ mesh::PolygonSoup shuffled(const mesh::PolygonSoup& in, unsigned seed) {
     return out;
 }
 
+/// The soup without every `step`-th polygon: holes, so lines end at boundary edges.
+mesh::PolygonSoup with_holes(const mesh::PolygonSoup& in, std::size_t step) {
+    mesh::PolygonSoup out;
+    out.positions = in.positions;
+    for (std::size_t f = 0; f < in.num_polygons(); ++f) {
+        if (f % step == 0) continue;
+        for (Index c = in.offsets[f]; c < in.offsets[f + 1]; ++c) out.corner_vertex.push_back(in.corner_vertex[c]);
+        out.offsets.push_back(static_cast<Index>(out.corner_vertex.size()));
+    }
+    return out;
+}
+
 }  // namespace
 
 TEST_CASE("Frame path: the same lines as the generic path on a torus, every family, six eyes") {
@@ -272,6 +284,19 @@ TEST_CASE("Frame path: a randomly ordered mesh gives the lines of the direct wal
     const auto points = compare_frame_with_generic(s);
     CHECK(points[0] > 500);
     CHECK(points[2] > 50);
+}
+
+TEST_CASE("Frame path: a torus with holes (open lines ending at boundaries) gives the lines of the direct walk") {
+    // Every 7th quad removed: crossed edges on a hole's rim have one face, so chains stop there (open lines).
+    const StaticSurface s(with_holes(test::torus(96, 64), 7));
+    CHECK(compare_with_reference(s) > 1000);
+    std::size_t open = 0;
+    const FrameExtractor<> frame({Silhouette{}});
+    for (const LineView& view : eyes_around(s)) {
+        const auto lines = frame.extract(s, view);
+        for (const auto& l : lines[0]) open += !l.closed;
+    }
+    CHECK(open > 10);
 }
 
 TEST_CASE("Frame path: two threads give exactly the lines of one thread") {

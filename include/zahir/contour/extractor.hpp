@@ -219,7 +219,7 @@ inline constexpr std::uint32_t no_record = 0xffffffffu;
 
 /// A crossed face as the walk reads it: its corners' entries in the vertex table and, across each crossed edge,
 /// the record of the neighbour (no_record at a boundary or when the neighbour has no crossing) and the
-/// number of that edge in the neighbour (-1 when the neighbour does not carry it as a crossed edge).
+/// number of that edge in the neighbour (-1 when unpaired).
 struct ChainFace {
     std::array<std::uint32_t, 3> slot{};
     std::array<std::uint32_t, 3> next{no_record, no_record, no_record};
@@ -230,44 +230,25 @@ struct ChainFace {
 /// Buffers of one family's chaining, reused from frame to frame.
 struct ChainScratch {
     std::vector<std::uint64_t> keys, tmp;  // (vertex << 32 | corner), sorted to give each vertex one entry
+    std::vector<std::uint64_t> edges;      // (vertex pair << 32 | corner), sorted to pair the crossed edges
     std::vector<ChainVertex> vertices;
     std::vector<ChainFace> faces;
     std::vector<std::uint8_t> visited;
 };
 
-/// Position of x in the increasing list v, searched outward from `hint` (neighbouring faces of a crossed face
-/// are usually a few entries away), or no_record.
-inline std::uint32_t find_record(const std::vector<Index>& v, Index x, std::size_t hint) {
-    const std::size_t n = v.size();
-    std::size_t lo = 0, hi = n;  // the first entry >= x lies in [lo, hi]
-    if (v[hint] == x) return static_cast<std::uint32_t>(hint);
-    std::size_t step = 1;
-    if (v[hint] < x) {
-        lo = hint + 1;
-        while (lo + step - 1 < n && v[lo + step - 1] < x) lo += step, step <<= 1;
-        hi = std::min(lo + step - 1, n);
-    } else {
-        hi = hint;
-        while (hi >= step && v[hi - step] > x) hi -= step, step <<= 1;
-        lo = hi >= step ? hi - step : 0;
-    }
-    const auto it = std::lower_bound(v.begin() + static_cast<std::ptrdiff_t>(lo),
-                                     v.begin() + static_cast<std::ptrdiff_t>(hi), x);
-    return it != v.end() && *it == x ? static_cast<std::uint32_t>(it - v.begin()) : no_record;
-}
-
 /// Chains one family's crossed faces (from scan_faces) into polylines, splitting them by the test when there
 /// is one. `sample(v)` gives the value, test and n.v at a vertex of a crossed face (read from arrays by the
 /// generic path, computed on demand by the frame path), called once per such vertex, in increasing vertex
-/// order (and `sample.prefetch(v)` a few vertices ahead when the sampler has it); `in` gives the topology,
-/// positions and normals. The crossed faces and their vertices are first gathered into compact records (the
-/// vertices by a radix sort of the corners, no scattered access; their data read in increasing order with
-/// prefetching, so the cache misses overlap), then the walk goes from record to record. Each crossing is
-/// computed from the edge's lower-numbered vertex, so the two faces of an edge agree on it bit for bit.
+/// order (and `sample.prefetch(v)` a few vertices ahead when the sampler has it); `in` gives the positions and
+/// normals (the topology comes with the crossed faces' corners). The crossed faces and their vertices are first
+/// gathered into compact records (the vertices by a radix sort of the corners, the neighbours across crossed
+/// edges by a radix sort of those edges: no scattered access; the vertices' data read in increasing order with
+/// prefetching, so the cache misses overlap), then the walk goes from record to record, face to adjacent face
+/// across shared edges. Each crossing is computed from the edge's lower-numbered vertex, so the two faces of an
+/// edge agree on it bit for bit.
 template <ZeroCrossing Z, class Sampler>
 std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& crossing, const Sampler& sample,
                                           bool has_test, const CrossedFaces& crossed, ChainScratch& cs) {
-    const auto& nb = in.neighbors;
     const std::size_t nc = crossed.size();
     constexpr std::size_t ahead = 32;  // prefetch distance, in records or vertices
     // 1. Records, and each distinct vertex once (sorted corners).
@@ -303,28 +284,38 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
         x.normal = in.normals[x.id];
         x.sample = sample(x.id);
     }
-    // 3. Across each crossed edge: the neighbour's record and the edge's number there.
-    for (std::size_t r = 0; r < nc; ++r) {
-        if (r + ahead < nc) prefetch(&nb[crossed.faces[r + ahead]]);
-        ChainFace& rec = faces[r];
-        const FaceNeighbors& around = nb[crossed.faces[r]];
-        for (std::size_t e = 0; e < 3; ++e) {
-            if (!(rec.mask >> e & 1)) continue;
-            const Index g = around[e];
-            if (g == invalid_index) continue;
-            const std::uint32_t q = find_record(crossed.faces, g, r);
-            if (q == no_record) continue;
-            rec.next[e] = q;
-            const std::uint32_t a = rec.slot[e], b = rec.slot[(e + 1) % 3];
-            const ChainFace& h = faces[q];
-            for (std::size_t j = 0; j < 3; ++j) {
-                const std::uint32_t c = h.slot[j], d = h.slot[(j + 1) % 3];
-                if ((c == b && d == a) || (c == a && d == b)) {
-                    if (h.mask >> j & 1) rec.entry[e] = static_cast<std::int8_t>(j);
-                    break;
-                }
+    // 3. Across each crossed edge: the other record that carries the same edge (the same two vertices), and the
+    // edge's number there, by a radix sort of the crossed edges on their vertex pair (no read of the mesh's
+    // neighbour table, whose entries for the crossed faces are scattered cache misses). An edge of a manifold
+    // mesh has at most two faces, which are then the faces face_neighbors pairs; an edge found on one crossed face
+    // only (a boundary, or a neighbour without a crossing or culled) or on more than two is left unpaired.
+    auto& edges = cs.edges;
+    edges.clear();
+    const std::size_t nu = verts.size();
+    const int slot_bits = std::max(1, static_cast<int>(std::bit_width(nu)));
+    for (std::size_t r = 0; r < nc; ++r)
+        for (std::size_t e = 0; e < 3; ++e)
+            if (faces[r].mask >> e & 1) {
+                const std::uint64_t a = faces[r].slot[e], b = faces[r].slot[(e + 1) % 3];
+                const std::uint64_t key = std::min(a, b) << slot_bits | std::max(a, b);
+                edges.push_back(key << 32 | (3 * r + e));
+            }
+    if (2 * slot_bits <= 32) radix_sort_high(edges, cs.tmp, 2 * slot_bits);
+    else std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 0; i < edges.size();) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && edges[j] >> 32 == edges[i] >> 32) ++j;
+        if (j == i + 2) {
+            const auto c0 = static_cast<std::size_t>(edges[i] & 0xffffffffu), c1 = static_cast<std::size_t>(edges[i + 1] & 0xffffffffu);
+            const std::size_t r0 = c0 / 3, e0 = c0 % 3, r1 = c1 / 3, e1 = c1 % 3;
+            if (r0 != r1) {
+                faces[r0].next[e0] = static_cast<std::uint32_t>(r1);
+                faces[r0].entry[e0] = static_cast<std::int8_t>(e1);
+                faces[r1].next[e1] = static_cast<std::uint32_t>(r0);
+                faces[r1].entry[e1] = static_cast<std::int8_t>(e0);
             }
         }
+        i = j;
     }
 
     const auto point_on = [&](std::size_t r, int e) {
