@@ -107,6 +107,28 @@ inline mesh::PolygonSoup cylinder(int nt, int nz, double r = 0.5, double h = 1.0
     return soup;
 }
 
+/// The Gaussian bump z = h exp(-rho^2 / 2 sigma^2) on an n x n grid over [-1, 1]^2, CCW seen from +z: its
+/// curvature changes sign on the circle rho = sigma (an inflection of the profile), so it has suggestive contours,
+/// ridges and valleys where the algebra puts them.
+inline mesh::PolygonSoup gaussian_bump(int n, float h, float sigma) {
+    mesh::PolygonSoup soup;
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const float x = -1.0f + 2.0f * static_cast<float>(i) / static_cast<float>(n - 1);
+            const float y = -1.0f + 2.0f * static_cast<float>(j) / static_cast<float>(n - 1);
+            soup.positions.emplace_back(x, y, h * std::exp(-(x * x + y * y) / (2.0f * sigma * sigma)));
+        }
+    for (int j = 0; j + 1 < n; ++j)
+        for (int i = 0; i + 1 < n; ++i) {
+            const auto a = static_cast<Index>(j * n + i), b = a + 1, c = a + static_cast<Index>(n) + 1,
+                       d = a + static_cast<Index>(n);
+            const Index t1[3] = {a, b, c}, t2[3] = {a, c, d};
+            soup.add_polygon(t1);
+            soup.add_polygon(t2);
+        }
+    return soup;
+}
+
 /// An icosphere scaled by (a, b, c) into an ellipsoid.
 inline mesh::PolygonSoup ellipsoid(int levels, double a, double b, double c) {
     mesh::PolygonSoup soup = icosphere(levels, 1.0f);

@@ -261,30 +261,6 @@ TEST_CASE("Ray-cast visibility: transitions are refined to where the occluder's 
         if (std::abs(p.position.x) > 1e-2f) CHECK(p.visible == (p.position.x > 0.0f));
 }
 
-namespace {
-
-/// The Gaussian bump z = h exp(-rho^2 / 2 s^2) on an n x n grid over [-1, 1]^2, triangulated.
-mesh::PolygonSoup gaussian_bump(int n, float h, float sigma) {
-    mesh::PolygonSoup soup;
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            const float x = -1.0f + 2.0f * static_cast<float>(i) / static_cast<float>(n - 1);
-            const float y = -1.0f + 2.0f * static_cast<float>(j) / static_cast<float>(n - 1);
-            soup.positions.emplace_back(x, y, h * std::exp(-(x * x + y * y) / (2.0f * sigma * sigma)));
-        }
-    for (int j = 0; j + 1 < n; ++j)
-        for (int i = 0; i + 1 < n; ++i) {
-            const auto a = static_cast<Index>(j * n + i), b = a + 1, c = a + static_cast<Index>(n) + 1,
-                       d = a + static_cast<Index>(n);
-            const Index t1[3] = {a, b, c}, t2[3] = {a, c, d};
-            soup.add_polygon(t1);
-            soup.add_polygon(t2);
-        }
-    return soup;
-}
-
-}  // namespace
-
 static_assert(ContourFunction<Silhouette, StaticSurface> && !FilteredContourFunction<Silhouette, StaticSurface>);
 static_assert(FilteredContourFunction<LocallyVisibleSilhouette, StaticSurface>);
 static_assert(FilteredContourFunction<SuggestiveContour, StaticSurface>);
@@ -292,7 +268,7 @@ static_assert(needs_curvature<SuggestiveContour> && !needs_curvature<Silhouette>
 
 TEST_CASE("Suggestive contours of a Gaussian bump seen from above: the circle rho = sigma") {
     const float sigma = 0.3f;
-    const StaticSurface s(gaussian_bump(161, 0.5f, sigma));
+    const StaticSurface s(test::gaussian_bump(161, 0.5f, sigma));
     const LineView view{Vec3(0, 0, 50), {}};
     const ViewTerms terms = s.view_terms(view.eye);
     const SuggestiveContour sc{s.feature_size(), 0.01f};

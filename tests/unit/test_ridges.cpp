@@ -233,26 +233,6 @@ TEST_CASE("Principal highlights of a cylinder seen from (D, 0, z0): the line x =
 
 namespace {
 
-/// z = h exp(-rho^2 / 2 s^2) on an n x n grid over [-1, 1]^2.
-mesh::PolygonSoup bump(int n, float h, float sigma) {
-    mesh::PolygonSoup soup;
-    for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-            const float x = -1.0f + 2.0f * static_cast<float>(i) / static_cast<float>(n - 1);
-            const float y = -1.0f + 2.0f * static_cast<float>(j) / static_cast<float>(n - 1);
-            soup.positions.emplace_back(x, y, h * std::exp(-(x * x + y * y) / (2.0f * sigma * sigma)));
-        }
-    for (int j = 0; j + 1 < n; ++j)
-        for (int i = 0; i + 1 < n; ++i) {
-            const auto a = static_cast<Index>(j * n + i), b = a + 1, c = a + static_cast<Index>(n) + 1,
-                       d = a + static_cast<Index>(n);
-            const Index t1[3] = {a, b, c}, t2[3] = {a, c, d};
-            soup.add_polygon(t1);
-            soup.add_polygon(t2);
-        }
-    return soup;
-}
-
 /// kr sin^2 theta on front faces, with no test: the zero set suggestive contours and highlights divide.
 struct RadialCurvatureZeros {
     static constexpr LineFamily family = LineFamily::suggestive;
@@ -266,7 +246,7 @@ struct RadialCurvatureZeros {
 }  // namespace
 
 TEST_CASE("Suggestive highlights and contours split one zero set of kr by the sign of Dw kr") {
-    const StaticSurface s(bump(121, 0.5f, 0.3f));
+    const StaticSurface s(test::gaussian_bump(121, 0.5f, 0.3f));
     const LineView view{Vec3(2.0f, 0.5f, 2.0f), {}};
     const ViewTerms terms = s.view_terms(view.eye);
     const float fs = s.feature_size();
