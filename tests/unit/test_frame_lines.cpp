@@ -331,7 +331,7 @@ TEST_CASE("Frame path without curvature: silhouettes equal those from compute_vi
     CHECK(s.cache_counts().curvature == 0);
 }
 
-TEST_CASE("Sign pass: every vertex's byte is the one the exact per-vertex terms give") {
+TEST_CASE("Sign pass: every vertex's byte is the one the exact per-vertex terms give, 8- and 4-wide") {
     // The vector pass decides from N = n.(eye - p) and (k1 - k2)(d1.(eye - p))^2 + k2(|eye - p|^2 - N^2) and hands
     // near-zero cases to the exact terms: no vertex may differ, including one the eye is placed on (n.v = 0 there,
     // and |eye - p| = 0) and eyes along a vertex normal (sin theta = 0).
@@ -349,13 +349,19 @@ TEST_CASE("Sign pass: every vertex's byte is the one the exact per-vertex terms 
             const SignPassInput in{p, n, kr ? &curv : nullptr, kr ? &deriv : nullptr, view.eye};
             std::vector<std::uint8_t> bits(p.size());
             sign_pass(in, bits, 1);
-            std::size_t differ = 0, kr_positive = 0, front = 0;
+            // The 4-wide loop too, which the pass leaves to the last vertices where the CPU has AVX2.
+            std::vector<std::uint8_t> bits4(p.size());
+            if (kr) detail::sign_block<true>(in, bits4.data(), 0, p.size(), false);
+            else detail::sign_block<false>(in, bits4.data(), 0, p.size(), false);
+            std::size_t differ = 0, differ4 = 0, kr_positive = 0, front = 0;
             for (std::size_t v = 0; v < p.size(); ++v) {
                 differ += bits[v] != detail::exact_sign_byte(in, v);
+                differ4 += bits4[v] != detail::exact_sign_byte(in, v);
                 kr_positive += (bits[v] & sign_bits::kr_sin2_nonnegative) != 0;
                 front += (bits[v] & sign_bits::front) != 0;
             }
             CHECK(differ == 0);
+            CHECK(differ4 == 0);
             CHECK(front > 0);
             CHECK(front < p.size());
             if (kr) CHECK((kr_positive > 0 && kr_positive < p.size()));  // the torus has both signs of kr

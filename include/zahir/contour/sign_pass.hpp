@@ -3,6 +3,7 @@
 // vertex as one byte (contour/extractor.hpp's sign_bits), from position, normal, d1, k1 and k2 alone.
 
 #include <cstdint>
+#include <cstring>
 #include <span>
 
 #include "zahir/contour/functions.hpp"
@@ -54,9 +55,78 @@ inline std::uint8_t exact_sign_byte(const SignPassInput& in, std::size_t i) {
 // computation, about 1e-7 relative), whose sin^2 theta is under 1e-4 (where the generic path's kr falls back
 // to the mean curvature and 1 - (n.v)^2 is ill-conditioned), or whose inputs are not finite, is decided by
 // exact_sign_byte instead: a few vertices per frame.
+#if ZAHIR_HAS_AVX2_PATH
+/// Eight xyz triples from p (24 floats) as three 8-float vectors.
+ZAHIR_TARGET_AVX2_FMA inline void load_xyz8(const float* p, simd::F8& x, simd::F8& y, simd::F8& z) {
+    simd::F4 x0, y0, z0, x1, y1, z1;
+    simd::load_xyz4(p, x0, y0, z0);
+    simd::load_xyz4(p + 12, x1, y1, z1);
+    x = simd::concat(x0, x1), y = simd::concat(y0, y1), z = simd::concat(z0, z1);
+}
+
+/// sign_block's vector loop 8 vertices at a time with AVX2 + FMA (the 4-wide loop is bound by its instruction
+/// count, not by memory): the same expressions, so the same signs outside the near-zero band (FMA moves the
+/// rounding by an ulp or so, far inside the band's relative 1e-4). Returns where it stopped.
 template <bool Kr>
-void sign_block(const SignPassInput& in, std::uint8_t* bits, std::size_t begin, std::size_t end) {
+ZAHIR_TARGET_AVX2_FMA std::size_t sign_block8(const SignPassInput& in, std::uint8_t* bits, std::size_t begin,
+                                              std::size_t end) {
+    using simd::F8;
+    using simd::I8;
+    typedef std::uint8_t Bytes8 __attribute__((vector_size(8)));
+    const float* p = &in.positions[0].x;
+    const float* n = &in.normals[0].x;
+    const float* d1 = Kr ? &in.curvature->d1[0].x : nullptr;
+    const float* k1 = Kr ? in.curvature->k1.data() : nullptr;
+    const float* k2 = Kr ? in.curvature->k2.data() : nullptr;
+    const F8 ex = simd::splat8(in.eye.x), ey = simd::splat8(in.eye.y), ez = simd::splat8(in.eye.z);
+    const F8 zero{};
+    const I8 bit_ge = I8{} + sign_bits::ndotv_nonnegative, bit_gt = I8{} + sign_bits::front;
+    const I8 bit_kr = I8{} + sign_bits::kr_sin2_nonnegative;
     std::size_t i = begin;
+    for (; i + 8 <= end; i += 8) {
+        F8 px, py, pz, nx, ny, nz;
+        load_xyz8(p + 3 * i, px, py, pz);
+        load_xyz8(n + 3 * i, nx, ny, nz);
+        const F8 dx = ex - px, dy = ey - py, dz = ez - pz;
+        const F8 nd = nx * dx + ny * dy + nz * dz;
+        const F8 len2 = dx * dx + dy * dy + dz * dz;
+        I8 b = ((nd >= zero) & bit_ge) | ((nd > zero) & bit_gt);
+        I8 ok = nd * nd > simd::splat8(1e-8f) * len2;
+        if constexpr (Kr) {
+            F8 ax, ay, az;
+            load_xyz8(d1 + 3 * i, ax, ay, az);
+            const F8 a = ax * dx + ay * dy + az * dz;
+            const F8 c1 = simd::load8(k1 + i), c2 = simd::load8(k2 + i);
+            const F8 tangential = len2 - nd * nd;
+            const F8 q = (c1 - c2) * a * a + c2 * tangential;
+            const I8 abs_mask = I8{} + 0x7fffffff;
+            const F8 abs_q = __builtin_bit_cast(F8, __builtin_bit_cast(I8, q) & abs_mask);
+            const F8 abs_k = __builtin_bit_cast(F8, __builtin_bit_cast(I8, c1) & abs_mask) +
+                             __builtin_bit_cast(F8, __builtin_bit_cast(I8, c2) & abs_mask);
+            b |= (q >= zero) & bit_kr;
+            ok &= (abs_q > simd::splat8(1e-4f) * abs_k * len2) & (tangential > simd::splat8(1e-4f) * len2);
+        }
+        const Bytes8 bytes = __builtin_convertvector(b, Bytes8);
+        std::memcpy(bits + i, &bytes, 8);
+        if (_mm256_movemask_ps(__builtin_bit_cast(__m256, ok)) != 0xff) [[unlikely]] {
+            for (std::size_t k = 0; k < 8; ++k)
+                if (!ok[k]) bits[i + k] = exact_sign_byte(in, i + k);
+        }
+    }
+    return i;
+}
+#endif
+
+/// The sign bytes of vertices [begin, end): the 8-wide AVX2 loop where the CPU has it and `wide` allows it, then
+/// the 4-wide loop, then the exact terms for the last few.
+template <bool Kr>
+void sign_block(const SignPassInput& in, std::uint8_t* bits, std::size_t begin, std::size_t end, bool wide = true) {
+    std::size_t i = begin;
+#if ZAHIR_HAS_AVX2_PATH
+    if (wide && simd::cpu_has_avx2_fma()) i = sign_block8<Kr>(in, bits, begin, end);
+#else
+    (void)wide;
+#endif
 #if ZAHIR_HAS_SIMD
     using simd::F4;
     using simd::I4;
