@@ -45,8 +45,7 @@ void silhouette_frame(benchmark::State& state) {
     for (auto _ : state) {
         const LineView& view = vs[k++ % vs.size()];
         const auto lines = extractor.extract(s, view);
-        points = 0;
-        for (const auto& l : lines) points += l.points.size();
+        points = count_points(lines);
         benchmark::DoNotOptimize(lines.data());
     }
     state.counters["faces"] = static_cast<double>(s.num_faces());
@@ -71,9 +70,8 @@ void frame(benchmark::State& state) {
     for (auto _ : state) {
         const LineView& view = vs[k++ % vs.size()];
         extractor.extract(s, view, lines);
-        points = sc_points = 0;
-        for (const auto& l : lines[0]) points += l.points.size();
-        for (const auto& l : lines[1]) sc_points += l.points.size();
+        points = count_points(lines[0]);
+        sc_points = count_points(lines[1]);
         benchmark::DoNotOptimize(lines.data());
     }
     state.counters["faces"] = static_cast<double>(s.num_faces());
@@ -102,9 +100,8 @@ void frame_generic(benchmark::State& state) {
         compute_view_terms(s.positions(), s.normals(), curv, deriv, view.eye, terms, threads);
         const auto lines = silhouettes.extract(s, view, terms);
         const auto sc = suggestive.extract(s, view, terms);
-        points = sc_points = 0;
-        for (const auto& l : lines) points += l.points.size();
-        for (const auto& l : sc) sc_points += l.points.size();
+        points = count_points(lines);
+        sc_points = count_points(sc);
         benchmark::DoNotOptimize(lines.data());
         benchmark::DoNotOptimize(sc.data());
     }

@@ -159,15 +159,8 @@ inline std::vector<Polyline> extract_apparent_ridges(std::span<const Vec3> posit
                 glm::dot(tmax(t[cc]), perp) > 0.0f)
                 graph.add_segment(node[0], node[1]);
         } else if (crossed == 3) {
-            LinePoint centre = graph.node(node[0]);
-            const LinePoint &p1 = graph.node(node[1]), &p2 = graph.node(node[2]);
-            centre.position = (centre.position + p1.position + p2.position) / 3.0f;
-            centre.normal = glm::normalize(centre.normal + p1.normal + p2.normal);
-            centre.ndotv = (centre.ndotv + p1.ndotv + p2.ndotv) / 3.0f;
-            centre.depth = glm::distance(eye, centre.position);
-            centre.face = Index(f);
-            centre.edge = {t[0], t[1]};
-            centre.t = 0.0f;
+            LinePoint centre =
+                detail::face_centre(graph.node(node[0]), graph.node(node[1]), graph.node(node[2]), eye, f, t);
             const float qc = std::abs(q[0] + q[1] + q[2]) / 3.0f;
             centre.test = qc - threshold;
             const Index mid = graph.add_node(centre);

@@ -65,6 +65,21 @@ inline LinePoint edge_point(std::span<const Vec3> p, std::span<const Vec3> n, st
     return q;
 }
 
+/// The centre node of a face whose three edges are crossed (RTSC's rule joins each crossing to it): the three
+/// nodes' position, normal and n.v averaged, on face f, carrying the face's first edge; `test` is the caller's.
+inline LinePoint face_centre(const LinePoint& a, const LinePoint& b, const LinePoint& c, Vec3 eye, std::size_t f,
+                             const Triangle& t) {
+    LinePoint centre = a;
+    centre.position = (a.position + b.position + c.position) / 3.0f;
+    centre.normal = glm::normalize(a.normal + b.normal + c.normal);
+    centre.ndotv = (a.ndotv + b.ndotv + c.ndotv) / 3.0f;
+    centre.depth = glm::distance(eye, centre.position);
+    centre.face = Index(f);
+    centre.edge = {t[0], t[1]};
+    centre.t = 0.0f;
+    return centre;
+}
+
 inline bool back_facing(std::span<const float> ndotv, const Triangle& t) {
     return !ndotv.empty() && ndotv[t[0]] <= 0.0f && ndotv[t[1]] <= 0.0f && ndotv[t[2]] <= 0.0f;
 }
@@ -131,15 +146,8 @@ inline std::vector<Polyline> extract_ridges(const RidgeInput& in) {
         if (kept == 2) {
             if (above) graph.add_segment(node[0], node[1]);
         } else if (kept == 3) {
-            LinePoint centre = graph.node(node[0]);
-            const LinePoint &p1 = graph.node(node[1]), &p2 = graph.node(node[2]);
-            centre.position = (centre.position + p1.position + p2.position) / 3.0f;
-            centre.normal = glm::normalize(centre.normal + p1.normal + p2.normal);
-            centre.ndotv = (centre.ndotv + p1.ndotv + p2.ndotv) / 3.0f;
-            centre.depth = glm::distance(in.eye, centre.position);
-            centre.face = Index(f);
-            centre.edge = {t[0], t[1]};
-            centre.t = 0.0f;
+            LinePoint centre =
+                detail::face_centre(graph.node(node[0]), graph.node(node[1]), graph.node(node[2]), in.eye, f, t);
             const float qc = std::abs(q[0] + q[1] + q[2]) / 3.0f;
             centre.test = qc - in.threshold;
             const Index c = graph.add_node(centre);
