@@ -113,8 +113,10 @@ void frame_generic(benchmark::State& state) {
     set_default_threads(0);
 }
 
-/// The frame's phases on their own, on the same views, for the breakdown: 0 sign pass, 1 face scan, 2 chaining
-/// (both families; on two threads, one family each), with the previous phases' results computed before the loop
+/// The frame's phases on their own, on the same views, for the breakdown: 0 sign pass (from the surface's compact
+/// copy, as every frame after the first on a still surface), 1 face scan, 2 chaining (both families; on two
+/// threads, one family each), 3 the sign pass from the float inputs (a surface's first frame, a moving
+/// surface), with the previous phases' results computed before the loop
 /// for each of the 8 views (so the chaining finds its inputs colder in cache than right after the scan).
 void frame_phase(benchmark::State& state) {
     const StaticSurface& s = torus_of(static_cast<int>(state.range(0)));
@@ -127,6 +129,9 @@ void frame_phase(benchmark::State& state) {
     const std::vector<SignSelect> sel = detail::frame_selects(families);
     std::vector<FrameScratch> per_view(vs.size());
     std::vector<SignPassInput> inputs;
+    // A still surface's steady state: its compact copy made (at the second request), as in a frame's later views.
+    (void)s.still_view_geometry(true);
+    (void)s.still_view_geometry(true);
     for (std::size_t v = 0; v < vs.size(); ++v) {
         inputs.push_back(detail::frame_sign_input(s, vs[v], families, false));
         detail::frame_signs_and_faces(s, inputs[v], sel, per_view[v], threads);
@@ -138,9 +143,11 @@ void frame_phase(benchmark::State& state) {
     std::size_t k = 0;
     for (auto _ : state) {
         const std::size_t v = k++ % vs.size();
-        if (phase == 0) {
+        if (phase == 0 || phase == 3) {
+            SignPassInput in = inputs[v];
+            if (phase == 3) in.compact = nullptr;
             scratch.signs.resize(s.num_vertices());
-            sign_pass(inputs[v], scratch.signs, threads);
+            sign_pass(in, scratch.signs, threads);
             benchmark::DoNotOptimize(scratch.signs.data());
         } else if (phase == 1) {
             detail::scan_faces(s.triangles(), per_view[v].signs.data(), sel, crossed, threads);
@@ -171,7 +178,7 @@ int main(int argc, char** argv) {
         ->ArgNames({"n", "threads"})
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("contours/frame_phase", frame_phase)
-        ->ArgsProduct({{732}, {1, 2}, {0, 1, 2}})
+        ->ArgsProduct({{732}, {1, 2}, {0, 1, 2, 3}})
         ->ArgNames({"n", "threads", "phase"})
         ->Unit(benchmark::kMillisecond);
     return zahir::bench::run_with_floor(argc, argv);

@@ -485,6 +485,9 @@ SignPassInput frame_sign_input(const S& surface, const LineView& view, std::span
                                         "provide (curvature() and curvature_derivatives())");
         }
     }
+    // A surface that keeps a compact copy of these inputs while it stays still (SurfaceBase): the same signs.
+    if constexpr (requires { { surface.still_view_geometry(true) } -> std::convertible_to<const CompactViewGeometry*>; })
+        in.compact = surface.still_view_geometry(in.curvature != nullptr);
     return in;
 }
 

@@ -10,6 +10,7 @@
 #include "zahir/contour/view.hpp"
 #include "zahir/core/parallel.hpp"
 #include "zahir/core/simd.hpp"
+#include "zahir/surface/compact_geometry.hpp"
 #include "zahir/surface/curvature.hpp"
 
 namespace zahir {
@@ -31,6 +32,9 @@ struct SignPassInput {
     const PrincipalCurvatures* curvature = nullptr;
     const CurvatureDerivatives* derivatives = nullptr;  // read only at the rare vertices decided exactly
     Vec3 eye{0.0f};
+    /// A compact copy of the same inputs (made from them), read instead of them where the CPU has AVX2 + FMA:
+    /// the signs are the same (see sign_block_compact8). nullptr: the float inputs.
+    const CompactViewGeometry* compact = nullptr;
 };
 
 namespace detail {
@@ -117,13 +121,171 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block8(const SignPassInput& in, std::uint
 }
 #endif
 
+// The compact copy's loop. In grid units (a position step; d = E - q with E the eye on the grid and q the stored
+// position), with N = n.d and A = d1.d from the stored unit vectors (/ 32767) and L = d.d, it takes the signs
+// of N and of q = (k1 - k2) A^2 + k2 (L - N^2) as sign_block8 does, and decides a vertex only where the signs
+// cannot differ from those of the float inputs' exact values. The stored values differ from the floats by at
+// most half a step per coordinate and 0.5 / 32767 per unit-vector component (2.7e-5 in length); with D = |d|
+// and this loop's own float rounding (~1e-7 relative) added, the computed N~, A~, L~ are within
+//   e = 2.8e-5 D + 0.9 of N and A, and within 1.8 D + 0.8 (+ 1e-6 L) of L, so
+//   |N~^2 - N^2| <= 2 |N~| e + 3 e^2 (A the same), and |q~ - q| <= |k1 - k2| |A~^2 - A^2| + |k2| |T~ - T|
+// with T = L - N^2. A vertex is decided here only where |N~| > e + 1e-5 D, |q~| exceeds its bound by
+// 1e-5 (|k1| + |k2|) L and T~ exceeds its bound by 1e-4 L: then the exact N and q are at least 1e-5 of their
+// scale away from zero (ten times the rounding of the generic path's n.v and kr sin^2 theta, which then have
+// the same signs) and sin^2 theta > 1e-4 (where sign_block8 also decides). Everything else (about as many
+// vertices as sign_block8's band, more when the eye is within a few hundred steps of the surface; every vertex
+// stored with a zero normal) is decided by exact_sign_byte from the floats.
+#if ZAHIR_HAS_AVX2_PATH
+ZAHIR_TARGET_AVX2_FMA inline simd::F8 load_fixed8(const std::int16_t* p) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+    return __builtin_bit_cast(simd::F8, _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(v)));
+}
+
+/// sign_block_compact8's loop 16 vertices (one block) at a time with AVX-512: the same expressions, so the same
+/// bytes, in half the instructions. Returns where it stopped.
+typedef float F16 __attribute__((vector_size(64)));
+typedef int I16 __attribute__((vector_size(64)));
+ZAHIR_TARGET_AVX512 inline F16 load_fixed16(const std::int16_t* p) {
+    const __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
+    return __builtin_bit_cast(F16, _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(v)));
+}
+ZAHIR_TARGET_AVX512 inline F16 splat16(float x) { return F16{} + x; }
+ZAHIR_TARGET_AVX512 inline F16 abs16(F16 x) { return __builtin_bit_cast(F16, __builtin_bit_cast(I16, x) & 0x7fffffff); }
+
+template <bool Kr>
+ZAHIR_TARGET_AVX512 std::size_t sign_block_compact16(const SignPassInput& in, std::uint8_t* bits, std::size_t begin,
+                                                     std::size_t end) {
+    typedef std::uint8_t Bytes16 __attribute__((vector_size(16)));
+    using G = CompactViewGeometry;
+    const G& g = *in.compact;
+    const double inv_step = 1.0 / static_cast<double>(g.step);
+    const auto grid = [&](int c) {
+        return static_cast<float>((static_cast<double>(in.eye[c]) - static_cast<double>(g.origin[c])) * inv_step);
+    };
+    const F16 ex = splat16(grid(0)), ey = splat16(grid(1)), ez = splat16(grid(2));
+    const F16 inv_unit = splat16(1.0f / G::unit), zero{};
+    const I16 bit_n = I16{} + (sign_bits::ndotv_nonnegative | sign_bits::front);
+    const I16 bit_kr = I16{} + sign_bits::kr_sin2_nonnegative;
+    std::size_t i = begin;
+    for (; i + 16 <= end; i += 16) {
+        const G::GeometryBlock& b = g.geometry[i / G::block];
+        const F16 dx = ex - load_fixed16(b.px), dy = ey - load_fixed16(b.py), dz = ez - load_fixed16(b.pz);
+        const F16 nd = (load_fixed16(b.nx) * dx + load_fixed16(b.ny) * dy + load_fixed16(b.nz) * dz) * inv_unit;
+        const F16 len2 = dx * dx + dy * dy + dz * dz;
+        const F16 dist = __builtin_bit_cast(F16, _mm512_sqrt_ps(__builtin_bit_cast(__m512, len2)));
+        const F16 e = splat16(2.8e-5f) * dist + splat16(0.9f);
+        const F16 abs_nd = abs16(nd);
+        I16 out = (nd > zero) & bit_n;
+        I16 ok = abs_nd > e + splat16(1e-5f) * dist;
+        if constexpr (Kr) {
+            const G::CurvatureBlock& c = g.curvature[i / G::block];
+            const F16 a = (load_fixed16(c.ax) * dx + load_fixed16(c.ay) * dy + load_fixed16(c.az) * dz) * inv_unit;
+            F16 c1, c2;
+            std::memcpy(&c1, c.k1, sizeof c1);
+            std::memcpy(&c2, c.k2, sizeof c2);
+            const F16 tangential = len2 - nd * nd;
+            const F16 q = (c1 - c2) * a * a + c2 * tangential;
+            const F16 e3 = splat16(3.0f) * e * e;
+            const F16 err_n2 = splat16(2.0f) * abs_nd * e + e3, err_a2 = splat16(2.0f) * abs16(a) * e + e3;
+            const F16 err_t = err_n2 + splat16(1.8f) * dist + splat16(0.8f);
+            const F16 err_q = abs16(c1 - c2) * err_a2 + abs16(c2) * err_t + splat16(1e-5f) * (abs16(c1) + abs16(c2)) * len2;
+            out |= (q >= zero) & bit_kr;
+            ok &= (abs16(q) > err_q) & (tangential > splat16(1e-4f) * len2 + err_t);
+        }
+        const Bytes16 bytes = __builtin_convertvector(out, Bytes16);
+        std::memcpy(bits + i, &bytes, 16);
+        if (_mm512_movepi32_mask(__builtin_bit_cast(__m512i, ok)) != 0xffff) [[unlikely]] {
+            for (std::size_t k = 0; k < 16; ++k)
+                if (!ok[k]) bits[i + k] = exact_sign_byte(in, i + k);
+        }
+    }
+    return i;
+}
+
+ZAHIR_TARGET_AVX2_FMA inline simd::F8 abs8(simd::F8 x) {
+    return __builtin_bit_cast(simd::F8, __builtin_bit_cast(simd::I8, x) & 0x7fffffff);
+}
+
+/// sign_block8 on in.compact, 8 vertices at a time from `begin` (a multiple of 8). Returns where it stopped.
+template <bool Kr>
+ZAHIR_TARGET_AVX2_FMA std::size_t sign_block_compact8(const SignPassInput& in, std::uint8_t* bits, std::size_t begin,
+                                                      std::size_t end) {
+    using simd::F8;
+    using simd::I8;
+    using G = CompactViewGeometry;
+    typedef std::uint8_t Bytes8 __attribute__((vector_size(8)));
+    const G& g = *in.compact;
+    const double inv_step = 1.0 / static_cast<double>(g.step);
+    const auto grid = [&](int c) {
+        return static_cast<float>((static_cast<double>(in.eye[c]) - static_cast<double>(g.origin[c])) * inv_step);
+    };
+    const F8 ex = simd::splat8(grid(0)), ey = simd::splat8(grid(1)), ez = simd::splat8(grid(2));
+    const F8 inv_unit = simd::splat8(1.0f / G::unit), zero{};
+    const I8 bit_n = I8{} + (sign_bits::ndotv_nonnegative | sign_bits::front);
+    const I8 bit_kr = I8{} + sign_bits::kr_sin2_nonnegative;
+    std::size_t i = begin;
+    for (; i + 8 <= end; i += 8) {
+        const G::GeometryBlock& b = g.geometry[i / G::block];
+        const std::size_t h = i % G::block;
+        const F8 dx = ex - load_fixed8(b.px + h), dy = ey - load_fixed8(b.py + h), dz = ez - load_fixed8(b.pz + h);
+        const F8 nd = (load_fixed8(b.nx + h) * dx + load_fixed8(b.ny + h) * dy + load_fixed8(b.nz + h) * dz) * inv_unit;
+        const F8 len2 = dx * dx + dy * dy + dz * dz;
+        const F8 dist = __builtin_bit_cast(F8, _mm256_sqrt_ps(__builtin_bit_cast(__m256, len2)));
+        const F8 e = simd::splat8(2.8e-5f) * dist + simd::splat8(0.9f);
+        const F8 abs_nd = abs8(nd);
+        I8 out = (nd > zero) & bit_n;
+        I8 ok = abs_nd > e + simd::splat8(1e-5f) * dist;
+        if constexpr (Kr) {
+            const G::CurvatureBlock& c = g.curvature[i / G::block];
+            const F8 a = (load_fixed8(c.ax + h) * dx + load_fixed8(c.ay + h) * dy + load_fixed8(c.az + h) * dz) * inv_unit;
+            const F8 c1 = simd::load8(c.k1 + h), c2 = simd::load8(c.k2 + h);
+            const F8 tangential = len2 - nd * nd;
+            const F8 q = (c1 - c2) * a * a + c2 * tangential;
+            const F8 e3 = simd::splat8(3.0f) * e * e;
+            const F8 err_n2 = simd::splat8(2.0f) * abs_nd * e + e3, err_a2 = simd::splat8(2.0f) * abs8(a) * e + e3;
+            const F8 err_t = err_n2 + simd::splat8(1.8f) * dist + simd::splat8(0.8f);
+            const F8 err_q = abs8(c1 - c2) * err_a2 + abs8(c2) * err_t + simd::splat8(1e-5f) * (abs8(c1) + abs8(c2)) * len2;
+            out |= (q >= zero) & bit_kr;
+            ok &= (abs8(q) > err_q) & (tangential > simd::splat8(1e-4f) * len2 + err_t);
+        }
+        const Bytes8 bytes = __builtin_convertvector(out, Bytes8);
+        std::memcpy(bits + i, &bytes, 8);
+        if (_mm256_movemask_ps(__builtin_bit_cast(__m256, ok)) != 0xff) [[unlikely]] {
+            for (std::size_t k = 0; k < 8; ++k)
+                if (!ok[k]) bits[i + k] = exact_sign_byte(in, i + k);
+        }
+    }
+    return i;
+}
+#endif
+
+/// Whether the compact loops may read in.compact for this eye: it is there, with curvature when `kr`, and the
+/// float path's own arithmetic neither overflows nor underflows at any vertex (the compact loops' bounds compare
+/// with exact values, which the float terms are then within rounding of): every |eye - p| under 1e18 and a grid
+/// step of at least 1e-15 (closer than a step to a vertex, the compact loops defer to the floats anyway).
+inline bool compact_applies(const SignPassInput& in, bool kr) {
+    const CompactViewGeometry* g = in.compact;
+    if (!g || g->vertices != in.positions.size() || (kr && !g->has_curvature())) return false;
+    const double reach = static_cast<double>(glm::length(in.eye - g->origin)) + 32767.0 * 1.8 * static_cast<double>(g->step);
+    return g->step >= 1e-15f && reach < 1e18;
+}
+
 /// The sign bytes of vertices [begin, end): the 8-wide AVX2 loop where the CPU has it and `wide` allows it, then
 /// the 4-wide loop, then the exact terms for the last few.
 template <bool Kr>
 void sign_block(const SignPassInput& in, std::uint8_t* bits, std::size_t begin, std::size_t end, bool wide = true) {
+    using G = CompactViewGeometry;
     std::size_t i = begin;
 #if ZAHIR_HAS_AVX2_PATH
-    if (wide && simd::cpu_has_avx2_fma()) i = sign_block8<Kr>(in, bits, begin, end);
+    if (wide && simd::cpu_has_avx2_fma()) {
+        if (compact_applies(in, Kr)) {
+            for (; i < end && i % G::block != 0; ++i) bits[i] = exact_sign_byte(in, i);
+            if (simd::cpu_has_avx512()) i = sign_block_compact16<Kr>(in, bits, i, end);
+            i = sign_block_compact8<Kr>(in, bits, i, end);
+        } else {
+            i = sign_block8<Kr>(in, bits, begin, end);
+        }
+    }
 #else
     (void)wide;
 #endif

@@ -4,11 +4,13 @@
 // only after the geometry changed.
 
 #include <cstdint>
+#include <mutex>
 #include <optional>
 #include <utility>
 
 #include "zahir/core/bounding_sphere.hpp"
 #include "zahir/core/concepts.hpp"
+#include "zahir/surface/compact_geometry.hpp"
 #include "zahir/surface/curvature.hpp"
 #include "zahir/surface/feature_size.hpp"
 
@@ -98,6 +100,24 @@ public:
         compute_view_terms(derived().positions(), derived().normals(), curvature(), curvature_derivatives(), eye, out);
         return out;
     }
+    /// The compact copy of what the frame sign pass reads (surface/compact_geometry.hpp; with d1, k1, k2 when
+    /// `with_curvature`, which then fills curvature()), made only at the second request at the same geometry
+    /// and then cached until the geometry changes: a surface that moves every frame never pays for it, one that
+    /// stays still while the eye moves pays once (about one pass over the float inputs) and its later frames
+    /// read 26 bytes a vertex instead of 44. nullptr until then. Calls from several threads at once are safe
+    /// once curvature() is cached (as for the other caches).
+    const CompactViewGeometry* still_view_geometry(bool with_curvature) const {
+        const PrincipalCurvatures* c = with_curvature ? &curvature() : nullptr;
+        const std::lock_guard<std::mutex> lock(compact_mutex_.m);
+        if (compact_ && (!with_curvature || compact_->has_curvature())) return &*compact_;
+        if (++compact_requests_ < 2) return nullptr;
+        CompactViewGeometry g = compact_ ? std::move(*compact_) : std::move(spare_compact_);
+        make_compact_view_geometry(derived().positions(), derived().normals(), c, g);
+        compact_ = std::move(g);
+        ++counts_.compact;
+        return &*compact_;
+    }
+
     /// Frees the curvature caches and the memory kept for refilling them (they are rebuilt on the next request).
     void release_curvature() const {
         areas_.reset();
@@ -111,7 +131,7 @@ public:
 
     /// How many times each cache was filled: what tests use to see that a second request does not recompute.
     struct CacheCounts {
-        std::uint64_t vertex_corners = 0, point_areas = 0, curvature = 0, derivatives = 0;
+        std::uint64_t vertex_corners = 0, point_areas = 0, curvature = 0, derivatives = 0, compact = 0;
     };
     const CacheCounts& cache_counts() const { return counts_; }
 
@@ -132,6 +152,10 @@ protected:
         areas_.reset();
         curvature_.reset();
         derivatives_.reset();
+        const std::lock_guard<std::mutex> lock(compact_mutex_.m);
+        if (compact_) spare_compact_ = std::move(*compact_);
+        compact_.reset();
+        compact_requests_ = 0;
     }
     /// For a Derived whose triangles change: drops the vertex-corner table too.
     void invalidate_topology() {
@@ -158,6 +182,18 @@ private:
     mutable CurvatureScratch scratch_;
     mutable CacheCounts counts_;
     std::uint64_t version_ = 0;
+    // still_view_geometry's cache, the requests since the geometry last changed, and its lock (a fresh one for
+    // a copy: a mutex is not copyable).
+    struct CopyableMutex {
+        std::mutex m;
+        CopyableMutex() = default;
+        CopyableMutex(const CopyableMutex&) {}
+        CopyableMutex& operator=(const CopyableMutex&) { return *this; }
+    };
+    mutable std::optional<CompactViewGeometry> compact_;
+    mutable CompactViewGeometry spare_compact_;
+    mutable unsigned compact_requests_ = 0;
+    mutable CopyableMutex compact_mutex_;
 };
 
 }  // namespace zahir
