@@ -154,6 +154,35 @@ void frame_phase(benchmark::State& state) {
     set_default_threads(0);
 }
 
+/// The face scan alone on one thread with each of its loops (0 scalar, 1 AVX2, 2 AVX-512; a loop the CPU lacks
+/// is skipped), on the signs of the same 8 views: phase 1 of frame_phase with the loop chosen.
+void face_scan(benchmark::State& state) {
+    const StaticSurface& s = torus_of(static_cast<int>(state.range(0)));
+    const auto isa = static_cast<detail::ScanIsa>(state.range(1));
+    if (!detail::scan_isa_available(isa)) {
+        state.SkipWithError("this CPU lacks the loop");
+        return;
+    }
+    (void)s.curvature_derivatives();
+    const auto vs = views();
+    const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{s.feature_size()}};
+    const std::vector<SignSelect> sel = detail::frame_selects(families);
+    std::vector<FrameScratch> per_view(vs.size());
+    for (std::size_t v = 0; v < vs.size(); ++v)
+        detail::frame_signs_and_faces(s, detail::frame_sign_input(s, vs[v], families, false), sel, per_view[v], 1);
+    detail::CrossedFaces c0, c1;
+    detail::CrossedFaces* crossed[2] = {&c0, &c1};
+    std::size_t k = 0;
+    for (auto _ : state) {
+        const std::size_t v = k++ % vs.size();
+        detail::scan_faces(s.triangles(), per_view[v].signs.data(), sel, crossed, 1, isa);
+        benchmark::DoNotOptimize(c0.faces.data());
+    }
+    state.counters["faces"] = static_cast<double>(s.num_faces());
+    state.counters["crossed"] = static_cast<double>(c0.size() + c1.size());
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(12 * s.num_faces()));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -173,6 +202,10 @@ int main(int argc, char** argv) {
     benchmark::RegisterBenchmark("contours/frame_phase", frame_phase)
         ->ArgsProduct({{732}, {1, 2}, {0, 1, 2}})
         ->ArgNames({"n", "threads", "phase"})
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("contours/face_scan", face_scan)
+        ->ArgsProduct({{732}, {0, 1, 2}})
+        ->ArgNames({"n", "isa"})
         ->Unit(benchmark::kMillisecond);
     return zahir::bench::run_with_floor(argc, argv);
 }

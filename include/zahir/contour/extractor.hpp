@@ -21,6 +21,7 @@
 #include "zahir/contour/sign_pass.hpp"
 #include "zahir/contour/view.hpp"
 #include "zahir/core/parallel.hpp"
+#include "zahir/core/simd.hpp"
 
 namespace zahir {
 
@@ -133,12 +134,155 @@ struct CrossedFaces {
     }
 };
 
+/// The face scan's loops: scan_faces runs the one asked for, or the widest below it that the CPU has. The
+/// scalar loop is the default: on Zen 4 it is the fastest (benchmarks/README.md, "Face scan"), as a 16-wide
+/// gather there costs more than the 16 scalar loads it replaces; the gather loops are kept for CPUs with
+/// cheaper gathers and for the benchmark row that compares them.
+enum class ScanIsa : std::uint8_t {
+    scalar,  // three indices and three sign bytes a face (six loads), eight faces a branch
+    avx2,    // 8 faces a step: three 256-bit loads of indices, three 32-bit gathers of sign bytes
+    avx512,  // 16 faces a step: three 512-bit loads, three gathers
+};
+
+/// Bytes the sign buffer the face scan reads holds after the last vertex's (any value): the wide loops read the
+/// sign byte of vertex v as the low byte of a 4-byte load at sign + v.
+inline constexpr std::size_t sign_padding = 3;
+
+/// Whether the loop `isa` can run here (compiled in, and the CPU has the instructions).
+inline bool scan_isa_available(ScanIsa isa) {
+    switch (isa) {
+        case ScanIsa::avx512:
+#if ZAHIR_HAS_AVX512_PATH
+            return simd::cpu_has_avx512();
+#else
+            return false;
+#endif
+        case ScanIsa::avx2:
+#if ZAHIR_HAS_AVX2_PATH
+            return simd::cpu_has_avx2_fma();
+#else
+            return false;
+#endif
+        case ScanIsa::scalar: break;
+    }
+    return true;
+}
+
+/// The widest of `isa` and below that can run here (what scan_faces asked for `isa` actually runs).
+inline ScanIsa runnable_scan_isa(ScanIsa isa) {
+    if (isa == ScanIsa::avx512 && !scan_isa_available(ScanIsa::avx512)) isa = ScanIsa::avx2;
+    if (isa == ScanIsa::avx2 && !scan_isa_available(ScanIsa::avx2)) isa = ScanIsa::scalar;
+    return isa;
+}
+
+static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Index) == 4, "the wide face scans read faces as 32-bit words");
+
+// The wide loops find the next group of faces where some corner's sign byte differs from another's in a bit of
+// `any` (the families' bits), and leave the faces of that group to the scalar code. The 3n indices of n faces,
+// read as a flat array w[0..3n), and their gathered sign words g[i] = 4 bytes at sign + w[i] (the sign byte in
+// the low one): face j changes when (g[3j] ^ g[3j+1]) | (g[3j+1] ^ g[3j+2]) has a bit of `any`, i.e. the XOR
+// of each word with the next, d[i] = g[i] ^ g[i+1], tested at the positions i with i % 3 != 2.
+
+/// From face f (f <= end), the first step f + 8i whose 8 faces hold one that changes in `any`, or the first
+/// step with fewer than 8 faces left. A function of plain pointers, so the loop keeps them, `any` and the face
+/// number in registers: inlined in scan_faces' block lambda, GCC 12 read the captures and the face number from
+/// memory every four faces, a store-to-load chain that took the scan from six loads a face to about twice the time.
+inline std::size_t next_changed_scalar(const Triangle* tri, const std::uint8_t* sign, std::uint8_t any, std::size_t f,
+                                       std::size_t end) {
+    for (; f + 8 <= end; f += 8) {
+        unsigned changed = 0;
+        for (std::size_t j = f; j < f + 8; ++j) {
+            const unsigned s0 = sign[tri[j][0]], s1 = sign[tri[j][1]], s2 = sign[tri[j][2]];
+            changed |= (s0 ^ s1) | (s0 ^ s2);
+        }
+        if (changed & any) return f;
+    }
+    return f;
+}
+
+/// The lanes l of a vector of `width` words holding flat positions start + l with (start + l) % 3 != 2.
+inline constexpr std::uint32_t corner_pair_lanes(unsigned start, unsigned width) {
+    std::uint32_t m = 0;
+    for (unsigned l = 0; l < width; ++l)
+        if ((start + l) % 3 != 2) m |= 1u << l;
+    return m;
+}
+
+#if ZAHIR_HAS_AVX512_PATH
+/// next_changed_scalar with 16 faces a step, the sign bytes gathered.
+ZAHIR_TARGET_AVX512 inline std::size_t next_changed_avx512(const Triangle* tri, const std::uint8_t* sign, std::uint8_t any,
+                                                     std::size_t f, std::size_t end) {
+    const __m512i bits = _mm512_set1_epi32(any), zero = _mm512_setzero_si512();
+    constexpr auto all = static_cast<__mmask16>(0xffff);
+    constexpr auto ka = static_cast<__mmask16>(corner_pair_lanes(0, 16)), kb = static_cast<__mmask16>(corner_pair_lanes(16, 16)),
+                   kc = static_cast<__mmask16>(corner_pair_lanes(32, 16));
+    for (; f + 16 <= end; f += 16) {
+        const auto* w = reinterpret_cast<const char*>(tri + f);
+        // The masked forms with every lane set: GCC 12's unmasked ones start from an undefined vector, which
+        // -Wmaybe-uninitialized reports.
+        const __m512i ga = _mm512_mask_i32gather_epi32(zero, all, _mm512_loadu_si512(w), sign, 1);
+        const __m512i gb = _mm512_mask_i32gather_epi32(zero, all, _mm512_loadu_si512(w + 64), sign, 1);
+        const __m512i gc = _mm512_mask_i32gather_epi32(zero, all, _mm512_loadu_si512(w + 128), sign, 1);
+        // valignd: the 16 words after each (the last lane of gc is position 47, never tested).
+        const __m512i da = _mm512_xor_si512(ga, _mm512_maskz_alignr_epi32(all, gb, ga, 1));
+        const __m512i db = _mm512_xor_si512(gb, _mm512_maskz_alignr_epi32(all, gc, gb, 1));
+        const __m512i dc = _mm512_xor_si512(gc, _mm512_maskz_alignr_epi32(all, gc, gc, 1));
+        if (_mm512_mask_test_epi32_mask(ka, da, bits) | _mm512_mask_test_epi32_mask(kb, db, bits) |
+            _mm512_mask_test_epi32_mask(kc, dc, bits))
+            return f;
+    }
+    return f;
+}
+#endif
+
+#if ZAHIR_HAS_AVX2_PATH
+/// next_changed_scalar with the sign bytes gathered, in AVX2 alone.
+ZAHIR_TARGET_AVX2_FMA inline std::size_t next_changed_avx2(const Triangle* tri, const std::uint8_t* sign, std::uint8_t any,
+                                                      std::size_t f, std::size_t end) {
+    // `any` in the tested lanes of each vector, 0 in the others.
+    std::int32_t lanes[3][8];
+    for (unsigned v = 0; v < 3; ++v)
+        for (unsigned l = 0; l < 8; ++l) lanes[v][l] = corner_pair_lanes(8 * v, 8) >> l & 1u ? any : 0;
+    const __m256i ba = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lanes[0])),
+                  bb = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lanes[1])),
+                  bc = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(lanes[2]));
+    const __m256i rotate = _mm256_setr_epi32(1, 2, 3, 4, 5, 6, 7, 0);
+    const auto* s = reinterpret_cast<const int*>(sign);
+    for (; f + 8 <= end; f += 8) {
+        const auto* w = reinterpret_cast<const __m256i*>(tri + f);
+        const __m256i ga = _mm256_i32gather_epi32(s, _mm256_loadu_si256(w), 1);
+        const __m256i gb = _mm256_i32gather_epi32(s, _mm256_loadu_si256(w + 1), 1);
+        const __m256i gc = _mm256_i32gather_epi32(s, _mm256_loadu_si256(w + 2), 1);
+        const __m256i ra = _mm256_permutevar8x32_epi32(ga, rotate), rb = _mm256_permutevar8x32_epi32(gb, rotate),
+                      rc = _mm256_permutevar8x32_epi32(gc, rotate);
+        const __m256i da = _mm256_xor_si256(ga, _mm256_blend_epi32(ra, rb, 0x80));
+        const __m256i db = _mm256_xor_si256(gb, _mm256_blend_epi32(rb, rc, 0x80));
+        const __m256i dc = _mm256_xor_si256(gc, rc);
+        const __m256i t = _mm256_or_si256(_mm256_and_si256(da, ba),
+                                          _mm256_or_si256(_mm256_and_si256(db, bb), _mm256_and_si256(dc, bc)));
+        if (!_mm256_testz_si256(t, t)) return f;
+    }
+    return f;
+}
+#endif
+
 /// One scan of the triangles for every family at once: crossed[k] lists, in increasing order, the faces that
 /// family k's zero set crosses. Split over threads in blocks joined in block order (the same lists for any
-/// thread count).
-inline void scan_faces(std::span<const Triangle> tri, const std::uint8_t* sign, std::span<const SignSelect> families,
-                       std::span<CrossedFaces* const> crossed, unsigned threads = 0) {
+/// thread count). `sign` holds a byte per vertex and sign_padding bytes after them. Runs loop `isa`, or the
+/// widest below it that the CPU has (the same lists from each), and returns which.
+inline ScanIsa scan_faces(std::span<const Triangle> tri, const std::uint8_t* sign, std::span<const SignSelect> families,
+                          std::span<CrossedFaces* const> crossed, unsigned threads = 0, ScanIsa isa = ScanIsa::scalar) {
     const std::size_t nf = tri.size(), nk = families.size();
+    const ScanIsa run = runnable_scan_isa(isa);
+    std::size_t width = 8;
+    std::size_t (*next_changed)(const Triangle*, const std::uint8_t*, std::uint8_t, std::size_t, std::size_t) =
+        next_changed_scalar;
+#if ZAHIR_HAS_AVX512_PATH
+    if (run == ScanIsa::avx512) width = 16, next_changed = next_changed_avx512;
+#endif
+#if ZAHIR_HAS_AVX2_PATH
+    if (run == ScanIsa::avx2) next_changed = next_changed_avx2;
+#endif
     std::uint8_t any = 0;
     for (const SignSelect& sel : families) any = static_cast<std::uint8_t>(any | sel.positive);
     for (auto* c : crossed) c->clear();
@@ -151,26 +295,37 @@ inline void scan_faces(std::span<const Triangle> tri, const std::uint8_t* sign, 
             const unsigned s0 = sign[t[0]], s1 = sign[t[1]], s2 = sign[t[2]];
             return (s0 ^ s1) | (s0 ^ s2);
         };
-        const auto test = [&](std::size_t f) {
-            for (std::size_t k = 0; k < nk; ++k)
-                if (const std::uint8_t m = face_mask(sign, tri[f], families[k]))
-                    local[k].push_back(static_cast<Index>(f), tri[f], m);
+        // Faces f + j, j < n, with their bit set in `changed`, each family's crossed ones appended in order.
+        const auto test = [&](std::size_t f, std::uint32_t changed) {
+            for (; changed; changed &= changed - 1) {
+                const std::size_t g = f + static_cast<std::size_t>(std::countr_zero(changed));
+                for (std::size_t k = 0; k < nk; ++k)
+                    if (const std::uint8_t m = face_mask(sign, tri[g], families[k]))
+                        local[k].push_back(static_cast<Index>(g), tri[g], m);
+            }
         };
-        // Four faces per branch: the common case is that no family changes sign on any of them.
+        // Bit j: face f + j changes in a family's bit (no branch per face: a step that changes has a few such
+        // faces among unchanged ones, a branch on each would be mispredicted).
+        const auto changed_in = [&](std::size_t f, std::size_t n) {
+            std::uint32_t bits = 0;
+            for (std::size_t j = 0; j < n; ++j) bits |= static_cast<std::uint32_t>((changes(f + j) & any) != 0) << j;
+            return bits;
+        };
+        // The common case is that no family changes sign on any face of a step: the loop skips those steps,
+        // and the faces of the others (and the last few of the block) go face by face.
         std::size_t f = begin;
-        for (; f + 4 <= end; f += 4) {
-            if (!((changes(f) | changes(f + 1) | changes(f + 2) | changes(f + 3)) & any)) continue;
-            for (std::size_t j = f; j < f + 4; ++j)
-                if (changes(j) & any) test(j);
+        while ((f = next_changed(tri.data(), sign, any, f, end)) + width <= end) {
+            test(f, changed_in(f, width));
+            f += width;
         }
-        for (; f < end; ++f)
-            if (changes(f) & any) test(f);
+        test(f, changed_in(f, end - f));
         const std::lock_guard<std::mutex> lock(blocks_mutex);
         blocks.emplace_back(begin, std::move(local));
     }, 32768);
     std::sort(blocks.begin(), blocks.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [begin, local] : blocks)
         for (std::size_t k = 0; k < nk; ++k) crossed[k]->append(local[k]);
+    return run;
 }
 
 /// Hint to the processor that `p` will be read soon (a no-op without GCC/Clang builtins).
@@ -414,7 +569,7 @@ template <ZeroCrossing Z>
 std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing, ZeroSetScratch& scratch) {
     auto& signs = scratch.signs;
     // The sign bytes make the face scan read a quarter of what the values would take.
-    signs.resize(in.values.size());
+    signs.resize(in.values.size() + detail::sign_padding);
     const bool cull = in.cull_back_faces;
     parallel_for(in.values.size(), 0, [&](std::size_t begin, std::size_t end) {
         for (std::size_t v = begin; v < end; ++v)
@@ -507,8 +662,8 @@ template <TopologicalSurface S>
 void frame_signs_and_faces(const S& surface, const SignPassInput& in, std::span<const SignSelect> sel,
                            FrameScratch& scratch, unsigned threads) {
     const std::size_t nk = sel.size();
-    scratch.signs.resize(in.positions.size());
-    sign_pass(in, scratch.signs, threads);
+    scratch.signs.resize(in.positions.size() + sign_padding);
+    sign_pass(in, std::span(scratch.signs).first(in.positions.size()), threads);
     scratch.crossed.resize(nk);
     std::vector<CrossedFaces*> crossed(nk);
     for (std::size_t k = 0; k < nk; ++k) crossed[k] = &scratch.crossed[k];
