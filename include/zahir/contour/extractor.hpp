@@ -289,7 +289,12 @@ inline ScanIsa scan_faces(std::span<const Triangle> tri, const std::uint8_t* sig
     std::mutex blocks_mutex;
     std::vector<std::pair<std::size_t, std::vector<CrossedFaces>>> blocks;
     parallel_for(nf, threads, [&](std::size_t begin, std::size_t end) {
-        std::vector<CrossedFaces> local(nk);
+        // One block (one thread) appends straight to the lists, which keep their capacity from frame to frame;
+        // several fill lists of their own, joined below.
+        const bool whole = begin == 0 && end == nf;
+        std::vector<CrossedFaces> own(whole ? 0 : nk);
+        std::vector<CrossedFaces*> local(nk);
+        for (std::size_t k = 0; k < nk; ++k) local[k] = whole ? crossed[k] : &own[k];
         const auto changes = [&](std::size_t f) {
             const Triangle& t = tri[f];
             const unsigned s0 = sign[t[0]], s1 = sign[t[1]], s2 = sign[t[2]];
@@ -301,7 +306,7 @@ inline ScanIsa scan_faces(std::span<const Triangle> tri, const std::uint8_t* sig
                 const std::size_t g = f + static_cast<std::size_t>(std::countr_zero(changed));
                 for (std::size_t k = 0; k < nk; ++k)
                     if (const std::uint8_t m = face_mask(sign, tri[g], families[k]))
-                        local[k].push_back(static_cast<Index>(g), tri[g], m);
+                        local[k]->push_back(static_cast<Index>(g), tri[g], m);
             }
         };
         // Bit j: face f + j changes in a family's bit (no branch per face: a step that changes has a few such
@@ -319,8 +324,9 @@ inline ScanIsa scan_faces(std::span<const Triangle> tri, const std::uint8_t* sig
             f += width;
         }
         test(f, changed_in(f, end - f));
+        if (whole) return;
         const std::lock_guard<std::mutex> lock(blocks_mutex);
-        blocks.emplace_back(begin, std::move(local));
+        blocks.emplace_back(begin, std::move(own));
     }, 32768);
     std::sort(blocks.begin(), blocks.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [begin, local] : blocks)
