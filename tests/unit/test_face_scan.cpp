@@ -12,6 +12,11 @@
 #include <string>
 #include <vector>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
+
 #include "support.hpp"
 #include "zahir/contour/extractor.hpp"
 #include "zahir/surface/static_surface.hpp"
@@ -215,3 +220,30 @@ TEST_CASE("Face scan: every loop gives the scalar loop's crossed faces on a toru
     }
     CHECK(crossed > 6 * 1000);
 }
+
+#if defined(__linux__)
+TEST_CASE("Face scan: no loop reads past the sign buffer's padding (buffer ending at an unreadable page)") {
+    // ASan does not see the gathers' reads, so the buffer of nv + sign_padding bytes ends exactly where an
+    // unreadable page starts: a loop that read a byte past the padding would stop the test with SIGSEGV.
+    const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+    void* mem = mmap(nullptr, 2 * page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    REQUIRE(mem != MAP_FAILED);
+    REQUIRE(mprotect(static_cast<char*>(mem) + page, page, PROT_NONE) == 0);
+    const Index nv = 1000;
+    std::uint8_t* sign = static_cast<std::uint8_t*>(mem) + page - (nv + detail::sign_padding);
+    std::mt19937 rng(3);
+    std::bernoulli_distribution flipped(0.01);
+    for (Index v = 0; v < nv + detail::sign_padding; ++v) sign[v] = flipped(rng) ? std::uint8_t{4} : std::uint8_t{1};
+    // Faces over the last vertices (the 4-byte reads at nv - 1 reach the buffer's last byte) and the rest.
+    auto tri = random_faces(4099, nv, rng);
+    for (std::size_t f = 0; f < tri.size(); f += 3) tri[f] = {nv - 1, nv - 2, nv - 1 - static_cast<Index>(f % 7)};
+    const std::vector<SignSelect> families{{sign_bits::ndotv_nonnegative, false}, {sign_bits::kr_sin2_nonnegative, false}};
+    const auto want = reference(tri, sign, families);
+    CHECK(total(want) > 100);
+    for (const ScanIsa isa : all_isas) {
+        CAPTURE(isa_name(isa));
+        check_same(scan(tri, sign, families, isa), want);
+    }
+    munmap(mem, 2 * page);
+}
+#endif
