@@ -184,10 +184,11 @@ static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Index) == 4, "the 
 // of each word with the next, d[i] = g[i] ^ g[i+1], tested at the positions i with i % 3 != 2.
 
 /// From face f (f <= end), the first step f + 8i whose 8 faces hold one that changes in `any`, or the first
-/// step with fewer than 8 faces left. A function of plain pointers, so the loop keeps them, `any` and the face
-/// number in registers: inlined in scan_faces' block lambda, GCC 12 read the captures and the face number from
-/// memory every four faces, a store-to-load chain that took the scan from six loads a face to about twice the time.
-inline std::size_t next_changed_scalar(const Triangle* tri, const std::uint8_t* sign, std::uint8_t any, std::size_t f,
+/// step with fewer than 8 faces left. A function of plain pointers, never inlined, so the loop keeps them, `any`
+/// and the face number in registers wherever scan_faces is inlined: written in scan_faces' block lambda (as it
+/// was), GCC 12 read the captures from memory and kept the loop's offset there, a store-to-load chain that made
+/// the scan take about 1.4 times as long.
+[[gnu::noinline]] inline std::size_t next_changed_scalar(const Triangle* tri, const std::uint8_t* sign, std::uint8_t any, std::size_t f,
                                        std::size_t end) {
     for (; f + 8 <= end; f += 8) {
         unsigned changed = 0;
