@@ -124,7 +124,8 @@ TEST_CASE("Face scan: every loop gives the reference's crossed faces on random s
     // is tested); faces over few vertices (many shared and repeated corners) or many; face counts around the
     // multiples of 4, 8 and 16 and the 32768-face block; one family, and four with and without culling, on
     // bits of the byte the frame path does not use too (0x80). The sign buffer is exactly nv + sign_padding
-    // bytes (ASan flags a read past it), the padding filled with bytes that differ from every vertex's.
+    // bytes (ASan flags a scalar read past it; the gathers' reads are checked by the unreadable-page case
+    // below), the padding filled with bytes that differ from every vertex's.
     std::mt19937 rng(5);
     const std::vector<std::vector<SignSelect>> family_sets{
         {{sign_bits::value, false}},
@@ -179,7 +180,8 @@ TEST_CASE("Face scan: every loop on two threads gives the one-thread lists (seve
     std::vector<std::uint8_t> sign(nv + detail::sign_padding, 0);
     std::bernoulli_distribution flipped(0.002);
     for (Index v = 0; v < nv; ++v) sign[v] = flipped(rng) ? std::uint8_t{5} : std::uint8_t{2};
-    const std::vector<SignSelect> families{{sign_bits::ndotv_nonnegative, true}, {sign_bits::kr_sin2_nonnegative, false}};
+    const std::vector<SignSelect> families{{sign_bits::ndotv_nonnegative, true},
+                                           {sign_bits::kr_sin2_nonnegative, false}};
     const auto want = reference(tri, sign.data(), families);
     CHECK(total(want) > 500);
     for (const ScanIsa isa : all_isas) {
@@ -188,7 +190,7 @@ TEST_CASE("Face scan: every loop on two threads gives the one-thread lists (seve
     }
 }
 
-TEST_CASE("Face scan: every loop gives the scalar loop's crossed faces on a torus frame, four families, six eyes") {
+TEST_CASE("Face scan: every loop gives the reference's crossed faces on a torus frame, four families, six eyes") {
     // The signs of a real frame (the sign pass's, in FrameScratch's padded buffer): silhouettes and suggestive
     // lines run along rows of neighbouring faces, so the crossed faces come in runs, unlike the random lists.
     const StaticSurface s(test::torus(300, 200));
@@ -208,8 +210,7 @@ TEST_CASE("Face scan: every loop gives the scalar loop's crossed faces on a toru
         detail::frame_signs_and_faces(s, in, sel, scratch, 1);
         REQUIRE(scratch.signs.size() == s.num_vertices() + detail::sign_padding);
         const auto want = reference(tri, scratch.signs.data(), sel);
-        check_same(scan(tri, scratch.signs.data(), sel, ScanIsa::scalar), want);
-        // frame_signs_and_faces ran the default (widest) loop.
+        // frame_signs_and_faces ran the default loop (the scalar one).
         check_same(scratch.crossed, want);
         for (const ScanIsa isa : all_isas) {
             CAPTURE(isa_name(isa));
@@ -237,7 +238,8 @@ TEST_CASE("Face scan: no loop reads past the sign buffer's padding (buffer endin
     // Faces over the last vertices (the 4-byte reads at nv - 1 reach the buffer's last byte) and the rest.
     auto tri = random_faces(4099, nv, rng);
     for (std::size_t f = 0; f < tri.size(); f += 3) tri[f] = {nv - 1, nv - 2, nv - 1 - static_cast<Index>(f % 7)};
-    const std::vector<SignSelect> families{{sign_bits::ndotv_nonnegative, false}, {sign_bits::kr_sin2_nonnegative, false}};
+    const std::vector<SignSelect> families{{sign_bits::ndotv_nonnegative, false},
+                                           {sign_bits::kr_sin2_nonnegative, false}};
     const auto want = reference(tri, sign, families);
     CHECK(total(want) > 100);
     for (const ScanIsa isa : all_isas) {

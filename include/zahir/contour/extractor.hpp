@@ -145,7 +145,8 @@ enum class ScanIsa : std::uint8_t {
 };
 
 /// Bytes the sign buffer the face scan reads holds after the last vertex's (any value): the wide loops read the
-/// sign byte of vertex v as the low byte of a 4-byte load at sign + v.
+/// sign byte of vertex v as the low byte of a 4-byte load at sign + v (v below 2^31: the gathers' offsets are
+/// signed 32-bit).
 inline constexpr std::size_t sign_padding = 3;
 
 /// Whether the loop `isa` can run here (compiled in, and the CPU has the instructions).
@@ -175,7 +176,8 @@ inline ScanIsa runnable_scan_isa(ScanIsa isa) {
     return isa;
 }
 
-static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Index) == 4, "the wide face scans read faces as 32-bit words");
+static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Index) == 4,
+              "the wide face scans read faces as 32-bit words");
 
 // The wide loops find the next group of faces where some corner's sign byte differs from another's in a bit of
 // `any` (the families' bits), and leave the faces of that group to the scalar code. The 3n indices of n faces,
@@ -188,8 +190,8 @@ static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Index) == 4, "the 
 /// and the face number in registers wherever scan_faces is inlined: written in scan_faces' block lambda (as it
 /// was), GCC 12 read the captures from memory and kept the loop's offset there, a store-to-load chain that made
 /// the scan take about 1.4 times as long.
-[[gnu::noinline]] inline std::size_t next_changed_scalar(const Triangle* tri, const std::uint8_t* sign, std::uint8_t any, std::size_t f,
-                                       std::size_t end) {
+[[gnu::noinline]] inline std::size_t next_changed_scalar(const Triangle* tri, const std::uint8_t* sign,
+                                                         std::uint8_t any, std::size_t f, std::size_t end) {
     for (; f + 8 <= end; f += 8) {
         unsigned changed = 0;
         for (std::size_t j = f; j < f + 8; ++j) {
@@ -211,11 +213,12 @@ inline constexpr std::uint32_t corner_pair_lanes(unsigned start, unsigned width)
 
 #if ZAHIR_HAS_AVX512_PATH
 /// next_changed_scalar with 16 faces a step, the sign bytes gathered.
-ZAHIR_TARGET_AVX512 inline std::size_t next_changed_avx512(const Triangle* tri, const std::uint8_t* sign, std::uint8_t any,
-                                                     std::size_t f, std::size_t end) {
+ZAHIR_TARGET_AVX512 inline std::size_t next_changed_avx512(const Triangle* tri, const std::uint8_t* sign,
+                                                           std::uint8_t any, std::size_t f, std::size_t end) {
     const __m512i bits = _mm512_set1_epi32(any), zero = _mm512_setzero_si512();
     constexpr auto all = static_cast<__mmask16>(0xffff);
-    constexpr auto ka = static_cast<__mmask16>(corner_pair_lanes(0, 16)), kb = static_cast<__mmask16>(corner_pair_lanes(16, 16)),
+    constexpr auto ka = static_cast<__mmask16>(corner_pair_lanes(0, 16)),
+                   kb = static_cast<__mmask16>(corner_pair_lanes(16, 16)),
                    kc = static_cast<__mmask16>(corner_pair_lanes(32, 16));
     for (; f + 16 <= end; f += 16) {
         const auto* w = reinterpret_cast<const char*>(tri + f);
@@ -238,8 +241,8 @@ ZAHIR_TARGET_AVX512 inline std::size_t next_changed_avx512(const Triangle* tri, 
 
 #if ZAHIR_HAS_AVX2_PATH
 /// next_changed_scalar with the sign bytes gathered, in AVX2 alone.
-ZAHIR_TARGET_AVX2_FMA inline std::size_t next_changed_avx2(const Triangle* tri, const std::uint8_t* sign, std::uint8_t any,
-                                                      std::size_t f, std::size_t end) {
+ZAHIR_TARGET_AVX2_FMA inline std::size_t next_changed_avx2(const Triangle* tri, const std::uint8_t* sign,
+                                                           std::uint8_t any, std::size_t f, std::size_t end) {
     // `any` in the tested lanes of each vector, 0 in the others.
     std::int32_t lanes[3][8];
     for (unsigned v = 0; v < 3; ++v)
