@@ -135,8 +135,8 @@ struct CrossedFaces {
 };
 
 /// The face scan's loops: scan_faces runs the one asked for, or the widest below it that the CPU has. The
-/// scalar loop is the default: on Zen 4 it is the fastest (benchmarks/README.md, "Face scan"), as a 16-wide
-/// gather there costs more than the 16 scalar loads it replaces; the gather loops are kept for CPUs with
+/// scalar loop is the default: on the AMD Zen 5 it was measured on it is the fastest (benchmarks/README.md, "Face
+/// scan"), as a 16-wide gather there costs more than the 16 scalar loads it replaces; the gather loops are kept for CPUs with
 /// cheaper gathers and for the benchmark row that compares them.
 enum class ScanIsa : std::uint8_t {
     scalar,  // three indices and three sign bytes a face (six loads), eight faces a branch
