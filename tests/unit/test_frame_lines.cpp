@@ -388,3 +388,24 @@ TEST_CASE("simd::load_xyz4 reads what store_xyz4 writes") {
     CHECK(simd::abs(simd::F4{-1.5f, 2.0f, -0.0f, 0.0f})[0] == 1.5f);
 }
 #endif
+
+TEST_CASE("radix_sort_high: a stable sort on the high 32 bits for every key width from 1 to 32 bits") {
+    // The chaining numbers vertices and pairs edges with it; any misplaced key would change the lines, but the
+    // widths a test mesh reaches are few, so every width is checked here against std::stable_sort.
+    std::mt19937_64 rng(3);
+    std::vector<std::uint64_t> keys, tmp;
+    for (int bits = 1; bits <= 32; ++bits) {
+        for (const std::size_t n : {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{3000}}) {
+            keys.resize(n);
+            const std::uint64_t top = bits == 32 ? 0xffffffffu : (std::uint64_t{1} << bits) - 1;
+            for (std::size_t i = 0; i < n; ++i) keys[i] = (rng() & top) << 32 | static_cast<std::uint32_t>(i);
+            std::vector<std::uint64_t> expected = keys;
+            std::stable_sort(expected.begin(), expected.end(),
+                             [](std::uint64_t a, std::uint64_t b) { return (a >> 32) < (b >> 32); });
+            detail::radix_sort_high(keys, tmp, bits);
+            CAPTURE(bits);
+            CAPTURE(n);
+            CHECK(keys == expected);
+        }
+    }
+}
