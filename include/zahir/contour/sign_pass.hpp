@@ -68,6 +68,18 @@ ZAHIR_TARGET_AVX2_FMA inline void load_xyz8(const float* p, simd::F8& x, simd::F
     x = simd::concat(x0, x1), y = simd::concat(y0, y1), z = simd::concat(z0, z1);
 }
 
+/// Stores the 8 sign bytes `b` of vertices i..i+7 and replaces those not `ok` by the exact terms' bytes.
+ZAHIR_TARGET_AVX2_FMA inline void store_signs8(const SignPassInput& in, std::uint8_t* bits, std::size_t i, simd::I8 b,
+                                               simd::I8 ok) {
+    typedef std::uint8_t Bytes8 __attribute__((vector_size(8)));
+    const Bytes8 bytes = __builtin_convertvector(b, Bytes8);
+    std::memcpy(bits + i, &bytes, 8);
+    if (_mm256_movemask_ps(__builtin_bit_cast(__m256, ok)) != 0xff) [[unlikely]] {
+        for (std::size_t k = 0; k < 8; ++k)
+            if (!ok[k]) bits[i + k] = exact_sign_byte(in, i + k);
+    }
+}
+
 /// sign_block's vector loop 8 vertices at a time with AVX2 + FMA (the 4-wide loop is bound by its instruction
 /// count, not by memory): the same expressions, so the same signs outside the near-zero band (FMA moves the
 /// rounding by an ulp or so, far inside the band's relative 1e-4). Returns where it stopped.
@@ -76,7 +88,6 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block8(const SignPassInput& in, std::uint
                                               std::size_t end) {
     using simd::F8;
     using simd::I8;
-    typedef std::uint8_t Bytes8 __attribute__((vector_size(8)));
     const float* p = &in.positions[0].x;
     const float* n = &in.normals[0].x;
     const float* d1 = Kr ? &in.curvature->d1[0].x : nullptr;
@@ -110,12 +121,7 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block8(const SignPassInput& in, std::uint
             b |= (q >= zero) & bit_kr;
             ok &= (abs_q > simd::splat8(1e-4f) * abs_k * len2) & (tangential > simd::splat8(1e-4f) * len2);
         }
-        const Bytes8 bytes = __builtin_convertvector(b, Bytes8);
-        std::memcpy(bits + i, &bytes, 8);
-        if (_mm256_movemask_ps(__builtin_bit_cast(__m256, ok)) != 0xff) [[unlikely]] {
-            for (std::size_t k = 0; k < 8; ++k)
-                if (!ok[k]) bits[i + k] = exact_sign_byte(in, i + k);
-        }
+        store_signs8(in, bits, i, b, ok);
     }
     return i;
 }
@@ -213,7 +219,6 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block_compact8(const SignPassInput& in, s
     using simd::F8;
     using simd::I8;
     using G = CompactViewGeometry;
-    typedef std::uint8_t Bytes8 __attribute__((vector_size(8)));
     const G& g = *in.compact;
     const double inv_step = 1.0 / static_cast<double>(g.step);
     const auto grid = [&](int c) {
@@ -248,12 +253,7 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block_compact8(const SignPassInput& in, s
             out |= (q >= zero) & bit_kr;
             ok &= (abs8(q) > err_q) & (tangential > simd::splat8(1e-4f) * len2 + err_t);
         }
-        const Bytes8 bytes = __builtin_convertvector(out, Bytes8);
-        std::memcpy(bits + i, &bytes, 8);
-        if (_mm256_movemask_ps(__builtin_bit_cast(__m256, ok)) != 0xff) [[unlikely]] {
-            for (std::size_t k = 0; k < 8; ++k)
-                if (!ok[k]) bits[i + k] = exact_sign_byte(in, i + k);
-        }
+        store_signs8(in, bits, i, out, ok);
     }
     return i;
 }
