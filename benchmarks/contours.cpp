@@ -113,6 +113,29 @@ void frame_generic(benchmark::State& state) {
     set_default_threads(0);
 }
 
+/// What the frame's phases start from, for each of the 8 views: the families (silhouettes and suggestive
+/// contours), the sign pass's inputs, and the signs and crossed faces a frame computes (frame_phase, face_scan).
+/// The surface's compact copy is made first (at the second request), as in a still surface's later frames.
+struct PhaseInputs {
+    std::vector<LineView> vs;
+    std::vector<FrameFamily> families;
+    std::vector<SignSelect> sel;
+    std::vector<SignPassInput> inputs;
+    std::vector<FrameScratch> per_view;
+
+    PhaseInputs(const StaticSurface& s, unsigned threads)
+        : vs(views()), families{Silhouette{}, SuggestiveContour{s.feature_size()}}, sel(detail::frame_selects(families)),
+          per_view(vs.size()) {
+        (void)s.curvature_derivatives();
+        (void)s.still_view_geometry(true);
+        (void)s.still_view_geometry(true);
+        for (std::size_t v = 0; v < vs.size(); ++v) {
+            inputs.push_back(detail::frame_sign_input(s, vs[v], families, false));
+            detail::frame_signs_and_faces(s, inputs[v], sel, per_view[v], threads);
+        }
+    }
+};
+
 /// The frame's phases on their own, on the same views, for the breakdown: 0 sign pass (from the surface's compact
 /// copy, as every frame after the first on a still surface), 1 face scan, 2 chaining (both families; on two
 /// threads, one family each), 3 the sign pass from the float inputs (a surface's first frame, a moving
@@ -123,19 +146,8 @@ void frame_phase(benchmark::State& state) {
     const unsigned threads = static_cast<unsigned>(state.range(1));
     const int phase = static_cast<int>(state.range(2));
     set_default_threads(threads);
-    (void)s.curvature_derivatives();
-    const auto vs = views();
-    const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{s.feature_size()}};
-    const std::vector<SignSelect> sel = detail::frame_selects(families);
-    std::vector<FrameScratch> per_view(vs.size());
-    std::vector<SignPassInput> inputs;
-    // A still surface's steady state: its compact copy made (at the second request), as in a frame's later views.
-    (void)s.still_view_geometry(true);
-    (void)s.still_view_geometry(true);
-    for (std::size_t v = 0; v < vs.size(); ++v) {
-        inputs.push_back(detail::frame_sign_input(s, vs[v], families, false));
-        detail::frame_signs_and_faces(s, inputs[v], sel, per_view[v], threads);
-    }
+    PhaseInputs prepared(s, threads);
+    auto& [vs, families, sel, inputs, per_view] = prepared;
     FrameScratch scratch;
     std::vector<std::vector<Polyline>> lines;
     detail::CrossedFaces c0, c1;
@@ -170,18 +182,14 @@ void face_scan(benchmark::State& state) {
         state.SkipWithError("this CPU lacks the loop");
         return;
     }
-    (void)s.curvature_derivatives();
-    const auto vs = views();
-    const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{s.feature_size()}};
-    const std::vector<SignSelect> sel = detail::frame_selects(families);
-    std::vector<FrameScratch> per_view(vs.size());
-    for (std::size_t v = 0; v < vs.size(); ++v)
-        detail::frame_signs_and_faces(s, detail::frame_sign_input(s, vs[v], families, false), sel, per_view[v], 1);
+    const PhaseInputs prepared(s, 1);
+    const auto& sel = prepared.sel;
+    const auto& per_view = prepared.per_view;
     detail::CrossedFaces c0, c1;
     detail::CrossedFaces* crossed[2] = {&c0, &c1};
     std::size_t k = 0;
     for (auto _ : state) {
-        const std::size_t v = k++ % vs.size();
+        const std::size_t v = k++ % per_view.size();
         detail::scan_faces(s.triangles(), per_view[v].signs.data(), sel, crossed, 1, isa);
         benchmark::DoNotOptimize(c0.faces.data());
     }

@@ -57,22 +57,21 @@ std::size_t compact_differences(const SignPassInput& in, int& loops) {
 #if ZAHIR_HAS_AVX2_PATH
     const bool kr = in.curvature != nullptr;
     if (!detail::compact_applies(in, kr)) return differ;  // the pass reads the floats (checked above)
-    if (simd::cpu_has_avx2_fma()) {
-        std::vector<std::uint8_t> b8(nv, 0xee);
-        const std::size_t stop = kr ? detail::sign_block_compact8<true>(in, b8.data(), 0, nv)
-                                    : detail::sign_block_compact8<false>(in, b8.data(), 0, nv);
-        for (std::size_t v = stop; v < nv; ++v) b8[v] = detail::exact_sign_byte(in, v);
-        check(b8);
+    // One loop over all of [0, n) (`run` returns where it stopped), the rest from the exact terms.
+    const auto check_loop = [&](auto run) {
+        std::vector<std::uint8_t> b(nv, 0xee);
+        for (std::size_t v = run(b.data()); v < nv; ++v) b[v] = detail::exact_sign_byte(in, v);
+        check(b);
         ++loops;
-    }
-    if (simd::cpu_has_avx512()) {
-        std::vector<std::uint8_t> b16(nv, 0xee);
-        const std::size_t stop = kr ? detail::sign_block_compact16<true>(in, b16.data(), 0, nv)
-                                    : detail::sign_block_compact16<false>(in, b16.data(), 0, nv);
-        for (std::size_t v = stop; v < nv; ++v) b16[v] = detail::exact_sign_byte(in, v);
-        check(b16);
-        ++loops;
-    }
+    };
+    if (simd::cpu_has_avx2_fma())
+        check_loop([&](std::uint8_t* b) {
+            return kr ? detail::sign_block_compact8<true>(in, b, 0, nv) : detail::sign_block_compact8<false>(in, b, 0, nv);
+        });
+    if (simd::cpu_has_avx512())
+        check_loop([&](std::uint8_t* b) {
+            return kr ? detail::sign_block_compact16<true>(in, b, 0, nv) : detail::sign_block_compact16<false>(in, b, 0, nv);
+        });
 #endif
     return differ;
 }

@@ -444,7 +444,8 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
     for (const std::uint64_t k : keys) {
         const auto v = static_cast<Index>(k >> 32);
         const auto corner = static_cast<std::size_t>(k & 0xffffffffu);
-        if (verts.empty() || verts.back().id != v) verts.emplace_back().id = v;  // in place: no 40-byte copy through the stack
+        // Made in place: a pushed temporary was built on the stack and copied back over the id just stored.
+        if (verts.empty() || verts.back().id != v) verts.emplace_back().id = v;
         faces[corner / 3].slot[corner % 3] = static_cast<std::uint32_t>(verts.size() - 1);
     }
     // 2. Positions, normals and samples in increasing vertex order.

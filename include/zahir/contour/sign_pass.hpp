@@ -68,6 +68,11 @@ ZAHIR_TARGET_AVX2_FMA inline void load_xyz8(const float* p, simd::F8& x, simd::F
     x = simd::concat(x0, x1), y = simd::concat(y0, y1), z = simd::concat(z0, z1);
 }
 
+/// |x| lane by lane.
+ZAHIR_TARGET_AVX2_FMA inline simd::F8 abs8(simd::F8 x) {
+    return __builtin_bit_cast(simd::F8, __builtin_bit_cast(simd::I8, x) & 0x7fffffff);
+}
+
 /// Stores the 8 sign bytes `b` of vertices i..i+7 and replaces those not `ok` by the exact terms' bytes.
 ZAHIR_TARGET_AVX2_FMA inline void store_signs8(const SignPassInput& in, std::uint8_t* bits, std::size_t i, simd::I8 b,
                                                simd::I8 ok) {
@@ -114,12 +119,9 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block8(const SignPassInput& in, std::uint
             const F8 c1 = simd::load8(k1 + i), c2 = simd::load8(k2 + i);
             const F8 tangential = len2 - nd * nd;
             const F8 q = (c1 - c2) * a * a + c2 * tangential;
-            const I8 abs_mask = I8{} + 0x7fffffff;
-            const F8 abs_q = __builtin_bit_cast(F8, __builtin_bit_cast(I8, q) & abs_mask);
-            const F8 abs_k = __builtin_bit_cast(F8, __builtin_bit_cast(I8, c1) & abs_mask) +
-                             __builtin_bit_cast(F8, __builtin_bit_cast(I8, c2) & abs_mask);
             b |= (q >= zero) & bit_kr;
-            ok &= (abs_q > simd::splat8(1e-4f) * abs_k * len2) & (tangential > simd::splat8(1e-4f) * len2);
+            ok &= (abs8(q) > simd::splat8(1e-4f) * (abs8(c1) + abs8(c2)) * len2) &
+                  (tangential > simd::splat8(1e-4f) * len2);
         }
         store_signs8(in, bits, i, b, ok);
     }
@@ -147,28 +149,38 @@ ZAHIR_TARGET_AVX2_FMA inline simd::F8 load_fixed8(const std::int16_t* p) {
     return __builtin_bit_cast(simd::F8, _mm256_cvtepi32_ps(_mm256_cvtepi16_epi32(v)));
 }
 
-/// sign_block_compact8's loop 16 vertices (one block) at a time with AVX-512: the same expressions, so the same
-/// bytes, in half the instructions. Returns where it stopped.
+/// The eye in in.compact's grid units (what the compact loops subtract the stored positions from).
+inline Vec3 eye_on_grid(const SignPassInput& in) {
+    const CompactViewGeometry& g = *in.compact;
+    const double inv_step = 1.0 / static_cast<double>(g.step);
+    Vec3 e;
+    for (int c = 0; c < 3; ++c)
+        e[c] = static_cast<float>((static_cast<double>(in.eye[c]) - static_cast<double>(g.origin[c])) * inv_step);
+    return e;
+}
+
 typedef float F16 __attribute__((vector_size(64)));
 typedef int I16 __attribute__((vector_size(64)));
 ZAHIR_TARGET_AVX512 inline F16 load_fixed16(const std::int16_t* p) {
     const __m256i v = _mm256_load_si256(reinterpret_cast<const __m256i*>(p));
-    return __builtin_bit_cast(F16, _mm512_cvtepi32_ps(_mm512_cvtepi16_epi32(v)));
+    // The masked forms with every lane set: GCC 12's unmasked ones start from an undefined vector, which
+    // -Wmaybe-uninitialized reports (as in the face scan's gathers).
+    constexpr auto all = static_cast<__mmask16>(0xffff);
+    return __builtin_bit_cast(F16, _mm512_maskz_cvtepi32_ps(all, _mm512_maskz_cvtepi16_epi32(all, v)));
 }
 ZAHIR_TARGET_AVX512 inline F16 splat16(float x) { return F16{} + x; }
 ZAHIR_TARGET_AVX512 inline F16 abs16(F16 x) { return __builtin_bit_cast(F16, __builtin_bit_cast(I16, x) & 0x7fffffff); }
 
+/// sign_block_compact8's loop 16 vertices (one block) at a time with AVX-512: the same expressions, so the same
+/// bytes, in half the instructions. Returns where it stopped.
 template <bool Kr>
 ZAHIR_TARGET_AVX512 std::size_t sign_block_compact16(const SignPassInput& in, std::uint8_t* bits, std::size_t begin,
                                                      std::size_t end) {
     typedef std::uint8_t Bytes16 __attribute__((vector_size(16)));
     using G = CompactViewGeometry;
     const G& g = *in.compact;
-    const double inv_step = 1.0 / static_cast<double>(g.step);
-    const auto grid = [&](int c) {
-        return static_cast<float>((static_cast<double>(in.eye[c]) - static_cast<double>(g.origin[c])) * inv_step);
-    };
-    const F16 ex = splat16(grid(0)), ey = splat16(grid(1)), ez = splat16(grid(2));
+    const Vec3 eye = eye_on_grid(in);
+    const F16 ex = splat16(eye.x), ey = splat16(eye.y), ez = splat16(eye.z);
     const F16 inv_unit = splat16(1.0f / G::unit), zero{};
     const I16 bit_n = I16{} + (sign_bits::ndotv_nonnegative | sign_bits::front);
     const I16 bit_kr = I16{} + sign_bits::kr_sin2_nonnegative;
@@ -178,7 +190,7 @@ ZAHIR_TARGET_AVX512 std::size_t sign_block_compact16(const SignPassInput& in, st
         const F16 dx = ex - load_fixed16(b.px), dy = ey - load_fixed16(b.py), dz = ez - load_fixed16(b.pz);
         const F16 nd = (load_fixed16(b.nx) * dx + load_fixed16(b.ny) * dy + load_fixed16(b.nz) * dz) * inv_unit;
         const F16 len2 = dx * dx + dy * dy + dz * dz;
-        const F16 dist = __builtin_bit_cast(F16, _mm512_sqrt_ps(__builtin_bit_cast(__m512, len2)));
+        const F16 dist = __builtin_bit_cast(F16, simd::sqrt16(__builtin_bit_cast(__m512, len2)));
         const F16 e = splat16(2.8e-5f) * dist + splat16(0.9f);
         const F16 abs_nd = abs16(nd);
         I16 out = (nd > zero) & bit_n;
@@ -208,10 +220,6 @@ ZAHIR_TARGET_AVX512 std::size_t sign_block_compact16(const SignPassInput& in, st
     return i;
 }
 
-ZAHIR_TARGET_AVX2_FMA inline simd::F8 abs8(simd::F8 x) {
-    return __builtin_bit_cast(simd::F8, __builtin_bit_cast(simd::I8, x) & 0x7fffffff);
-}
-
 /// sign_block8 on in.compact, 8 vertices at a time from `begin` (a multiple of 8). Returns where it stopped.
 template <bool Kr>
 ZAHIR_TARGET_AVX2_FMA std::size_t sign_block_compact8(const SignPassInput& in, std::uint8_t* bits, std::size_t begin,
@@ -220,11 +228,8 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block_compact8(const SignPassInput& in, s
     using simd::I8;
     using G = CompactViewGeometry;
     const G& g = *in.compact;
-    const double inv_step = 1.0 / static_cast<double>(g.step);
-    const auto grid = [&](int c) {
-        return static_cast<float>((static_cast<double>(in.eye[c]) - static_cast<double>(g.origin[c])) * inv_step);
-    };
-    const F8 ex = simd::splat8(grid(0)), ey = simd::splat8(grid(1)), ez = simd::splat8(grid(2));
+    const Vec3 eye = eye_on_grid(in);
+    const F8 ex = simd::splat8(eye.x), ey = simd::splat8(eye.y), ez = simd::splat8(eye.z);
     const F8 inv_unit = simd::splat8(1.0f / G::unit), zero{};
     const I8 bit_n = I8{} + (sign_bits::ndotv_nonnegative | sign_bits::front);
     const I8 bit_kr = I8{} + sign_bits::kr_sin2_nonnegative;
@@ -270,8 +275,9 @@ inline bool compact_applies(const SignPassInput& in, bool kr) {
     return g->step >= 1e-15f && reach < 1e18;
 }
 
-/// The sign bytes of vertices [begin, end): the 8-wide AVX2 loop where the CPU has it and `wide` allows it, then
-/// the 4-wide loop, then the exact terms for the last few.
+/// The sign bytes of vertices [begin, end): where the CPU has AVX2 + FMA and `wide` allows it, the compact loops
+/// (16-wide where it has AVX-512, then 8-wide) when compact_applies, else the 8-wide float loop; then the
+/// 4-wide loop, then the exact terms for the last few.
 template <bool Kr>
 void sign_block(const SignPassInput& in, std::uint8_t* bits, std::size_t begin, std::size_t end, bool wide = true) {
     using G = CompactViewGeometry;

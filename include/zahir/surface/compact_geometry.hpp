@@ -46,6 +46,8 @@ struct CompactViewGeometry {
 
 namespace detail {
 
+inline bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
 /// round(c * unit) for a component of a unit vector (|c| <= 1, checked by the caller with near_unit).
 inline std::int16_t unit_fixed(float c) {
     const float s = c * CompactViewGeometry::unit;
@@ -74,7 +76,7 @@ inline void make_compact_view_geometry(std::span<const Vec3> positions, std::spa
     double lo[3] = {0.0, 0.0, 0.0}, hi[3] = {0.0, 0.0, 0.0};
     bool any = false;
     for (const Vec3& p : positions) {
-        if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) continue;
+        if (!detail::finite(p)) continue;
         for (int c = 0; c < 3; ++c) {
             const double x = static_cast<double>(p[c]);
             lo[c] = any ? std::min(lo[c], x) : x;
@@ -101,7 +103,7 @@ inline void make_compact_view_geometry(std::span<const Vec3> positions, std::spa
         const std::size_t j = i % G::block;
         const Vec3& p = positions[i];
         const Vec3& n = normals[i];
-        bool usable = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && detail::near_unit(n);
+        bool usable = detail::finite(p) && detail::near_unit(n);
         if (curvature) {
             G::CurvatureBlock& c = out.curvature[i / G::block];
             const Vec3& a = curvature->d1[i];
