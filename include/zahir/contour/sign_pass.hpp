@@ -40,7 +40,13 @@ struct SignPassInput {
 namespace detail {
 
 /// The sign byte of vertex i from the exact per-vertex terms (what the generic path's values give).
-inline std::uint8_t exact_sign_byte(const SignPassInput& in, std::size_t i) {
+/// Never inlined: the vector loops below call it for the few vertices they cannot decide, and they are compiled
+/// for AVX2 + FMA (ZAHIR_TARGET_AVX2_FMA). Inlined there, GCC contracts its products and sums into FMAs at -O2 and
+/// above (-ffp-contract=fast, GCC's default), which rounds differently from the same terms compiled anywhere
+/// else: a vertex within rounding of zero then gets another sign than the generic path gives it (thousands of
+/// vertices in the near-zero test at -O3). One out-of-line copy, compiled with the caller's own flags, gives
+/// every caller the same bytes.
+[[gnu::noinline]] inline std::uint8_t exact_sign_byte(const SignPassInput& in, std::size_t i) {
     VertexViewTerms t;
     if (in.curvature) t = vertex_view_terms(i, in.positions, in.normals, *in.curvature, *in.derivatives, in.eye);
     else t.ndotv = vertex_ndotv(in.positions[i], in.normals[i], in.eye);
