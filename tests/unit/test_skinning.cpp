@@ -19,6 +19,14 @@ using namespace zahir;
 
 namespace {
 
+// Built with an -march that has FMA, the compiler may contract the baseline loop's a * b + c as well (and
+// differently from the one-vertex loop it is compared with): it then gets the wide loops' normal tolerance.
+#ifdef __FMA__
+constexpr bool skin_baseline_may_fuse = true;
+#else
+constexpr bool skin_baseline_may_fuse = false;
+#endif
+
 constexpr double pi = std::numbers::pi;
 
 glm::mat4 rotation_about(double radians, Vec3 axis) { return glm::rotate(glm::mat4(1.0f), float(radians), axis); }
@@ -281,8 +289,9 @@ TEST_CASE("skinning: every loop (baseline, AVX2 and AVX-512, plain and streaming
     // falls), and the outputs start at several offsets, in step and out of step (then streaming falls back to
     // plain stores). Tolerances:
     // - baseline loop: the same IEEE operations in the same order, so equal up to the compiler's freedom to
-    //   contract a * b + c into one FMA in one loop and not the other (only with -march that has FMA): 2e-6 on
-    //   values of size ~3, a few float ulps;
+    //   contract a * b + c into one FMA in one loop and not the other (only with -march that has FMA, where the
+    //   AVX2 loop's tolerances apply: normals seen 7.5e-6 off with -march=native); otherwise 2e-6 on values of
+    //   size ~3, a few float ulps;
     // - AVX2 loop: FMA rounds once where the scalar loop rounds twice, and the blend sums in another association,
     //   so positions differ by a few ulps (seen up to 7e-7; allowed 2e-6), and normals by more where the blended
     //   3 x 3 is nearly singular (a mirrored joint blended with proper ones: its cofactor amplifies rounding; seen
@@ -314,7 +323,7 @@ TEST_CASE("skinning: every loop (baseline, AVX2 and AVX-512, plain and streaming
                         CAPTURE(int(stores));
                         CAPTURE(po);
                         CAPTURE(no);
-                        const bool wide = runnable_isa(isa) != SkinIsa::baseline;
+                        const bool wide = runnable_isa(isa) != SkinIsa::baseline || skin_baseline_may_fuse;
                         const double tp = 2e-6, tn = wide ? 2e-5 : 2e-6;
                         compare_with_scalar<LinearBlend>(r.a, dl, {isa, stores}, cuts, po, no, tp, tn);
                         compare_with_scalar<DualQuaternion>(r.a, dd, {isa, stores}, cuts, po, no, tp, tn);
@@ -379,7 +388,7 @@ TEST_CASE("skinning: a large mesh gives identical results on one and two threads
         for (std::size_t v = 0; v < n; ++v)
             ep = std::max(ep, double(glm::length(p1[v] - p3[v]))), en = std::max(en, double(glm::length(n1[v] - n3[v])));
         CHECK(ep < 2e-6);
-        CHECK(en < (runnable_isa(path.isa) != SkinIsa::baseline ? 2e-5 : 2e-6));
+        CHECK(en < (runnable_isa(path.isa) != SkinIsa::baseline || skin_baseline_may_fuse ? 2e-5 : 2e-6));
     };
     for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma, SkinIsa::avx512})
         for (const SkinStores stores : {SkinStores::plain, SkinStores::streaming}) {
