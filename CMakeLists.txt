@@ -11,6 +11,7 @@ option(ZAHIR_BUILD_EXAMPLES "Build the zahir command-line tool and examples" ${Z
 option(ZAHIR_BUILD_BENCHMARKS "Build Zahir's benchmarks (Google Benchmark)" ${ZAHIR_IS_TOP_LEVEL})
 option(ZAHIR_WARNINGS_AS_ERRORS "Treat warnings in Zahir's own code as errors" OFF)
 option(ZAHIR_INSTALL "Generate Zahir's install rules" ${ZAHIR_IS_TOP_LEVEL})
+option(ZAHIR_BUILD_FUZZERS "Build the libFuzzer targets over the loaders (clang; the fuzz preset)" OFF)
 
 include(ZahirDependencies)
 
@@ -57,6 +58,10 @@ if(ZAHIR_BUILD_TESTS)
 endif()
 if(ZAHIR_BUILD_BENCHMARKS)
     add_subdirectory(benchmarks)
+endif()
+if(ZAHIR_BUILD_FUZZERS)
+    enable_testing()
+    add_subdirectory(tests/fuzz)
 endif()
 
 # --- install and export ---------------------------------------------------------------------------------------

@@ -1,7 +1,7 @@
 #!/bin/sh
 # Installs the Debian 12 packages Zahir needs to build, test and benchmark. Idempotent and non-interactive:
 # when everything is present it changes nothing and does not touch the network.
-# Run as root, or as a user with sudo.
+# Run as root, or as a user with sudo. With the argument `fuzz`, also what the fuzz preset needs.
 set -eu
 
 # build tools; meshes and math; offscreen OpenGL (EGL + Mesa's llvmpipe, loaded through libepoxy);
@@ -14,6 +14,10 @@ libpng-dev libstb-dev
 libtinygltf-dev nlohmann-json3-dev
 doctest-dev libbenchmark-dev
 gifsicle"
+# `install-deps.sh fuzz`: also clang and its runtimes for the libFuzzer targets (the fuzz preset, CI)
+if [ "${1:-}" = "fuzz" ]; then
+    packages="$packages clang libclang-rt-14-dev"
+fi
 
 missing=""
 for p in $packages; do

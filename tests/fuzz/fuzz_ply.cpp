@@ -1,0 +1,7 @@
+// libFuzzer target: parse_ply on any bytes, then the surface every command builds from what it returns.
+#include "fuzz_target.hpp"
+#include "zahir/io/ply.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    return zahir::fuzz::guarded([&] { zahir::fuzz::check_surface(zahir::io::parse_ply(zahir::fuzz::bytes(data, size), "fuzz.ply")); });
+}
