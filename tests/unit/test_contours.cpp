@@ -1,9 +1,12 @@
 // Contour extraction against known answers: the sphere's silhouette circle, closed chains on closed meshes,
 // consistency of every chain, isophote planes, boundaries, creases and ray-cast visibility.
 
+#include <limits>
+
 #include <doctest/doctest.h>
 
 #include "support.hpp"
+#include "zahir/contour/apparent_ridges.hpp"
 #include "zahir/contour/edge_lines.hpp"
 #include "zahir/contour/extractor.hpp"
 #include "zahir/contour/visibility.hpp"
@@ -336,5 +339,24 @@ TEST_CASE("Torus: the kr test removes the inner contour's hidden part, leaving o
 TEST_CASE("Families that need curvature refuse view terms without it") {
     const StaticSurface s(test::icosphere(2));
     const LineView view{Vec3(0, 0, 3), {}};
-    CHECK_THROWS_AS(ContourExtractor<SuggestiveContour>().extract(s, view, compute_view_terms(s, view)), std::invalid_argument);
+    CHECK_THROWS_AS(ContourExtractor<SuggestiveContour>(SuggestiveContour{s.feature_size()}).extract(s, view, compute_view_terms(s, view)), std::invalid_argument);
+}
+
+TEST_CASE("Families with thresholds in feature-size units refuse a feature size that is not one") {
+    // No default (a failtest shows SuggestiveContour{} does not compile); 0, negative, NaN and inf are refused by
+    // name, since they would turn every threshold into 0 or infinity.
+    const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+    for (const float bad : {0.0f, -0.1f, nan, inf}) {
+        CHECK_THROWS_WITH_AS(SuggestiveContour{bad}, doctest::Contains("SuggestiveContour: feature size"),
+                             std::invalid_argument);
+        CHECK_THROWS_WITH_AS(SuggestiveHighlight{bad}, doctest::Contains("SuggestiveHighlight"), std::invalid_argument);
+        CHECK_THROWS_WITH_AS(Ridge{bad}, doctest::Contains("Ridge: feature size"), std::invalid_argument);
+        CHECK_THROWS_WITH_AS(Valley{bad}, doctest::Contains("Valley: feature size"), std::invalid_argument);
+        CHECK_THROWS_AS(PrincipalHighlight{bad}, std::invalid_argument);
+        CHECK_THROWS_AS(ApparentRidge{bad}, std::invalid_argument);
+    }
+    const SuggestiveContour sc{0.25f};
+    CHECK(sc.feature_size == 0.25f);
+    CHECK(sc.threshold == 0.01f);  // RTSC's default
+    CHECK(SuggestiveHighlight{0.25f}.threshold == 0.02f);
 }

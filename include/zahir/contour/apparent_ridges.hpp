@@ -180,8 +180,11 @@ inline std::vector<Polyline> extract_apparent_ridges(std::span<const Vec3> posit
 struct ApparentRidge {
     static constexpr LineFamily family = LineFamily::apparent_ridge;
     static constexpr bool needs_curvature = true;
-    float feature_size = 1.0f;
+    float feature_size;      // no default: surface.feature_size()
     float threshold = 0.1f;  // in 1 / feature size^2
+
+    explicit ApparentRidge(float feature_size_, float threshold_ = 0.1f)
+        : feature_size(detail::checked_feature_size(feature_size_, "ApparentRidge")), threshold(threshold_) {}
 
     template <CurvedSurface S>
     std::vector<Polyline> lines(const S& s, const ViewTerms& terms) const {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <concepts>
 #include <span>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -74,6 +75,15 @@ inline void require_curvature_terms(const ViewTerms& terms, std::size_t n) {
 /// contour's test.
 inline float kr_sin2(const VertexViewTerms& t) { return t.kr * (1.0f - t.ndotv * t.ndotv); }
 
+/// A family's feature size as given to its constructor: thresholds are in its units, so it must be the
+/// surface's (surface.feature_size()); 0, a negative or a non-finite value is a mistake, refused here.
+inline float checked_feature_size(float fs, const char* family) {
+    if (!(fs > 0.0f) || !std::isfinite(fs))
+        throw std::invalid_argument(std::string("zahir: ") + family + ": feature size " + std::to_string(fs) +
+                                    " (it must be the surface's, surface.feature_size(), > 0 and finite)");
+    return fs;
+}
+
 /// sign sin(theta) Dw kr - t cos(theta): suggestive contours (sign +1) and highlights (-1).
 inline float suggestive_test(const VertexViewTerms& t, float sign, float threshold) {
     const float c = t.ndotv;
@@ -128,15 +138,21 @@ struct LocallyVisibleSilhouette {
 
 /// The zero set of kr sin^2 theta on front faces, kept where Sign sin(theta) D_w kr - (threshold / fs^2)
 /// cos(theta) >= 0: suggestive contours for Sign = +1, suggestive highlights for Sign = -1 (the two aliases
-/// below), fs the surface's feature size.
+/// below), fs the surface's feature size. The feature size has no default (a default of 1 silently scaled
+/// every threshold by the mesh's size): `SuggestiveContour{surface.feature_size()}`.
 template <LineFamily Family, int Sign>
 struct SuggestiveLine {
     static constexpr LineFamily family = Family;
     static constexpr bool cull_back_faces = true;
     static constexpr bool needs_curvature = true;
     static constexpr SignSource sign_source = SignSource::kr_sin2;
-    float feature_size = 1.0f;
-    float threshold = Sign > 0 ? 0.01f : 0.02f;  // RTSC's defaults
+    static constexpr float default_threshold = Sign > 0 ? 0.01f : 0.02f;  // RTSC's defaults
+    float feature_size;
+    float threshold = default_threshold;
+
+    explicit SuggestiveLine(float feature_size_, float threshold_ = default_threshold)
+        : feature_size(detail::checked_feature_size(feature_size_, Sign > 0 ? "SuggestiveContour" : "SuggestiveHighlight")),
+          threshold(threshold_) {}
 
     template <Surface S>
     void values(const S&, const ViewTerms& terms, std::span<float> out) const {

@@ -245,8 +245,11 @@ template <bool Valley>
 struct RidgeLines {
     static constexpr LineFamily family = Valley ? LineFamily::valley : LineFamily::ridge;
     static constexpr bool needs_curvature = true;
-    float feature_size = 1.0f;
+    float feature_size;      // no default: surface.feature_size()
     float threshold = 0.1f;  // in 1 / feature size
+
+    explicit RidgeLines(float feature_size_, float threshold_ = 0.1f)
+        : feature_size(detail::checked_feature_size(feature_size_, Valley ? "Valley" : "Ridge")), threshold(threshold_) {}
 
     template <CurvedSurface S>
     std::vector<Polyline> lines(const S& s, const ViewTerms& terms) const {
@@ -265,9 +268,13 @@ using Valley = RidgeLines<true>;
 struct PrincipalHighlight {
     static constexpr LineFamily family = LineFamily::principal_highlight;
     static constexpr bool needs_curvature = true;
-    float feature_size = 1.0f;
+    float feature_size;       // no default: surface.feature_size()
     float threshold = 0.04f;  // in 1 / feature size^2
     bool ridges = true, valleys = true;
+
+    explicit PrincipalHighlight(float feature_size_, float threshold_ = 0.04f, bool ridges_ = true, bool valleys_ = true)
+        : feature_size(detail::checked_feature_size(feature_size_, "PrincipalHighlight")), threshold(threshold_),
+          ridges(ridges_), valleys(valleys_) {}
 
     template <CurvedSurface S>
     std::vector<Polyline> lines(const S& s, const ViewTerms& terms) const {
