@@ -15,3 +15,16 @@ add_custom_target(demo
             -P ${PROJECT_SOURCE_DIR}/cmake/demo.cmake
     DEPENDS zahir_cli
     VERBATIM)
+
+# Small programs, one idea each, for people building on the library (README, "Using Zahir in your project"):
+# bin/custom_family (a line family of your own, to SVG), bin/animated_lines (lines on an MD2 or skinned glTF,
+# frame by frame), bin/custom_pipeline (a shading model, strokes and an image pass of your own, to PNG). The
+# tests run each one (tests/cli/example_tests.cmake).
+foreach(example custom_family animated_lines custom_pipeline)
+    add_executable(example_${example} ${example}/${example}.cpp)
+    set_target_properties(example_${example} PROPERTIES OUTPUT_NAME ${example}
+        RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endforeach()
+target_link_libraries(example_custom_family PRIVATE zahir::core zahir_warnings)
+target_link_libraries(example_animated_lines PRIVATE zahir::core zahir_warnings)
+target_link_libraries(example_custom_pipeline PRIVATE zahir::zahir zahir_warnings)
