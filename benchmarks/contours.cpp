@@ -5,13 +5,19 @@
 // one scan of the triangles (12 bytes per face), n.v, kr and Dw kr only at the vertices of crossed faces.
 // `frame_generic` is the same lines from the full view terms (n.v, kr, Dw kr at every vertex, reading 72 bytes
 // per vertex), as before the frame path. `frame_phase` times the frame's three phases apart. The floor is those
-// bytes at the triad bandwidth.
+// bytes at the triad bandwidth. `scan_frame/MESH` is `frame` on real meshes (and the issue's 1M-face torus) over
+// the 16-view orbit that issue 16 compared with RTSC.
 
+#include <filesystem>
 #include <map>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "bandwidth.hpp"
+#include "zahir/bench/orbit.hpp"
 #include "zahir/contour/extractor.hpp"
+#include "zahir/io/load.hpp"
 #include "zahir/core/parallel.hpp"
 #include "zahir/mesh/primitives.hpp"
 #include "zahir/surface/static_surface.hpp"
@@ -198,6 +204,62 @@ void face_scan(benchmark::State& state) {
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(12 * s.num_faces()));
 }
 
+/// A mesh of ../shared/data (loaded once), or the issue's torus (R = 1, r = 0.4, 750 x 675 x 2 = 1,012,500 faces)
+/// for "torus"; nullptr when the file is absent.
+const StaticSurface* real_mesh(const std::string& path) {
+    static std::map<std::string, std::unique_ptr<StaticSurface>> cache;
+    auto it = cache.find(path);
+    if (it != cache.end()) return it->second.get();
+    std::unique_ptr<StaticSurface> s;
+    if (path == "torus") s = std::make_unique<StaticSurface>(mesh::torus(750, 675));
+    else if (std::filesystem::exists(path)) s = std::make_unique<StaticSurface>(std::move(io::load_surface(path).surface));
+    return cache.emplace(path, std::move(s)).first->second.get();
+}
+
+/// Issue 16's measure on the meshes users bring: silhouettes and suggestive contours (sug_thresh 0.01) chained
+/// through FrameExtractor over the 16-view orbit of bench::orbit_views (3 radii, 15 degrees up), the views taken
+/// in turn. Counters, as means over the 16 views: `crossed` faces (both families, before the suggestive test),
+/// `segments` that survive it (points - 1 of each polyline, both families). Bytes: what a frame must read (44 B
+/// a vertex from the floats, 12 B a face), for the floor.
+void scan_frame(benchmark::State& state, const std::string& path) {
+    const StaticSurface* s = real_mesh(path);
+    if (!s) {
+        state.SkipWithError("absent (../shared/data)");
+        return;
+    }
+    const unsigned threads = static_cast<unsigned>(state.range(0));
+    set_default_threads(threads);
+    (void)s->curvature_derivatives();
+    const auto vs = bench::orbit_views(s->bounding_sphere());
+    const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{s->feature_size()}};
+    const FrameExtractor<> extractor(families);
+    std::vector<std::vector<Polyline>> lines;
+    double crossed = 0.0, segments = 0.0;
+    {
+        const auto sel = detail::frame_selects(families);
+        FrameScratch scratch;
+        for (const LineView& view : vs) {
+            const SignPassInput in = detail::frame_sign_input(*s, view, families, false);
+            detail::frame_signs_and_faces(*s, in, sel, scratch, threads);
+            for (const auto& c : scratch.crossed) crossed += static_cast<double>(c.size());
+            extractor.extract(*s, view, lines);
+            for (const auto& family : lines)
+                for (const auto& l : family) segments += static_cast<double>(l.points.size() - (l.points.empty() ? 0 : 1));
+        }
+    }
+    std::size_t k = 0;
+    for (auto _ : state) {
+        extractor.extract(*s, vs[k++ % vs.size()], lines);
+        benchmark::DoNotOptimize(lines.data());
+    }
+    state.counters["faces"] = static_cast<double>(s->num_faces());
+    state.counters["crossed"] = crossed / static_cast<double>(vs.size());
+    state.counters["segments"] = segments / static_cast<double>(vs.size());
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(44 * s->num_vertices() + 12 * s->num_faces()));
+    set_default_threads(0);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -222,5 +284,18 @@ int main(int argc, char** argv) {
         ->ArgsProduct({{732}, {0, 1, 2}})
         ->ArgNames({"n", "isa"})
         ->Unit(benchmark::kMillisecond);
+    // Real meshes beside the torus (issue 16): a torus crosses a few hundred faces a view, a scan about 20%.
+    const std::filesystem::path shared = ZAHIR_SHARED_DATA_DIR;
+    const std::pair<const char*, std::filesystem::path> meshes[] = {
+        {"bunny_pmp", shared / "static/bunny/bunny_pmp.off"},
+        {"armadillo_libigl", shared / "static/armadillo/armadillo_libigl.obj"},
+        {"max-planck", shared / "static/maxplanck/max-planck.obj"},
+        {"armadillo_loop2", shared / "static/armadillo/armadillo_loop2.ply"},
+        {"torus_1012500", "torus"}};
+    for (const auto& [name, path] : meshes)
+        benchmark::RegisterBenchmark((std::string("contours/scan_frame/") + name).c_str(), scan_frame, path.string())
+            ->ArgsProduct({{1, 2}})
+            ->ArgNames({"threads"})
+            ->Unit(benchmark::kMillisecond);
     return zahir::bench::run_with_floor(argc, argv);
 }
