@@ -20,6 +20,7 @@ namespace zahir::cli {
 /// Thresholds and parameters of the families, in RTSC's units (feature size fs).
 struct LineFamilyOptions {
     float sug_thresh = 0.01f;   // suggestive contours, / fs^2
+    TestRule sc_rule = TestRule::nonnegative;  // --sc-test: Zahir's test >= 0, or RTSC's test / n.v >= 0
     float sh_thresh = 0.02f;    // suggestive highlights, / fs^2
     float ph_thresh = 0.04f;    // principal highlights, / fs^2
     float ridge_thresh = 0.1f;  // ridges and valleys, / fs
@@ -45,8 +46,8 @@ inline bool family_needs_curvature(const std::string& family) {
 /// draws these families; the others go through append_family with the frame's view terms.
 inline std::optional<FrameFamily> frame_family(const std::string& family, float feature_size, const LineFamilyOptions& o) {
     if (family == "silhouette") return Silhouette{};
-    if (family == "suggestive") return SuggestiveContour{feature_size, o.sug_thresh};
-    if (family == "suggestive_highlight") return SuggestiveHighlight{feature_size, o.sh_thresh};
+    if (family == "suggestive") return SuggestiveContour{feature_size, o.sug_thresh, o.sc_rule};
+    if (family == "suggestive_highlight") return SuggestiveHighlight{feature_size, o.sh_thresh, o.sc_rule};
     return std::nullopt;
 }
 
@@ -62,9 +63,9 @@ void append_family(const std::string& family, const S& s, const LineView& view,
     if (family == "silhouette") {
         append(ContourExtractor<Silhouette>().extract(s, view, terms));
     } else if (family == "suggestive") {
-        append(ContourExtractor<SuggestiveContour>(SuggestiveContour{fs, o.sug_thresh}).extract(s, view, terms));
+        append(ContourExtractor<SuggestiveContour>(SuggestiveContour{fs, o.sug_thresh, o.sc_rule}).extract(s, view, terms));
     } else if (family == "suggestive_highlight") {
-        append(ContourExtractor<SuggestiveHighlight>(SuggestiveHighlight{fs, o.sh_thresh}).extract(s, view, terms));
+        append(ContourExtractor<SuggestiveHighlight>(SuggestiveHighlight{fs, o.sh_thresh, o.sc_rule}).extract(s, view, terms));
     } else if (family == "ridge") {
         append(ContourExtractor<Ridge>(Ridge{fs, o.ridge_thresh}).extract(s, view, terms));
     } else if (family == "valley") {

@@ -39,6 +39,10 @@ inline constexpr std::string_view line_families_help = R"(  --lines LIST        
                           draw them faint (default none)
   --sug-thresh T          suggestive contour threshold T (default 0.01, RTSC's)
   --sh-thresh T           suggestive highlight threshold (default 0.02, RTSC's)
+  --sc-test RULE          zahir | rtsc: where the suggestive contours' and highlights' test keeps a line:
+                          zahir (default) where the test is >= 0; rtsc, as RTSC 1.6, where the test and n.v
+                          have the same sign (the same lines where n.v > 0; behind, on partly back-facing
+                          faces, rtsc keeps the pieces with a negative test and drops the others)
   --ph-thresh T           principal highlight threshold (default 0.04, RTSC's)
   --ridge-thresh T        ridge and valley threshold (default 0.1, RTSC's)
   --ar-thresh T           apparent ridge threshold (default 0.1, RTSC's)
@@ -65,6 +69,7 @@ struct LineOptions {
     std::string visibility = "raycast";
     render::HiddenLines hidden = render::HiddenLines::none;
     float sug_thresh = 0.01f;
+    TestRule sc_rule = TestRule::nonnegative;
     float sh_thresh = 0.02f, ph_thresh = 0.04f, ridge_thresh = 0.1f, ar_thresh = 0.1f;
     float crease_angle = 30.0f;
     std::optional<Vec3> light;
@@ -130,6 +135,11 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
         throw UsageError(command + ": --hidden dashed or faint needs --visibility raycast or depth");
     if (const auto v = args.number<float>("--sug-thresh")) o.sug_thresh = *v;
     if (const auto v = args.number<float>("--sh-thresh")) o.sh_thresh = *v;
+    if (const auto v = args.value("--sc-test")) {
+        if (*v == "zahir") o.sc_rule = TestRule::nonnegative;
+        else if (*v == "rtsc") o.sc_rule = TestRule::rtsc;
+        else throw UsageError(command + ": --sc-test must be zahir or rtsc, got '" + *v + "'");
+    }
     if (const auto v = args.number<float>("--ph-thresh")) o.ph_thresh = *v;
     if (const auto v = args.number<float>("--ridge-thresh")) o.ridge_thresh = *v;
     if (const auto v = args.number<float>("--ar-thresh")) o.ar_thresh = *v;
@@ -198,6 +208,7 @@ std::vector<Polyline> extract_lines(const S& s, const LineOptions& o, Vec3 eye) 
     for (const auto& family : o.families) curvature |= family_needs_curvature(family);
     LineFamilyOptions fo;
     fo.sug_thresh = o.sug_thresh;
+    fo.sc_rule = o.sc_rule;
     fo.sh_thresh = o.sh_thresh;
     fo.ph_thresh = o.ph_thresh;
     fo.ridge_thresh = o.ridge_thresh;

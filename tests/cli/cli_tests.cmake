@@ -58,6 +58,10 @@ zahir_cli_test(lines_refuses_existing ARGS lines ${spot} -o ${ZAHIR_TEST_DATA_DI
     STDERR "exists; pass --force")
 zahir_cli_test(lines_unknown_family ARGS lines ${spot} -o ${lines_out}/x.json --lines ridgez CODE 2
     STDERR "unknown line family 'ridgez'")
+zahir_cli_test(lines_sc_test_rtsc ARGS lines ${spot} -o ${lines_out}/spot-rtsc.json --lines suggestive --sc-test rtsc
+    --azimuth 200 CODE 0 OUTPUT ${lines_out}/spot-rtsc.json EXPECT_OUTPUT "\"type\": \"suggestive\"")
+zahir_cli_test(lines_sc_test_bad ARGS lines ${spot} -o ${lines_out}/x.json --sc-test trimesh CODE 2
+    STDERR "--sc-test must be zahir or rtsc, got 'trimesh'")
 zahir_cli_test(lines_bad_size ARGS lines ${spot} -o ${lines_out}/x.svg --size 10by10 CODE 2 STDERR "--size expects")
 zahir_cli_test(lines_ridges_json ARGS lines ${spot} -o ${lines_out}/spot-ridges.json
     --lines ridge,valley,suggestive_highlight,principal_highlight --ridge-thresh 0.05 CODE 0

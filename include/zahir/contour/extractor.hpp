@@ -38,15 +38,26 @@ struct ZeroSetInput {
     bool cull_back_faces = false;
     LineFamily family = LineFamily::silhouette;
     std::span<const Vec3> gradients;  // of `values`, one per vertex: only for a HermiteZeroCrossing
+    TestRule test_rule = TestRule::nonnegative;  // where `tests` keeps the line (see TestRule)
 };
+
+/// The test rule of a family: its `rule` member where it has one (SuggestiveLine), else Zahir's.
+template <class F>
+TestRule test_rule_of(const F& f) {
+    if constexpr (requires { { f.rule } -> std::convertible_to<TestRule>; }) return f.rule;
+    else return TestRule::nonnegative;
+}
 
 namespace detail {
 
-/// Splits a polyline where the interpolated test goes negative, cutting each run at the zero of the test
+/// Splits a polyline where `rule` drops it (TestRule::nonnegative: where the interpolated test goes negative),
+/// cutting each run at the zero of the test (or, for TestRule::rtsc, of n.v, when that is what changed sign)
 /// between its last kept and first dropped point. A closed line with a dropped stretch becomes open runs.
-inline void split_by_test(Polyline&& line, std::vector<Polyline>& out) {
+inline void split_by_test(Polyline&& line, std::vector<Polyline>& out, TestRule rule = TestRule::nonnegative) {
     auto& p = line.points;
-    const auto kept = [&](std::size_t i) { return p[i].test >= 0.0f; };
+    const bool rtsc = rule == TestRule::rtsc;
+    const auto keeps = [rtsc](const LinePoint& q) { return rtsc ? (q.test >= 0.0f) == (q.ndotv >= 0.0f) : q.test >= 0.0f; };
+    const auto kept = [&](std::size_t i) { return keeps(p[i]); };
     bool all = true, none = true;
     for (std::size_t i = 0; i < p.size(); ++i) (kept(i) ? none : all) = false;
     if (all) {
@@ -63,15 +74,19 @@ inline void split_by_test(Polyline&& line, std::vector<Polyline>& out) {
         std::rotate(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(start), p.end());
         line.closed = false;
     }
-    const auto cut = [](const LinePoint& a, const LinePoint& b) {
-        const float s = a.test / (a.test - b.test);
-        LinePoint c = a.test >= 0.0f ? a : b;
+    const auto cut = [&](const LinePoint& a, const LinePoint& b) {
+        // The function that changed sign between a and b: the test, or (RTSC's rule, the test's sign the same
+        // at both) n.v.
+        const bool on_ndotv = rtsc && (a.test >= 0.0f) == (b.test >= 0.0f);
+        const float fa = on_ndotv ? a.ndotv : a.test, fb = on_ndotv ? b.ndotv : b.test;
+        const float s = fa / (fa - fb);
+        LinePoint c = keeps(a) ? a : b;
         c.position = a.position + s * (b.position - a.position);
         c.normal = glm::normalize(a.normal + s * (b.normal - a.normal));
         c.value = a.value + s * (b.value - a.value);
-        c.ndotv = a.ndotv + s * (b.ndotv - a.ndotv);
+        c.ndotv = on_ndotv ? 0.0f : a.ndotv + s * (b.ndotv - a.ndotv);
         c.depth = a.depth + s * (b.depth - a.depth);
-        c.test = 0.0f;
+        c.test = on_ndotv ? a.test + s * (b.test - a.test) : 0.0f;
         return c;
     };
     Polyline run{line.family, false, {}};
@@ -569,7 +584,7 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
             walk(k, ea, backward);
             line.points.insert(line.points.begin(), backward.rbegin(), backward.rend());
         }
-        if (has_test) detail::split_by_test(std::move(line), lines);
+        if (has_test) detail::split_by_test(std::move(line), lines, in.test_rule);
         else lines.push_back(std::move(line));
     }
     return lines;
@@ -745,7 +760,7 @@ void frame_chain(const S& surface, const LineView& view, std::span<const FrameFa
                 using F = std::decay_t<decltype(g)>;
                 const FrameSampler<F> sample{g, in};
                 const ZeroSetInput zin{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
-                                       view.eye,  F::cull_back_faces, F::family, {}};
+                                       view.eye,  F::cull_back_faces, F::family, {}, test_rule_of(g)};
                 out[k] = chain_crossed_faces(zin, crossing, sample, FilteredSignPassFunction<F>, scratch.crossed[k], cs);
             }, families[k]);
         }
@@ -904,7 +919,7 @@ private:
         function_.values(surface, terms, std::span<float>(values_));
         ZeroSetInput in{surface.positions(), surface.normals(), surface.triangles(), surface.face_neighbors(),
                         values_,             {},                terms.ndotv,          view.eye,
-                        Function::cull_back_faces, Function::family, {}};
+                        Function::cull_back_faces, Function::family, {}, test_rule_of(function_)};
         if constexpr (FilteredContourFunction<Function, S>) {
             tests_.resize(nv);
             function_.tests(surface, terms, std::span<float>(tests_));

@@ -136,6 +136,15 @@ struct LocallyVisibleSilhouette {
     float test_at(const VertexViewTerms& t) const { return detail::kr_sin2(t); }
 };
 
+/// Where a filtered family keeps its line, from the interpolated test (the numerator of RTSC's ratio) and n.v
+/// (its denominator) at each point:
+/// - `nonnegative` (Zahir's rule): test >= 0;
+/// - `rtsc` (RTSC 1.6's rule): test / n.v >= 0, i.e. test and n.v of the same sign. Where n.v > 0 the two agree;
+///   on the back-facing part of a partly back-facing face (n.v < 0) RTSC keeps the points with test < 0 and drops
+///   those with test >= 0, which Zahir's rule does the other way round. Cuts fall at the zero of whichever of
+///   the two changed sign between a kept and a dropped point.
+enum class TestRule { nonnegative, rtsc };
+
 /// The zero set of kr sin^2 theta on front faces, kept where Sign sin(theta) D_w kr - (threshold / fs^2)
 /// cos(theta) >= 0: suggestive contours for Sign = +1, suggestive highlights for Sign = -1 (the two aliases
 /// below), fs the surface's feature size. The feature size has no default (a default of 1 silently scaled
@@ -149,10 +158,12 @@ struct SuggestiveLine {
     static constexpr float default_threshold = Sign > 0 ? 0.01f : 0.02f;  // RTSC's defaults
     float feature_size;
     float threshold = default_threshold;
+    TestRule rule = TestRule::nonnegative;  // TestRule::rtsc: RTSC's test / n.v >= 0 (see TestRule)
 
-    explicit SuggestiveLine(float feature_size_, float threshold_ = default_threshold)
+    explicit SuggestiveLine(float feature_size_, float threshold_ = default_threshold,
+                            TestRule rule_ = TestRule::nonnegative)
         : feature_size(detail::checked_feature_size(feature_size_, Sign > 0 ? "SuggestiveContour" : "SuggestiveHighlight")),
-          threshold(threshold_) {}
+          threshold(threshold_), rule(rule_) {}
 
     template <Surface S>
     void values(const S&, const ViewTerms& terms, std::span<float> out) const {
@@ -182,7 +193,7 @@ struct SuggestiveLine {
 /// sin(theta) D_w kr - (threshold / fs^2) cos(theta) >= 0, i.e. tan(theta) D_w kr > threshold / fs^2 where
 /// the surface faces the eye, with RTSC's default threshold 0.01.
 /// (RTSC also keeps, on partly back-facing faces, pieces where both that numerator and cos(theta) are
-/// negative; those are not kept here.)
+/// negative, and drops those where the numerator is >= 0 and cos(theta) < 0: TestRule::rtsc does the same.)
 using SuggestiveContour = SuggestiveLine<LineFamily::suggestive, 1>;
 
 /// Suggestive highlights (DeCarlo and Rusinkiewicz 2007): kr = 0 where D_w kr < 0 (maxima of n.v along w), on
