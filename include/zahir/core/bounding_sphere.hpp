@@ -85,9 +85,17 @@ inline Ball welzl(const std::vector<DVec3>& p, std::size_t n, DVec3* support, in
 /// Smallest enclosing sphere of `points`, exact up to rounding. Deterministic: the random order that gives
 /// Welzl's expected linear time comes from a fixed seed. The returned radius is the largest distance from the
 /// returned (float) centre to any point, rounded up, so every input point is inside.
+/// Terminates on any input: a point with a NaN or infinite coordinate is inside no ball (Welzl's loop would
+/// recurse on it for ever), so such points are left out of the search and the radius returned is +infinity; a
+/// finite set too wide for float gets an infinite radius from the rounding up.
 inline BoundingSphere bounding_sphere(std::span<const Vec3> points) {
     if (points.empty()) return {};
-    std::vector<DVec3> p(points.begin(), points.end());
+    std::vector<DVec3> p;
+    p.reserve(points.size());
+    for (const Vec3& q : points)
+        if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) p.emplace_back(q);
+    const bool all_finite = p.size() == points.size();
+    if (p.empty()) return {Vec3(0.0f), INFINITY};
     std::mt19937 rng(0x5a4952u);
     std::shuffle(p.begin(), p.end(), rng);
     DVec3 lo = p[0], hi = p[0];
@@ -100,6 +108,7 @@ inline BoundingSphere bounding_sphere(std::span<const Vec3> points) {
     const DVec3 c(center);
     double r2 = 0.0;
     for (const auto& q : p) r2 = std::max(r2, glm::dot(q - c, q - c));
+    if (!all_finite) return {center, INFINITY};
     return {center, std::nextafter(static_cast<float>(std::sqrt(r2)), INFINITY)};
 }
 

@@ -95,10 +95,38 @@ private:
         first_.back() = false;
         newline();
     }
+    /// The length of the well-formed UTF-8 sequence at s[i] (Unicode 15, table 3-7: no overlong forms, no
+    /// surrogates, nothing above U+10FFFF), or 0 when the bytes there are not one.
+    static std::size_t utf8_length(std::string_view s, std::size_t i) {
+        const auto b = [&](std::size_t k) { return i + k < s.size() ? static_cast<unsigned char>(s[i + k]) : 0u; };
+        const auto cont = [&](std::size_t k, unsigned lo = 0x80, unsigned hi = 0xBF) { return b(k) >= lo && b(k) <= hi; };
+        const unsigned c = b(0);
+        if (c >= 0xC2 && c <= 0xDF) return cont(1) ? 2 : 0;
+        if (c == 0xE0) return cont(1, 0xA0) && cont(2) ? 3 : 0;
+        if (c == 0xED) return cont(1, 0x80, 0x9F) && cont(2) ? 3 : 0;
+        if (c >= 0xE1 && c <= 0xEF) return cont(1) && cont(2) ? 3 : 0;
+        if (c == 0xF0) return cont(1, 0x90) && cont(2) && cont(3) ? 4 : 0;
+        if (c >= 0xF1 && c <= 0xF3) return cont(1) && cont(2) && cont(3) ? 4 : 0;
+        if (c == 0xF4) return cont(1, 0x80, 0x8F) && cont(2) && cont(3) ? 4 : 0;
+        return 0;
+    }
+    /// A JSON string. Well-formed UTF-8 passes through; each byte that is not part of such a sequence (names in
+    /// MD2 and OBJ files are raw bytes, often Latin-1) becomes U+FFFD, so the output is always valid JSON.
     void string_literal(std::string_view s) {
         out_ << '"';
-        for (const char ch : s) {
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            const char ch = s[i];
             const auto c = static_cast<unsigned char>(ch);
+            if (c >= 0x80) {
+                const std::size_t n = utf8_length(s, i);
+                if (n == 0) {
+                    out_ << "\\ufffd";
+                } else {
+                    out_ << s.substr(i, n);
+                    i += n - 1;
+                }
+                continue;
+            }
             switch (c) {
                 case '"': out_ << "\\\""; break;
                 case '\\': out_ << "\\\\"; break;
@@ -111,7 +139,7 @@ private:
                         std::snprintf(buf, sizeof buf, "\\u%04x", c);
                         out_ << buf;
                     } else {
-                        out_ << ch;  // UTF-8 passes through
+                        out_ << ch;
                     }
             }
         }

@@ -167,6 +167,11 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
             e.name = std::string(next_token(rest));
             const long long count = parse_integer(next_token(rest), Where{file, at}, "element count");
             if (e.name.empty() || count < 0) throw LoadError(file, "malformed element line", at);
+            // No item takes less than a byte in a file that means anything (an element without properties takes
+            // none, and is skipped in one step below): a count above the file's size is a lie.
+            if (static_cast<unsigned long long>(count) > data.size())
+                throw LoadError(file, "element '" + e.name + "' claims " + std::to_string(count) +
+                                          " items, more than the file's " + std::to_string(data.size()) + " bytes", at);
             e.count = static_cast<std::size_t>(count);
             e.header_line = at;
             elements.push_back(std::move(e));
@@ -324,8 +329,9 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                 }
             }
         } else {
-            // An element we do not use: read past it.
-            for (std::size_t i = 0; i < e.count; ++i) {
+            // An element we do not use: read past it. One without properties has nothing to read in a binary
+            // file, so it is skipped at once (in ASCII each item is a line: the loop ends with the file).
+            for (std::size_t i = 0; i < e.count && !(e.properties.empty() && !body.ascii()); ++i) {
                 body.begin_item(e.name);
                 for (const auto& p : e.properties) {
                     if (!p.is_list) {
