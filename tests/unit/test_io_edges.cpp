@@ -15,6 +15,7 @@
 #include "zahir/core/bounding_sphere.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/io/load.hpp"
+#include "zahir/io/skin_image.hpp"
 
 using namespace zahir;
 using zahir::test::TempDir;
@@ -72,6 +73,18 @@ TEST_CASE("io edges: a binary PLY element of no properties and 2^63 - 1 items is
     bool warned = false;
     for (const auto& w : ok.warnings) warned |= w.find("ignored PLY element 'junk' (5 items)") != std::string::npos;
     CHECK(warned);
+}
+
+TEST_CASE("io edges: a PCX header asking for 12.9 GB from 896 bytes is refused before allocating") {
+    std::string pcx(128, '\0');
+    pcx[0] = 0x0A, pcx[1] = 5, pcx[2] = 1, pcx[3] = 8;
+    pcx[10] = '\xff', pcx[11] = '\xff';    // ymax 65535: 65536 rows of one pixel
+    pcx[65] = 3;                           // three planes
+    pcx[66] = '\xff', pcx[67] = '\xff';    // 65535 bytes a line
+    pcx += std::string(768, '\xc1');       // runs of one
+    REQUIRE(pcx.size() == 896);
+    TempDir dir;
+    CHECK_THROWS_WITH_AS(io::load_skin_image(dir.write("skin.pcx", pcx)), doctest::Contains("can hold"), LoadError);
 }
 
 TEST_CASE("io edges: the JSON writer replaces invalid UTF-8, keeps valid UTF-8") {

@@ -32,7 +32,7 @@ inline std::uint16_t le_u16(std::string_view d, std::size_t at) {
 inline std::uint8_t byte_at(std::string_view d, std::size_t at) { return static_cast<std::uint8_t>(d[at]); }
 
 // Images larger than this are refused before allocating (a hostile header could ask for gigabytes).
-inline constexpr std::uint64_t max_skin_pixels = std::uint64_t{1} << 26;
+inline constexpr std::uint64_t max_skin_pixels = max_decoded_pixels;
 
 /// BMP: BITMAPINFOHEADER or later, BI_RGB (or BI_BITFIELDS at 32 bits), 8-bit palettised, 24 or 32 bits,
 /// bottom-up or top-down (Microsoft, "BITMAPINFOHEADER structure").
@@ -101,6 +101,11 @@ inline SkinImage decode_pcx(std::string_view d, const std::string& name) {
         end = d.size() - 769;
     }
     const std::size_t line = bytes_per_line * planes;
+    // A run-length byte pair gives at most 63 bytes: the pixel data cannot hold more than 63 bytes per file byte,
+    // so a header asking for more (65535 bytes a line, 3 planes, 65536 rows: 12.9 GB) is refused before allocating.
+    if (std::uint64_t(line) * std::uint64_t(h) > 63 * std::uint64_t(end - 128))
+        throw LoadError(name, "PCX header declares " + std::to_string(line) + " bytes a line for " + std::to_string(h) +
+                                  " rows, more than the file's " + std::to_string(end) + " bytes can hold", {}, 66);
     std::vector<std::uint8_t> raw(line * std::size_t(h));
     std::size_t at = 128;
     for (std::size_t o = 0; o < raw.size();) {
