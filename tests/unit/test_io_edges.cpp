@@ -64,7 +64,7 @@ TEST_CASE("io edges: a binary PLY element of no properties and 2^63 - 1 items is
     body += '\x03';
     for (const std::int32_t i : {0, 1, 2}) body.append(reinterpret_cast<const char*>(&i), 4);
     const auto path = dir.write("junk.ply", head + body);
-    CHECK_THROWS_WITH_AS(io::load_surface(path), doctest::Contains("claims 9223372036854775807 items"), LoadError);
+    CHECK_THROWS_WITH_AS(io::load_surface(path), doctest::Contains("has 9223372036854775807 items, larger than the file"), LoadError);
     // A few property-less items are skipped in one step, with the usual warning.
     std::string small = head;
     small.replace(small.find("9223372036854775807"), 19, "5");

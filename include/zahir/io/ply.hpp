@@ -170,8 +170,9 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
             // No item takes less than a byte in a file that means anything (an element without properties takes
             // none, and is skipped in one step below): a count above the file's size is a lie.
             if (static_cast<unsigned long long>(count) > data.size())
-                throw LoadError(file, "element '" + e.name + "' claims " + std::to_string(count) +
-                                          " items, more than the file's " + std::to_string(data.size()) + " bytes", at);
+                throw LoadError(file, "element '" + e.name + "' has " + std::to_string(count) +
+                                          " items, larger than the file (" + std::to_string(data.size()) + " bytes)",
+                                at);
             e.count = static_cast<std::size_t>(count);
             e.header_line = at;
             elements.push_back(std::move(e));

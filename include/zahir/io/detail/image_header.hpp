@@ -120,7 +120,7 @@ inline void check_pixel_count(std::uint64_t width, std::uint64_t height, const s
 /// for an unknown format, a size of zero, or too many pixels.
 inline void check_image_header(std::span<const std::uint8_t> bytes, const std::string& name) {
     const std::optional<ImageSize> s = image_header_size(bytes);
-    if (!s) throw LoadError(name, "not an image Zahir decodes (PNG, JPEG, BMP, GIF, PSD, PNM or TGA)");
+    if (!s) throw LoadError(name, "not a decodable image (no PNG, JPEG, BMP, GIF, PSD, PNM or TGA header)");
     check_pixel_count(s->width, s->height, name);
     if (s->width * s->height > s->most_pixels)
         throw LoadError(name, "image header declares " + std::to_string(s->width) + " x " +
