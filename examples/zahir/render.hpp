@@ -270,8 +270,10 @@ void check_textures(const std::string& file, const S& s, const RenderOptions& o)
     } catch (const LoadError& e) {
         throw LoadError(file, e.reason());
     }
+    std::uintmax_t size = 0;
     for (const auto& p : paths)
-        if (!std::filesystem::exists(p)) throw LoadError(p.string(), "no such file (the textured style's image)");
+        if (const auto why = io::detail::unreadable_reason(p, io::detail::max_input_bytes, size))
+            throw LoadError(p.string(), *why + " (the textured style's image)");
 }
 
 inline int run_render(std::span<const std::string_view> argv) {

@@ -1,6 +1,8 @@
 // Malformed glTF and .glb, made by the test: each gives a LoadError naming the file and what is wrong; none
 // crashes (run under the asan preset).
 
+#include <sys/stat.h>
+
 #include <cstring>
 #include <random>
 
@@ -218,4 +220,103 @@ TEST_CASE("gltf hostile: Fox.glb truncated at many offsets") {
         const auto message = gltf_error(dir, "fox_cut.glb", fox.substr(0, n));
         CHECK(!message.empty());
     }
+}
+
+// --- Issue 21, points 1, 2, 3 and 7: nesting, file callbacks, finiteness ------------------------------------
+
+namespace {
+
+/// A .glb holding only a JSON chunk (its buffers are data URIs).
+std::string json_only_glb(std::string j) {
+    while (j.size() % 4) j += ' ';
+    std::string out;
+    put<std::uint32_t>(out, {0x46546C67u, 2u, std::uint32_t(20 + j.size())});
+    put<std::uint32_t>(out, {std::uint32_t(j.size()), 0x4E4F534Au});
+    return out + j;
+}
+
+/// `json` (TinySkin's, or an edit of it) with the floats at the given byte offsets of its buffer replaced.
+std::string skin_with_floats(std::initializer_list<std::pair<std::size_t, float>> floats,
+                             const std::string& json = TinySkin{}.json()) {
+    const TinySkin t;
+    std::string b = t.buffer();
+    for (const auto& [at, value] : floats) std::memcpy(b.data() + at, &value, 4);
+    return replace(json, base64(t.buffer()), base64(b));
+}
+std::string skin_with_float(std::size_t at, float value) { return skin_with_floats({{at, value}}); }
+
+/// TinySkin's JSON with its buffer at the URI `uri` instead of inline.
+std::string skin_with_buffer_uri(const std::string& uri) {
+    const TinySkin t;
+    return replace(t.json(), "data:application/octet-stream;base64," + base64(t.buffer()), uri);
+}
+
+}  // namespace
+
+TEST_CASE("gltf hostile: 20,000 nested arrays in extras are refused before tinygltf parses them") {
+    TempDir dir;
+    const std::string deep = std::string(20000, '[') + std::string(20000, ']');
+    const std::string j = replace(TinySkin{}.json(), R"("asset":{"version":"2.0"})",
+                                  R"("asset":{"version":"2.0","extras":)" + deep + "}");
+    CHECK_GLTF_ERROR("deep.gltf", j, "more than 512 levels deep");
+    CHECK_GLTF_ERROR("deep.glb", json_only_glb(j), "more than 512 levels deep");
+    // Brackets in a string do not count; shallow extras load.
+    const std::string in_string = replace(TinySkin{}.json(), R"("asset":{"version":"2.0"})",
+                                          R"("asset":{"version":"2.0","extras":{"s":")" + deep + R"("}})");
+    CHECK(io::load_gltf(dir.write("string.gltf", in_string)).info.triangles == 1);
+    CHECK(io::load_gltf(dir.write("string.glb", json_only_glb(in_string))).info.triangles == 1);
+}
+
+TEST_CASE("gltf hostile: buffer URIs go through the file check (FIFO, directory, loop), external files load") {
+    TempDir dir;
+    dir.write("ok.bin", TinySkin{}.buffer());
+    CHECK(io::load_gltf(dir.write("external.gltf", skin_with_buffer_uri("ok.bin"))).info.triangles == 1);
+    REQUIRE(::mkfifo((dir.path() / "fifo.bin").c_str(), 0600) == 0);
+    CHECK_GLTF_ERROR("fifo.gltf", skin_with_buffer_uri("fifo.bin"), "fifo.bin : is not a regular file");
+    // "." is the folder: tinygltf's own reader asked for 2^63 - 1 bytes (std::bad_alloc).
+    const auto dot = gltf_error(dir, "dot.gltf", skin_with_buffer_uri("."));
+    CHECK_MESSAGE(dot.find("is a directory") != std::string::npos, dot);
+    CHECK_MESSAGE(dot.find('\n') == std::string::npos, dot);
+    std::filesystem::create_symlink("loop.bin", dir.path() / "loop.bin");
+    CHECK_GLTF_ERROR("loop.gltf", skin_with_buffer_uri("loop.bin"), "symbolic link loop");
+    // An image URI naming a FIFO: not read (tinygltf's warning), the mesh loads.
+    REQUIRE(::mkfifo((dir.path() / "fifo.png").c_str(), 0600) == 0);
+    const std::string with_image = replace(TinySkin{}.json(), R"("buffers":)", R"("images":[{"uri":"fifo.png"}],"buffers":)");
+    CHECK(io::load_gltf(dir.write("image.gltf", with_image)).info.images == 1);
+}
+
+TEST_CASE("gltf hostile: NaN and infinities in accessors and out-of-range node transforms are LoadErrors") {
+    TempDir dir;
+    const float nan = std::nanf("");
+    CHECK_GLTF_ERROR("nan_position.gltf", skin_with_float(4, nan),
+                     "POSITION (accessor 0): element 0 component 1 is not finite (NaN)");
+    CHECK_GLTF_ERROR("inf_weight.gltf", skin_with_float(68 + 16 + 4, INFINITY),
+                     "WEIGHTS_0 (accessor 3): element 1 component 1 is not finite (inf)");
+    CHECK_GLTF_ERROR("inf_ibm.gltf", skin_with_float(116 + 64 + 4 * 13, -INFINITY),
+                     "inverseBindMatrices (accessor 4): element 1 component 13 is not finite (-inf)");
+    CHECK_GLTF_ERROR("inf_time.gltf", skin_with_float(248, INFINITY), "sampler 0 input (accessor 5)");
+    CHECK_GLTF_ERROR("nan_key.gltf", skin_with_float(252 + 20, nan),
+                     "sampler 0 output (accessor 6): element 1 component 1 is not finite (NaN)");
+    const std::string j = TinySkin{}.json();
+    CHECK_GLTF_ERROR("huge_translation.gltf", replace(j, R"("translation":[0,1,0])", R"("translation":[0,1e39,0])"),
+                     "node 2 translation[1] is beyond float range");
+    CHECK_GLTF_ERROR("huge_scale.gltf", replace(j, R"("translation":[0,1,0])", R"("scale":[1,1,-1e300])"),
+                     "node 2 scale[2] is beyond float range");
+}
+
+TEST_CASE("gltf hostile: finite values that would overflow once posed are refused at load") {
+    TempDir dir;
+    const std::string j = TinySkin{}.json();
+    // A joint scale of 3e38 on vertices 1 unit from the origin is finite; twice it is not.
+    CHECK_GLTF_ERROR("huge_joint_scale.gltf", replace(j, R"("translation":[0,1,0])", R"("scale":[3e38,1,1])"),
+                     "joint 'j1' can carry a vertex");
+    CHECK_GLTF_ERROR("huge_position.gltf", skin_with_float(12, 3.4e38f), "beyond float range");
+    CHECK_GLTF_ERROR("huge_ibm.gltf", skin_with_floats({{116, 3e38f}, {116 + 16, 3e38f}}), "inverse bind matrix");
+    // A key value of 3.4e38 on a rotation is normalised (in double) and harmless; on a translation channel it
+    // carries the vertices beyond float range.
+    CHECK(io::load_gltf(dir.write("rotation.gltf", skin_with_float(252 + 16, 3.4e38f))).info.triangles == 1);
+    const std::string translation = replace(replace(j, R"("path":"rotation")", R"("path":"translation")"),
+                                            R"("count":2,"type":"VEC4"})", R"("count":2,"type":"VEC3"})");
+    CHECK(io::load_gltf(dir.write("translation.gltf", translation)).info.triangles == 1);
+    CHECK_GLTF_ERROR("huge_key.gltf", skin_with_floats({{252, 3.4e38f}}, translation), "can carry a vertex");
 }

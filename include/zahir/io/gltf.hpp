@@ -23,6 +23,10 @@
 #include <tiny_gltf.h>
 
 #include "zahir/core/error.hpp"
+#include "zahir/io/detail/gltf_files.hpp"
+#include "zahir/io/detail/gltf_finite.hpp"
+#include "zahir/io/detail/json_depth.hpp"
+#include "zahir/io/detail/pose_range.hpp"
 #include "zahir/io/detail/stb_decode.hpp"
 #include "zahir/io/detail/text.hpp"
 #include "zahir/surface/skinned_surface.hpp"
@@ -173,6 +177,7 @@ public:
             const unsigned char* p = a.data + i * a.stride;
             for (std::size_t c = 0; c < components; ++c) out[i * components + c] = component(p, c, a.component_type);
         }
+        check_finite(out, components, file_, what + " (accessor " + std::to_string(index) + ")");
         return out;
     }
 
@@ -305,15 +310,18 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
     {
         tinygltf::TinyGLTF loader;
         loader.SetImageLoader(detail::keep_data_uri_images, &data_uri_images);
+        loader.SetFsCallbacks(detail::gltf_fs_callbacks());
         std::string err, warn;
         const std::string base = path.parent_path().empty() ? "." : path.parent_path().string();
         bool ok = false;
         try {
             if (glb) {
                 const std::size_t length = detail::check_glb(data, file);
+                detail::check_json_depth(std::string_view(data).substr(20, detail::read_u32(data, 12)), file);
                 ok = loader.LoadBinaryFromMemory(&m, &err, &warn, reinterpret_cast<const unsigned char*>(data.data()),
                                                  static_cast<unsigned int>(length), base);
             } else {
+                detail::check_json_depth(data, file);
                 ok = loader.LoadASCIIFromString(&m, &err, &warn, data.data(), static_cast<unsigned int>(data.size()), base);
             }
         } catch (const LoadError&) {
@@ -329,6 +337,7 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
             throw LoadError(file, "invalid glTF: " + (reason.empty() ? std::string("parser gave no reason") : reason));
         }
     }
+    detail::check_gltf_json_floats(m, file);
     detail::GltfReader rd(m, file);
     GltfFile out;
     GltfInfo& info = out.info;
@@ -642,6 +651,7 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
         info.animations.push_back(ia);
         out.model.clips.push_back(std::move(clip));
     }
+    detail::check_pose_range(out.model, file);
     return out;
 }
 

@@ -12,13 +12,16 @@
 
 namespace zahir::io {
 
-/// Parses MTL text into `out` (appending). Relative texture paths are resolved against `folder`.
+/// Parses MTL text into `out` (appending). Relative texture paths are resolved against `folder`. Statements
+/// before the first newmtl are counted, never quoted: a file named by mtllib that is no material library at all
+/// (`mtllib ../../etc/passwd`) gives one warning that shows none of its content.
 inline void parse_mtl(std::string_view data, const std::string& file, const std::filesystem::path& folder,
                       std::vector<Material>& out, std::vector<std::string>& warnings) {
     using namespace detail;
     LineReader lines(data);
     std::string_view line;
     Material* current = nullptr;
+    std::size_t before_newmtl = 0;
     const auto color = [&](std::string_view rest, const Where& at) {
         Vec3 c;
         std::string_view first = next_token(rest);
@@ -45,8 +48,7 @@ inline void parse_mtl(std::string_view data, const std::string& file, const std:
             continue;
         }
         if (!current) {
-            warnings.push_back(file + ":" + std::to_string(at.line) + ": '" + std::string(word) +
-                               "' before any newmtl, ignored");
+            ++before_newmtl;
             continue;
         }
         if (word == "Kd") current->diffuse = color(rest, at);
@@ -83,12 +85,17 @@ inline void parse_mtl(std::string_view data, const std::string& file, const std:
                 if (c == '\\') c = '/';
             const std::filesystem::path texture = folder / name;
             current->diffuse_texture = texture.lexically_normal().string();
-            std::error_code ec;
-            if (!std::filesystem::exists(texture, ec))
-                warnings.push_back(file + ":" + std::to_string(at.line) + ": texture '" + name + "' not found");
+            std::uintmax_t size = 0;
+            if (const auto why = unreadable_reason(texture, max_input_bytes, size))
+                warnings.push_back(file + ":" + std::to_string(at.line) + ": texture '" + name + "': " + *why);
         }
         // Other statements (illum, Ni, Ke, map_Ks, bump...) do not affect Zahir's renderers.
     }
+    if (!current && before_newmtl)
+        warnings.push_back(file + ": not a material library (no newmtl statement in " + std::to_string(before_newmtl) +
+                           " lines), ignored");
+    else if (before_newmtl)
+        warnings.push_back(file + ": " + std::to_string(before_newmtl) + " statements before the first newmtl ignored");
 }
 
 /// Parses OBJ text. `file` names it in errors; `folder` is where mtllib paths are looked up (empty: none is read).
@@ -255,6 +262,7 @@ inline mesh::PolygonSoup parse_obj(std::string_view data, const std::string& fil
         soup.warnings.push_back(file + ": material '" + name + "' is used but not defined in any material library");
     if (unknown_statements)
         soup.warnings.push_back(file + ": " + std::to_string(unknown_statements) + " unknown statements ignored");
+    cap_warnings(soup.warnings);
     return soup;
 }
 

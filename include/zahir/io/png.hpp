@@ -2,6 +2,8 @@
 // PNG files: read_png (any PNG stb_image reads, as 8-bit RGBA) and write_png (8-bit RGBA, alpha kept).
 // stb_image and stb_image_write come compiled in Debian's libstb (libstb-dev); link zahir::image.
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -10,15 +12,24 @@
 #include <stb_image_write.h>
 
 #include "zahir/core/error.hpp"
+#include "zahir/io/detail/image_header.hpp"
+#include "zahir/io/detail/read_file.hpp"
 #include "zahir/io/image.hpp"
 
 namespace zahir::io {
 
 /// Loads an image file (PNG, and the JPEG/TGA/BMP that stb_image also reads) as 8-bit RGBA, top row first.
+/// The file passes read_file's check (a regular file: a FIFO would block stb for ever) and its header's size is
+/// checked against detail::max_decoded_pixels before stb_image decodes (an 8192 x 8192 PNG bomb took 1.1 GB).
 inline Image read_png(const std::filesystem::path& path) {
-    if (!std::filesystem::exists(path)) throw LoadError(path.string(), "no such file");
+    const std::string bytes = detail::read_file(path, std::uintmax_t{1} << 30);
+    const auto* begin = reinterpret_cast<const stbi_uc*>(bytes.data());
+    const int size = static_cast<int>(bytes.size());
     int w = 0, h = 0, channels = 0;
-    const std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &channels, 4),
+    if (!stbi_info_from_memory(begin, size, &w, &h, &channels))
+        throw LoadError(path.string(), std::string("not a readable image: ") + stbi_failure_reason());
+    detail::check_pixel_count(std::uint64_t(std::max(w, 0)), std::uint64_t(std::max(h, 0)), path.string());
+    const std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load_from_memory(begin, size, &w, &h, &channels, 4),
                                                          stbi_image_free);
     if (!data) throw LoadError(path.string(), std::string("not a readable image: ") + stbi_failure_reason());
     Image image(w, h);

@@ -1,5 +1,6 @@
 #pragma once
-// Text scanning for the loaders: whole-file reads, lines with numbers, tokens, strict number parsing.
+// Text scanning for the loaders: whole-file reads (io/detail/read_file.hpp), lines with numbers, tokens,
+// strict number parsing.
 
 #include <charconv>
 #include <cmath>
@@ -8,31 +9,12 @@
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 #include "zahir/core/error.hpp"
+#include "zahir/io/detail/read_file.hpp"
 
 namespace zahir::io::detail {
-
-/// Reads a whole file. Errors name the file: missing, a directory, unreadable.
-inline std::string read_file(const std::filesystem::path& path) {
-    std::error_code ec;
-    const auto status = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(status)) throw LoadError(path.string(), "no such file");
-    if (std::filesystem::is_directory(status)) throw LoadError(path.string(), "is a directory, not a mesh file");
-    // A FIFO or device would block or never end: only regular files are read.
-    if (!std::filesystem::is_regular_file(status)) throw LoadError(path.string(), "is not a regular file");
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw LoadError(path.string(), "cannot be opened for reading");
-    std::string data;
-    in.seekg(0, std::ios::end);
-    const auto size = in.tellg();
-    if (size < 0) throw LoadError(path.string(), "cannot determine the file's size");
-    data.resize(static_cast<std::size_t>(size));
-    in.seekg(0, std::ios::beg);
-    in.read(data.data(), static_cast<std::streamsize>(data.size()));
-    if (!in) throw LoadError(path.string(), "read failed");
-    return data;
-}
 
 inline bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -115,6 +97,16 @@ inline long long parse_integer(std::string_view token, const Where& where, std::
     if (ec != std::errc() || end != token.data() + token.size())
         throw LoadError(where.file, std::string(what) + " '" + std::string(token) + "' is not an integer", where.line);
     return value;
+}
+
+/// Warnings kept per file: the first `limit - 1` and one line saying how many more there were, so that a file
+/// with a problem on every line prints a screenful, not a copy of itself.
+inline constexpr std::size_t max_warnings = 20;
+inline void cap_warnings(std::vector<std::string>& warnings, std::size_t limit = max_warnings) {
+    if (warnings.size() <= limit) return;
+    const std::size_t more = warnings.size() - (limit - 1);
+    warnings.resize(limit - 1);
+    warnings.push_back(std::to_string(more) + " more warnings not shown");
 }
 
 inline std::string lowercase(std::string_view s) {
