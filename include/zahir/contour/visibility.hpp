@@ -3,6 +3,7 @@
 // (quantitative invisibility, Appel 1967) with a BVH; the depth-buffer policy, which needs a GL context,
 // lives with the renderers (render/depth_visibility.hpp).
 
+#include <cstdint>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -10,14 +11,17 @@
 #include "zahir/contour/bvh.hpp"
 #include "zahir/contour/extractor.hpp"
 #include "zahir/surface/feature_size.hpp"
+#include "zahir/surface/orientation.hpp"
 
 namespace zahir {
 
 namespace detail {
 
-/// A point part-way from a to b; it keeps a's edge (whose 1-rings ray casting skips) when nearer a, else b's.
+/// A point part-way from a to b; it keeps a's edge (whose 1-rings ray casting skips) when nearer a, else b's,
+/// and at the midpoint the edge that sorts first, so that a line and the same line run backwards (as chaining
+/// runs it on a mesh whose faces are reversed) test the same points.
 inline LinePoint between(const LinePoint& a, const LinePoint& b, float s) {
-    LinePoint m = s < 0.5f ? a : b;
+    LinePoint m = s < 0.5f || (s == 0.5f && a.edge <= b.edge) ? a : b;
     m.position = a.position + s * (b.position - a.position);
     const Vec3 n = a.normal + s * (b.normal - a.normal);
     const float len = glm::length(n);
@@ -72,8 +76,14 @@ void mark_and_refine(std::vector<Polyline>& lines, Mark&& mark) {
 /// Casts a ray from every line point to the eye and counts the faces it crosses. A ray that grazes the smooth
 /// surface at a contour would cross the facets of its polyhedral approximation near the point, so: the faces
 /// around the point's edge (the 1-rings of both its vertices) are skipped, the ray starts `normal_offset`
-/// median edge lengths (default 0.25) off the surface along the point's normal, and hits closer than
-/// `offset` bounding radii (default 1e-4) do not count.
+/// median edge lengths (default 0.25) off the surface on the outside of the point's component, and hits
+/// closer than `offset` bounding radii (default 1e-4) do not count.
+///
+/// The outside is the side the component's normals point to when it is wound outward, the other side when
+/// inward (the sign of its enclosed volume, surface/orientation.hpp): a start along an inward normal would lie
+/// inside the body, and a ray from there grazing a silhouette leaves the body through the faces next to it,
+/// which is how an inward mesh's silhouettes came out as fragments. With the sign the start is the same
+/// point for a mesh and its reversed copy, so both get the same visible set.
 class RayCastVisibility {
 public:
     RayCastVisibility() = default;
@@ -91,6 +101,10 @@ public:
         std::vector<Index> fill(ring_start_.begin(), ring_start_.end() - 1);
         for (std::size_t f = 0; f < t.size(); ++f)
             for (Index v : t[f]) ring_[fill[v]++] = static_cast<Index>(f);
+        const std::vector<std::int8_t> face_sign = orientation(surface).face_signs();
+        vertex_sign_.assign(p.size(), 1);
+        for (std::size_t v = 0; v < p.size(); ++v)
+            if (ring_start_[v] < ring_start_[v + 1]) vertex_sign_[v] = face_sign[ring_[ring_start_[v]]];
         Vec3 lo = p.empty() ? Vec3(0.0f) : p[0], hi = lo;
         for (const Vec3& q : p) lo = glm::min(lo, q), hi = glm::max(hi, q);
         offset_ = offset * 0.5f * glm::length(hi - lo);
@@ -105,7 +119,9 @@ public:
 
 private:
     void mark(LinePoint& p, Vec3 eye) const {
-        const Vec3 origin = p.position + normal_offset_ * p.normal;
+        const Index corner = p.edge[0] != invalid_index ? p.edge[0] : p.edge[1];
+        const float side = corner < vertex_sign_.size() ? vertex_sign_[corner] : 1.0f;
+        const Vec3 origin = p.position + (side * normal_offset_) * p.normal;
         const Vec3 to_eye = eye - origin;
         const float dist = glm::length(to_eye);
         unsigned hits = 0;
@@ -125,6 +141,7 @@ private:
 
     TriangleBvh bvh_;
     std::vector<Index> ring_start_, ring_;  // faces around each vertex, compressed rows
+    std::vector<std::int8_t> vertex_sign_;  // outward sign of each vertex's component (+1 for an unused one)
     float offset_ = 0.0f;
     float normal_offset_ = 0.0f;
 };

@@ -1,6 +1,7 @@
 #pragma once
 // load_surface: any supported mesh file to a StaticSurface, with the warnings a user should see.
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "zahir/io/stl.hpp"
 #include "zahir/mesh/weld.hpp"
 #include "zahir/surface/mesh_report.hpp"
+#include "zahir/surface/orientation.hpp"
 #include "zahir/surface/static_surface.hpp"
 
 namespace zahir::io {
@@ -52,25 +54,41 @@ inline mesh::PolygonSoup load_polygons(const std::filesystem::path& path) {
 struct LoadOptions {
     bool weld = false;  // merge vertices at identical positions (changes vertex numbering)
     NormalWeighting normals = NormalWeighting::max1999;
+    Orient orient = Orient::automatic;  // inward closed components turned outward (a warning says so)
 };
 
 struct LoadedSurface {
     StaticSurface surface;
     std::vector<std::string> warnings;  // problems that did not stop the load, each one line
     std::size_t welded = 0;             // vertices removed by LoadOptions::weld
+    OrientationReport orientation;      // of the faces as the file winds them
+    std::size_t reversed_faces = 0;     // by LoadOptions::orient
 };
 
-/// Loads a mesh file. Throws LoadError when it cannot succeed; reports, never hides, what is dirty.
-inline LoadedSurface load_surface(const std::filesystem::path& path, const LoadOptions& options = {}) {
-    mesh::PolygonSoup soup = load_polygons(path);
+/// A loader's polygons as a surface, welded and oriented as `options` ask; `name` (the file) names errors.
+/// Throws LoadError when no face is left; reports, never hides, what is dirty.
+inline LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, const std::string& name, const LoadOptions& options = {}) {
     std::size_t welded = 0;
     if (options.weld) welded = mesh::weld_duplicate_vertices(soup);
     std::vector<std::string> warnings = std::move(soup.warnings);
     StaticSurface surface(soup, options.normals);
+    OrientationReport orient = orientation(surface);
+    const std::vector<char> flip = faces_to_flip(orient, options.orient);
+    const auto reversed = static_cast<std::size_t>(std::count(flip.begin(), flip.end(), char{1}));
+    if (reversed) {
+        // Reversed in the polygons, so that OpenMesh's half-edges, the corner UVs and every cache follow.
+        std::vector<char> polygon(soup.num_polygons(), 0);
+        for (std::size_t f = 0; f < flip.size(); ++f)
+            if (flip[f]) polygon[surface.face_polygons()[f]] = 1;
+        for (std::size_t k = 0; k < polygon.size(); ++k)
+            if (polygon[k]) reverse_polygon(soup, k);
+        surface = StaticSurface(soup, options.normals);
+        warnings.push_back(describe_flips(orient, flip, options.orient));
+    }
     const auto& b = surface.build_report();
     if (surface.num_faces() == 0)
-        throw LoadError(path.string(), "no faces left: all " + std::to_string(b.polygons) +
-                                           " polygons were degenerate or non-manifold");
+        throw LoadError(name, "no faces left: all " + std::to_string(b.polygons) +
+                           " polygons were degenerate or non-manifold");
     if (b.dropped_repeated_vertex)
         warnings.push_back(std::to_string(b.dropped_repeated_vertex) +
                            " triangles dropped: they name the same vertex twice");
@@ -79,7 +97,12 @@ inline LoadedSurface load_surface(const std::filesystem::path& path, const LoadO
                            " triangles dropped: OpenMesh refused them (complex edge or non-manifold vertex)");
     if (welded) warnings.push_back(std::to_string(welded) + " duplicate vertices welded");
     for (auto& w : describe_problems(analyze(surface))) warnings.push_back(std::move(w));
-    return {std::move(surface), std::move(warnings), welded};
+    return {std::move(surface), std::move(warnings), welded, std::move(orient), reversed};
+}
+
+/// Loads a mesh file. Throws LoadError when it cannot succeed; reports, never hides, what is dirty.
+inline LoadedSurface load_surface(const std::filesystem::path& path, const LoadOptions& options = {}) {
+    return surface_from_polygons(load_polygons(path), path.string(), options);
 }
 
 }  // namespace zahir::io
