@@ -241,6 +241,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
         if (interpolation_given)
             throw UsageError("animate: --interpolation is for keyframe files; a glTF clip uses its own samplers");
         io::GltfFile f = io::load_gltf(file);
+        orient_model(f.model, out.render.orient);
         print_warnings(f.model.warnings);
         const std::size_t clip = find_clip(f.model, animation, "animate", file);
         const bool has_clips = !f.model.clips.empty();
@@ -262,7 +263,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
         if (skinning != "lbs") throw UsageError("animate: --skinning is for glTF files");
         io::Md2Options md2;
         md2.y_up = !out.mesh;  // pictures show an MD2 (Z-up) standing; meshes keep the file's axes
-        KeyframeModel model = load_keyframe_input(file, source_fps, warnings, md2);
+        KeyframeModel model = load_keyframe_input(file, source_fps, warnings, md2, out.render.orient);
         print_warnings(warnings);
         AnyKeyframes any = make_keyframe_surface(std::move(model), interpolation);
         std::visit(

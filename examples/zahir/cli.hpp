@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "zahir/core/types.hpp"
+#include "zahir/surface/orientation.hpp"
 
 namespace zahir::cli {
 
@@ -133,6 +134,20 @@ private:
     std::vector<std::pair<std::size_t, std::string>> positional_;  // (argument index, text)
     std::vector<std::size_t> consumed_;
 };
+
+inline constexpr std::string_view orient_help =
+    R"(  --orient MODE           auto (default): reverse closed components wound inward (a warning says how many
+                          faces), open surfaces as they are; keep: the file's winding; flip: reverse every face
+)";
+
+/// --orient auto|keep|flip (default auto).
+inline Orient parse_orient(Args& args) {
+    const auto v = args.value("--orient");
+    if (!v || *v == "auto") return Orient::automatic;
+    if (*v == "keep") return Orient::keep;
+    if (*v == "flip") return Orient::flip;
+    throw UsageError(args.command() + ": --orient must be auto, keep or flip, got '" + *v + "'");
+}
 
 namespace detail {
 

@@ -53,6 +53,7 @@ inline int run_curvature(std::span<const std::string_view> argv) {
     const auto threads = args.number<unsigned>("--threads");
     io::LoadOptions load_options;
     load_options.weld = args.flag("--weld");
+    load_options.orient = parse_orient(args);
     const bool ascii = args.flag("--ascii");
     const bool force = args.flag("--force");
     const auto files = args.finish();

@@ -32,6 +32,7 @@ options:
   --clamp                     hold the first and last keys instead of looping
   --fps N                     frame rate of a folder of frames (default 24; MD2 animates at 10)
   --force                     replace OUT if it exists
+  --orient MODE               auto (default): reverse closed components wound inward; keep; flip
   -h, --help                  this text
 )";
 
@@ -39,9 +40,10 @@ options:
 /// order of the merged glTF primitives (as `pose` writes them), linear-blend skinned.
 inline int export_gltf(const std::filesystem::path& input, const std::filesystem::path& output,
                        const std::optional<std::string>& animation, std::optional<double> time,
-                       std::optional<long long> frame, bool clamp) {
+                       std::optional<long long> frame, bool clamp, Orient orient) {
     if (frame) throw UsageError("export: --frame is for keyframe files; give a glTF clip --time");
     io::GltfFile f = io::load_gltf(input);
+    orient_model(f.model, orient);
     for (const auto& w : f.model.warnings) std::cerr << "zahir: " << input.string() << ": warning: " << w << "\n";
     const std::size_t clip = find_clip(f.model, animation, "export", input.string());
     const bool has_clips = !f.model.clips.empty();
@@ -73,6 +75,7 @@ inline int run_export(std::span<const std::string_view> argv) {
     const bool clamp = args.flag("--clamp");
     const double fps = args.number<double>("--fps").value_or(24.0);
     const bool force = args.flag("--force");
+    const Orient orient = parse_orient(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("export: missing FILE");
     if (files.size() > 1) throw UsageError("export: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -85,9 +88,9 @@ inline int run_export(std::span<const std::string_view> argv) {
     const std::filesystem::path inputs[] = {input};
     check_output(output, inputs, force);
 
-    if (is_gltf_path(input)) return export_gltf(input, output, animation, time, frame, clamp);
+    if (is_gltf_path(input)) return export_gltf(input, output, animation, time, frame, clamp, orient);
     std::vector<std::string> warnings;
-    AnyKeyframes any = make_keyframe_surface(load_keyframe_input(input, fps, warnings), interpolation);
+    AnyKeyframes any = make_keyframe_surface(load_keyframe_input(input, fps, warnings, {}, orient), interpolation);
     std::visit(
         [&](auto& s) {
             select_animation(s, animation, "export", input);

@@ -13,7 +13,7 @@
 
 namespace zahir::cli {
 
-inline constexpr std::string_view info_help = R"(usage: zahir info [options] FILE
+inline const std::string info_help = std::string(R"(usage: zahir info [options] FILE
 
 Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary, .md2, .gltf, .glb) and prints
 one JSON object:
@@ -23,6 +23,9 @@ one JSON object:
   feature_size_definition,
   dirty {degenerate_faces, duplicate_vertices, isolated_vertices, non_manifold_triangles_dropped,
          repeated_vertex_triangles_dropped, polygons_triangulated, welded_vertices},
+  orientation ("outward" | "inward" | "mixed" | "open": closed components by the sign of their volume, as
+  the file winds them; "open" when none is closed), orientation_components {outward, inward, open},
+  reversed_faces (by --orient),
   warnings (list of strings: problems that did not stop the load).
 Vertex order is the file's; polygons are triangulated; OpenMesh refuses non-manifold triangles,
 which are counted and reported.
@@ -31,7 +34,7 @@ skins, skin_size, skin_image, skin_decoded, texture_coordinates, file_triangles,
 
 options:
   --weld     merge vertices at identical positions before building the mesh
-  -h, --help this text
+)") + std::string(orient_help) + R"(  -h, --help this text
 )"
     "\nFor .gltf and .glb (glTF 2.0) the object holds instead: file, format, nodes, meshes, skins, materials,\n"
     "textures, images, mesh_node, primitives, vertices and faces (glTF primitives merged), welded_vertices and\n"
@@ -47,6 +50,7 @@ inline int run_info(std::span<const std::string_view> argv) {
     }
     io::LoadOptions options;
     options.weld = args.flag("--weld");
+    options.orient = parse_orient(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("info: missing FILE");
     if (files.size() > 1) throw UsageError("info: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -69,6 +73,12 @@ inline int run_info(std::span<const std::string_view> argv) {
     for (const auto& m : s.materials()) json.value(m.name);
     json.end_array();
     json.field("has_uvs", s.has_uvs());
+    // As the file winds its faces (before --orient): closed components by the sign of their volume.
+    json.field("orientation", loaded.orientation.summary());
+    json.key("orientation_components").begin_object();
+    json.field("outward", loaded.orientation.outward).field("inward", loaded.orientation.inward);
+    json.field("open", loaded.orientation.open).end_object();
+    json.field("reversed_faces", loaded.reversed_faces);
     write_geometry_summary(json, s, report);
     write_dirty(json, report, build, [&] {
         json.field("polygons_triangulated", build.non_triangles);

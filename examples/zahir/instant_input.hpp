@@ -13,6 +13,7 @@
 #include "cli.hpp"
 #include "gltf_info.hpp"
 #include "keyframe_input.hpp"
+#include "orient_input.hpp"
 #include "skinned_input.hpp"
 #include "zahir/io/load.hpp"
 
@@ -42,9 +43,10 @@ inline constexpr std::string_view instant_help =
 /// Calls f(surface) with FILE's surface at `at`: a StaticSurface for a mesh file, a KeyframeSurface (linear
 /// interpolation, MD2 turned Y-up so that it stands as the pictures show it) for .md2 or a folder, a
 /// linear-blend SkinnedSurface (vertices of identical position and skin welded, so lines chain across UV seams)
-/// for .gltf/.glb. Warnings of the loaders go to stderr, naming the file.
+/// for .gltf/.glb, each oriented as `orient` says. Warnings of the loaders go to stderr, naming the file.
 template <class F>
-void visit_instant(const std::filesystem::path& file, const Instant& at, const std::string& command, F&& f) {
+void visit_instant(const std::filesystem::path& file, const Instant& at, const std::string& command, Orient orient,
+                   F&& f) {
     const auto warn = [&](const std::vector<std::string>& ws) {
         for (const auto& w : ws) std::cerr << "zahir: " << file.string() << ": warning: " << w << "\n";
     };
@@ -52,6 +54,7 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
     if (is_gltf_path(file)) {
         io::GltfFile g = io::load_gltf(file);
         const std::size_t clip = find_clip(g.model, at.animation, command, file.string());
+        orient_model(g.model, orient);
         warn(g.model.warnings);  // after the usage checks: a refused command prints its one error line only
         const bool has_clips = !g.model.clips.empty();
         SkinnedSurface<LinearBlend> s(std::move(g.model), Welding::exact);
@@ -62,7 +65,7 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
         std::vector<std::string> warnings;
         io::Md2Options md2;
         md2.y_up = true;
-        LinearKeyframes s(load_keyframe_input(file, 24.0, warnings, md2));
+        LinearKeyframes s(load_keyframe_input(file, 24.0, warnings, md2, orient));
         select_animation(s, at.animation, command, file);
         warn(warnings);
         s.set_time(at.time.value_or(0.0));
@@ -71,7 +74,7 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
         if (at.given())
             throw UsageError(command + ": --animation and --time are for animated inputs (.md2, .gltf, .glb, a "
                              "folder of frames); " + file.string() + " is one mesh");
-        const auto loaded = io::load_surface(file);
+        const auto loaded = load_oriented(file, orient);
         f(loaded.surface);
     }
 }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "orient_input.hpp"
 #include "zahir/io/keyframe_sequence.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/io/md2.hpp"
@@ -26,12 +27,16 @@ inline bool is_md2_path(const std::filesystem::path& p) {
 }
 
 /// Loads FILE: .md2 (with its animations), a folder (every mesh file in it, in name order, one keyframe each,
-/// at `sequence_fps`), or any mesh file (one keyframe). Warnings go to `warnings`; `md2` is how an MD2 loads.
+/// at `sequence_fps`), or any mesh file (one keyframe). Warnings go to `warnings`; `md2` is how an MD2 loads;
+/// `orient` is --orient's choice (the first keyframe decides which components are inward).
 inline KeyframeModel load_keyframe_input(const std::filesystem::path& file, double sequence_fps,
-                                         std::vector<std::string>& warnings, const io::Md2Options& md2 = {}) {
+                                         std::vector<std::string>& warnings, const io::Md2Options& md2 = {},
+                                         Orient orient = Orient::automatic) {
     if (is_md2_path(file)) {
         auto loaded = io::load_md2(file, md2);
         warnings = std::move(loaded.warnings);
+        orient_model(loaded.model, orient);
+        warnings.insert(warnings.end(), loaded.model.warnings.begin(), loaded.model.warnings.end());
         return std::move(loaded.model);
     }
     std::error_code ec;
@@ -39,10 +44,12 @@ inline KeyframeModel load_keyframe_input(const std::filesystem::path& file, doub
         const auto files = io::keyframe_files(file, "");
         if (files.empty()) throw LoadError(file.string(), "folder holds no .obj, .off, .ply or .stl frames");
         auto model = io::load_keyframe_sequence(files, sequence_fps);
+        orient_model(model, orient);
         warnings = std::move(model.warnings);
         return model;
     }
     auto model = io::load_keyframe_sequence(std::span(&file, 1), sequence_fps);
+    orient_model(model, orient);
     warnings = std::move(model.warnings);
     return model;
 }

@@ -113,7 +113,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     // Inputs first, so a bad texture is reported before any work.
     const Image texture = lapped_texture(options);
     const npr::Splotch splotch(texture, options.texture ? options.texture->string() : "built-in texture");
-    const auto loaded = io::load_surface(files[0]);
+    const auto loaded = load_oriented(files[0], options.orient);
     const StaticSurface& s = loaded.surface;
     if (s.num_faces() == 0) throw LoadError(files[0], "no faces to cover");
     const float scale = lo.scale.value_or(0.4f * s.bounding_sphere().radius);

@@ -29,7 +29,7 @@ chained across the mesh (open or closed), and writes
 options:
   -o, --output PATH       where to write (.json or .svg)
   (--lines defaults to silhouette,boundary)
-)") + std::string(line_families_help) + std::string(instant_help) + R"(
+)") + std::string(line_families_help) + std::string(instant_help) + std::string(orient_help) + R"(
   The camera is zahir render's (the same options and defaults give the same view):
   --eye X,Y,Z             eye point in object space; otherwise an orbit framing the bounding sphere:
   --azimuth DEG           about +y: 0 looks from +z, 90 from +x (default 30)
@@ -78,6 +78,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const std::string size_text = args.value("--size").value_or("800x800");
     const bool force = args.flag("--force");
     const Instant instant = Instant::parse(args);
+    const Orient orient = parse_orient(args);
     const auto files = args.finish();
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
     if (!out) throw UsageError("lines: missing -o OUT.json");
@@ -92,7 +93,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     check_output(*out, std::span(&input, 1), force);
 
     std::size_t polylines = 0, points = 0;
-    visit_instant(input, instant, "lines", [&](const auto& s) {
+    visit_instant(input, instant, "lines", orient, [&](const auto& s) {
         const float aspect = static_cast<float>(width) / static_cast<float>(height);
         render::Camera camera = render::frame_sphere(s.bounding_sphere(), aspect, azimuth, elevation, fov);
         if (eye_text) camera.eye = detail::parse_vec3("lines: --eye", *eye_text);

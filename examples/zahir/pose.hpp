@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "cli.hpp"
+#include "orient_input.hpp"
 #include "skinned_input.hpp"
 #include "zahir/io/gltf.hpp"
 #include "zahir/io/write_mesh.hpp"
@@ -29,6 +30,7 @@ options:
   --bind                   write the bind-pose mesh exactly as stored (ignores --animation and --time)
   --weld                   merge vertices with identical position, joints and weights (a connected mesh)
   --force                  replace OUT if it exists
+  --orient MODE            auto (default): reverse closed components wound inward; keep; flip
   -h, --help               this text
 )";
 
@@ -45,6 +47,7 @@ inline int run_pose(std::span<const std::string_view> argv) {
     const std::string method = args.value("--skinning").value_or("lbs");
     const bool clamp = args.flag("--clamp"), bind = args.flag("--bind"), weld = args.flag("--weld");
     const bool force = args.flag("--force");
+    const Orient orient = parse_orient(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("pose: missing FILE");
     if (files.size() > 1) throw UsageError("pose: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -56,6 +59,7 @@ inline int run_pose(std::span<const std::string_view> argv) {
     check_output(*out, inputs, force);
 
     io::GltfFile f = io::load_gltf(in);
+    orient_model(f.model, orient);
     for (const auto& w : f.model.warnings) std::cerr << "zahir: " << in.string() << ": warning: " << w << "\n";
     const std::size_t clips = f.model.clips.size();
     const std::size_t clip = find_clip(f.model, animation, "pose", in.string());

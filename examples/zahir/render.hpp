@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "cli.hpp"
+#include "orient_input.hpp"
 #include "line_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
 #include "zahir/io/load.hpp"
@@ -35,7 +36,8 @@ image:
 styles:
   --texture PNG        textured: the diffuse texture, for every material (default: each material's map_Kd)
   --bands N            toon: number of tones (default 3)
-  -h, --help           this text
+model:
+)" + std::string(orient_help) + R"(  -h, --help           this text
 
 lines (extracted for the view and drawn as strokes over the style; with --style lines, alone over the
 background; `zahir lines` writes the same strokes as SVG):
@@ -81,10 +83,12 @@ struct RenderOptions {
     gl::Vec4 background{1.0f};
     std::optional<std::filesystem::path> texture;
     int bands = 3;
+    Orient orient = Orient::automatic;
 };
 
 inline RenderOptions parse_render_options(const std::string& command, Args& args) {
     RenderOptions o;
+    o.orient = parse_orient(args);
     if (const auto s = args.value("--size")) {
         const auto v = detail::parse_numbers(command + ": --size", *s, 2, 'x');
         if (v[0] < 1 || v[1] < 1 || v[0] > 16384 || v[1] > 16384 || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))
@@ -301,7 +305,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     if (options.texture) inputs.emplace_back(*options.texture);
     check_output(output, inputs, force);
 
-    const auto loaded = io::load_surface(files[0]);
+    const auto loaded = load_oriented(files[0], options.orient);
     if (style == Style::textured) check_textures(files[0], loaded.surface, options);
     auto backend = open_backend();
     const render::GpuMesh<Backend> mesh(backend, loaded.surface, style_attributes(style == Style::hatching, loaded.surface, options));
@@ -334,7 +338,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     std::filesystem::create_directories(dir, ec);
     if (ec) throw WriteError(dir.string() + ": cannot create folder (" + ec.message() + ")");
 
-    const auto loaded = io::load_surface(files[0]);
+    const auto loaded = load_oriented(files[0], options.orient);
     auto backend = open_backend();
     const render::GpuMesh<Backend> mesh(backend, loaded.surface, style_attributes(true, loaded.surface, options));
     const render::View view = make_view(options, loaded.surface.bounding_sphere());

@@ -40,6 +40,18 @@ zahir_cli_test(info_spot ARGS info ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangula
     JSON "vertices=2930;faces=5856;boundary_edges=0;components=1;has_uvs=ON;materials.0=default")
 zahir_cli_test(info_tetra ARGS info ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 0
     JSON "vertices=4;faces=4;boundary_edges=0;components=1")
+# --orient: the tetrahedron reversed is "inward"; auto (the default) turns it outward and says so, keep does not.
+zahir_cli_test(info_orientation_outward ARGS info ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 0
+    JSON "orientation=outward;orientation_components.outward=1;reversed_faces=0")
+zahir_cli_test(info_orientation_inward ARGS info ${ZAHIR_TEST_DATA_DIR}/tetrahedron_inward.off CODE 0
+    JSON "orientation=inward;orientation_components.inward=1;reversed_faces=4"
+    STDOUT "orientation: 4 faces of 1 of 1 components reversed")
+zahir_cli_test(info_orientation_keep ARGS info --orient keep ${ZAHIR_TEST_DATA_DIR}/tetrahedron_inward.off CODE 0
+    JSON "orientation=inward;reversed_faces=0")
+zahir_cli_test(info_orientation_flip ARGS info --orient flip ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 0
+    JSON "orientation=outward;reversed_faces=4")
+zahir_cli_test(info_orientation_bad ARGS info --orient sideways ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 2
+    STDERR "--orient must be auto, keep or flip, got 'sideways'")
 
 # zahir lines: JSON and SVG on the bundled model, refusals that protect the user's files.
 set(lines_out ${CMAKE_CURRENT_BINARY_DIR}/cli-out)
@@ -53,6 +65,9 @@ zahir_cli_test(lines_svg ARGS lines ${spot} -o ${lines_out}/spot.svg --hidden da
     OUTPUT ${lines_out}/spot.svg EXPECT_OUTPUT "<svg .*<g id=\"silhouette\".*<path d=\"M[0-9]")
 zahir_cli_test(lines_tetra_no_silhouette_inside ARGS lines ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
     -o ${lines_out}/tetra.json --lines boundary CODE 0 OUTPUT ${lines_out}/tetra.json EXPECT_OUTPUT "\"lines\": \\[\\]")
+zahir_cli_test(lines_orientation_warning ARGS lines ${ZAHIR_TEST_DATA_DIR}/tetrahedron_inward.off
+    -o ${lines_out}/tetra_inward.json CODE 0 OUTPUT ${lines_out}/tetra_inward.json
+    STDERR "tetrahedron_inward.off: warning: orientation: 4 faces of 1 of 1 components reversed")
 zahir_cli_test(lines_bad_extension ARGS lines ${spot} -o ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 2 STDERR "write .json or .svg")
 zahir_cli_test(lines_refuses_existing ARGS lines ${spot} -o ${ZAHIR_TEST_DATA_DIR}/../cli/existing.json CODE 2
     STDERR "exists; pass --force")

@@ -8,12 +8,14 @@
 #include <numeric>
 #include <span>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <glm/geometric.hpp>
 
 #include "zahir/core/types.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
+#include "zahir/mesh/weld.hpp"
 
 namespace zahir {
 
@@ -114,6 +116,33 @@ inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Tr
 template <class S>
 OrientationReport orientation(const S& surface) {
     return orientation(surface.positions(), surface.triangles(), surface.face_neighbors());
+}
+
+/// The orientation of bare triangles (an animated model's, before any surface is built): vertices at
+/// bit-identical positions are one (UV seams and non-indexed files split them), and two faces are neighbours
+/// across an edge that exactly those two use.
+inline OrientationReport orientation_by_position(std::span<const Vec3> p, std::span<const Triangle> t) {
+    const std::vector<Index> same = mesh::first_at_same_position(p);
+    std::vector<Triangle> welded(t.size());
+    for (std::size_t f = 0; f < t.size(); ++f)
+        for (int c = 0; c < 3; ++c) welded[f][c] = t[f][c] < same.size() ? same[t[f][c]] : t[f][c];
+    const auto key = [](Index a, Index b) { return std::uint64_t{std::min(a, b)} << 32 | std::max(a, b); };
+    std::unordered_map<std::uint64_t, std::array<Index, 3>> uses;  // undirected edge -> (count, face, face)
+    uses.reserve(3 * t.size());
+    for (std::size_t f = 0; f < t.size(); ++f)
+        for (int i = 0; i < 3; ++i) {
+            auto& u = uses.try_emplace(key(welded[f][i], welded[f][(i + 1) % 3]), std::array<Index, 3>{0, 0, 0}).first->second;
+            if (u[0] < 2) u[1 + u[0]] = static_cast<Index>(f);
+            ++u[0];
+        }
+    std::vector<FaceNeighbors> nb(t.size(), FaceNeighbors{invalid_index, invalid_index, invalid_index});
+    for (std::size_t f = 0; f < t.size(); ++f)
+        for (int i = 0; i < 3; ++i) {
+            const auto& u = uses.at(key(welded[f][i], welded[f][(i + 1) % 3]));
+            if (u[0] == 2) nb[f][i] = u[1] == f ? u[2] : u[1];
+        }
+    std::vector<Vec3> q(p.begin(), p.end());
+    return orientation(q, welded, nb);
 }
 
 /// Which faces `mode` reverses: every one for flip, those of inward closed components for automatic.

@@ -1,0 +1,87 @@
+#pragma once
+// --orient for every input of the zahir tool: a mesh file through load_surface, and the bare triangles of an
+// animated model (glTF, MD2, a folder of frames) before its surface is built.
+
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "zahir/io/load.hpp"
+#include "zahir/surface/keyframes.hpp"
+#include "zahir/surface/orientation.hpp"
+#include "zahir/surface/skinned_surface.hpp"
+
+namespace zahir::cli {
+
+/// A mesh file loaded with `orient`; the line saying what was reversed, if anything was, goes to stderr (the
+/// other warnings stay with the caller, as before).
+inline io::LoadedSurface load_oriented(const std::filesystem::path& file, Orient orient, io::LoadOptions options = {}) {
+    options.orient = orient;
+    auto loaded = io::load_surface(file, options);
+    if (loaded.reversed_faces)
+        for (const auto& w : loaded.warnings)
+            if (w.starts_with("orientation: ")) std::cerr << "zahir: " << file.string() << ": warning: " << w << "\n";
+    return loaded;
+}
+
+namespace detail {
+
+/// Which of `triangles` (at `positions`) `orient` reverses, reversed in place; the warning line, or "".
+inline std::string orient_triangles(std::span<const Vec3> positions, std::vector<Triangle>& triangles, Orient orient,
+                                    std::vector<char>& flipped_vertex) {
+    if (orient == Orient::keep) return {};
+    const OrientationReport r = orientation_by_position(positions, triangles);
+    const std::vector<char> flip = faces_to_flip(r, orient);
+    flipped_vertex.assign(positions.size(), 0);
+    for (std::size_t f = 0; f < triangles.size(); ++f)
+        if (flip[f]) {
+            reverse(triangles[f]);
+            for (Index v : triangles[f])
+                if (v < flipped_vertex.size()) flipped_vertex[v] = 1;
+        }
+    return describe_flips(r, flip, orient);
+}
+
+/// File normals follow their faces: negated at the vertices of reversed faces.
+inline void negate_flipped(std::vector<Vec3>& normals, const std::vector<char>& flipped_vertex) {
+    if (normals.size() != flipped_vertex.size()) return;
+    for (std::size_t v = 0; v < normals.size(); ++v)
+        if (flipped_vertex[v]) normals[v] = -normals[v];
+}
+
+}  // namespace detail
+
+/// A skinned model's bind-pose triangles oriented as `orient` asks; the warning joins the model's.
+inline void orient_model(SkinnedModel& model, Orient orient) {
+    std::vector<char> flipped;
+    const std::string w = detail::orient_triangles(model.mesh.positions, model.mesh.triangles, orient, flipped);
+    if (w.empty()) return;
+    detail::negate_flipped(model.mesh.normals, flipped);
+    model.warnings.push_back(w);
+}
+
+/// A keyframe model's triangles (first keyframe's positions) oriented as `orient` asks; the warning joins the
+/// model's. Polygons of more than three corners are left as they are (MD2 and glTF have none).
+inline void orient_model(KeyframeModel& model, Orient orient) {
+    auto& soup = model.connectivity;
+    if (orient == Orient::keep || model.frames.empty()) return;
+    std::vector<Triangle> triangles;
+    std::vector<std::size_t> polygon;
+    for (std::size_t k = 0; k < soup.num_polygons(); ++k)
+        if (soup.polygon_size(k) == 3) {
+            const Index* c = soup.corner_vertex.data() + soup.offsets[k];
+            triangles.push_back({c[0], c[1], c[2]});
+            polygon.push_back(k);
+        }
+    std::vector<char> flipped;
+    const std::string w = detail::orient_triangles(model.frames[0].positions, triangles, orient, flipped);
+    if (w.empty()) return;
+    for (std::size_t i = 0; i < triangles.size(); ++i)
+        if (triangles[i][1] != soup.corner_vertex[soup.offsets[polygon[i]] + 1]) reverse_polygon(soup, polygon[i]);
+    for (auto& frame : model.frames) detail::negate_flipped(frame.normals, flipped);
+    model.warnings.push_back(w);
+}
+
+}  // namespace zahir::cli
