@@ -1,6 +1,7 @@
 #pragma once
 // PLY reader (Turk 1994): ASCII, binary little- and big-endian; vertices with x y z and optional u v,
-// faces with a vertex index list (and an optional per-corner texcoord list); other elements are skipped.
+// faces with a vertex index list (and an optional per-corner texcoord list), triangle strips (the
+// `tristrips` element trimesh2 and many scanners write); other elements are skipped.
 
 #include <bit>
 #include <cstring>
@@ -41,6 +42,7 @@ inline std::size_t ply_type_size(PlyType t) {
 }
 
 inline bool ply_type_is_integer(PlyType t) { return t != PlyType::float32 && t != PlyType::float64; }
+inline bool ply_type_is_signed(PlyType t) { return t == PlyType::int8 || t == PlyType::int16 || t == PlyType::int32; }
 
 struct PlyProperty {
     std::string name;
@@ -138,6 +140,68 @@ private:
     std::string_view line_;
 };
 
+/// A `tristrips` element: each item's vertex_indices list holds strips separated by -1 (or, in an unsigned
+/// list, its largest value). Triangle i of a strip is (s_i, s_i+1, s_i+2) for even i and (s_i+1, s_i, s_i+2)
+/// for odd i, so that every triangle winds as the first does. Triangles that name a vertex twice are how
+/// strips join and turn; they are part of the encoding, not of the surface, and are not kept.
+inline void read_tristrips(PlyBody& body, const PlyElement& e, std::size_t nv, mesh::PolygonSoup& soup,
+                           const std::string& file) {
+    int indices = -1;
+    for (std::size_t k = 0; k < e.properties.size(); ++k)
+        if (e.properties[k].is_list && (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
+            indices = static_cast<int>(k);
+    if (indices < 0) throw LoadError(file, "tristrips element has no vertex_indices list", e.header_line);
+    const PlyType type = e.properties[static_cast<std::size_t>(indices)].type;
+    if (!ply_type_is_integer(type)) throw LoadError(file, "tristrips vertex_indices are not integers", e.header_line);
+    const double restart_unsigned = type == PlyType::uint8 ? 255.0 : type == PlyType::uint16 ? 65535.0 : 4294967295.0;
+    std::vector<Index> strip;
+    const auto flush = [&] {
+        for (std::size_t i = 0; i + 2 < strip.size(); ++i) {
+            const Index a = strip[i + (i % 2)], b = strip[i + 1 - (i % 2)], c = strip[i + 2];
+            if (a == b || b == c || a == c) continue;
+            const Index t[3] = {a, b, c};
+            soup.add_polygon(t);
+        }
+        strip.clear();
+    };
+    for (std::size_t item = 0; item < e.count; ++item) {
+        body.begin_item("tristrips");
+        const std::size_t item_line = body.line_no(), item_offset = body.offset();
+        const auto fail = [&](const std::string& reason) -> LoadError {
+            const std::string what = "tristrips " + std::to_string(item) + ": " + reason;
+            return body.ascii() ? LoadError(file, what, item_line) : LoadError(file, what, std::nullopt, item_offset);
+        };
+        for (std::size_t k = 0; k < e.properties.size(); ++k) {
+            const auto& p = e.properties[k];
+            if (!p.is_list) {
+                body.read(p.type, p.name);
+                continue;
+            }
+            const double n = body.read(p.count_type, "list count");
+            if (n < 0 || n > static_cast<double>(body.remaining_bytes()))
+                throw fail("list count " + std::to_string(static_cast<long long>(n)) + " out of range");
+            const auto count = static_cast<std::size_t>(n);
+            if (static_cast<int>(k) != indices) {
+                for (std::size_t j = 0; j < count; ++j) body.read(p.type, p.name);
+                continue;
+            }
+            for (std::size_t j = 0; j < count; ++j) {
+                const double v = body.read(p.type, "strip vertex index");
+                if (v == -1.0 || (!ply_type_is_signed(p.type) && v == restart_unsigned)) {
+                    flush();
+                    continue;
+                }
+                if (v < 0 || v >= static_cast<double>(nv))
+                    throw fail("vertex index " + std::to_string(static_cast<long long>(v)) + " out of range [0, " +
+                               std::to_string(nv) + ")");
+                strip.push_back(static_cast<Index>(v));
+            }
+            flush();  // a strip ends with its list
+        }
+        body.end_item();
+    }
+}
+
 }  // namespace detail
 
 /// Parses PLY. Vertex order is the file's. Errors name `file` and the line (ASCII, header) or byte offset.
@@ -211,7 +275,7 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
     }
 
     mesh::PolygonSoup soup;
-    bool have_vertices = false, have_faces = false, vertex_uv = false, corner_uv = false;
+    bool have_vertices = false, have_faces = false, have_strips = false, vertex_uv = false, corner_uv = false;
     std::vector<Index> polygon;
     for (const auto& e : elements) {
         if (e.name == "vertex") {
@@ -323,6 +387,11 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                         soup.corner_uv.push_back(has ? static_cast<Index>(uv_start + j) : invalid_index);
                 }
             }
+        } else if (e.name == "tristrips") {
+            if (!have_vertices) throw LoadError(file, "tristrips element before the vertex element", e.header_line);
+            if (have_strips) throw LoadError(file, "two tristrips elements", e.header_line);
+            have_strips = true;
+            read_tristrips(body, e, soup.positions.size(), soup, file);
         } else {
             // An element we do not use: read past it.
             for (std::size_t i = 0; i < e.count; ++i) {
@@ -343,7 +412,9 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
         }
     }
     if (!have_vertices) throw LoadError(file, "no vertex element");
-    if (!have_faces || soup.num_polygons() == 0) throw LoadError(file, "no faces");
+    if (!(have_faces || have_strips) || soup.num_polygons() == 0)
+        throw LoadError(file, have_strips ? "no faces: the triangle strips hold no triangle" : "no faces");
+    if (have_strips && corner_uv) throw LoadError(file, "tristrips beside faces with texcoords are not supported");
     if (vertex_uv && !corner_uv) soup.corner_uv = soup.corner_vertex;
     return soup;
 }
