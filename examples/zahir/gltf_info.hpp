@@ -29,7 +29,8 @@ inline int run_gltf_info(const std::string& file) {
     json.field("file", file).field("format", info.format);
     json.field("nodes", info.nodes).field("meshes", info.meshes).field("skins", info.skins);
     json.field("materials", info.materials).field("textures", info.textures).field("images", info.images);
-    json.field("mesh_node", info.mesh_node).field("primitives", info.primitives);
+    json.field("mesh_node", info.mesh_node).field("mesh_nodes", info.mesh_nodes).field("skins_used", info.skins_used);
+    json.field("primitives", info.primitives).field("morph_targets", info.morph_targets);
     json.field("vertices", info.vertices).field("faces", info.triangles);
     json.field("welded_vertices", welded.num_vertices()).field("components", report.components);
     json.field("has_normals", info.has_normals).field("has_uvs", info.has_uvs);

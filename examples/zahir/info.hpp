@@ -37,7 +37,8 @@ options:
 )") + std::string(orient_help) + R"(  -h, --help this text
 )"
     "\nFor .gltf and .glb (glTF 2.0) the object holds instead: file, format, nodes, meshes, skins, materials,\n"
-    "textures, images, mesh_node, primitives, vertices and faces (glTF primitives merged), welded_vertices and\n"
+    "textures, images, mesh_node (the first), mesh_nodes and skins_used (of the default scene, all loaded),\n"
+    "primitives, morph_targets (not applied), vertices and faces (glTF primitives merged), welded_vertices and\n"
     "components (vertices with identical position and skin merged), has_normals, has_uvs, skinned, joints,\n"
     "influences, joint_names, animations [{index, name, duration, channels, samplers, ignored_channels}],\n"
     "warnings.\n";

@@ -1,5 +1,6 @@
 #pragma once
-// glTF 2.0 loader (.gltf with external or data-URI buffers, .glb): the skinned mesh, its skeleton and clips.
+// glTF 2.0 loader (.gltf with external or data-URI buffers, .glb): the default scene's meshes (skinned or
+// rigid, every primitive), the skeleton that moves them and the clips.
 // The only header that includes tinygltf.
 //
 // tinygltf's implementation is not compiled here: Debian builds it once into libtinygltf.so (libtinygltf-dev,
@@ -16,6 +17,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <span>
 #include <string>
 #include <vector>
@@ -36,14 +38,17 @@ struct GltfInfo {
         float duration = 0.0f;        // seconds, the latest key time
         std::size_t channels = 0;     // in the file
         std::size_t samplers = 0;
-        std::size_t ignored_channels = 0;  // morph-target weights, or nodes outside the skeleton
+        std::size_t ignored_channels = 0;  // morph-target weights, or nodes that move no mesh
     };
     std::string format;  // "gltf" or "glb"
     std::size_t nodes = 0, meshes = 0, skins = 0, materials = 0, textures = 0, images = 0;
-    std::size_t primitives = 0;  // of the mesh that was loaded, merged in order
+    std::size_t primitives = 0;  // loaded (triangles, strips, fans), merged in scene order
     std::size_t vertices = 0, triangles = 0;
-    bool skinned = false;        // false: the file's first mesh, bound rigidly to one identity joint
-    std::string mesh_node;       // name of the node whose mesh was loaded
+    std::size_t mesh_nodes = 0;  // nodes of the default scene with a mesh, all loaded
+    std::size_t skins_used = 0;  // skins of those nodes
+    std::size_t morph_targets = 0;  // in the loaded meshes, not applied
+    bool skinned = false;        // some mesh node has a skin (rigid mesh nodes follow their node's transform)
+    std::string mesh_node;       // name of the first mesh node
     std::size_t joints = 0, influences = 0;
     bool has_normals = false, has_uvs = false;
     std::vector<std::string> joint_names;
@@ -292,9 +297,12 @@ inline Trs node_trs(const tinygltf::Node& n) {
 
 }  // namespace detail
 
-/// Loads a .gltf or .glb file: the first node with a skin and a mesh (all its primitives merged in order;
-/// triangle lists only), the skeleton of that skin (its joints and their ancestors), and every animation.
-/// A file without a skin loads its first mesh bound to one identity joint. Throws LoadError naming the file.
+/// Loads a .gltf or .glb file: every node of the default scene that has a mesh, all their primitives (triangle
+/// lists, strips and fans, indexed or not) merged in scene order with their materials; one skeleton for the
+/// scene: the joints of every skin used, and one joint per unskinned mesh node, which moves rigidly with that
+/// node (so a clip that animates the node's TRS moves it), with all their ancestors; and every animation.
+/// Primitives of other modes and morph targets are left out with a warning that says so. A file whose scene
+/// has no mesh node loads mesh 0 as stored. Throws LoadError naming the file.
 inline GltfFile load_gltf(const std::filesystem::path& path) {
     const std::string file = path.string();
     const std::string data = detail::read_file(path);
@@ -350,29 +358,67 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
             parent[static_cast<std::size_t>(c)] = static_cast<Index>(i);
         }
 
-    // Which mesh: the first skinned mesh node, else the first mesh node, else mesh 0.
-    int mesh_index = -1, skin_index = -1;
-    for (std::size_t i = 0; i < nn && skin_index < 0; ++i)
-        if (m.nodes[i].mesh >= 0 && m.nodes[i].skin >= 0) {
-            mesh_index = m.nodes[i].mesh, skin_index = m.nodes[i].skin, info.mesh_node = m.nodes[i].name;
-            if (static_cast<std::size_t>(skin_index) >= m.skins.size())
-                rd.fail("node " + std::to_string(i) + ": skin " + std::to_string(skin_index) + " does not exist (" +
-                        std::to_string(m.skins.size()) + " skins)");
+    // The default scene (every root node when the file has no scene), walked depth first: its mesh nodes.
+    std::vector<std::vector<Index>> children(nn);
+    for (std::size_t i = 0; i < nn; ++i)
+        for (const int c : m.nodes[i].children) children[i].push_back(static_cast<Index>(c));
+    std::vector<Index> roots;
+    if (!m.scenes.empty()) {
+        const std::size_t si = m.defaultScene >= 0 ? static_cast<std::size_t>(m.defaultScene) : 0;
+        if (si >= m.scenes.size())
+            rd.fail("default scene " + std::to_string(si) + " does not exist (" + std::to_string(m.scenes.size()) + " scenes)");
+        for (const int r : m.scenes[si].nodes) {
+            if (r < 0 || static_cast<std::size_t>(r) >= nn)
+                rd.fail("scene " + std::to_string(si) + ": node " + std::to_string(r) + " does not exist (" +
+                        std::to_string(nn) + " nodes)");
+            roots.push_back(static_cast<Index>(r));
         }
-    for (std::size_t i = 0; i < nn && mesh_index < 0; ++i)
-        if (m.nodes[i].mesh >= 0) mesh_index = m.nodes[i].mesh, info.mesh_node = m.nodes[i].name;
-    if (mesh_index < 0 && !m.meshes.empty()) mesh_index = 0;
-    if (mesh_index < 0) rd.fail("no mesh");
-    if (static_cast<std::size_t>(mesh_index) >= m.meshes.size())
-        rd.fail("mesh " + std::to_string(mesh_index) + " does not exist (" + std::to_string(m.meshes.size()) + " meshes)");
-    info.skinned = skin_index >= 0;
+    } else {
+        for (std::size_t i = 0; i < nn; ++i)
+            if (parent[i] == invalid_index) roots.push_back(static_cast<Index>(i));
+    }
+    std::vector<Index> mesh_nodes;
+    {
+        std::vector<char> seen(nn, 0);  // a node twice in the scene (listed as a root and as a child) counts once
+        std::vector<Index> stack(roots.rbegin(), roots.rend());
+        while (!stack.empty()) {
+            const Index v = stack.back();
+            stack.pop_back();
+            if (seen[v]) continue;
+            seen[v] = 1;
+            const auto& node = m.nodes[v];
+            if (node.mesh >= 0) {
+                if (static_cast<std::size_t>(node.mesh) >= m.meshes.size())
+                    rd.fail("node " + std::to_string(v) + ": mesh " + std::to_string(node.mesh) + " does not exist (" +
+                            std::to_string(m.meshes.size()) + " meshes)");
+                if (node.skin >= 0 && static_cast<std::size_t>(node.skin) >= m.skins.size())
+                    rd.fail("node " + std::to_string(v) + ": skin " + std::to_string(node.skin) + " does not exist (" +
+                            std::to_string(m.skins.size()) + " skins)");
+                mesh_nodes.push_back(v);
+            }
+            for (auto it = children[v].rbegin(); it != children[v].rend(); ++it) stack.push_back(*it);
+        }
+    }
+    auto& warnings = out.model.warnings;
+    if (mesh_nodes.empty() && m.meshes.empty()) rd.fail("no mesh");
+    if (mesh_nodes.empty())
+        warnings.push_back("no node of the default scene has a mesh: mesh 0 loaded as it is stored, unanimated");
+    info.mesh_node = mesh_nodes.empty() ? std::string() : m.nodes[mesh_nodes[0]].name;
+    info.mesh_nodes = mesh_nodes.size();
 
-    // The skeleton: the skin's joints and all their ancestors.
+    // The joints: every used skin's, in order of first use (skinned vertices follow their joints; a skinned
+    // mesh node's own transform does not apply, glTF 2.0 sec. 3.7.3), then one per rigid mesh node, with an
+    // identity inverse bind matrix, so that its vertices follow the node's global transform (animated or not).
     std::vector<Index> joint_nodes;  // glTF node of each joint
     std::vector<glm::mat4> ibm;
-    if (skin_index >= 0) {
+    std::vector<Index> skin_base(m.skins.size(), invalid_index);
+    std::vector<Index> rigid_joint(nn, invalid_index);
+    for (const Index v : mesh_nodes) {
+        const int skin_index = m.nodes[v].skin;
+        if (skin_index < 0 || skin_base[static_cast<std::size_t>(skin_index)] != invalid_index) continue;
         const auto& skin = m.skins[static_cast<std::size_t>(skin_index)];
         if (skin.joints.empty()) rd.fail("skin " + std::to_string(skin_index) + " has no joints");
+        skin_base[static_cast<std::size_t>(skin_index)] = static_cast<Index>(joint_nodes.size());
         for (std::size_t j = 0; j < skin.joints.size(); ++j) {
             const int node = skin.joints[j];
             if (node < 0 || static_cast<std::size_t>(node) >= nn)
@@ -380,15 +426,28 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
                         std::to_string(node) + ", which is not in the node tree (" + std::to_string(nn) + " nodes)");
             joint_nodes.push_back(static_cast<Index>(node));
         }
-        ibm.assign(skin.joints.size(), glm::mat4(1.0f));
+        std::vector<glm::mat4> skin_ibm(skin.joints.size(), glm::mat4(1.0f));
         if (skin.inverseBindMatrices >= 0) {
             const auto f = rd.floats(skin.inverseBindMatrices, "skin " + std::to_string(skin_index) + " inverseBindMatrices", 16);
             if (f.size() / 16 < skin.joints.size())
                 rd.fail("skin " + std::to_string(skin_index) + ": " + std::to_string(f.size() / 16) +
                         " inverse bind matrices for " + std::to_string(skin.joints.size()) + " joints");
-            for (std::size_t j = 0; j < skin.joints.size(); ++j) std::memcpy(&ibm[j][0][0], f.data() + 16 * j, 64);
+            for (std::size_t j = 0; j < skin.joints.size(); ++j) std::memcpy(&skin_ibm[j][0][0], f.data() + 16 * j, 64);
         }
+        ibm.insert(ibm.end(), skin_ibm.begin(), skin_ibm.end());
+        ++info.skins_used;
     }
+    info.skinned = info.skins_used > 0;
+    for (const Index v : mesh_nodes)
+        if (m.nodes[v].skin < 0) {
+            rigid_joint[v] = static_cast<Index>(joint_nodes.size());
+            joint_nodes.push_back(v);
+            ibm.emplace_back(1.0f);
+        }
+    if (joint_nodes.size() > 65536)
+        rd.fail(std::to_string(joint_nodes.size()) + " joints in the scene (skins and rigid mesh nodes; 65536 supported)");
+
+    // The skeleton: every joint and all its ancestors.
     std::vector<Index> local(nn, invalid_index);  // glTF node -> skeleton input index
     std::vector<Index> members;
     for (const Index j : joint_nodes) {
@@ -403,7 +462,7 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
     std::vector<Trs> sk_rest;
     std::vector<std::string> sk_names;
     std::vector<Index> sk_joints;
-    if (members.empty()) {  // an unskinned mesh: one identity joint
+    if (members.empty()) {  // mesh 0 outside the scene: one identity joint
         sk_parent = {invalid_index}, sk_rest = {Trs{}}, sk_names = {"(mesh)"}, sk_joints = {0};
         ibm = {glm::mat4(1.0f)};
     } else {
@@ -423,18 +482,26 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
     info.joints = sk.num_joints();
     for (const Index j : sk.joints()) info.joint_names.push_back(sk.names()[j]);
 
-    // The mesh: primitives merged in order.
-    const auto& mesh = m.meshes[static_cast<std::size_t>(mesh_index)];
+    // The mesh: every primitive of every mesh node, in scene order, merged; no vertex is shared between
+    // primitives, so each keeps its own components.
+    struct Part {
+        Index node;  // invalid_index: mesh 0 outside the scene
+        std::size_t mesh;
+    };
+    std::vector<Part> parts;
+    for (const Index v : mesh_nodes) parts.push_back({v, static_cast<std::size_t>(m.nodes[v].mesh)});
+    if (parts.empty()) parts.push_back({invalid_index, 0});
     SkinnedMesh& sm = out.model.mesh;
     std::size_t sets = 0;
     bool all_normals = true, any_uvs = false;
-    for (const auto& p : mesh.primitives) {
-        std::size_t s = 0;
-        while (p.attributes.count("JOINTS_" + std::to_string(s)) && p.attributes.count("WEIGHTS_" + std::to_string(s))) ++s;
-        sets = std::max(sets, s);
-        all_normals = all_normals && p.attributes.count("NORMAL");
-        any_uvs = any_uvs || p.attributes.count("TEXCOORD_0");
-    }
+    for (const Part& part : parts)
+        for (const auto& p : m.meshes[part.mesh].primitives) {
+            std::size_t s = 0;
+            while (p.attributes.count("JOINTS_" + std::to_string(s)) && p.attributes.count("WEIGHTS_" + std::to_string(s))) ++s;
+            if (part.node != invalid_index && m.nodes[part.node].skin >= 0) sets = std::max(sets, s);
+            all_normals = all_normals && p.attributes.count("NORMAL");
+            any_uvs = any_uvs || p.attributes.count("TEXCOORD_0");
+        }
     const std::size_t K = info.skinned ? std::max<std::size_t>(1, 4 * sets) : 1;
     sm.influences = K;
     std::vector<Index> material_slot(m.materials.size() + 1, invalid_index);
@@ -474,100 +541,126 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
         sm.materials.push_back(mat);
         return material_slot[key];
     };
-    std::size_t skipped_primitives = 0;
-    for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
-        const auto& p = mesh.primitives[pi];
-        const std::string where = "mesh " + std::to_string(mesh_index) + " primitive " + std::to_string(pi);
-        if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES) {
-            ++skipped_primitives;
-            continue;
-        }
-        const auto attr = [&](const char* name) {
-            const auto it = p.attributes.find(name);
-            return it == p.attributes.end() ? -1 : it->second;
-        };
-        if (attr("POSITION") < 0) rd.fail(where + ": no POSITION attribute");
-        const auto pos = rd.floats(attr("POSITION"), where + " POSITION", 3);
-        const std::size_t nv = pos.size() / 3, base = sm.positions.size();
-        if (base + nv > (std::size_t{1} << 31)) rd.fail(where + ": too many vertices");
-        for (std::size_t v = 0; v < nv; ++v) sm.positions.emplace_back(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
-        const auto same_count = [&](const std::vector<float>& f, std::size_t comps, const char* name) {
-            if (f.size() != nv * comps)
-                rd.fail(where + " " + name + ": " + std::to_string(f.size() / comps) + " elements for " +
-                        std::to_string(nv) + " vertices");
-        };
-        if (all_normals) {
-            const auto n = rd.floats(attr("NORMAL"), where + " NORMAL", 3);
-            same_count(n, 3, "NORMAL");
-            for (std::size_t v = 0; v < nv; ++v) sm.normals.emplace_back(n[3 * v], n[3 * v + 1], n[3 * v + 2]);
-        }
-        if (any_uvs) {
-            if (attr("TEXCOORD_0") >= 0) {
-                const auto uv = rd.floats(attr("TEXCOORD_0"), where + " TEXCOORD_0", 2);
-                same_count(uv, 2, "TEXCOORD_0");
-                // glTF's v runs down the image; Zahir (like OBJ and OpenGL) has v up.
-                for (std::size_t v = 0; v < nv; ++v) sm.uvs.emplace_back(uv[2 * v], 1.0f - uv[2 * v + 1]);
+    std::map<std::string, std::size_t> skipped;  // primitive mode -> count
+    std::size_t morph_meshes = 0, morph_targets = 0;
+    for (const Part& part : parts) {
+        const auto& mesh = m.meshes[part.mesh];
+        const int skin_index = part.node == invalid_index ? -1 : m.nodes[part.node].skin;
+        const std::size_t skin_joints = skin_index >= 0 ? m.skins[static_cast<std::size_t>(skin_index)].joints.size() : 0;
+        const Index joint_base = skin_index >= 0 ? skin_base[static_cast<std::size_t>(skin_index)] : 0;
+        const Index rigid = part.node == invalid_index ? 0 : rigid_joint[part.node];
+        std::size_t targets = 0;
+        for (const auto& p : mesh.primitives) targets = std::max(targets, p.targets.size());
+        if (targets) ++morph_meshes, morph_targets += targets;
+        for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
+            const auto& p = mesh.primitives[pi];
+            const std::string where = (part.node == invalid_index ? std::string() : "node " + std::to_string(part.node) + " ") +
+                                      "mesh " + std::to_string(part.mesh) + " primitive " + std::to_string(pi);
+            const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+                static constexpr const char* names[] = {"points", "lines", "line loops", "line strips"};
+                ++skipped[mode >= 0 && mode < 4 ? names[mode] : "mode " + std::to_string(mode)];
+                continue;
+            }
+            const auto attr = [&](const char* name) {
+                const auto it = p.attributes.find(name);
+                return it == p.attributes.end() ? -1 : it->second;
+            };
+            if (attr("POSITION") < 0) rd.fail(where + ": no POSITION attribute");
+            const auto pos = rd.floats(attr("POSITION"), where + " POSITION", 3);
+            const std::size_t nv = pos.size() / 3, base = sm.positions.size();
+            if (base + nv > (std::size_t{1} << 31)) rd.fail(where + ": too many vertices");
+            for (std::size_t v = 0; v < nv; ++v) sm.positions.emplace_back(pos[3 * v], pos[3 * v + 1], pos[3 * v + 2]);
+            const auto same_count = [&](const std::vector<float>& f, std::size_t comps, const char* name) {
+                if (f.size() != nv * comps)
+                    rd.fail(where + " " + name + ": " + std::to_string(f.size() / comps) + " elements for " +
+                            std::to_string(nv) + " vertices");
+            };
+            if (all_normals) {
+                const auto n = rd.floats(attr("NORMAL"), where + " NORMAL", 3);
+                same_count(n, 3, "NORMAL");
+                for (std::size_t v = 0; v < nv; ++v) sm.normals.emplace_back(n[3 * v], n[3 * v + 1], n[3 * v + 2]);
+            }
+            if (any_uvs) {
+                if (attr("TEXCOORD_0") >= 0) {
+                    const auto uv = rd.floats(attr("TEXCOORD_0"), where + " TEXCOORD_0", 2);
+                    same_count(uv, 2, "TEXCOORD_0");
+                    // glTF's v runs down the image; Zahir (like OBJ and OpenGL) has v up.
+                    for (std::size_t v = 0; v < nv; ++v) sm.uvs.emplace_back(uv[2 * v], 1.0f - uv[2 * v + 1]);
+                } else {
+                    sm.uvs.resize(sm.uvs.size() + nv, Vec2(0.0f));
+                }
+            }
+            sm.joints.resize((base + nv) * K, 0);
+            sm.weights.resize((base + nv) * K, 0.0f);
+            if (skin_index >= 0) {
+                for (std::size_t s = 0; 4 * s < K; ++s) {
+                    const int ja = attr(("JOINTS_" + std::to_string(s)).c_str());
+                    const int wa = attr(("WEIGHTS_" + std::to_string(s)).c_str());
+                    if (ja < 0 || wa < 0) break;
+                    const auto j = rd.uints(ja, where + " JOINTS_" + std::to_string(s), 4);
+                    const auto w = rd.floats(wa, where + " WEIGHTS_" + std::to_string(s), 4);
+                    if (j.size() != 4 * nv || w.size() != 4 * nv)
+                        rd.fail(where + ": JOINTS_" + std::to_string(s) + "/WEIGHTS_" + std::to_string(s) +
+                                " do not have one element per vertex");
+                    for (std::size_t v = 0; v < nv; ++v)
+                        for (std::size_t k = 0; k < 4; ++k) {
+                            const std::uint32_t joint = j[4 * v + k];
+                            const float weight = w[4 * v + k];
+                            if (joint >= skin_joints && weight != 0.0f)
+                                rd.fail(where + " JOINTS_" + std::to_string(s) + ": vertex " + std::to_string(v) +
+                                        " names joint " + std::to_string(joint) + ", the skin has " +
+                                        std::to_string(skin_joints));
+                            sm.joints[(base + v) * K + 4 * s + k] = joint_base + (joint < skin_joints ? joint : 0);
+                            sm.weights[(base + v) * K + 4 * s + k] = weight;
+                        }
+                }
             } else {
-                sm.uvs.resize(sm.uvs.size() + nv, Vec2(0.0f));
+                for (std::size_t v = 0; v < nv; ++v) sm.joints[(base + v) * K] = rigid, sm.weights[(base + v) * K] = 1.0f;
             }
-        }
-        sm.joints.resize((base + nv) * K, 0);
-        sm.weights.resize((base + nv) * K, 0.0f);
-        if (info.skinned) {
-            for (std::size_t s = 0; 4 * s < K; ++s) {
-                const int ja = attr(("JOINTS_" + std::to_string(s)).c_str());
-                const int wa = attr(("WEIGHTS_" + std::to_string(s)).c_str());
-                if (ja < 0 || wa < 0) break;
-                const auto j = rd.uints(ja, where + " JOINTS_" + std::to_string(s), 4);
-                const auto w = rd.floats(wa, where + " WEIGHTS_" + std::to_string(s), 4);
-                if (j.size() != 4 * nv || w.size() != 4 * nv)
-                    rd.fail(where + ": JOINTS_" + std::to_string(s) + "/WEIGHTS_" + std::to_string(s) +
-                            " do not have one element per vertex");
-                for (std::size_t v = 0; v < nv; ++v)
-                    for (std::size_t k = 0; k < 4; ++k) {
-                        const std::uint32_t joint = j[4 * v + k];
-                        const float weight = w[4 * v + k];
-                        if (joint >= sk.num_joints() && weight != 0.0f)
-                            rd.fail(where + " JOINTS_" + std::to_string(s) + ": vertex " + std::to_string(v) +
-                                    " names joint " + std::to_string(joint) + ", the skin has " +
-                                    std::to_string(sk.num_joints()));
-                        sm.joints[(base + v) * K + 4 * s + k] = joint < sk.num_joints() ? joint : 0;
-                        sm.weights[(base + v) * K + 4 * s + k] = weight;
-                    }
+            const Index mat = material_of(p.material);
+            std::vector<std::uint32_t> idx;
+            if (p.indices >= 0) {
+                idx = rd.uints(p.indices, where + " indices", 1);
+                for (std::size_t i = 0; i < idx.size(); ++i)
+                    if (idx[i] >= nv)
+                        rd.fail(where + " indices: index " + std::to_string(idx[i]) + " at position " + std::to_string(i) +
+                                " is out of range (" + std::to_string(nv) + " vertices)");
+            } else {
+                idx.resize(nv);
+                std::iota(idx.begin(), idx.end(), std::uint32_t{0});
             }
-        } else {
-            for (std::size_t v = 0; v < nv; ++v) sm.weights[(base + v) * K] = 1.0f;
-        }
-        const Index mat = material_of(p.material);
-        if (p.indices >= 0) {
-            const auto idx = rd.uints(p.indices, where + " indices", 1);
-            if (idx.size() % 3) rd.fail(where + ": " + std::to_string(idx.size()) + " indices is not a multiple of 3");
-            for (std::size_t i = 0; i < idx.size(); i += 3) {
-                for (std::size_t c = 0; c < 3; ++c)
-                    if (idx[i + c] >= nv)
-                        rd.fail(where + " indices: index " + std::to_string(idx[i + c]) + " at position " +
-                                std::to_string(i + c) + " is out of range (" + std::to_string(nv) + " vertices)");
-                sm.triangles.push_back({static_cast<Index>(base + idx[i]), static_cast<Index>(base + idx[i + 1]),
-                                        static_cast<Index>(base + idx[i + 2])});
+            const auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+                sm.triangles.push_back({static_cast<Index>(base + a), static_cast<Index>(base + b), static_cast<Index>(base + c)});
                 sm.triangle_material.push_back(mat);
+            };
+            if (mode == TINYGLTF_MODE_TRIANGLES) {
+                if (idx.size() % 3)
+                    rd.fail(where + ": " + std::to_string(idx.size()) + (p.indices >= 0 ? " indices" : " non-indexed vertices") +
+                            " is not a multiple of 3");
+                for (std::size_t i = 0; i < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
+            } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+                // glTF 2.0 sec. 3.7.2.1: triangle i is (i, i+1, i+2), its first two swapped for odd i.
+                for (std::size_t i = 0; i + 2 < idx.size(); ++i)
+                    add(idx[i + (i % 2)], idx[i + 1 - (i % 2)], idx[i + 2]);
+            } else {
+                for (std::size_t i = 1; i + 1 < idx.size(); ++i) add(idx[i], idx[i + 1], idx[0]);
             }
-        } else {
-            if (nv % 3) rd.fail(where + ": " + std::to_string(nv) + " non-indexed vertices is not a multiple of 3");
-            for (std::size_t v = 0; v < nv; v += 3) {
-                sm.triangles.push_back({static_cast<Index>(base + v), static_cast<Index>(base + v + 1), static_cast<Index>(base + v + 2)});
-                sm.triangle_material.push_back(mat);
-            }
+            ++info.primitives;
         }
-        ++info.primitives;
     }
-    if (sm.triangles.empty()) rd.fail("mesh " + std::to_string(mesh_index) + " has no triangles");
+    if (sm.triangles.empty()) rd.fail(parts.size() == 1 ? "mesh " + std::to_string(parts[0].mesh) + " has no triangles"
+                                                        : "the scene's meshes have no triangles");
     if (!all_normals) sm.normals.clear();
     info.vertices = sm.positions.size(), info.triangles = sm.triangles.size();
     info.influences = K, info.has_normals = !sm.normals.empty(), info.has_uvs = !sm.uvs.empty();
-    auto& warnings = out.model.warnings;
+    info.morph_targets = morph_targets;
     warnings.insert(warnings.end(), image_warnings.begin(), image_warnings.end());
-    if (skipped_primitives)
-        warnings.push_back(std::to_string(skipped_primitives) + " primitives skipped: not triangle lists");
+    for (const auto& [what, count] : skipped)
+        warnings.push_back(std::to_string(count) + " primitives skipped: " + what + " (not triangles)");
+    if (morph_targets)
+        warnings.push_back(std::to_string(morph_targets) + " morph targets of " + std::to_string(morph_meshes) +
+                           " meshes not applied (morph targets are not implemented): the meshes keep their base shape");
     if (info.skinned) {
         const WeightReport wr = normalize_weights(K, sm.joints, sm.weights);
         if (wr.renormalised)
@@ -638,7 +731,7 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
         ia.duration = clip.duration();
         if (ia.ignored_channels)
             warnings.push_back(where + ": " + std::to_string(ia.ignored_channels) +
-                               " channels ignored (morph weights, or nodes that do not move the skin)");
+                               " channels ignored (morph weights, or nodes that move no mesh)");
         info.animations.push_back(ia);
         out.model.clips.push_back(std::move(clip));
     }
