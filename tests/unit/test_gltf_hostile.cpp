@@ -14,24 +14,6 @@ using zahir::test::TempDir;
 
 namespace {
 
-std::string base64(const std::string& in) {
-    static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    std::string out;
-    std::size_t i = 0;
-    for (; i + 2 < in.size(); i += 3) {
-        const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8 | (unsigned char)in[i + 2];
-        out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], t[v & 63]};
-    }
-    if (i + 1 == in.size()) {
-        const unsigned v = (unsigned char)in[i] << 16;
-        out += {t[v >> 18], t[(v >> 12) & 63], '=', '='};
-    } else if (i + 2 == in.size()) {
-        const unsigned v = (unsigned char)in[i] << 16 | (unsigned char)in[i + 1] << 8;
-        out += {t[v >> 18], t[(v >> 12) & 63], t[(v >> 6) & 63], '='};
-    }
-    return out;
-}
-
 template <class T>
 void put(std::string& b, std::initializer_list<T> xs) {
     for (T x : xs) b.append(reinterpret_cast<const char*>(&x), sizeof x);
@@ -60,7 +42,7 @@ struct TinySkin {
     /// The JSON, with the buffer as a data URI (`bin` false) or the .glb's BIN chunk.
     std::string json(bool bin = false) const {
         const std::string b = buffer();
-        const std::string uri = bin ? "" : R"("uri":"data:application/octet-stream;base64,)" + base64(b) + R"(",)";
+        const std::string uri = bin ? "" : R"("uri":"data:application/octet-stream;base64,)" + test::base64(b) + R"(",)";
         return R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],)"
                R"("nodes":[{"mesh":0,"skin":0,"children":[1]},{"name":"j0","children":[2]},{"name":"j1","translation":[0,1,0]}],)"
                R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"JOINTS_0":2,"WEIGHTS_0":3},"indices":1}]}],)"
