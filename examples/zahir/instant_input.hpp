@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
+#include <type_traits>
 #include <string>
 #include <variant>
 
@@ -77,6 +78,34 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
         const auto loaded = load_oriented(file, orient);
         f(loaded.surface);
     }
+}
+
+/// A surface at its current instant as a StaticSurface: the same positions, triangles, corner UVs and materials
+/// (a posed glTF keeps its base-colour texture); normals are recomputed from the positions.
+template <class S>
+StaticSurface static_copy(const S& s) {
+    mesh::PolygonSoup soup;
+    soup.positions.assign(s.positions().begin(), s.positions().end());
+    const auto t = s.triangles();
+    for (std::size_t f = 0; f < t.size(); ++f) soup.add_polygon(t[f]);
+    if (s.has_uvs()) {
+        soup.uvs.assign(s.corner_uvs().begin(), s.corner_uvs().end());
+        for (std::size_t c = 0; c < 3 * t.size(); ++c) soup.corner_uv.push_back(static_cast<Index>(c));
+    }
+    soup.materials.assign(s.materials().begin(), s.materials().end());
+    soup.polygon_material.assign(s.face_materials().begin(), s.face_materials().end());
+    return StaticSurface(soup);
+}
+
+/// FILE at `at` (see visit_instant) as one StaticSurface, for the commands that draw a still picture.
+inline StaticSurface surface_at(const std::filesystem::path& file, const Instant& at, const std::string& command,
+                                Orient orient) {
+    std::optional<StaticSurface> out;
+    visit_instant(file, at, command, orient, [&](const auto& s) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(s)>, StaticSurface>) out.emplace(s);
+        else out.emplace(static_copy(s));
+    });
+    return std::move(*out);
 }
 
 }  // namespace zahir::cli

@@ -35,8 +35,10 @@ inline KeyframeModel load_keyframe_input(const std::filesystem::path& file, doub
     if (is_md2_path(file)) {
         auto loaded = io::load_md2(file, md2);
         warnings = std::move(loaded.warnings);
-        orient_model(loaded.model, orient);
-        warnings.insert(warnings.end(), loaded.model.warnings.begin(), loaded.model.warnings.end());
+        const std::size_t before = loaded.model.warnings.size();
+        orient_model(loaded.model, orient);  // its line joins the model's warnings, which the loader's repeat
+        warnings.insert(warnings.end(), loaded.model.warnings.begin() + static_cast<std::ptrdiff_t>(before),
+                        loaded.model.warnings.end());
         return std::move(loaded.model);
     }
     std::error_code ec;

@@ -95,6 +95,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     }
     const RenderOptions options = parse_render_options("lapped", args);
     const bool force = args.flag("--force");
+    const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("lapped: missing FILE");
     if (files.size() > 1) throw UsageError("lapped: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -113,8 +114,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     // Inputs first, so a bad texture is reported before any work.
     const Image texture = lapped_texture(options);
     const npr::Splotch splotch(texture, options.texture ? options.texture->string() : "built-in texture");
-    const auto loaded = load_oriented(files[0], options.orient);
-    const StaticSurface& s = loaded.surface;
+    const StaticSurface s = surface_at(files[0], instant, "lapped", options.orient);
     if (s.num_faces() == 0) throw LoadError(files[0], "no faces to cover");
     const float scale = lo.scale.value_or(0.4f * s.bounding_sphere().radius);
 

@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "cli.hpp"
+#include "instant_input.hpp"
 #include "orient_input.hpp"
 #include "line_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
@@ -37,7 +38,7 @@ styles:
   --texture PNG        textured: the diffuse texture, for every material (default: each material's map_Kd)
   --bands N            toon: number of tones (default 3)
 model:
-)" + std::string(orient_help) + R"(  -h, --help           this text
+)" + std::string(orient_help) + std::string(instant_help) + R"(  -h, --help           this text
 
 lines (extracted for the view and drawn as strokes over the style; with --style lines, alone over the
 background; `zahir lines` writes the same strokes as SVG):
@@ -48,7 +49,7 @@ surfaceless,device to change the order). Colours are written linearly, 8-bit RGB
 
 inline const std::string render_help = std::string(R"(usage: zahir render FILE -o OUT.png [--style STYLE] [options]
 
-Draws FILE (any format zahir info reads) into a PNG.
+Draws FILE (any format zahir info reads; an animated one at --animation and --time) into a PNG.
   --style STYLE        phong (Blinn-Phong with the MTL's Kd, Ks, Ns), gooch (Gooch 1998 cool-to-warm),
                        toon (Lake 2000 quantised diffuse), textured (map_Kd at the UVs), normals (view-space
                        normals as RGB), depth (near white, far black), edges (image-space edges from normals
@@ -289,6 +290,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     const RenderOptions options = parse_render_options("render", args);
     const LineOptions line_options = parse_line_options("render", args, "");
     const bool force = args.flag("--force");
+    const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("render: missing FILE");
     if (files.size() > 1) throw UsageError("render: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -305,14 +307,14 @@ inline int run_render(std::span<const std::string_view> argv) {
     if (options.texture) inputs.emplace_back(*options.texture);
     check_output(output, inputs, force);
 
-    const auto loaded = load_oriented(files[0], options.orient);
-    if (style == Style::textured) check_textures(files[0], loaded.surface, options);
+    const StaticSurface surface = surface_at(files[0], instant, "render", options.orient);
+    if (style == Style::textured) check_textures(files[0], surface, options);
     auto backend = open_backend();
-    const render::GpuMesh<Backend> mesh(backend, loaded.surface, style_attributes(style == Style::hatching, loaded.surface, options));
-    const render::View view = make_view(options, loaded.surface.bounding_sphere());
+    const render::GpuMesh<Backend> mesh(backend, surface, style_attributes(style == Style::hatching, surface, options));
+    const render::View view = make_view(options, surface.bounding_sphere());
     if (line_options.any())
         io::write_png(output, render_style(backend, mesh, style, options, view,
-                                           line_drawing(loaded.surface, line_options, view)));
+                                           line_drawing(surface, line_options, view)));
     else
         io::write_png(output, render_style(backend, mesh, style, options, view));
     return exit_ok;
@@ -329,6 +331,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     const RenderOptions options = parse_render_options("gallery", args);
     const LineOptions line_options = parse_line_options("gallery", args, "");
     const bool force = args.flag("--force");
+    const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("gallery: missing FILE");
     if (files.size() > 1) throw UsageError("gallery: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -338,30 +341,30 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     std::filesystem::create_directories(dir, ec);
     if (ec) throw WriteError(dir.string() + ": cannot create folder (" + ec.message() + ")");
 
-    const auto loaded = load_oriented(files[0], options.orient);
+    const StaticSurface surface = surface_at(files[0], instant, "gallery", options.orient);
     auto backend = open_backend();
-    const render::GpuMesh<Backend> mesh(backend, loaded.surface, style_attributes(true, loaded.surface, options));
-    const render::View view = make_view(options, loaded.surface.bounding_sphere());
+    const render::GpuMesh<Backend> mesh(backend, surface, style_attributes(true, surface, options));
+    const render::View view = make_view(options, surface.bounding_sphere());
     const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();
     if (stem.empty() || stem.find('/') != std::string::npos) throw UsageError("gallery: --name must be a plain file name");
-    const auto& materials = loaded.surface.materials();
-    bool textured = loaded.surface.has_uvs() &&
+    const auto& materials = surface.materials();
+    bool textured = surface.has_uvs() &&
                     (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
                          return !m.diffuse_texture.empty();
                      }));
-    if (textured) check_textures(files[0], loaded.surface, options);
+    if (textured) check_textures(files[0], surface, options);
     // Every output is checked before anything is drawn, so a refusal leaves the folder as it was.
     std::vector<std::filesystem::path> inputs{files[0]};
     if (options.texture) inputs.emplace_back(*options.texture);
     for (const auto style_name : style_names)
         check_output(dir / (stem + "-" + std::string(style_name) + ".png"), inputs, force);
     std::optional<LineDrawing> drawing;
-    if (line_options.any()) drawing = line_drawing(loaded.surface, line_options, view);
+    if (line_options.any()) drawing = line_drawing(surface, line_options, view);
     for (std::size_t i = 0; i < style_names.size(); ++i) {
         const Style style = Style(i);
         if (style == Style::textured && !textured) {
             std::cerr << "zahir: gallery: skipping textured (" << files[0]
-                      << (loaded.surface.has_uvs() ? " has no map_Kd; give --texture PNG)\n" : " has no UVs)\n");
+                      << (surface.has_uvs() ? " has no map_Kd; give --texture PNG)\n" : " has no UVs)\n");
             continue;
         }
         const auto path = dir / (stem + "-" + std::string(style_names[i]) + ".png");

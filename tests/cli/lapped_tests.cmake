@@ -31,3 +31,5 @@ zahir_cli_gl_test(lapped_spot ARGS lapped ${spot} -o ${lapped_out}/spot-lapped.p
 zahir_cli_gl_test(lapped_spot_axis ARGS lapped ${spot} -o ${lapped_out}/spot-axis.png --size 64x64
     --field axis:0,1,0 --scale 0.4 --force CODE 0 JSON "faces=5856;forced_seeds=0;degenerate_faces=0")
 zahir_cli_test(lapped_refuses_overwrite ARGS lapped ${spot} -o ${spot} CODE 2 STDERR "is an input")
+zahir_cli_gl_test(lapped_gltf ARGS lapped ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --time 1
+    -o ${lapped_out}/simpleskin-lapped.png --size 48x48 --force CODE 0 OUTPUT ${lapped_out}/simpleskin-lapped.png)

@@ -130,3 +130,15 @@ if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/skinned/fox)
 endif()
 zahir_cli_gl_test(animate_textured_no_uvs ARGS animate ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf -o ${out}/never
     --style textured CODE 2 STDERR "SimpleSkin.gltf: textured style: the mesh has no texture coordinates")
+
+# Animated inputs at one instant: a skinned glTF and an MD2 (bundled), through render, gallery and lapped.
+set(simpleskin ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf)
+set(tetra_md2 ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2)
+zahir_cli_gl_test(render_gltf_at_time ARGS render ${simpleskin} --time 2.5 -o ${out}/simpleskin.png --style gooch
+    --size 64x64 --force CODE 0 OUTPUT ${out}/simpleskin.png)
+zahir_cli_gl_test(render_md2 ARGS render ${tetra_md2} -o ${out}/tetra-md2.png --size 64x64 --force CODE 0
+    OUTPUT ${out}/tetra-md2.png)
+zahir_cli_gl_test(gallery_gltf ARGS gallery ${simpleskin} --time 1 -o ${out}/gallery-gltf --size 48x48 CODE 0
+    STDOUT "SimpleSkin-gooch.png")
+zahir_cli_test(render_time_on_static ARGS render ${spot} --time 1 -o x.png CODE 2
+    STDERR "render: --animation and --time are for animated inputs")
