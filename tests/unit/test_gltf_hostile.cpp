@@ -223,14 +223,14 @@ std::string skin_with_floats(std::initializer_list<std::pair<std::size_t, float>
     const TinySkin t;
     std::string b = t.buffer();
     for (const auto& [at, value] : floats) std::memcpy(b.data() + at, &value, 4);
-    return replace(json, base64(t.buffer()), base64(b));
+    return replace(json, test::base64(t.buffer()), test::base64(b));
 }
 std::string skin_with_float(std::size_t at, float value) { return skin_with_floats({{at, value}}); }
 
 /// TinySkin's JSON with its buffer at the URI `uri` instead of inline.
 std::string skin_with_buffer_uri(const std::string& uri) {
     const TinySkin t;
-    return replace(t.json(), "data:application/octet-stream;base64," + base64(t.buffer()), uri);
+    return replace(t.json(), "data:application/octet-stream;base64," + test::base64(t.buffer()), uri);
 }
 
 }  // namespace
