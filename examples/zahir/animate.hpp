@@ -48,7 +48,8 @@ options:
   --gif OUT.gif               also (or instead of DIR) write the frames as one looping GIF: 256 colours a
                               frame (median cut when a frame has more), delays in 1/100 s (browsers slow
                               rates above 50 fps)
-  --style STYLE               phong (default), gooch, toon, textured, normals, depth, edges, lines (as render)
+  --style STYLE               phong (default), gooch, toon, textured, normals, depth, edges, lines, hatching
+                              (as render)
   --mesh EXT                  write each frame as a .ply, .obj or .off mesh instead of rendering
   --animation NAME            MD2: one of the model's animations (default: every frame);
                               glTF: a clip's name or 0-based index (default 0)
@@ -85,11 +86,13 @@ inline BoundingSphere merge_spheres(const BoundingSphere& a, const BoundingSpher
 
 /// The sphere the fixed camera frames: around the surface's bounding sphere at every time of the schedule.
 /// Leaves the surface at the schedule's first time.
+/// Refuses (check_coordinates) a frame whose coordinates are beyond the tool's limit.
 template <class S>
-BoundingSphere animation_sphere(S& s, const FrameSchedule& schedule) {
+BoundingSphere animation_sphere(S& s, const FrameSchedule& schedule, const std::string& file) {
     BoundingSphere all;
     for (std::size_t i = 0; i < schedule.count; ++i) {
         s.set_time(schedule.time(i));
+        check_coordinates(file, s.positions());
         all = i == 0 ? s.bounding_sphere() : merge_spheres(all, s.bounding_sphere());
     }
     s.set_time(schedule.time(0));
@@ -106,19 +109,26 @@ Image render_frame(Backend& b, Any& pipeline, const render::GpuMesh<Backend>& me
 /// Writes every frame of `schedule` of the animated surface `s` (anything with set_time) as `out` asks.
 template <class S>
 void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& out, const std::string& file,
-                     std::span<const std::filesystem::path> inputs) {
+                     std::span<const std::filesystem::path> given_inputs) {
+    // The inputs: FILE (its frames), --texture, and what loading read (an MTL, textures, a skin).
+    std::vector<std::filesystem::path> inputs(given_inputs.begin(), given_inputs.end());
+    for (auto& p : material_files(s.materials())) inputs.push_back(std::move(p));
+    for (const auto& movie : {out.apng, out.gif})
+        if (movie) check_not_inputs(std::span(&*movie, 1), inputs);
     ProgressBar progress(std::cerr, schedule.count, isatty(STDERR_FILENO) == 1);
     if (out.mesh) {
         run_frames(schedule, *out.dir, *out.mesh, inputs, out.force, progress,
                    [&](std::size_t, double t, const std::filesystem::path& path) {
                        s.set_time(t);
+                       check_coordinates(file, s.positions());
                        io::write_mesh(path, s);
                    });
         return;
     }
     if (out.style == Style::textured) check_textures(file, s, out.render);
-    const render::View view = make_view(out.render, animation_sphere(s, schedule));
+    const render::View view = make_view(out.render, animation_sphere(s, schedule, file));
     auto backend = open_backend();
+    check_gl_size(backend, out.render);
     // Hatching's stroke coordinates are made once, on the first frame, and move with the surface after it.
     s.set_time(schedule.time(0));
     render::GpuMesh<Backend> mesh(backend, s, style_attributes(out.style == Style::hatching, s, out.render));
@@ -176,8 +186,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
         return exit_ok;
     }
     AnimateOutputs out;
-    if (const auto o = args.value("-o")) out.dir = *o;
-    if (const auto o = args.value("--output")) out.dir = *o;
+    if (const auto o = args.output()) out.dir = *o;
     if (const auto a = args.value("--apng")) out.apng = *a;
     if (const auto g = args.value("--gif")) out.gif = *g;
     out.mesh = args.value("--mesh");
@@ -222,16 +231,24 @@ inline int run_animate(std::span<const std::string_view> argv) {
     if (duration && frames) throw UsageError("animate: give --duration or --frames, not both");
     if (fps && (!(*fps > 0.0) || !std::isfinite(*fps))) throw UsageError("animate: --fps must be a positive number");
     const std::string file = files[0];
-    std::vector<std::filesystem::path> inputs{file};
+    std::vector<std::filesystem::path> inputs = input_files(file);
     if (out.render.texture) inputs.emplace_back(*out.render.texture);
-    if (out.apng) check_output(*out.apng, inputs, out.force);
-    if (out.gif) check_output(*out.gif, inputs, out.force);
+    // Every output before any work: DIR can be made, OUT.png and OUT.gif can be written (in DIR, made first).
+    if (out.dir) {
+        refuse_stdout("animate", *out.dir, "a folder of frames");
+        detail::check_output_folder(*out.dir, true);
+    }
+    const auto in_dir = [&](const std::filesystem::path& p) {
+        return out.dir && std::filesystem::absolute(p).parent_path() == std::filesystem::absolute(*out.dir);
+    };
+    if (out.apng) refuse_stdout("animate", *out.apng, "an APNG"), check_output(*out.apng, inputs, out.force, in_dir(*out.apng));
+    if (out.gif) refuse_stdout("animate", *out.gif, "a GIF"), check_output(*out.gif, inputs, out.force, in_dir(*out.gif));
     if (out.apng && out.gif && std::filesystem::absolute(*out.apng) == std::filesystem::absolute(*out.gif))
         throw UsageError("animate: --apng and --gif name the same file");
 
     // Warnings come before any drawing, so a textured run that fails on a skin that did not load says why.
     const auto print_warnings = [&](const std::vector<std::string>& ws) {
-        for (const auto& w : ws) std::cerr << "zahir: " << file << ": warning: " << w << "\n";
+        for (const auto& w : ws) print_warning(file + ": warning: " + w);
     };
     std::vector<std::string> warnings;
     std::string written;
@@ -241,8 +258,8 @@ inline int run_animate(std::span<const std::string_view> argv) {
         if (interpolation_given)
             throw UsageError("animate: --interpolation is for keyframe files; a glTF clip uses its own samplers");
         io::GltfFile f = io::load_gltf(file);
-        print_warnings(f.model.warnings);
         const std::size_t clip = find_clip(f.model, animation, "animate", file);
+        print_warnings(clip_warnings(f.model.warnings, clip));
         const bool has_clips = !f.model.clips.empty();
         AnySkinned any = make_skinned_surface(std::move(f.model), skinning, Welding::exact, "animate");
         std::visit(

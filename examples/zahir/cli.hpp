@@ -2,17 +2,26 @@
 // Shared pieces of the zahir tool: exit codes, usage errors, and a small option parser.
 
 #include <charconv>
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
+#include <unistd.h>
+
+#include "zahir/core/error.hpp"
+#include "zahir/core/material.hpp"
 #include "zahir/core/types.hpp"
+#include "zahir/io/detail/output.hpp"
 
 namespace zahir::cli {
 
@@ -64,23 +73,25 @@ public:
         return !((c >= '0' && c <= '9') || c == '.');
     }
 
-    /// A boolean flag; true when present.
+    /// A boolean flag; true when present. Given twice, it is an error (a slip the user should see).
     bool flag(std::string_view name) {
         bool found = false;
         for (auto& o : options_)
             if (o.name == name) {
                 if (o.value) throw UsageError(command_ + ": " + o.name + " takes no value");
+                if (found) throw UsageError(command_ + ": " + o.name + " is given twice");
                 o.used = true;
                 found = true;
             }
         return found;
     }
 
-    /// An option with a value; the last one given wins.
+    /// An option with a value. Given twice, it is an error: no value silently wins over another.
     std::optional<std::string> value(std::string_view name) {
         std::optional<std::string> out;
         for (auto& o : options_)
             if (o.name == name) {
+                if (out) throw UsageError(command_ + ": " + o.name + " is given twice");
                 o.used = true;
                 if (o.value) out = o.value;
                 else if (o.next) out = o.next, consumed_.push_back(*o.next_index);
@@ -89,6 +100,17 @@ public:
         return out;
     }
 
+    /// One option under either of two names ("-o" and "--output"); both given is an error.
+    std::optional<std::string> value(std::string_view name, std::string_view alias) {
+        auto a = value(name), b = value(alias);
+        if (a && b) throw UsageError(command_ + ": give " + std::string(name) + " or " + std::string(alias) + ", not both");
+        return a ? a : b;
+    }
+
+    /// The output path (-o or --output).
+    std::optional<std::string> output() { return value("-o", "--output"); }
+
+    /// A number; a floating-point one must be finite ("nan", "inf" and overflow are refused).
     template <class T>
     std::optional<T> number(std::string_view name) {
         const auto text = value(name);
@@ -97,7 +119,17 @@ public:
         const auto [end, ec] = std::from_chars(text->data(), text->data() + text->size(), v);
         if (ec != std::errc() || end != text->data() + text->size())
             throw UsageError(command_ + ": " + std::string(name) + " expects a number, got '" + *text + "'");
+        if constexpr (std::is_floating_point_v<T>)
+            if (!std::isfinite(v))
+                throw UsageError(command_ + ": " + std::string(name) + " expects a finite number, got '" + *text + "'");
         return v;
+    }
+
+    /// Whether the option was given (it is not marked as asked for).
+    bool given(std::string_view name) const {
+        for (const auto& o : options_)
+            if (o.name == name) return true;
+        return false;
     }
 
     /// The command these arguments are for (messages start with it).
@@ -165,15 +197,180 @@ inline Vec3 parse_vec3(const std::string& option, const std::string& text) {
 
 }  // namespace detail
 
-/// Refuses an output path that would destroy something the user gave: one of the inputs (always), or an
-/// existing file unless `force` (the --force flag) says to replace it.
-inline void check_output(const std::filesystem::path& out, std::span<const std::filesystem::path> inputs, bool force) {
+/// `text` safe to print on one line of a terminal: control bytes and bytes that are not UTF-8 become \xNN, and
+/// more than `cap` bytes are cut (a loader's message may quote a token of a binary file).
+inline std::string printable(std::string_view text, std::size_t cap = 1000) {
+    std::string out;
+    const auto escape = [&](unsigned char c) {
+        static constexpr char hex[] = "0123456789ABCDEF";
+        out += "\\x";
+        out += hex[c >> 4];
+        out += hex[c & 15];
+    };
+    std::size_t i = 0;
+    while (i < text.size() && out.size() < cap) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        if (c >= 0x20 && c < 0x7F) {
+            out += char(c), ++i;
+            continue;
+        }
+        // A well-formed UTF-8 sequence (RFC 3629: lead C2-F4, continuations 80-BF, no overlong E0/F0 forms,
+        // no surrogates, nothing past U+10FFFF) is kept.
+        const std::size_t n = c >= 0xC2 && c <= 0xDF ? 2 : c >= 0xE0 && c <= 0xEF ? 3 : c >= 0xF0 && c <= 0xF4 ? 4 : 0;
+        bool ok = n > 0 && i + n <= text.size();
+        for (std::size_t k = 1; ok && k < n; ++k) ok = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
+        if (ok && n >= 3) {
+            const auto c1 = static_cast<unsigned char>(text[i + 1]);
+            ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 > 0x9F) && !(c == 0xF0 && c1 < 0x90) &&
+                 !(c == 0xF4 && c1 > 0x8F);
+        }
+        if (ok) out.append(text.substr(i, n)), i += n;
+        else escape(c), ++i;
+    }
+    if (i < text.size()) out += "... (cut)";
+    return out;
+}
+
+/// Prints a warning line to stderr: "zahir: TEXT", made printable.
+inline void print_warning(std::string_view text) { std::cerr << "zahir: " << printable(text) << "\n"; }
+
+/// `-o -`: standard output.
+inline bool is_stdout(const std::filesystem::path& out) { return out == "-"; }
+
+/// Writes `bytes` to standard output (after what std::cout holds), checking the write: a full disk or a closed
+/// pipe is a WriteError naming standard output, not a silent success.
+inline void write_stdout(std::string_view bytes) {
+    std::cout.flush();
+    if (!std::cout) throw WriteError("standard output: write failed");
+    io::detail::write_all(STDOUT_FILENO, bytes, "standard output");
+}
+
+/// Throws for `-o -` where the output is binary or has no text form: `what` names it ("PNG", "a mesh").
+inline void refuse_stdout(const std::string& command, const std::filesystem::path& out, const std::string& what) {
+    if (is_stdout(out))
+        throw UsageError(command + ": -o - (standard output) is for JSON, SVG and CSV; " + what +
+                         " goes to a file: give its path");
+}
+
+namespace detail {
+
+/// Refuses a folder outputs are written in: it must exist and be writable (`create`: or be creatable, its nearest
+/// existing ancestor a writable folder). Messages start with `file`, the output in that folder, when given.
+inline void check_output_folder(const std::filesystem::path& folder, bool create, const std::string& file = "") {
+    namespace fs = std::filesystem;
     std::error_code ec;
+    fs::path f = folder.empty() ? fs::path(".") : folder;
+    const std::string lead = file.empty() ? f.string() + ": " : file + ": folder " + f.string() + " ";
+    if (fs::exists(f, ec) && !fs::is_directory(f, ec)) throw UsageError(lead + "exists and is not a folder");
+    if (!fs::exists(f, ec)) {
+        if (!create) throw UsageError(lead + "does not exist (outputs go in an existing folder)");
+        fs::path up = fs::absolute(f, ec);
+        while (up.has_parent_path() && up != up.parent_path() && !fs::exists(up, ec)) up = up.parent_path();
+        if (!fs::is_directory(up, ec)) throw UsageError(lead + "cannot be made: " + up.string() + " is not a folder");
+        f = up;
+    }
+    if (::access(f.c_str(), W_OK | X_OK) != 0) throw UsageError(lead + "is not writable");
+}
+
+/// The checks on the file itself: not a folder or device, not an input, not an existing file without `force`.
+inline void check_output_file(const std::filesystem::path& out, std::span<const std::filesystem::path> inputs,
+                              bool force) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const auto st = fs::status(out, ec);
+    if (fs::is_directory(st)) throw UsageError(out.string() + ": is a folder; give a file name");
+    if (fs::exists(st) && !fs::is_regular_file(st))
+        throw UsageError(out.string() + ": exists and is not a regular file; Zahir writes files only");
     for (const auto& in : inputs)
-        if (std::filesystem::equivalent(out, in, ec))
-            throw UsageError(out.string() + ": is an input of this command; choose another output");
-    if (std::filesystem::exists(out, ec) && !force)
-        throw UsageError(out.string() + ": exists; pass --force to replace it");
+        if (fs::equivalent(out, in, ec))
+            throw UsageError(out.string() + ": is an input of this command (" + in.string() +
+                             "); choose another output");
+    if (fs::exists(st) && !force) throw UsageError(out.string() + ": exists; pass --force to replace it");
+}
+
+}  // namespace detail
+
+/// Refuses, before any work, an output path that cannot be written or would destroy something the user gave:
+/// its folder missing or not writable, a folder or device at the path, one of the inputs (always, --force or
+/// not), or an existing file unless `force` (the --force flag) says to replace it. `folder_created`: the folder
+/// is made by the command (only its nearest existing ancestor must be writable). `-o -` passes.
+inline void check_output(const std::filesystem::path& out, std::span<const std::filesystem::path> inputs, bool force,
+                         bool folder_created = false) {
+    if (is_stdout(out)) return;
+    detail::check_output_folder(out.parent_path(), folder_created, out.string());
+    detail::check_output_file(out, inputs, force);
+}
+
+/// Refuses every output that is an input: for inputs known only once the file is loaded (an MTL, its textures,
+/// an MD2 skin, a glTF buffer), checked before the work starts.
+inline void check_not_inputs(std::span<const std::filesystem::path> outputs, std::span<const std::filesystem::path> inputs) {
+    std::error_code ec;
+    for (const auto& out : outputs)
+        for (const auto& in : inputs)
+            if (!is_stdout(out) && std::filesystem::equivalent(out, in, ec))
+                throw UsageError(out.string() + ": is an input of this command (" + in.string() +
+                                 "); choose another output");
+}
+
+/// Refuses, before any work, a mesh output the writers do not know (io::write_mesh picks by extension).
+inline void check_mesh_output(const std::string& command, const std::filesystem::path& out) {
+    refuse_stdout(command, out, "a mesh");
+    std::string ext = out.extension().string();
+    for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (ext != ".ply" && ext != ".obj" && ext != ".off")
+        throw UsageError(command + ": " + out.string() + ": unknown mesh format '" + ext + "' (write .ply, .obj or .off)");
+}
+
+/// FILE and, when it is a folder of frames, every frame file in it: what the command reads.
+inline std::vector<std::filesystem::path> input_files(const std::filesystem::path& file) {
+    std::vector<std::filesystem::path> out{file};
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec))
+        for (const auto& entry : std::filesystem::directory_iterator(file, ec))
+            if (entry.is_regular_file(ec)) out.push_back(entry.path());
+    return out;
+}
+
+/// The files a loaded model was read from beyond FILE itself: each material's .mtl and its texture image (an
+/// MD2 skin, a glTF image file), for check_not_inputs.
+inline std::vector<std::filesystem::path> material_files(std::span<const Material> materials) {
+    std::vector<std::filesystem::path> out;
+    for (const auto& m : materials) {
+        if (!m.library.empty()) out.emplace_back(m.library);
+        if (!m.diffuse_texture.empty()) out.emplace_back(m.diffuse_texture);
+    }
+    return out;
+}
+
+/// The coordinates the tool works with: every |coordinate| at most max_coordinate, and the model at least
+/// min_extent across (its bounding box's longest side). Zahir computes in float; on a sphere of 589 vertices,
+/// curvature is lost (zeros) at radius 1e11 and below 1e-9, silhouettes vanish at 1e20 and the eye is null near
+/// 1e38. The limits leave a factor of 10 (large) and 10,000 (small: denser meshes have shorter edges) to those.
+inline constexpr float max_coordinate = 1e9f;
+inline constexpr float min_extent = 1e-5f;
+
+/// Refuses a model beyond those limits (or with a coordinate that is not finite), naming `file`: never a blank
+/// picture or empty lines that exit 0.
+inline void check_coordinates(const std::string& file, std::span<const Vec3> positions) {
+    const auto text = [](float x) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", double(x));
+        return std::string(buf);
+    };
+    Vec3 lo(0.0f), hi(0.0f);
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        for (int k = 0; k < 3; ++k) {
+            const float x = positions[i][k];
+            if (!(std::fabs(x) <= max_coordinate))
+                throw LoadError(file, "coordinate " + text(x) + " is beyond +-" + text(max_coordinate) +
+                                          ", the largest Zahir works with (float arithmetic); scale the model down");
+            lo[k] = i == 0 ? x : std::min(lo[k], x);
+            hi[k] = i == 0 ? x : std::max(hi[k], x);
+        }
+    const float extent = std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+    if (!positions.empty() && extent < min_extent)
+        throw LoadError(file, "the model spans " + text(extent) + ", less than " + text(min_extent) +
+                                  ", the smallest Zahir works with (float arithmetic); scale the model up");
 }
 
 }  // namespace zahir::cli

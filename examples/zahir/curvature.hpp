@@ -29,7 +29,7 @@ in the (d1, d2) frame. Vertices with no face of positive area get zeros.
 OUT.csv: one row per vertex. OUT.ply: the mesh with these as float vertex properties (same names).
 
 options:
-  -o, --output PATH      where to write (.csv or .ply); required
+  -o, --output PATH      where to write (.csv or .ply; - writes the CSV to standard output); required
   --smooth S             diffusion-smooth curvature and derivatives with width S feature sizes
                          (RTSC's feature size, see 'zahir info')
   --smooth-edges S       the same with width S median edge lengths (RTSC's own default scale)
@@ -46,8 +46,7 @@ inline int run_curvature(std::span<const std::string_view> argv) {
         std::cout << curvature_help;
         return exit_ok;
     }
-    auto out = args.value("-o");
-    if (const auto o = args.value("--output")) out = o;
+    const auto out = args.output();
     const auto smooth = args.number<float>("--smooth");
     const auto smooth_edges = args.number<float>("--smooth-edges");
     const auto threads = args.number<unsigned>("--threads");
@@ -65,19 +64,21 @@ inline int run_curvature(std::span<const std::string_view> argv) {
             throw UsageError("curvature: the smoothing width must be a finite number >= 0");
     const std::filesystem::path out_path(*out);
     const std::filesystem::path input(files[0]);
-    check_output(out_path, std::span(&input, 1), force);
-    const std::string ext = io::detail::lowercase(out_path.extension().string());
+    const std::string ext = is_stdout(out_path) ? ".csv" : io::detail::lowercase(out_path.extension().string());
     if (ext != ".csv" && ext != ".ply")
         throw UsageError("curvature: " + *out + ": unknown output format (use .csv or .ply)");
+    check_output(out_path, std::span(&input, 1), force);
 
     const auto loaded = io::load_surface(input, load_options);
     const auto& s = loaded.surface;
+    check_coordinates(input.string(), s.positions());
+    check_not_inputs(std::span(&out_path, 1), material_files(s.materials()));
     CurvatureOptions options;
     if (threads) options.threads = *threads;
     if (smooth) options.smoothing_sigma = *smooth * s.feature_size();
     if (smooth_edges) options.smoothing_sigma = *smooth_edges * median_edge_length(s);
     const SurfaceCurvature c = compute_curvature(s, options);
-    for (const auto& w : loaded.warnings) std::cerr << "zahir: warning: " << w << "\n";
+    for (const auto& w : loaded.warnings) print_warning("warning: " + w);
 
     const std::size_t nv = s.num_vertices();
     const auto& k = c.curvature;
@@ -98,7 +99,8 @@ inline int run_curvature(std::span<const std::string_view> argv) {
             for (float x : c.derivatives.c[v]) num(x);
             text.push_back('\n');
         }
-        io::detail::write_file_atomically(out_path, text);
+        if (is_stdout(out_path)) write_stdout(text);
+        else io::detail::write_file_atomically(out_path, text);
     } else {
         // Columns as flat arrays, one per property.
         std::vector<std::vector<float>> cols(10, std::vector<float>(nv));

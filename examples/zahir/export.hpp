@@ -42,13 +42,15 @@ inline int export_gltf(const std::filesystem::path& input, const std::filesystem
                        std::optional<long long> frame, bool clamp) {
     if (frame) throw UsageError("export: --frame is for keyframe files; give a glTF clip --time");
     io::GltfFile f = io::load_gltf(input);
-    for (const auto& w : f.model.warnings) std::cerr << "zahir: " << input.string() << ": warning: " << w << "\n";
     const std::size_t clip = find_clip(f.model, animation, "export", input.string());
+    for (const auto& w : clip_warnings(f.model.warnings, clip)) print_warning(input.string() + ": warning: " + w);
     const bool has_clips = !f.model.clips.empty();
     SkinnedSurface<LinearBlend> s(std::move(f.model), Welding::none);
     if (has_clips) s.select_clip(clip);
     s.set_playback(clamp ? Playback::clamp : Playback::loop);
     s.set_time(time.value_or(0.0));
+    check_coordinates(input.string(), s.positions());
+    check_not_inputs(std::span(&output, 1), material_files(s.materials()));
     io::write_mesh(output, s);
     const std::string name = !has_clips ? std::string("the bind pose")
                              : s.clips()[clip].name.empty() ? "clip " + std::to_string(clip)
@@ -64,8 +66,7 @@ inline int run_export(std::span<const std::string_view> argv) {
         std::cout << export_help;
         return exit_ok;
     }
-    auto out = args.value("-o");
-    if (const auto o = args.value("--output")) out = o;
+    const auto out = args.output();
     const auto animation = args.value("--animation");
     const auto time = args.number<double>("--time");
     const auto frame = args.number<long long>("--frame");
@@ -82,8 +83,8 @@ inline int run_export(std::span<const std::string_view> argv) {
     if (frame && *frame < 0) throw UsageError("export: --frame must be 0 or more");
     if (!(fps > 0.0) || !std::isfinite(fps)) throw UsageError("export: --fps must be positive");
     const std::filesystem::path input = files[0], output = *out;
-    const std::filesystem::path inputs[] = {input};
-    check_output(output, inputs, force);
+    check_output(output, input_files(input), force);
+    check_mesh_output("export", output);
 
     if (is_gltf_path(input)) return export_gltf(input, output, animation, time, frame, clamp);
     std::vector<std::string> warnings;
@@ -100,12 +101,14 @@ inline int run_export(std::span<const std::string_view> argv) {
             } else {
                 s.set_time(time.value_or(0.0));
             }
+            check_coordinates(input.string(), s.positions());
+            check_not_inputs(std::span(&output, 1), material_files(s.materials()));
             io::write_mesh(output, s);
             std::cout << "wrote " << output.string() << ": " << s.num_vertices() << " vertices, " << s.num_faces()
                       << " faces, '" << s.animation().name << "' at t = " << s.time() << " s\n";
         },
         any);
-    for (const auto& w : warnings) std::cerr << "zahir: " << input.string() << ": warning: " << w << "\n";
+    for (const auto& w : warnings) print_warning(input.string() + ": warning: " + w);
     return exit_ok;
 }
 

@@ -91,12 +91,11 @@ inline std::vector<std::filesystem::path> run_frames(
     std::span<const std::filesystem::path> inputs, bool force, ProgressBar& progress,
     const std::function<void(std::size_t, double, const std::filesystem::path&)>& draw) {
     std::error_code ec;
-    if (std::filesystem::exists(dir, ec) && !std::filesystem::is_directory(dir, ec))
-        throw UsageError(dir.string() + ": exists and is not a folder");
+    detail::check_output_folder(dir, true);
     std::vector<std::filesystem::path> paths;
     for (std::size_t i = 0; i < schedule.count; ++i) {
         paths.push_back(dir / frame_file_name(i, schedule.count, extension));
-        check_output(paths.back(), inputs, force);
+        check_output(paths.back(), inputs, force, true);
     }
     std::filesystem::create_directories(dir, ec);
     if (ec) throw UsageError(dir.string() + ": cannot create the folder: " + ec.message());

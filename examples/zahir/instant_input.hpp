@@ -46,13 +46,13 @@ inline constexpr std::string_view instant_help =
 template <class F>
 void visit_instant(const std::filesystem::path& file, const Instant& at, const std::string& command, F&& f) {
     const auto warn = [&](const std::vector<std::string>& ws) {
-        for (const auto& w : ws) std::cerr << "zahir: " << file.string() << ": warning: " << w << "\n";
+        for (const auto& w : ws) print_warning(file.string() + ": warning: " + w);
     };
     std::error_code ec;
     if (is_gltf_path(file)) {
         io::GltfFile g = io::load_gltf(file);
         const std::size_t clip = find_clip(g.model, at.animation, command, file.string());
-        warn(g.model.warnings);  // after the usage checks: a refused command prints its one error line only
+        warn(clip_warnings(g.model.warnings, clip));  // after the usage checks: a refused command prints one line
         const bool has_clips = !g.model.clips.empty();
         SkinnedSurface<LinearBlend> s(std::move(g.model), Welding::exact);
         if (has_clips) s.select_clip(clip);

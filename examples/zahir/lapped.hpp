@@ -33,7 +33,8 @@ some patch's opaque region; then draws the patches in order, alpha-blended, offs
   --seed N             the random seed (default 1); the same seed gives the same patches
   --uv-out OUT.obj     also write the patches as an OBJ: each patch's faces, with that patch's corner uvs
   --force              replace existing outputs (an input is never replaced)
-)") + std::string(render_common_help);
+  -h, --help           this text
+)") + std::string(view_help) + std::string(image_help) + std::string(egl_help);
 
 struct LappedCliOptions {
     std::string field = "principal";
@@ -73,7 +74,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
         std::cout << lapped_help;
         return exit_ok;
     }
-    const auto out = args.value("-o"), out_long = args.value("--output");
+    const auto out = args.output();
     const auto uv_out = args.value("--uv-out");
     LappedCliOptions lo;
     if (const auto v = args.value("--field")) lo.field = *v;
@@ -93,19 +94,21 @@ inline int run_lapped(std::span<const std::string_view> argv) {
         if (*v < 0) throw UsageError("lapped: --seed must not be negative");
         lo.seed = std::uint64_t(*v);
     }
-    const RenderOptions options = parse_render_options("lapped", args);
+    const RenderOptions options = parse_render_options("lapped", args, false);
     const bool force = args.flag("--force");
     const auto files = args.finish();
     if (files.empty()) throw UsageError("lapped: missing FILE");
     if (files.size() > 1) throw UsageError("lapped: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
-    if (!out && !out_long) throw UsageError("lapped: missing -o OUT.png");
-    const std::filesystem::path output = out_long ? *out_long : *out;
+    if (!out) throw UsageError("lapped: missing -o OUT.png");
+    const std::filesystem::path output = *out;
+    refuse_stdout("lapped", output, "a PNG");
     std::vector<std::filesystem::path> inputs{files[0]};
     if (options.texture) inputs.emplace_back(*options.texture);
     check_output(output, inputs, force);
     if (uv_out) {
         const std::string ext = io::detail::lowercase(std::filesystem::path(*uv_out).extension().string());
         if (ext != ".obj") throw UsageError("lapped: --uv-out writes OBJ (per-corner uvs); got '" + *uv_out + "'");
+        refuse_stdout("lapped", *uv_out, "--uv-out's OBJ");
         check_output(*uv_out, inputs, force);
         if (std::filesystem::path(*uv_out) == output) throw UsageError("lapped: --uv-out and -o name the same file");
     }
@@ -116,6 +119,10 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     const auto loaded = io::load_surface(files[0]);
     const StaticSurface& s = loaded.surface;
     if (s.num_faces() == 0) throw LoadError(files[0], "no faces to cover");
+    check_coordinates(files[0], s.positions());
+    std::vector<std::filesystem::path> outputs{output};
+    if (uv_out) outputs.emplace_back(*uv_out);
+    check_not_inputs(outputs, material_files(s.materials()));
     const float scale = lo.scale.value_or(0.4f * s.bounding_sphere().radius);
 
     const auto start = std::chrono::steady_clock::now();
@@ -127,6 +134,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     auto backend = open_backend();
+    check_gl_size(backend, options);
     render::LappedRenderer<Backend> renderer(backend, s, lapped, texture);
     const render::View view = make_view(options, s.bounding_sphere());
     io::write_png(output, renderer.render(view, options.samples, options.background));

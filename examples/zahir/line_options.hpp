@@ -3,9 +3,12 @@
 // their strokes look (curve, width, colour, fade, taper, hidden lines); extraction for one eye; the stroke
 // builder they configure.
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli.hpp"
@@ -18,7 +21,35 @@
 
 namespace zahir::cli {
 
-inline constexpr std::string_view line_families_help = R"(  --lines LIST            comma-separated families:
+/// The default stroke colours as the help lists them, from render::default_family_colors (so they cannot differ),
+/// families of one colour together: "silhouette, boundary 0,0,0; suggestive 32,32,32; ...", wrapped into lines
+/// led by `indent` spaces.
+inline std::string default_colors_help(std::size_t indent, std::size_t width = 110) {
+    const auto colors = render::default_family_colors();
+    const auto text = [](const Vec3& c) {
+        const auto b = [](float x) { return std::to_string(int(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f))); };
+        return b(c.r) + "," + b(c.g) + "," + b(c.b);
+    };
+    std::vector<std::pair<std::string, std::string>> groups;  // (colour, families)
+    for (const auto& [family, name] : line_family_names) {
+        const std::string c = text(colors[std::size_t(family)]);
+        auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == c; });
+        if (it == groups.end()) groups.emplace_back(c, std::string(name));
+        else it->second += ", " + std::string(name);
+    }
+    std::string out, line;
+    for (std::size_t i = 0; i < groups.size(); ++i) {
+        const std::string item = groups[i].second + " " + groups[i].first + (i + 1 < groups.size() ? ";" : "");
+        if (!line.empty() && indent + line.size() + 1 + item.size() > width) {
+            out += std::string(indent, ' ') + line + "\n";
+            line.clear();
+        }
+        line += (line.empty() ? "" : " ") + item;
+    }
+    return out + std::string(indent, ' ') + line + "\n";
+}
+
+inline const std::string line_families_help = std::string(R"(  --lines LIST            comma-separated families:
                             silhouette  all occluding contours, n.v = 0
                             suggestive  suggestive contours (DeCarlo 2003): kr = 0 where
                                         tan(theta) Dw kr > T / feature_size^2 (needs curvature)
@@ -51,9 +82,9 @@ strokes (the same in PNG and SVG):
                           uniform cubic B-spline of them (default none)
   --line-spacing PX       resample strokes every PX pixels along the curve (default 2)
   --line-width PX         stroke width in pixels (default 2)
-  --line-color COLOR      R,G,B (0-255) for every family, or FAMILY:R,G,B[/FAMILY:R,G,B...] for some
-                          (default black outlines, dark grey interior lines)
-  --fade                  fade suggestive contours in by their strength (DeCarlo 2004)
+  --line-color COLOR      R,G,B (0-255) for every family, or FAMILY:R,G,B[/FAMILY:R,G,B...] for some;
+                          the defaults:
+)") + default_colors_help(26) + R"(  --fade                  fade suggestive contours in by their strength (DeCarlo 2004)
   --taper PX              narrow open ends to a point over PX pixels (default 0: none)
   --width-by MODE         constant | depth | curvature: wider when nearer, or thinner round tight bends
                           (default constant)

@@ -7,6 +7,7 @@
 #include "cli.hpp"
 #include "instant_input.hpp"
 #include "line_options.hpp"
+#include "view_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
 #include "zahir/io/lines_json.hpp"
 #include "zahir/io/svg.hpp"
@@ -27,17 +28,12 @@ chained across the mesh (open or closed), and writes
          the same options), filled ribbons grouped by family.
 
 options:
-  -o, --output PATH       where to write (.json or .svg)
+  -o, --output PATH       where to write (.json or .svg; - for standard output, JSON unless --format svg)
+  --format json|svg       the output's format (default: PATH's extension)
   (--lines defaults to silhouette,boundary)
 )") + std::string(line_families_help) + std::string(instant_help) + R"(
-  The camera is zahir render's (the same options and defaults give the same view):
-  --eye X,Y,Z             eye point in object space; otherwise an orbit framing the bounding sphere:
-  --azimuth DEG           about +y: 0 looks from +z, 90 from +x (default 30)
-  --elevation DEG         above the xz plane (default 15)
-  --target X,Y,Z          where the camera looks (default the bounding sphere's centre)
-  --up X,Y,Z              (default 0,1,0)
-  --fov DEG               vertical field of view (default 30)
-  --size WxH              SVG size in pixels (default 800x800)
+  The camera is zahir render's (the same options and defaults give the same view); --size is the SVG's.
+)" + std::string(view_help) + R"(
   --force                 replace OUT if it exists
   -h, --help              this text
 )";
@@ -66,63 +62,54 @@ inline int run_lines(std::span<const std::string_view> argv) {
         std::cout << lines_help;
         return exit_ok;
     }
-    auto out = args.value("-o");
-    if (auto o = args.value("--output")) out = o;
+    const auto out = args.output();
+    const auto format = args.value("--format");
     const LineOptions line_options = parse_line_options("lines", args, "silhouette,boundary");
-    const auto eye_text = args.value("--eye");
-    const float azimuth = args.number<float>("--azimuth").value_or(30.0f);
-    const float elevation = args.number<float>("--elevation").value_or(15.0f);
-    const auto target_text = args.value("--target");
-    const auto up_text = args.value("--up");
-    const float fov = args.number<float>("--fov").value_or(30.0f);
-    const std::string size_text = args.value("--size").value_or("800x800");
+    const ViewOptions view_options = parse_view_options("lines", args);
     const bool force = args.flag("--force");
     const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
     if (!out) throw UsageError("lines: missing -o OUT.json");
-    const std::string ext = io::detail::lowercase(std::filesystem::path(*out).extension().string());
+    if (format && *format != "json" && *format != "svg")
+        throw UsageError("lines: --format must be json or svg, got '" + *format + "'");
+    std::string ext = is_stdout(*out) ? "." + format.value_or("json")
+                                      : io::detail::lowercase(std::filesystem::path(*out).extension().string());
     if (ext != ".json" && ext != ".svg") throw UsageError("lines: " + *out + ": write .json or .svg");
-    if (!(fov > 1.0f && fov < 179.0f)) throw UsageError("lines: --fov must be between 1 and 179 degrees");
-    int width = 0, height = 0;
-    if (std::sscanf(size_text.c_str(), "%dx%d", &width, &height) != 2 || width < 1 || height < 1 || width > 16384 ||
-        height > 16384)
-        throw UsageError("lines: --size expects WxH (1 to 16384), got '" + size_text + "'");
-    const std::filesystem::path input = files[0];
-    check_output(*out, std::span(&input, 1), force);
+    if (format && ext != "." + *format)
+        throw UsageError("lines: --format " + *format + " but " + *out + " is " + ext.substr(1));
+    const std::filesystem::path input = files[0], output = *out;
+    check_output(output, std::span(&input, 1), force);
 
     std::size_t polylines = 0, points = 0;
     visit_instant(input, instant, "lines", [&](const auto& s) {
-        const float aspect = static_cast<float>(width) / static_cast<float>(height);
-        render::Camera camera = render::frame_sphere(s.bounding_sphere(), aspect, azimuth, elevation, fov);
-        if (eye_text) camera.eye = detail::parse_vec3("lines: --eye", *eye_text);
-        if (target_text) camera.target = detail::parse_vec3("lines: --target", *target_text);
-        if (up_text) camera.up = detail::parse_vec3("lines: --up", *up_text);
-        camera.fit_depth(s.bounding_sphere());
-        auto lines = extract_lines(s, line_options, camera.eye);
+        check_coordinates(input.string(), s.positions());
+        check_not_inputs(std::span(&output, 1), material_files(s.materials()));
+        const render::View view = make_view(view_options, s.bounding_sphere());
+        auto lines = extract_lines(s, line_options, view.camera.eye);
         // JSON lists points: with --visibility depth they are marked against the rendered depth here (strokes get
         // their own per-sample depth test below).
-        if (ext == ".json" && line_options.visibility == "depth") {
-            LineView line_view;
-            line_view.eye = camera.eye;
-            apply_visibility("depth", s, line_view, camera, width, height, lines);
-        }
+        std::ostringstream text;
         if (ext == ".json") {
-            io::write_lines_json(*out, lines, camera.eye, s.feature_size(), s.bounding_sphere());
+            if (line_options.visibility == "depth") {
+                LineView line_view;
+                line_view.eye = view.camera.eye;
+                apply_visibility("depth", s, line_view, view.camera, view.width, view.height, lines);
+            }
+            io::write_lines_json(text, lines, view.camera.eye, s.feature_size(), s.bounding_sphere());
         } else {
-            render::View view;
-            view.camera = camera;
-            view.width = width;
-            view.height = height;
             const auto builder = stroke_builder(line_options, s);
             std::optional<render::DepthImage> depth;
             if (builder.depth_test) depth = surface_depth(s, view);
-            io::write_strokes_svg(*out, builder.build(lines, view, depth ? &*depth : nullptr));
+            io::write_strokes_svg(text, builder.build(lines, view, depth ? &*depth : nullptr));
         }
+        if (is_stdout(output)) write_stdout(text.str());
+        else io::detail::write_file_atomically(output, text.str());
         polylines = lines.size();
         points = count_points(lines);
     });
-    std::cerr << "lines: " << polylines << " polylines, " << points << " points -> " << *out << "\n";
+    std::cerr << "lines: " << polylines << " polylines, " << points << " points -> "
+              << (is_stdout(output) ? std::string("standard output") : output.string()) << "\n";
     return exit_ok;
 }
 

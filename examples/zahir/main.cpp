@@ -53,13 +53,14 @@ const Command* find_command(std::string_view name) {
 }
 
 void print_main_help(std::ostream& out) {
-    out << "usage: zahir [--help] <command> [options]\n\n"
+    out << "usage: zahir [--help | --version] <command> [options]\n\n"
            "Zahir: non-photorealistic rendering of triangle meshes.\n\ncommands:\n";
     for (const auto& c : commands) out << "  " << c.name << std::string(12 - c.name.size(), ' ') << c.summary << "\n";
     out << "  help CMD    describe a command and its options\n\n"
            "Run 'zahir COMMAND --help' for a command's options.\n"
            "Exit codes: 0 success, 2 bad input (one line on stderr names the file and the problem),\n"
-           "1 internal error.\n";
+           "1 internal error.\n"
+           "'zahir --version' prints the version.\n";
 }
 
 }  // namespace
@@ -72,6 +73,10 @@ int main(int argc, char** argv) {
             print_main_help(std::cout);
             return exit_ok;
         }
+        if (args[0] == "--version") {
+            std::cout << "zahir " << ZAHIR_VERSION << "\n";
+            return exit_ok;
+        }
         if (args[0] == "help") {
             const Command* c = find_command(args[1]);
             if (!c) throw UsageError("unknown command '" + std::string(args[1]) + "' (see zahir --help)");
@@ -80,21 +85,24 @@ int main(int argc, char** argv) {
         }
         const Command* c = find_command(args[0]);
         if (!c) throw UsageError("unknown command '" + std::string(args[0]) + "' (see zahir --help)");
-        return c->run(std::span(args).subspan(1));
+        const int code = c->run(std::span(args).subspan(1));
+        // What went to standard output must have arrived (a full disk, a closed pipe): flushed and checked here.
+        write_stdout({});
+        return code;
     } catch (const UsageError& e) {
-        std::cerr << "zahir: " << e.what() << "\n";
+        std::cerr << "zahir: " << printable(e.what()) << "\n";
         return exit_bad_input;
     } catch (const zahir::LoadError& e) {
-        std::cerr << "zahir: " << e.what() << "\n";
+        std::cerr << "zahir: " << printable(e.what()) << "\n";
         return exit_bad_input;
     } catch (const zahir::WriteError& e) {
-        std::cerr << "zahir: " << e.what() << "\n";
+        std::cerr << "zahir: " << printable(e.what()) << "\n";
         return exit_bad_input;
     } catch (const std::bad_alloc&) {
         std::cerr << "zahir: out of memory\n";
         return exit_failure;
     } catch (const std::exception& e) {
-        std::cerr << "zahir: internal error: " << e.what() << "\n";
+        std::cerr << "zahir: internal error: " << printable(e.what()) << "\n";
         return exit_failure;
     }
 }

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "cli.hpp"
+#include "gltf_info.hpp"
 #include "skinned_input.hpp"
 #include "zahir/io/gltf.hpp"
 #include "zahir/io/write_mesh.hpp"
@@ -38,8 +39,7 @@ inline int run_pose(std::span<const std::string_view> argv) {
         std::cout << pose_help;
         return exit_ok;
     }
-    auto out = args.value("-o");
-    if (auto o = args.value("--output")) out = o;
+    const auto out = args.output();
     const auto animation = args.value("--animation");
     const double time = args.number<double>("--time").value_or(0.0);
     const std::string method = args.value("--skinning").value_or("lbs");
@@ -51,14 +51,18 @@ inline int run_pose(std::span<const std::string_view> argv) {
     if (!out) throw UsageError("pose: missing -o OUT.ply|OUT.obj|OUT.off");
     if (method != "lbs" && method != "dqs") throw UsageError("pose: --skinning must be lbs or dqs, got '" + method + "'");
     if (!std::isfinite(time)) throw UsageError("pose: --time must be finite");
-    const std::filesystem::path in = files[0];
+    const std::filesystem::path in = files[0], output = *out;
+    if (!is_gltf_path(in))
+        throw UsageError("pose: " + in.string() + ": needs a glTF file (.gltf or .glb) with a skin; 'zahir export' "
+                         "writes an MD2 or a folder of frames at one time");
     const std::filesystem::path inputs[] = {in};
-    check_output(*out, inputs, force);
+    check_output(output, inputs, force);
+    check_mesh_output("pose", output);
 
     io::GltfFile f = io::load_gltf(in);
-    for (const auto& w : f.model.warnings) std::cerr << "zahir: " << in.string() << ": warning: " << w << "\n";
     const std::size_t clips = f.model.clips.size();
     const std::size_t clip = find_clip(f.model, animation, "pose", in.string());
+    for (const auto& w : clip_warnings(f.model.warnings, bind ? clips : clip)) print_warning(in.string() + ": warning: " + w);
     // The run-time choice picks one of two compiled surfaces; nothing inside dispatches virtually.
     AnySkinned surface = make_skinned_surface(std::move(f.model), method, weld ? Welding::exact : Welding::none, "pose");
     std::visit([&](auto& s) {
@@ -69,7 +73,9 @@ inline int run_pose(std::span<const std::string_view> argv) {
             s.set_playback(clamp ? Playback::clamp : Playback::loop);
             s.set_time(time);
         }
-        io::write_mesh(*out, s);
+        check_coordinates(in.string(), s.positions());
+        check_not_inputs(std::span(&output, 1), material_files(s.materials()));
+        io::write_mesh(output, s);
     }, surface);
     return exit_ok;
 }

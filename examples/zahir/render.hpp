@@ -10,6 +10,7 @@
 
 #include "cli.hpp"
 #include "line_options.hpp"
+#include "view_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/io/png.hpp"
@@ -19,30 +20,25 @@
 
 namespace zahir::cli {
 
-inline const std::string render_common_help = std::string(R"(
-view:
-  --size WxH           image size in pixels (default 800x800)
-  --azimuth DEG        orbit about +Y: 0 looks from +Z, 90 from +X (default 30)
-  --elevation DEG      orbit above the XZ plane (default 15)
-  --eye X,Y,Z          camera position in the model's coordinates (instead of azimuth and elevation)
-  --target X,Y,Z       point looked at (default: the bounding sphere's centre)
-  --up X,Y,Z           up direction (default 0,1,0)
-  --fov DEG            vertical field of view in degrees (default 30)
-  By default the camera frames the model's bounding sphere.
-image:
-  --samples N          multisamples per pixel, 1 for none (default 4; clamped to what the GL allows)
+inline constexpr std::string_view image_help = R"(image:
+  --samples N          multisamples per pixel, 1 for none (default 4; clamped to what the GL allows);
+                       width x height x N is at most 67108864 (4096x4096 at 4 samples, 8192x8192 at 1)
   --background R,G,B,A four integers 0-255; alpha 0 gives a transparent background (default 255,255,255,255)
-styles:
+)";
+
+inline constexpr std::string_view egl_help = R"(
+Renders offscreen through EGL (the device platform, then Mesa's surfaceless one; set ZAHIR_EGL_PLATFORM=
+surfaceless,device to change the order). Colours are written linearly, 8-bit RGBA.
+)";
+
+inline const std::string render_common_help = std::string(view_help) + std::string(image_help) + R"(styles:
   --texture PNG        textured: the diffuse texture, for every material (default: each material's map_Kd)
   --bands N            toon: number of tones (default 3)
   -h, --help           this text
 
 lines (extracted for the view and drawn as strokes over the style; with --style lines, alone over the
 background; `zahir lines` writes the same strokes as SVG):
-)" + std::string(line_families_help) + R"(
-Renders offscreen through EGL (the device platform, then Mesa's surfaceless one; set ZAHIR_EGL_PLATFORM=
-surfaceless,device to change the order). Colours are written linearly, 8-bit RGBA.
-)");
+)" + line_families_help + std::string(egl_help);
 
 inline const std::string render_help = std::string(R"(usage: zahir render FILE -o OUT.png [--style STYLE] [options]
 
@@ -73,37 +69,25 @@ inline constexpr std::array<std::string_view, 9> style_names = {"phong",   "gooc
                                                                  "depth",   "edges", "lines", "hatching"};
 
 /// Everything `render` and `gallery` share.
-struct RenderOptions {
-    int width = 800, height = 800;
-    float azimuth = 30.0f, elevation = 15.0f, fov = 30.0f;
-    std::optional<Vec3> eye, target, up;
+struct RenderOptions : ViewOptions {
     int samples = 4;
     gl::Vec4 background{1.0f};
     std::optional<std::filesystem::path> texture;
     int bands = 3;
 };
 
-inline RenderOptions parse_render_options(const std::string& command, Args& args) {
+/// The view options, then the image's (`toon`: with --bands, and --texture for the textured style).
+inline RenderOptions parse_render_options(const std::string& command, Args& args, bool styles = true) {
     RenderOptions o;
-    if (const auto s = args.value("--size")) {
-        const auto v = detail::parse_numbers(command + ": --size", *s, 2, 'x');
-        if (v[0] < 1 || v[1] < 1 || v[0] > 16384 || v[1] > 16384 || v[0] != std::floor(v[0]) || v[1] != std::floor(v[1]))
-            throw UsageError(command + ": --size expects WxH, whole numbers from 1 to 16384, got '" + *s + "'");
-        o.width = int(v[0]), o.height = int(v[1]);
-    }
-    if (const auto v = args.number<float>("--azimuth")) o.azimuth = *v;
-    if (const auto v = args.number<float>("--elevation")) o.elevation = *v;
-    if (const auto v = args.number<float>("--fov")) {
-        if (!(*v > 0.0f && *v < 180.0f)) throw UsageError(command + ": --fov must be between 0 and 180 degrees");
-        o.fov = *v;
-    }
-    if (const auto v = args.value("--eye")) o.eye = detail::parse_vec3(command + ": --eye", *v);
-    if (const auto v = args.value("--target")) o.target = detail::parse_vec3(command + ": --target", *v);
-    if (const auto v = args.value("--up")) o.up = detail::parse_vec3(command + ": --up", *v);
+    static_cast<ViewOptions&>(o) = parse_view_options(command, args);
     if (const auto v = args.number<int>("--samples")) {
         if (*v < 1 || *v > 64) throw UsageError(command + ": --samples must be from 1 to 64");
         o.samples = *v;
     }
+    if (const long long n = (long long)o.width * o.height * o.samples; n > max_render_samples)
+        throw UsageError(command + ": " + std::to_string(o.width) + "x" + std::to_string(o.height) + " pixels x " +
+                         std::to_string(o.samples) + " samples is " + std::to_string(n) + " samples; at most " +
+                         std::to_string(max_render_samples) + " (lower --size or --samples)");
     if (const auto v = args.value("--background")) {
         const auto c = detail::parse_numbers(command + ": --background", *v, 4, ',');
         for (float x : c)
@@ -112,31 +96,12 @@ inline RenderOptions parse_render_options(const std::string& command, Args& args
         o.background = gl::Vec4(c[0], c[1], c[2], c[3]) / 255.0f;
     }
     if (const auto v = args.value("--texture")) o.texture = *v;
+    if (!styles) return o;
     if (const auto v = args.number<int>("--bands")) {
         if (*v < 2 || *v > 32) throw UsageError(command + ": --bands must be from 2 to 32");
         o.bands = *v;
     }
     return o;
-}
-
-inline render::View make_view(const RenderOptions& o, const BoundingSphere& sphere) {
-    render::View view;
-    view.width = o.width;
-    view.height = o.height;
-    if (o.eye || o.target || o.up) {
-        view.camera = render::frame_sphere(sphere, view.aspect(), o.azimuth, o.elevation, o.fov);
-        if (o.eye) view.camera.eye = *o.eye;
-        if (o.target) view.camera.target = *o.target;
-        if (o.up) view.camera.up = *o.up;
-        if (glm::length(view.camera.eye - view.camera.target) == 0.0f)
-            throw UsageError("--eye and --target are the same point");
-        if (glm::length(glm::cross(view.camera.eye - view.camera.target, view.camera.up)) == 0.0f)
-            throw UsageError("--up is parallel to the view direction (or zero)");
-        view.camera.fit_depth(sphere);
-    } else {
-        view.camera = render::frame_sphere(sphere, view.aspect(), o.azimuth, o.elevation, o.fov);
-    }
-    return view;
 }
 
 using Backend = gl::EglBackend;
@@ -260,6 +225,15 @@ inline Backend open_backend() {
     }
 }
 
+/// Refuses, before anything is drawn, pictures of o.width x o.height larger than the GL makes textures
+/// (GL_MAX_TEXTURE_SIZE and GL_MAX_RENDERBUFFER_SIZE, the smaller).
+inline void check_gl_size(const Backend& b, const ViewOptions& o) {
+    const int limit = b.capabilities().max_texture_size;
+    if (limit > 0 && std::max(o.width, o.height) > limit)
+        throw UsageError("--size " + std::to_string(o.width) + "x" + std::to_string(o.height) + ": this GL (" +
+                         b.capabilities().renderer + ") draws at most " + std::to_string(limit) + " pixels a side");
+}
+
 /// The textured style's images, checked before a context is made: the mesh has UVs, every material has an
 /// image (its map_Kd or --texture), and every image file exists.
 template <class S>
@@ -280,7 +254,7 @@ inline int run_render(std::span<const std::string_view> argv) {
         std::cout << render_help;
         return exit_ok;
     }
-    const auto out = args.value("-o"), out_long = args.value("--output");
+    const auto out = args.output();
     const auto style_name = args.value("--style").value_or("phong");
     const RenderOptions options = parse_render_options("render", args);
     const LineOptions line_options = parse_line_options("render", args, "");
@@ -288,8 +262,9 @@ inline int run_render(std::span<const std::string_view> argv) {
     const auto files = args.finish();
     if (files.empty()) throw UsageError("render: missing FILE");
     if (files.size() > 1) throw UsageError("render: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
-    if (!out && !out_long) throw UsageError("render: missing -o OUT.png");
-    const std::filesystem::path output = out_long ? *out_long : *out;
+    if (!out) throw UsageError("render: missing -o OUT.png");
+    const std::filesystem::path output = *out;
+    refuse_stdout("render", output, "a PNG");
     const auto it = std::find(style_names.begin(), style_names.end(), style_name);
     if (it == style_names.end())
         throw UsageError("render: unknown style '" + style_name +
@@ -302,8 +277,11 @@ inline int run_render(std::span<const std::string_view> argv) {
     check_output(output, inputs, force);
 
     const auto loaded = io::load_surface(files[0]);
+    check_coordinates(files[0], loaded.surface.positions());
+    check_not_inputs(std::span(&output, 1), material_files(loaded.surface.materials()));
     if (style == Style::textured) check_textures(files[0], loaded.surface, options);
     auto backend = open_backend();
+    check_gl_size(backend, options);
     const render::GpuMesh<Backend> mesh(backend, loaded.surface, style_attributes(style == Style::hatching, loaded.surface, options));
     const render::View view = make_view(options, loaded.surface.bounding_sphere());
     if (line_options.any())
@@ -320,7 +298,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
         std::cout << gallery_help;
         return exit_ok;
     }
-    const auto out = args.value("-o"), out_long = args.value("--output");
+    const auto out = args.output();
     const auto name = args.value("--name");
     const RenderOptions options = parse_render_options("gallery", args);
     const LineOptions line_options = parse_line_options("gallery", args, "");
@@ -328,29 +306,35 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     const auto files = args.finish();
     if (files.empty()) throw UsageError("gallery: missing FILE");
     if (files.size() > 1) throw UsageError("gallery: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
-    if (!out && !out_long) throw UsageError("gallery: missing -o DIR");
-    const std::filesystem::path dir = out_long ? *out_long : *out;
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw WriteError(dir.string() + ": cannot create folder (" + ec.message() + ")");
-
-    const auto loaded = io::load_surface(files[0]);
-    auto backend = open_backend();
-    const render::GpuMesh<Backend> mesh(backend, loaded.surface, style_attributes(true, loaded.surface, options));
-    const render::View view = make_view(options, loaded.surface.bounding_sphere());
+    if (!out) throw UsageError("gallery: missing -o DIR");
+    const std::filesystem::path dir = *out;
+    refuse_stdout("gallery", dir, "a folder of PNGs");
     const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();
     if (stem.empty() || stem.find('/') != std::string::npos) throw UsageError("gallery: --name must be a plain file name");
+    // Every output is checked before anything is loaded or drawn, so a refusal leaves the folder as it was.
+    std::vector<std::filesystem::path> inputs{files[0]};
+    if (options.texture) inputs.emplace_back(*options.texture);
+    std::vector<std::filesystem::path> outputs;
+    for (const auto style_name : style_names) outputs.push_back(dir / (stem + "-" + std::string(style_name) + ".png"));
+    detail::check_output_folder(dir, true);
+    for (const auto& path : outputs) check_output(path, inputs, force, true);
+
+    const auto loaded = io::load_surface(files[0]);
+    check_coordinates(files[0], loaded.surface.positions());
+    check_not_inputs(outputs, material_files(loaded.surface.materials()));
     const auto& materials = loaded.surface.materials();
     bool textured = loaded.surface.has_uvs() &&
                     (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
                          return !m.diffuse_texture.empty();
                      }));
     if (textured) check_textures(files[0], loaded.surface, options);
-    // Every output is checked before anything is drawn, so a refusal leaves the folder as it was.
-    std::vector<std::filesystem::path> inputs{files[0]};
-    if (options.texture) inputs.emplace_back(*options.texture);
-    for (const auto style_name : style_names)
-        check_output(dir / (stem + "-" + std::string(style_name) + ".png"), inputs, force);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw WriteError(dir.string() + ": cannot create folder (" + ec.message() + ")");
+    auto backend = open_backend();
+    check_gl_size(backend, options);
+    const render::GpuMesh<Backend> mesh(backend, loaded.surface, style_attributes(true, loaded.surface, options));
+    const render::View view = make_view(options, loaded.surface.bounding_sphere());
     std::optional<LineDrawing> drawing;
     if (line_options.any()) drawing = line_drawing(loaded.surface, line_options, view);
     for (std::size_t i = 0; i < style_names.size(); ++i) {
@@ -360,7 +344,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
                       << (loaded.surface.has_uvs() ? " has no map_Kd; give --texture PNG)\n" : " has no UVs)\n");
             continue;
         }
-        const auto path = dir / (stem + "-" + std::string(style_names[i]) + ".png");
+        const auto& path = outputs[i];
         if (drawing && style != Style::edges) io::write_png(path, render_style(backend, mesh, style, options, view, *drawing));
         else io::write_png(path, render_style(backend, mesh, style, options, view));
         std::cout << path.string() << "\n";

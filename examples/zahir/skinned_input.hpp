@@ -2,9 +2,11 @@
 // Skinned glTF inputs of the zahir tool: the clip named on the command line (by name, else by index), and the
 // skinning method as a std::variant over the two compiled surfaces.
 
+#include <algorithm>
 #include <charconv>
 #include <optional>
 #include <string>
+#include <vector>
 #include <variant>
 
 #include "cli.hpp"
@@ -28,6 +30,20 @@ inline std::size_t find_clip(const SkinnedModel& model, const std::optional<std:
         throw UsageError(command + ": " + file + " has no animation '" + *animation + "' (" + std::to_string(clips) +
                          " animations; see zahir info)");
     return index;
+}
+
+/// The loader's warnings that concern the run of `clip`, each once: a warning about another animation (the
+/// loader starts those with "animation N") is left out, as is a repeat of one already kept.
+inline std::vector<std::string> clip_warnings(const std::vector<std::string>& warnings, std::size_t clip) {
+    const std::string mine = "animation " + std::to_string(clip);
+    std::vector<std::string> out;
+    for (const auto& w : warnings) {
+        if (w.starts_with("animation ") && !(w.starts_with(mine) && w.size() > mine.size() &&
+                                             (w[mine.size()] == ' ' || w[mine.size()] == ':')))
+            continue;
+        if (std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+    }
+    return out;
 }
 
 /// The surface for --skinning lbs|dqs.

@@ -35,7 +35,7 @@ inline int run_tam(std::span<const std::string_view> argv) {
         std::cout << tam_help;
         return exit_ok;
     }
-    const auto out = args.value("-o"), out_long = args.value("--output");
+    const auto out = args.output();
     npr::TamOptions o;
     if (const auto v = args.value("--tones")) {
         const auto count = std::size_t(std::count(v->begin(), v->end(), ',') + 1);
@@ -49,18 +49,20 @@ inline int run_tam(std::span<const std::string_view> argv) {
     const bool force = args.flag("--force");
     const auto files = args.finish();
     if (!files.empty()) throw UsageError("tam: takes no FILE (got '" + files[0] + "')");
-    if (!out && !out_long) throw UsageError("tam: missing -o DIR");
+    if (!out) throw UsageError("tam: missing -o DIR");
     try {
         npr::check_tam_options(o);
     } catch (const std::invalid_argument& e) {
         throw UsageError(std::string("tam: ") + e.what());
     }
-    const std::filesystem::path dir = out_long ? *out_long : *out;
+    const std::filesystem::path dir = *out;
+    refuse_stdout("tam", dir, "a folder of PNGs");
     std::vector<std::filesystem::path> paths;
     for (std::size_t t = 0; t < o.targets.size(); ++t)
         for (int l = 0; l < o.levels; ++l) paths.push_back(dir / ("tam-" + std::to_string(t) + "-" + std::to_string(l) + ".png"));
     paths.push_back(dir / "tam-sheet.png");
-    for (const auto& p : paths) check_output(p, {}, force);
+    detail::check_output_folder(dir, true);
+    for (const auto& p : paths) check_output(p, {}, force, true);
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw WriteError(dir.string() + ": cannot create folder (" + ec.message() + ")");

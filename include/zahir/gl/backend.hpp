@@ -118,6 +118,7 @@ struct ClearValue {
 /// What the context can do, queried once at creation.
 struct Capabilities {
     int max_samples = 1;
+    int max_texture_size = 0;  // the smaller of GL_MAX_TEXTURE_SIZE and GL_MAX_RENDERBUFFER_SIZE (0: unknown)
     bool compute_shaders = false;
     bool timer_queries = false;
     std::string vendor;

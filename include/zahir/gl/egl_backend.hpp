@@ -433,6 +433,10 @@ private:
         glGetIntegerv(GL_MAX_COLOR_TEXTURE_SAMPLES, &color);
         glGetIntegerv(GL_MAX_DEPTH_TEXTURE_SAMPLES, &depth);
         caps_.max_samples = std::max(1, std::min({samples, color, depth}));
+        GLint texture = 0, renderbuffer = 0;
+        glGetIntegerv(GL_MAX_TEXTURE_SIZE, &texture);
+        glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &renderbuffer);
+        caps_.max_texture_size = std::max(0, std::min(texture, renderbuffer));
         const int version = epoxy_gl_version();
         caps_.compute_shaders = version >= 43;
         caps_.timer_queries = version >= 33;

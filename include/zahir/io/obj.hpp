@@ -41,6 +41,7 @@ inline void parse_mtl(std::string_view data, const std::string& file, const std:
             out.emplace_back();
             current = &out.back();
             current->name = std::string(trim(rest));
+            current->library = file;
             if (current->name.empty()) throw LoadError(file, "newmtl without a name", at.line);
             continue;
         }

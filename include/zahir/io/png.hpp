@@ -10,6 +10,7 @@
 #include <stb_image_write.h>
 
 #include "zahir/core/error.hpp"
+#include "zahir/io/detail/output.hpp"
 #include "zahir/io/image.hpp"
 
 namespace zahir::io {
@@ -26,12 +27,34 @@ inline Image read_png(const std::filesystem::path& path) {
     return image;
 }
 
-/// Writes `image` as an 8-bit RGBA PNG. Throws WriteError naming the file when it cannot be written.
-inline void write_png(const std::filesystem::path& path, const Image& image) {
+/// The bytes of `image` as an 8-bit RGBA PNG (stb_image_write's encoder, into memory).
+inline std::string encode_png(const Image& image, const std::string& name) {
     if (image.width <= 0 || image.height <= 0 || image.rgba.size() != std::size_t(image.width) * image.height * 4)
-        throw WriteError(path.string() + ": empty or inconsistent image");
-    if (!stbi_write_png(path.c_str(), image.width, image.height, 4, image.rgba.data(), image.width * 4))
-        throw WriteError(path.string() + ": cannot write PNG (does the folder exist and is it writable?)");
+        throw WriteError(name + ": empty or inconsistent image");
+    struct Sink {
+        std::string bytes;
+        bool failed = false;
+    } sink;
+    // stb calls back from C: nothing may be thrown through it.
+    const auto append = [](void* context, void* data, int size) {
+        auto& s = *static_cast<Sink*>(context);
+        try {
+            s.bytes.append(static_cast<const char*>(data), std::size_t(size));
+        } catch (...) {
+            s.failed = true;
+        }
+    };
+    if (!stbi_write_png_to_func(append, &sink, image.width, image.height, 4, image.rgba.data(), image.width * 4) ||
+        sink.failed)
+        throw WriteError(name + ": PNG encoding failed (out of memory?)");
+    return std::move(sink.bytes);
+}
+
+/// Writes `image` as an 8-bit RGBA PNG, atomically (detail::write_file_atomically): a failed write leaves no
+/// partial file. Throws WriteError naming the file when it cannot be written.
+inline void write_png(const std::filesystem::path& path, const Image& image) {
+    detail::check_writable_path(path);
+    detail::write_file_atomically(path, encode_png(image, path.string()));
 }
 
 }  // namespace zahir::io

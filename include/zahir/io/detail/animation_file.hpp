@@ -4,45 +4,32 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
+#include <optional>
 #include <span>
 #include <string>
-#include <system_error>
 
 #include "zahir/core/error.hpp"
+#include "zahir/io/detail/output.hpp"
 #include "zahir/io/image.hpp"
 
 namespace zahir::io::detail {
 
-/// The file an animation is streamed into, frame by frame; `format` ("GIF", "APNG") names it in errors. A file
-/// opened and not closed by close() is removed when this is destroyed, so a failed run leaves no partial file.
+/// The file an animation is streamed into, frame by frame; `format` ("GIF", "APNG") names it in errors. The
+/// frames go to a temporary beside it (OutputFile), renamed over the path by close(): a run that fails or is
+/// not closed leaves no partial file, and an existing file stays as it was until the new one is complete.
 class AnimationFile {
 public:
     AnimationFile(std::filesystem::path path, const char* format) : path_(std::move(path)), format_(format) {}
     AnimationFile(const AnimationFile&) = delete;
     AnimationFile& operator=(const AnimationFile&) = delete;
-    ~AnimationFile() {
-        if (opened_ && !closed_) {
-            out_.close();
-            std::error_code ec;
-            std::filesystem::remove(path_, ec);
-        }
-    }
 
     const std::filesystem::path& path() const { return path_; }
     /// The path as errors start with it.
     std::string name() const { return path_.string(); }
 
-    /// Creates (or truncates) the file. Writers check their arguments first, so bad ones touch no file.
-    void open() {
-        out_.open(path_, std::ios::binary | std::ios::trunc);
-        if (!out_) throw WriteError(name() + ": cannot write (does the folder exist and is it writable?)");
-        opened_ = true;
-    }
-    void write(std::span<const std::uint8_t> bytes) {
-        out_.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-        if (!out_) throw WriteError(name() + ": write failed (disk full?)");
-    }
+    /// Starts the file (its temporary). Writers check their arguments first, so bad ones touch no file.
+    void open() { out_.emplace(path_); }
+    void write(std::span<const std::uint8_t> bytes) { out_->write(bytes); }
     /// Throws unless `image` is width x height with 4 bytes a pixel, like every frame of the animation.
     void check_frame(const Image& image, int width, int height) const {
         if (image.width != width || image.height != height || image.rgba.size() != std::size_t(width) * height * 4)
@@ -50,18 +37,13 @@ public:
                              std::to_string(image.height) + " in an animation of " + std::to_string(width) + "x" +
                              std::to_string(height));
     }
-    /// Closes the complete file; from here on it is kept.
-    void close() {
-        out_.close();
-        if (!out_) throw WriteError(name() + ": write failed");
-        closed_ = true;
-    }
+    /// Completes the file: from here on it is the path's.
+    void close() { out_->commit(); }
 
 private:
     std::filesystem::path path_;
     const char* format_;
-    std::ofstream out_;
-    bool opened_ = false, closed_ = false;
+    std::optional<OutputFile> out_;
 };
 
 /// A rectangle of pixels: left, top, width, height.
