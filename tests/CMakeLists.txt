@@ -50,6 +50,7 @@ if(ZAHIR_BUILD_EXAMPLES)
     include(cli/cli_tests.cmake)
     include(cli/render_tests.cmake)
     include(cli/lapped_tests.cmake)
+    include(cli/misuse_tests.cmake)
 endif()
 
 # --- misuse that must not compile ----------------------------------------------------------------------------

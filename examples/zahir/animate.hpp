@@ -238,8 +238,12 @@ inline int run_animate(std::span<const std::string_view> argv) {
         refuse_stdout("animate", *out.dir, "a folder of frames");
         detail::check_output_folder(*out.dir, true);
     }
+    // An output whose folder is DIR or above it: that folder exists once DIR is made.
     const auto in_dir = [&](const std::filesystem::path& p) {
-        return out.dir && std::filesystem::absolute(p).parent_path() == std::filesystem::absolute(*out.dir);
+        if (!out.dir) return false;
+        const auto folder = [](const std::filesystem::path& f) { return std::filesystem::absolute(f).lexically_normal(); };
+        const auto mine = folder(p).parent_path(), made = folder(*out.dir / "x").parent_path();
+        return std::mismatch(mine.begin(), mine.end(), made.begin(), made.end()).first == mine.end();
     };
     if (out.apng) refuse_stdout("animate", *out.apng, "an APNG"), check_output(*out.apng, inputs, out.force, in_dir(*out.apng));
     if (out.gif) refuse_stdout("animate", *out.gif, "a GIF"), check_output(*out.gif, inputs, out.force, in_dir(*out.gif));

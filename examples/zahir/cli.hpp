@@ -125,13 +125,6 @@ public:
         return v;
     }
 
-    /// Whether the option was given (it is not marked as asked for).
-    bool given(std::string_view name) const {
-        for (const auto& o : options_)
-            if (o.name == name) return true;
-        return false;
-    }
-
     /// The command these arguments are for (messages start with it).
     const std::string& command() const { return command_; }
 

@@ -64,10 +64,10 @@ inline int run_curvature(std::span<const std::string_view> argv) {
             throw UsageError("curvature: the smoothing width must be a finite number >= 0");
     const std::filesystem::path out_path(*out);
     const std::filesystem::path input(files[0]);
+    check_output(out_path, std::span(&input, 1), force);
     const std::string ext = is_stdout(out_path) ? ".csv" : io::detail::lowercase(out_path.extension().string());
     if (ext != ".csv" && ext != ".ply")
         throw UsageError("curvature: " + *out + ": unknown output format (use .csv or .ply)");
-    check_output(out_path, std::span(&input, 1), force);
 
     const auto loaded = io::load_surface(input, load_options);
     const auto& s = loaded.surface;

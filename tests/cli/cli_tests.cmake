@@ -1,7 +1,8 @@
 # The command-line tool, run as a user runs it, on real and broken files.
 
 function(zahir_cli_test name)
-    cmake_parse_arguments(T "" "CODE;STDERR;STDOUT;OUTPUT;EXPECT_OUTPUT" "ARGS;JSON" ${ARGN})
+    cmake_parse_arguments(T "" "CODE;STDERR;STDOUT;OUTPUT;EXPECT_OUTPUT;NOT_STDERR;NOT_STDOUT;STDOUT_FILE;FILE_SIZE_LIMIT;KEEP"
+        "ARGS;JSON" ${ARGN})
     # Lists travel to the script joined by '|' (no path or argument here contains one).
     string(REPLACE ";" "|" args "${T_ARGS}")
     string(REPLACE ";" "|" json "${T_JSON}")
@@ -18,6 +19,11 @@ function(zahir_cli_test name)
     if(DEFINED T_EXPECT_OUTPUT)
         list(APPEND defs "-DEXPECT_OUTPUT=${T_EXPECT_OUTPUT}")
     endif()
+    foreach(opt NOT_STDERR NOT_STDOUT STDOUT_FILE FILE_SIZE_LIMIT KEEP)
+        if(DEFINED T_${opt})
+            list(APPEND defs "-D${opt}=${T_${opt}}")
+        endif()
+    endforeach()
     if(DEFINED T_JSON)
         list(APPEND defs "-DEXPECT_JSON=${json}")
     endif()
@@ -86,7 +92,7 @@ zahir_cli_test(lines_gltf_no_such_clip ARGS lines ${ZAHIR_TEST_DATA_DIR}/gltf/Si
 zahir_cli_test(lines_md2_no_such_animation ARGS lines ${tetra} --animation jump -o ${lines_out}/x.json CODE 2
     STDERR "lines: [^ ]*tetra.md2: --animation: no animation 'jump'")
 zahir_cli_test(lines_time_not_finite ARGS lines ${tetra} --time nan -o ${lines_out}/x.json CODE 2
-    STDERR "--time must be finite")
+    STDERR "--time expects a finite number, got 'nan'")
 # Every model under ../shared/data that Zahir reads (meshes, MD2, skinned .glb): every family, valid JSON and SVG
 # (skips when the folder is absent).
 find_program(ZAHIR_XMLLINT xmllint)

@@ -40,8 +40,8 @@ zahir_cli_gl_test(render_spot ARGS render ${spot} -o ${out}/spot-toon.png --styl
     --azimuth -150 --elevation=-10 --force CODE 0)
 zahir_cli_gl_test(render_spot_transparent ARGS render ${spot} -o ${out}/spot-edges.png --style edges --size 64x64
     --eye 2,1,-3 --target 0,0,0 --up 0,1,0 --fov 40 --samples 1 --background 0,0,0,0 --force CODE 0)
-zahir_cli_gl_test(render_unwritable ARGS render ${spot} -o /nonexistent/dir/x.png --size 16x16 CODE 2
-    STDERR "/nonexistent/dir/x.png: cannot write PNG")
+zahir_cli_test(render_unwritable ARGS render ${spot} -o /nonexistent/dir/x.png --size 16x16 CODE 2
+    STDERR "/nonexistent/dir/x.png: folder /nonexistent/dir does not exist")
 zahir_cli_gl_test(lines_depth_visibility ARGS lines ${spot} -o ${out}/spot-lines-depth.json --visibility depth
     --lines silhouette,suggestive --force CODE 0 OUTPUT ${out}/spot-lines-depth.json
     EXPECT_OUTPUT "\"visible\": \\[[^]]*false")

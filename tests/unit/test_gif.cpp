@@ -377,8 +377,10 @@ TEST_CASE("GIF: bad sizes, rates and frames are errors naming the file, and an u
         CHECK_THROWS_WITH_AS(gif.add(Image(4, 5)), doctest::Contains("GIF frame of 4x5 in an animation of 5x5"), WriteError);
         CHECK_THROWS_WITH_AS(gif.finish(), doctest::Contains("at least one frame"), WriteError);
         gif.add(Image(5, 5));
-        CHECK(std::filesystem::exists(path));
+        CHECK_FALSE(std::filesystem::exists(path));  // the frames go to a temporary until finish()
+        CHECK(std::distance(std::filesystem::directory_iterator(dir.path()), {}) == 1);
     }
+    CHECK(std::filesystem::is_empty(dir.path()));  // the temporary is gone too
     CHECK_FALSE(std::filesystem::exists(path));  // not finished: removed
 }
 
