@@ -5,6 +5,7 @@ set(tetra_md2 ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2)
 set(hostile ${ZAHIR_TEST_DATA_DIR}/hostile)
 set(m ${CMAKE_CURRENT_BINARY_DIR}/cli-misuse)
 file(MAKE_DIRECTORY ${m}/a_folder.json)
+file(REMOVE ${m}/device.json)
 file(CREATE_LINK /dev/null ${m}/device.json SYMBOLIC)
 
 # --- 11: a full disk. The tool runs under `ulimit -f 1` (SIGXFSZ ignored), so a write past one block fails with
@@ -46,7 +47,7 @@ zahir_cli_test(force_keeps_frames_animate ARGS animate ${m}/frames --mesh off -o
 # exited 0; curvature of a model 1e-8 across was all zeros): refused, naming the file and the limit.
 zahir_cli_test(huge_coordinates_lines ARGS lines ${hostile}/tetrahedron_1e20.off -o - CODE 2
     STDERR "tetrahedron_1e20.off: coordinate 1e\\+20 is beyond \\+-1e\\+09, the largest")
-zahir_cli_test(huge_coordinates_render ARGS render ${hostile}/tetrahedron_1e20.off -o ${m}/never.png CODE 2
+zahir_cli_test(huge_coordinates_render ARGS render ${hostile}/tetrahedron_1e20.off -o ${m}/never.png --force CODE 2
     STDERR "tetrahedron_1e20.off: coordinate 1e\\+20 is beyond")
 zahir_cli_test(tiny_model_curvature ARGS curvature ${hostile}/tetrahedron_1e-8.off -o - CODE 2
     STDERR "tetrahedron_1e-8.off: the model spans 2e-08, less than 1e-05, the smallest")
