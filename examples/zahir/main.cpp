@@ -63,29 +63,34 @@ void print_main_help(std::ostream& out) {
            "'zahir --version' prints the version.\n";
 }
 
+/// Runs the command line; the exit code.
+int run(std::span<const std::string_view> args) {
+    if (args.empty()) throw UsageError("missing command (see zahir --help)");
+    if (args[0] == "-h" || args[0] == "--help" || (args[0] == "help" && args.size() == 1)) {
+        print_main_help(std::cout);
+        return exit_ok;
+    }
+    if (args[0] == "--version") {
+        std::cout << "zahir " << ZAHIR_VERSION << "\n";
+        return exit_ok;
+    }
+    if (args[0] == "help") {
+        const Command* c = find_command(args[1]);
+        if (!c) throw UsageError("unknown command '" + std::string(args[1]) + "' (see zahir --help)");
+        std::cout << c->help;
+        return exit_ok;
+    }
+    const Command* c = find_command(args[0]);
+    if (!c) throw UsageError("unknown command '" + std::string(args[0]) + "' (see zahir --help)");
+    return c->run(args.subspan(1));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const std::vector<std::string_view> args(argv + 1, argv + argc);
     try {
-        if (args.empty()) throw UsageError("missing command (see zahir --help)");
-        if (args[0] == "-h" || args[0] == "--help" || (args[0] == "help" && args.size() == 1)) {
-            print_main_help(std::cout);
-            return exit_ok;
-        }
-        if (args[0] == "--version") {
-            std::cout << "zahir " << ZAHIR_VERSION << "\n";
-            return exit_ok;
-        }
-        if (args[0] == "help") {
-            const Command* c = find_command(args[1]);
-            if (!c) throw UsageError("unknown command '" + std::string(args[1]) + "' (see zahir --help)");
-            std::cout << c->help;
-            return exit_ok;
-        }
-        const Command* c = find_command(args[0]);
-        if (!c) throw UsageError("unknown command '" + std::string(args[0]) + "' (see zahir --help)");
-        const int code = c->run(std::span(args).subspan(1));
+        const int code = run(args);
         // What went to standard output must have arrived (a full disk, a closed pipe): flushed and checked here.
         write_stdout({});
         return code;

@@ -102,3 +102,4 @@ zahir_cli_test(animate_help_hatching ARGS animate --help CODE 0 STDOUT "--style 
 zahir_cli_test(help_line_colors ARGS lines --help CODE 0 STDOUT "silhouette, boundary 0,0,0;.*ridge 161,32,32;"
     NOT_STDOUT "black outlines")
 zahir_cli_test(version ARGS --version CODE 0 STDOUT "^zahir ${PROJECT_VERSION}.$")
+zahir_cli_test(full_disk_stdout_help ARGS lines --help STDOUT_FILE /dev/full CODE 2 STDERR "standard output: write failed")
