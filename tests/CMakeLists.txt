@@ -52,6 +52,7 @@ if(ZAHIR_BUILD_EXAMPLES)
     include(cli/lapped_tests.cmake)
     include(cli/example_tests.cmake)
     include(cli/io_edges_tests.cmake)
+    include(cli/misuse_tests.cmake)
 endif()
 
 # --- misuse that must not compile ----------------------------------------------------------------------------
