@@ -138,7 +138,7 @@ zahir_cli_gl_test(render_gltf_at_time ARGS render ${simpleskin} --time 2.5 -o ${
     --size 64x64 --force CODE 0 OUTPUT ${out}/simpleskin.png)
 zahir_cli_gl_test(render_md2 ARGS render ${tetra_md2} -o ${out}/tetra-md2.png --size 64x64 --force CODE 0
     OUTPUT ${out}/tetra-md2.png)
-zahir_cli_gl_test(gallery_gltf ARGS gallery ${simpleskin} --time 1 -o ${out}/gallery-gltf --size 48x48 CODE 0
+zahir_cli_gl_test(gallery_gltf ARGS gallery ${simpleskin} --time 1 -o ${out}/gallery-gltf --size 48x48 --force CODE 0
     STDOUT "SimpleSkin-gooch.png")
 zahir_cli_test(render_time_on_static ARGS render ${spot} --time 1 -o x.png CODE 2
     STDERR "render: --animation and --time are for animated inputs")

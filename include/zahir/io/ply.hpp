@@ -125,6 +125,36 @@ public:
         return 0.0;
     }
 
+    /// Where an item starts, for errors about it: its line (ASCII) or byte offset (binary).
+    struct ItemStart {
+        std::size_t line, offset;
+    };
+    ItemStart item_start() const { return {line_no(), offset()}; }
+    LoadError error_at(const ItemStart& at, const std::string& what) const {
+        return ascii() ? LoadError(file_, what, at.line) : LoadError(file_, what, std::nullopt, at.offset);
+    }
+    /// A list's element count, refused when negative or larger than the bytes left; `item` names the item.
+    std::size_t list_count(PlyType count_type, const ItemStart& at, const std::string& item) {
+        const double n = read(count_type, "list count");
+        if (n < 0 || n > static_cast<double>(remaining_bytes()))
+            throw error_at(at, item + ": list count " + std::to_string(static_cast<long long>(n)) + " out of range");
+        return static_cast<std::size_t>(n);
+    }
+
+    /// One item of `e`: scalar properties read past, each list's count read and checked, then
+    /// `on_list(k, property, count)` reads (or skips) its `count` values.
+    template <class OnList>
+    void read_lists(const PlyElement& e, const ItemStart& at, const std::string& item, OnList&& on_list) {
+        for (std::size_t k = 0; k < e.properties.size(); ++k) {
+            const auto& p = e.properties[k];
+            if (!p.is_list) {
+                read(p.type, p.name);
+                continue;
+            }
+            on_list(k, p, list_count(p.count_type, at, item));
+        }
+    }
+
     std::size_t remaining_bytes() const { return data_.size() - pos_; }
     std::size_t offset() const { return pos_; }
     std::size_t line_no() const { return line_base_ + lines_.line_number(); }
@@ -166,24 +196,12 @@ inline void read_tristrips(PlyBody& body, const PlyElement& e, std::size_t nv, m
     };
     for (std::size_t item = 0; item < e.count; ++item) {
         body.begin_item("tristrips");
-        const std::size_t item_line = body.line_no(), item_offset = body.offset();
-        const auto fail = [&](const std::string& reason) -> LoadError {
-            const std::string what = "tristrips " + std::to_string(item) + ": " + reason;
-            return body.ascii() ? LoadError(file, what, item_line) : LoadError(file, what, std::nullopt, item_offset);
-        };
-        for (std::size_t k = 0; k < e.properties.size(); ++k) {
-            const auto& p = e.properties[k];
-            if (!p.is_list) {
-                body.read(p.type, p.name);
-                continue;
-            }
-            const double n = body.read(p.count_type, "list count");
-            if (n < 0 || n > static_cast<double>(body.remaining_bytes()))
-                throw fail("list count " + std::to_string(static_cast<long long>(n)) + " out of range");
-            const auto count = static_cast<std::size_t>(n);
+        const auto start = body.item_start();
+        const std::string name = "tristrips " + std::to_string(item);
+        body.read_lists(e, start, name, [&](std::size_t k, const PlyProperty& p, std::size_t count) {
             if (static_cast<int>(k) != indices) {
                 for (std::size_t j = 0; j < count; ++j) body.read(p.type, p.name);
-                continue;
+                return;
             }
             for (std::size_t j = 0; j < count; ++j) {
                 const double v = body.read(p.type, "strip vertex index");
@@ -192,12 +210,12 @@ inline void read_tristrips(PlyBody& body, const PlyElement& e, std::size_t nv, m
                     continue;
                 }
                 if (v < 0 || v >= static_cast<double>(nv))
-                    throw fail("vertex index " + std::to_string(static_cast<long long>(v)) + " out of range [0, " +
-                               std::to_string(nv) + ")");
+                    throw body.error_at(start, name + ": vertex index " + std::to_string(static_cast<long long>(v)) +
+                                                   " out of range [0, " + std::to_string(nv) + ")");
                 strip.push_back(static_cast<Index>(v));
             }
             flush();  // a strip ends with its list
-        }
+        });
         body.end_item();
     }
 }
@@ -335,24 +353,12 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
             soup.corner_vertex.reserve(e.count * 3);
             for (std::size_t f = 0; f < e.count; ++f) {
                 body.begin_item("face");
-                const std::size_t item_line = body.line_no();
-                const std::size_t item_offset = body.offset();
-                const auto fail = [&](const std::string& reason) -> LoadError {
-                    if (body.ascii()) return LoadError(file, "face " + std::to_string(f) + ": " + reason, item_line);
-                    return LoadError(file, "face " + std::to_string(f) + ": " + reason, std::nullopt, item_offset);
-                };
+                const auto start = body.item_start();
+                const std::string name = "face " + std::to_string(f);
+                const auto fail = [&](const std::string& reason) { return body.error_at(start, name + ": " + reason); };
                 polygon.clear();
                 const std::size_t uv_start = soup.uvs.size();
-                for (std::size_t k = 0; k < e.properties.size(); ++k) {
-                    const auto& p = e.properties[k];
-                    if (!p.is_list) {
-                        body.read(p.type, p.name);
-                        continue;
-                    }
-                    const double n = body.read(p.count_type, "list count");
-                    if (n < 0 || n > static_cast<double>(body.remaining_bytes()))
-                        throw fail("list count " + std::to_string(static_cast<long long>(n)) + " out of range");
-                    const auto count = static_cast<std::size_t>(n);
+                body.read_lists(e, start, name, [&](std::size_t k, const PlyProperty& p, std::size_t count) {
                     if (static_cast<int>(k) == indices) {
                         if (count < 3) throw fail("face with " + std::to_string(count) + " vertices (at least 3 needed)");
                         for (std::size_t j = 0; j < count; ++j) {
@@ -377,7 +383,7 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                     } else {
                         for (std::size_t j = 0; j < count; ++j) body.read(p.type, p.name);
                     }
-                }
+                });
                 body.end_item();
                 soup.add_polygon(polygon);
                 if (corner_uv) {
