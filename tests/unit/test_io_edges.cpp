@@ -120,14 +120,23 @@ TEST_CASE("io edges: an OBJ's map_Kd naming a FIFO, a loop or a long name is a w
 }
 
 TEST_CASE("io edges: bounding_sphere terminates on NaN and infinite points, and on huge finite ones") {
+    // Before: a NaN point was inside no ball, so Welzl recursed on every later point (1,600 points: 3 s, growing
+    // as n^3) and returned a finite radius that held nothing (1.49 here). Now non-finite points are left out of
+    // the search, the centre is that of the finite points, and the radius is +infinity.
     std::vector<Vec3> points;
-    for (int i = 0; i < 2000; ++i)
+    for (int i = 0; i < 1600; ++i)
         points.emplace_back(std::cos(0.01f * float(i)), std::sin(0.03f * float(i)), 0.001f * float(i));
-    for (const std::size_t at : {0u, 700u, 1999u}) points[at].y = std::nanf("");
-    points[10].x = INFINITY;
-    const BoundingSphere s = bounding_sphere(points);
-    CHECK(std::isinf(s.radius));  // no finite ball holds a non-finite point
-    CHECK(std::isfinite(s.center.x));
+    const BoundingSphere finite = bounding_sphere(points);
+    REQUIRE(std::isfinite(finite.radius));
+    for (const float bad : {std::nanf(""), INFINITY}) {
+        std::vector<Vec3> with_bad = points;
+        with_bad.push_back(with_bad[800]);
+        with_bad[800].y = bad;
+        const BoundingSphere s = bounding_sphere(with_bad);
+        CHECK(std::isinf(s.radius));  // no finite ball holds a non-finite point
+        // The same finite points in another order: Welzl's answer is exact up to rounding (1e-5 of the radius).
+        CHECK(glm::length(s.center - finite.center) <= 1e-5f * finite.radius);
+    }
     const std::vector<Vec3> only_nan(5, Vec3(std::nanf("")));
     CHECK(std::isinf(bounding_sphere(only_nan).radius));
     // Finite but near float's limit: the search runs in double, and the float radius rounds up to infinity.
