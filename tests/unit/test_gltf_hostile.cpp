@@ -281,7 +281,8 @@ TEST_CASE("gltf hostile: buffer URIs go through the file check (FIFO, directory,
     CHECK_GLTF_ERROR("loop.gltf", skin_with_buffer_uri("loop.bin"), "symbolic link loop");
     // An image URI naming a FIFO: not read (tinygltf's warning), the mesh loads.
     REQUIRE(::mkfifo((dir.path() / "fifo.png").c_str(), 0600) == 0);
-    const std::string with_image = replace(TinySkin{}.json(), R"("buffers":)", R"("images":[{"uri":"fifo.png"}],"buffers":)");
+    const std::string with_image =
+        replace(TinySkin{}.json(), R"("buffers":)", R"("images":[{"uri":"fifo.png"}],"buffers":)");
     CHECK(io::load_gltf(dir.write("image.gltf", with_image)).info.images == 1);
 }
 

@@ -162,11 +162,13 @@ TEST_CASE("io edges: a binary PLY element of no properties and 2^63 - 1 items is
                              "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                              "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
     std::string body;
-    for (const float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f}) body.append(reinterpret_cast<const char*>(&f), 4);
+    for (const float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f})
+        body.append(reinterpret_cast<const char*>(&f), 4);
     body += '\x03';
     for (const std::int32_t i : {0, 1, 2}) body.append(reinterpret_cast<const char*>(&i), 4);
     const auto path = dir.write("junk.ply", head + body);
-    CHECK_THROWS_WITH_AS(io::load_surface(path), doctest::Contains("has 9223372036854775807 items, larger than the file"), LoadError);
+    CHECK_THROWS_WITH_AS(io::load_surface(path), doctest::Contains("has 9223372036854775807 items, larger than the file"),
+                         LoadError);
     // A few property-less items are skipped in one step, with the usual warning.
     std::string small = head;
     small.replace(small.find("9223372036854775807"), 19, "5");
@@ -241,7 +243,8 @@ TEST_CASE("io edges: the JSON writer replaces invalid UTF-8, keeps valid UTF-8")
     json.begin_object();
     json.field("latin1", "caf\xe9 \xff\xfe");
     json.field("utf8", "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\x99\x82");
-    json.field("overlong", "\xc0\xaf \xed\xa0\x80 \xf4\x90\x80\x80 \xe2\x82");  // overlong '/', surrogate, > U+10FFFF, cut
+    // An overlong '/', a surrogate, a code point above U+10FFFF, a sequence cut short.
+    json.field("overlong", "\xc0\xaf \xed\xa0\x80 \xf4\x90\x80\x80 \xe2\x82");
     json.end_object();
     const std::string s = out.str();
     CHECK(edge_valid_utf8(s));

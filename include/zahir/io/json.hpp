@@ -99,7 +99,9 @@ private:
     /// surrogates, nothing above U+10FFFF), or 0 when the bytes there are not one.
     static std::size_t utf8_length(std::string_view s, std::size_t i) {
         const auto b = [&](std::size_t k) { return i + k < s.size() ? static_cast<unsigned char>(s[i + k]) : 0u; };
-        const auto cont = [&](std::size_t k, unsigned lo = 0x80, unsigned hi = 0xBF) { return b(k) >= lo && b(k) <= hi; };
+        const auto cont = [&](std::size_t k, unsigned lo = 0x80, unsigned hi = 0xBF) {
+            return b(k) >= lo && b(k) <= hi;
+        };
         const unsigned c = b(0);
         if (c >= 0xC2 && c <= 0xDF) return cont(1) ? 2 : 0;
         if (c == 0xE0) return cont(1, 0xA0) && cont(2) ? 3 : 0;

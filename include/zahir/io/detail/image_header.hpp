@@ -67,7 +67,8 @@ inline std::optional<ImageSize> pnm(std::span<const std::uint8_t> d) {
                 ++at;
         }
         if (at >= d.size() || d[at] < '0' || d[at] > '9') return std::nullopt;
-        for (; at < d.size() && d[at] >= '0' && d[at] <= '9' && x < (std::uint64_t{1} << 31); ++at) x = 10 * x + (d[at] - '0');
+        for (; at < d.size() && d[at] >= '0' && d[at] <= '9' && x < (std::uint64_t{1} << 31); ++at)
+            x = 10 * x + (d[at] - '0');
     }
     return ImageSize{v[0], v[1]};
 }
