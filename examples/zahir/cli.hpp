@@ -203,11 +203,8 @@ inline Vec3 parse_vec3(const std::string& option, const std::string& text) {
     return {v[0], v[1], v[2]};
 }
 
-}  // namespace detail
-
-/// `text` safe to print on one line of a terminal: control bytes and bytes that are not UTF-8 become \xNN, and
-/// more than `cap` bytes are cut (a loader's message may quote a token of a binary file).
-inline std::string printable(std::string_view text, std::size_t cap = 1000) {
+/// `text` with control bytes and bytes that are not UTF-8 written as \xNN, at most about `cap` bytes of it.
+inline std::string escape_printable(std::string_view text, std::size_t cap) {
     std::string out;
     const auto escape = [&](unsigned char c) {
         static constexpr char hex[] = "0123456789ABCDEF";
@@ -235,11 +232,29 @@ inline std::string printable(std::string_view text, std::size_t cap = 1000) {
         if (ok) out.append(text.substr(i, n)), i += n;
         else escape(c), ++i;
     }
-    if (i < text.size()) out += "... (cut)";
     return out;
 }
 
-/// Prints a warning line to stderr: "zahir: TEXT", made printable.
+}  // namespace detail
+
+/// `text` safe to print on one line of a terminal: control bytes and bytes that are not UTF-8 become \xNN, and
+/// a text of more than `cap` bytes keeps its beginning and its end (where a message says what is wrong, after a
+/// path or a quoted token that may be long) with "... (cut) ..." between them.
+inline std::string printable(std::string_view text, std::size_t cap = 1000) {
+    if (text.size() <= cap) {
+        std::string out = detail::escape_printable(text, 4 * cap);
+        if (out.size() <= cap) return out;
+    }
+    const std::size_t head = cap * 6 / 10, tail_bytes = cap * 3 / 10;
+    std::size_t from = text.size() - std::min(text.size(), tail_bytes);
+    // Start the tail at the beginning of a UTF-8 sequence, not inside one.
+    while (from < text.size() && (static_cast<unsigned char>(text[from]) & 0xC0) == 0x80) ++from;
+    std::string tail = detail::escape_printable(text.substr(from), 4 * tail_bytes);
+    if (tail.size() > tail_bytes) tail.erase(0, tail.size() - tail_bytes);
+    while (!tail.empty() && (static_cast<unsigned char>(tail[0]) & 0xC0) == 0x80) tail.erase(0, 1);
+    return detail::escape_printable(text, head) + "... (cut) ..." + tail;
+}
+
 inline void print_warning(std::string_view text) { std::cerr << "zahir: " << printable(text) << "\n"; }
 
 /// `-o -`: standard output.
