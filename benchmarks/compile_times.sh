@@ -2,17 +2,18 @@
 # Compile time and peak memory of the example programs, the umbrella header and the CLI: what a researcher waits
 # for after editing one file. Each translation unit is compiled alone (one process, -O2, the release preset's
 # -march), three times; the median wall time, its user time and the peak resident memory are printed.
-#   bash benchmarks/compile_times.sh            (from the repository root; Debian's packages installed)
+#   bash benchmarks/compile_times.sh [FILE.cpp ...]   (from the repository root; Debian's packages installed)
 # Quote it with the machine's load (uptime): compiles share the cores with whatever else runs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cxx=${CXX:-g++}
-flags=(-std=gnu++20 -O2 -march=x86-64-v2 -Iinclude -I/usr/include/eigen3 -c -o /dev/null)
+flags=(-std=gnu++20 -O2 -march=x86-64-v2 -Iinclude $(pkg-config --cflags eigen3 stb epoxy) -DZAHIR_VERSION=\"0\" -c -o /dev/null)
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 printf '#include <zahir/zahir.hpp>\nint main() {}\n' > "$tmp/umbrella.cpp"
 units=(examples/custom_family/custom_family.cpp examples/animated_lines/animated_lines.cpp
        examples/custom_pipeline/custom_pipeline.cpp "$tmp/umbrella.cpp" examples/zahir/main.cpp)
+[ $# -gt 0 ] && units=("$@")  # or the files named
 echo "# $($cxx --version | head -1); $(nproc) cores; load: $(cut -d' ' -f1-3 /proc/loadavg)"
 printf '%-48s %8s %8s %9s\n' "translation unit" "wall s" "user s" "peak MB"
 for u in "${units[@]}"; do
