@@ -12,6 +12,7 @@
 
 #include <doctest/doctest.h>
 
+#include "zahir/contour/polyline.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 #include "zahir/mesh/primitives.hpp"
 
@@ -153,6 +154,28 @@ inline mesh::PolygonSoup ellipsoid(int levels, double a, double b, double c) {
     mesh::PolygonSoup soup = icosphere(levels, 1.0f);
     for (auto& p : soup.positions) p = Vec3(DVec3(p) * DVec3(a, b, c));
     return soup;
+}
+
+/// Same chain structure (count, closed, length, edges, faces) and points within `tol` of each other. The two paths
+/// evaluate the same per-vertex expressions, so the points are expected to agree bit for bit; `tol` (given by the
+/// caller, a millionth of the model's size) only allows for the compiler evaluating an expression differently in
+/// the two inlined contexts.
+inline void check_same_lines(const std::vector<Polyline>& a, const std::vector<Polyline>& b, float tol) {
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        CHECK(a[i].family == b[i].family);
+        CHECK(a[i].closed == b[i].closed);
+        REQUIRE(a[i].points.size() == b[i].points.size());
+        for (std::size_t j = 0; j < a[i].points.size(); ++j) {
+            const LinePoint &p = a[i].points[j], &q = b[i].points[j];
+            CHECK(p.edge == q.edge);
+            CHECK(p.face == q.face);
+            CHECK(glm::distance(p.position, q.position) <= tol);
+            CHECK(std::abs(p.value - q.value) <= 1e-6f);  // values of order 1 (n.v) or fs^-2 kr sin^2: rounding
+            CHECK(std::abs(p.test - q.test) <= 1e-6f * (1.0f + std::abs(p.test)));
+            CHECK(std::abs(p.ndotv - q.ndotv) <= 1e-6f);
+        }
+    }
 }
 
 }  // namespace zahir::test

@@ -32,28 +32,6 @@ std::vector<LineView> eyes_around(const StaticSurface& s) {
     return out;
 }
 
-/// Same chain structure (count, closed, length, edges, faces) and points within `tol` of each other. The two paths
-/// evaluate the same per-vertex expressions, so the points are expected to agree bit for bit; `tol` (given by the
-/// caller, a millionth of the model's size) only allows for the compiler evaluating an expression differently in
-/// the two inlined contexts.
-void check_same_lines(const std::vector<Polyline>& a, const std::vector<Polyline>& b, float tol) {
-    REQUIRE(a.size() == b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        CHECK(a[i].family == b[i].family);
-        CHECK(a[i].closed == b[i].closed);
-        REQUIRE(a[i].points.size() == b[i].points.size());
-        for (std::size_t j = 0; j < a[i].points.size(); ++j) {
-            const LinePoint &p = a[i].points[j], &q = b[i].points[j];
-            CHECK(p.edge == q.edge);
-            CHECK(p.face == q.face);
-            CHECK(glm::distance(p.position, q.position) <= tol);
-            CHECK(std::abs(p.value - q.value) <= 1e-6f);  // values of order 1 (n.v) or fs^-2 kr sin^2: rounding
-            CHECK(std::abs(p.test - q.test) <= 1e-6f * (1.0f + std::abs(p.test)));
-            CHECK(std::abs(p.ndotv - q.ndotv) <= 1e-6f);
-        }
-    }
-}
-
 /// Every family of the frame path against ContourExtractor on the full curvature view terms, for each eye.
 /// Returns the number of points compared per family, so the caller can check the comparison is not vacuous.
 std::vector<std::size_t> compare_frame_with_generic(const StaticSurface& s) {
@@ -74,11 +52,11 @@ std::vector<std::size_t> compare_frame_with_generic(const StaticSurface& s) {
         };
         for (int k = 0; k < 4; ++k) {
             CAPTURE(k);
-            check_same_lines(fast[static_cast<std::size_t>(k)], generic[k], tol);
+            test::check_same_lines(fast[static_cast<std::size_t>(k)], generic[k], tol);
             points[static_cast<std::size_t>(k)] += count_points(generic[k]);
         }
         // The single-family path (ContourExtractor without view terms) is the frame path too.
-        check_same_lines(ContourExtractor<SuggestiveContour>(SuggestiveContour{fs}).extract(s, view), generic[2], tol);
+        test::check_same_lines(ContourExtractor<SuggestiveContour>(SuggestiveContour{fs}).extract(s, view), generic[2], tol);
     }
     return points;
 }
@@ -323,8 +301,8 @@ TEST_CASE("Frame path without curvature: silhouettes equal those from compute_vi
     for (const LineView& view : eyes_around(s)) {
         const auto generic = ContourExtractor<Silhouette>().extract(s, view, compute_view_terms(s, view));
         const auto fast = frame.extract(s, view);
-        check_same_lines(fast[0], generic, 1e-6f * s.bounding_sphere().radius);
-        check_same_lines(ContourExtractor<Silhouette>().extract(s, view), generic, 1e-6f * s.bounding_sphere().radius);
+        test::check_same_lines(fast[0], generic, 1e-6f * s.bounding_sphere().radius);
+        test::check_same_lines(ContourExtractor<Silhouette>().extract(s, view), generic, 1e-6f * s.bounding_sphere().radius);
         CHECK(count_points(generic) > 100);
     }
     // Without curvature the surface's curvature caches are never filled.

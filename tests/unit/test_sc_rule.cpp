@@ -29,23 +29,6 @@ std::map<EdgeKey, LinePoint> crossings(const std::vector<Polyline>& lines) {
     return out;
 }
 
-/// The frame path's lines against the full view terms' (as tests/unit/test_frame_lines.cpp compares them: the same
-/// crossings, positions within 1e-6 of the radius, values within float rounding).
-void check_same_lines(const std::vector<Polyline>& a, const std::vector<Polyline>& b, float tol) {
-    REQUIRE(a.size() == b.size());
-    for (std::size_t i = 0; i < a.size(); ++i) {
-        CHECK(a[i].closed == b[i].closed);
-        REQUIRE(a[i].points.size() == b[i].points.size());
-        for (std::size_t j = 0; j < a[i].points.size(); ++j) {
-            const LinePoint &p = a[i].points[j], &q = b[i].points[j];
-            CHECK(p.edge == q.edge);
-            CHECK(glm::distance(p.position, q.position) <= tol);
-            CHECK(std::abs(p.test - q.test) <= 1e-6f * (1.0f + std::abs(p.test)));
-            CHECK(std::abs(p.ndotv - q.ndotv) <= 1e-6f);
-        }
-    }
-}
-
 struct RuleCounts {
     std::size_t front = 0, back_rtsc = 0, back_zahir = 0;
 };
@@ -59,7 +42,7 @@ RuleCounts compare_rules(const StaticSurface& s) {
     for (const LineView& view : bench::orbit_views(s.bounding_sphere())) {
         const auto lines = frame.extract(s, view);
         // The frame path and the full view terms agree under RTSC's rule too.
-        check_same_lines(lines[1], generic.extract(s, view, s.view_terms(view.eye)), 1e-6f * s.bounding_sphere().radius);
+        test::check_same_lines(lines[1], generic.extract(s, view, s.view_terms(view.eye)), 1e-6f * s.bounding_sphere().radius);
         const auto z = crossings(lines[0]), r = crossings(lines[1]);
         // Where the surface faces the eye the rules are the same: the same crossings kept, bit for bit.
         for (const auto& [key, p] : z)
