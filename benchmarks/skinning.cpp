@@ -97,11 +97,11 @@ void skin_arrays(benchmark::State& state, const SkinningArrays& a, std::span<con
     const unsigned threads = static_cast<unsigned>(state.range(0));
     const std::size_t nv = a.num_vertices();
     SkinPath path = default_skin_path();
-    if (choice == Choice::v2_plain) path = {SkinIsa::baseline, SkinStores::plain};
-    if (choice == Choice::v2_stream) path = {SkinIsa::baseline, SkinStores::streaming};
-    if (choice == Choice::avx2_plain) path = {SkinIsa::avx2_fma, SkinStores::plain};
-    if (choice == Choice::avx2_stream) path = {SkinIsa::avx2_fma, SkinStores::streaming};
-    if (path.isa == SkinIsa::avx2_fma && !skin_avx2_available()) {
+    if (choice == Choice::v2_plain) path = {SkinIsa::scalar, SkinStores::plain};
+    if (choice == Choice::v2_stream) path = {SkinIsa::scalar, SkinStores::streaming};
+    if (choice == Choice::avx2_plain) path = {SkinIsa::avx2, SkinStores::plain};
+    if (choice == Choice::avx2_stream) path = {SkinIsa::avx2, SkinStores::streaming};
+    if (path.isa == SkinIsa::avx2 && !isa_available(Isa::avx2)) {
         state.SkipWithError("this CPU has no AVX2 + FMA");
         return;
     }

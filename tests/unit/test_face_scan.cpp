@@ -18,20 +18,16 @@
 #endif
 
 #include "support.hpp"
-#include "zahir/contour/extractor.hpp"
+#include "zahir/contour/frame_extractor.hpp"
 #include "zahir/surface/static_surface.hpp"
 
 using namespace zahir;
 using detail::CrossedFaces;
-using detail::ScanIsa;
+using detail::ScanIsa;  // core/arch/isa.hpp's Isa
 
 namespace {
 
 constexpr ScanIsa all_isas[] = {ScanIsa::scalar, ScanIsa::avx2, ScanIsa::avx512};
-
-std::string isa_name(ScanIsa isa) {
-    return isa == ScanIsa::avx512 ? "AVX-512" : isa == ScanIsa::avx2 ? "AVX2" : "scalar";
-}
 
 /// The crossed faces straight from the definition, face by face and family by family (not through face_mask):
 /// corner i is positive when its byte has the family's bit; edge (i, i+1) is crossed when its two corners

@@ -299,9 +299,9 @@ TEST_CASE("skinning: every loop (baseline, AVX2 and AVX-512, plain and streaming
     // - AVX-512 loop: the AVX2 loop's operations in the same order (checked bitwise in the next test), so the
     //   AVX2 tolerances.
     // Both are far below a wrong lane, slot, sign or joint (errors of order 1).
-    const bool avx2 = skin_avx2_available();
+    const bool avx2 = isa_available(Isa::avx2);
     if (!avx2) MESSAGE("this CPU has no AVX2 + FMA: the AVX2 loop falls back to the baseline loop here");
-    if (!skin_avx512_available())
+    if (!isa_available(Isa::avx512))
         MESSAGE("this CPU has no AVX-512: the AVX-512 request runs the " << (avx2 ? "AVX2" : "baseline") << " loop here");
     const std::size_t n = 100;
     const std::vector<std::size_t> cuts = {0, 5, 6, 17, 80, 100};
@@ -314,7 +314,7 @@ TEST_CASE("skinning: every loop (baseline, AVX2 and AVX-512, plain and streaming
             DualQuaternion::prepare(r.mats, dd);   // the scale/shear pre-pass
             DualQuaternion::prepare(r.rigid, dr);  // the rigid loop
             flip_some(dd), flip_some(dr);
-            for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma, SkinIsa::avx512})
+            for (const SkinIsa isa : {SkinIsa::scalar, SkinIsa::avx2, SkinIsa::avx512})
                 for (const SkinStores stores : {SkinStores::plain, SkinStores::streaming})
                     for (const auto& [po, no] : {std::pair<std::size_t, std::size_t>{0, 0}, {1, 1}, {2, 2}, {3, 3}, {0, 1}, {2, 0}}) {
                         CAPTURE(joints);
@@ -323,7 +323,7 @@ TEST_CASE("skinning: every loop (baseline, AVX2 and AVX-512, plain and streaming
                         CAPTURE(int(stores));
                         CAPTURE(po);
                         CAPTURE(no);
-                        const bool wide = runnable_isa(isa) != SkinIsa::baseline || skin_baseline_may_fuse;
+                        const bool wide = runnable_isa(isa) != SkinIsa::scalar || skin_baseline_may_fuse;
                         const double tp = 2e-6, tn = wide ? 2e-5 : 2e-6;
                         compare_with_scalar<LinearBlend>(r.a, dl, {isa, stores}, cuts, po, no, tp, tn);
                         compare_with_scalar<DualQuaternion>(r.a, dd, {isa, stores}, cuts, po, no, tp, tn);
@@ -338,7 +338,7 @@ TEST_CASE("skinning: the AVX-512 LBS loop gives bitwise the AVX2 loop's results"
     // |m|^2, correctly rounded sqrt and division); only the sign of a mirrored blend goes on 1 / |m| instead of
     // on m, and a sign flip is exact. So equality is exact, at every influence count, on both joint counts,
     // over ranges off the 16-vertex grid (partial blocks through the padded copy).
-    if (!skin_avx512_available() || !skin_avx2_available()) {
+    if (!isa_available(Isa::avx512) || !isa_available(Isa::avx2)) {
         MESSAGE("this CPU lacks AVX-512 or AVX2: nothing to compare (the test above checks the loops that exist)");
         return;
     }
@@ -354,7 +354,7 @@ TEST_CASE("skinning: the AVX-512 LBS loop gives bitwise the AVX2 loop's results"
             LinearBlend::prepare(r.mats, d);
             std::vector<Vec3> p1(n), n1(n), p2(n), n2(n);
             for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
-                LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p1.data(), n1.data(), {SkinIsa::avx2_fma, SkinStores::plain});
+                LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p1.data(), n1.data(), {SkinIsa::avx2, SkinStores::plain});
                 LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p2.data(), n2.data(), {SkinIsa::avx512, SkinStores::plain});
             }
             CHECK(p1 == p2);
@@ -366,9 +366,9 @@ TEST_CASE("skinning: a large mesh gives identical results on one and two threads
     // Each thread finds its own aligned start for streaming and its own partial blocks: the split must not change
     // any bit, and the result must agree with the one-vertex loop (tolerances of the test above). skin() itself
     // takes default_skin_path(): the widest loop the CPU has (AVX-512, AVX2 + FMA, baseline), plain stores.
-    CHECK(default_skin_path().isa == (skin_avx512_available() ? SkinIsa::avx512
-                                      : skin_avx2_available() ? SkinIsa::avx2_fma
-                                                              : SkinIsa::baseline));
+    CHECK(default_skin_path().isa == (isa_available(Isa::avx512) ? SkinIsa::avx512
+                                      : isa_available(Isa::avx2) ? SkinIsa::avx2
+                                                              : SkinIsa::scalar));
     CHECK(default_skin_path().stores == SkinStores::plain);
     const std::size_t n = 200003;
     const RandomSkin r = random_skin(50, 4, n, 11);
@@ -388,9 +388,9 @@ TEST_CASE("skinning: a large mesh gives identical results on one and two threads
         for (std::size_t v = 0; v < n; ++v)
             ep = std::max(ep, double(glm::length(p1[v] - p3[v]))), en = std::max(en, double(glm::length(n1[v] - n3[v])));
         CHECK(ep < 2e-6);
-        CHECK(en < (runnable_isa(path.isa) != SkinIsa::baseline || skin_baseline_may_fuse ? 2e-5 : 2e-6));
+        CHECK(en < (runnable_isa(path.isa) != SkinIsa::scalar || skin_baseline_may_fuse ? 2e-5 : 2e-6));
     };
-    for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma, SkinIsa::avx512})
+    for (const SkinIsa isa : {SkinIsa::scalar, SkinIsa::avx2, SkinIsa::avx512})
         for (const SkinStores stores : {SkinStores::plain, SkinStores::streaming}) {
             run(LinearBlend{}, {isa, stores});
             run(DualQuaternion{}, {isa, stores});
@@ -403,7 +403,7 @@ TEST_CASE("skinning: DQS with all-zero weights leaves a vertex at its bind pose 
     std::vector<DualQuaternion::JointData> d;
     DualQuaternion::prepare(mats, d);
     SkinningArrays a = one_vertex(Vec3(0.5f, -1, 2), Vec3(0, 1, 0), {{0, 0.0f}, {0, 0.0f}});
-    for (const SkinIsa isa : {SkinIsa::baseline, SkinIsa::avx2_fma, SkinIsa::avx512}) {
+    for (const SkinIsa isa : {SkinIsa::scalar, SkinIsa::avx2, SkinIsa::avx512}) {
         Vec3 p, nn;
         DualQuaternion::skin(a, d, 0, 1, &p, &nn, {isa, SkinStores::plain});
         CHECK(p == Vec3(0.5f, -1, 2));

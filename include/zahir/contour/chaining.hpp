@@ -1,0 +1,223 @@
+#pragma once
+// Chaining: one family's crossed faces (contour/face_scan.hpp) walked face to adjacent face across shared
+// edges into polylines, the Zahir paper's MeshTraversal through the 1-ring.
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "zahir/contour/face_scan.hpp"
+#include "zahir/contour/radix_sort.hpp"
+#include "zahir/contour/split_by_test.hpp"
+#include "zahir/contour/zero_set_input.hpp"
+
+namespace zahir {
+
+namespace detail {
+
+/// A family's value, test and n.v at one vertex, as the chaining reads them.
+struct VertexSample {
+    float value = 0.0f, test = 0.0f, ndotv = 0.0f;
+};
+
+/// A vertex of a crossed face as the walk reads it: gathered once per family and frame, so the walk reads one
+/// compact table instead of scattered per-vertex arrays (position, normal and the curvature terms of vertices
+/// a few kilobytes apart in the mesh: a dependent cache miss per step otherwise).
+struct ChainVertex {
+    Vec3 position{0.0f};
+    Vec3 normal{0.0f};
+    Index id = 0;
+    VertexSample sample;
+};
+
+inline constexpr std::uint32_t no_record = 0xffffffffu;
+
+/// A crossed face as the walk reads it: its corners' entries in the vertex table and, across each crossed edge,
+/// the record of the neighbour (no_record at a boundary or when the neighbour has no crossing) and the
+/// number of that edge in the neighbour (-1 when unpaired).
+struct ChainFace {
+    std::array<std::uint32_t, 3> slot{};
+    std::array<std::uint32_t, 3> next{no_record, no_record, no_record};
+    std::array<std::int8_t, 3> entry{-1, -1, -1};
+    std::uint8_t mask = 0;
+};
+
+/// Buffers of one family's chaining, reused from frame to frame.
+struct ChainScratch {
+    std::vector<std::uint64_t> keys, tmp;  // (vertex << 32 | corner), sorted to give each vertex one entry
+    std::vector<std::uint64_t> edges;      // (vertex pair << 32 | corner), sorted to pair the crossed edges
+    std::vector<ChainVertex> vertices;
+    std::vector<ChainFace> faces;
+    std::vector<std::uint8_t> visited;
+};
+
+/// Chains one family's crossed faces (from scan_faces) into polylines, splitting them by the test when there
+/// is one. `sample(v)` gives the value, test and n.v at a vertex of a crossed face (read from arrays by the
+/// generic path, computed on demand by the frame path), called once per such vertex, in increasing vertex
+/// order (and `sample.prefetch(v)` a few vertices ahead when the sampler has it); `in` gives the positions and
+/// normals (the topology comes with the crossed faces' corners). The crossed faces and their vertices are first
+/// gathered into compact records (the vertices by a radix sort of the corners, the neighbours across crossed
+/// edges by a radix sort of those edges: no scattered access; the vertices' data read in increasing order with
+/// prefetching, so the cache misses overlap), then the walk goes from record to record, face to adjacent face
+/// across shared edges. Each crossing is computed from the edge's lower-numbered vertex, so the two faces of an
+/// edge agree on it bit for bit.
+template <ZeroCrossing Z, class Sampler>
+std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& crossing, const Sampler& sample,
+                                          bool has_test, const CrossedFaces& crossed, ChainScratch& cs) {
+    const std::size_t nc = crossed.size();
+    constexpr std::size_t ahead = 32;  // prefetch distance, in records or vertices
+    // 1. Records, and each distinct vertex once (sorted corners).
+    auto& verts = cs.vertices;
+    auto& faces = cs.faces;
+    auto& keys = cs.keys;
+    faces.resize(nc);
+    keys.resize(3 * nc);
+    for (std::size_t r = 0; r < nc; ++r) {
+        faces[r] = ChainFace{};
+        faces[r].mask = crossed.masks[r];
+        for (std::size_t c = 0; c < 3; ++c)
+            keys[3 * r + c] = std::uint64_t{crossed.corners[r][c]} << 32 | (3 * r + c);
+    }
+    radix_sort_high(keys, cs.tmp, std::max(1, static_cast<int>(std::bit_width(in.positions.size()))));
+    verts.clear();
+    for (const std::uint64_t k : keys) {
+        const auto v = static_cast<Index>(k >> 32);
+        const auto corner = static_cast<std::size_t>(k & 0xffffffffu);
+        // Made in place: a pushed temporary was built on the stack and copied back over the id just stored.
+        if (verts.empty() || verts.back().id != v) verts.emplace_back().id = v;
+        faces[corner / 3].slot[corner % 3] = static_cast<std::uint32_t>(verts.size() - 1);
+    }
+    // 2. Positions, normals and samples in increasing vertex order.
+    for (std::size_t i = 0; i < verts.size(); ++i) {
+        if (i + ahead < verts.size()) {
+            const Index w = verts[i + ahead].id;
+            prefetch(&in.positions[w]);
+            prefetch(&in.normals[w]);
+            if constexpr (requires { sample.prefetch(w); }) sample.prefetch(w);
+        }
+        ChainVertex& x = verts[i];
+        x.position = in.positions[x.id];
+        x.normal = in.normals[x.id];
+        x.sample = sample(x.id);
+    }
+    // 3. Across each crossed edge: the other record that carries the same edge (the same two vertices), and the
+    // edge's number there, by a radix sort of the crossed edges on their vertex pair (no read of the mesh's
+    // neighbour table, whose entries for the crossed faces are scattered cache misses). An edge of a manifold
+    // mesh has at most two faces, which are then the faces face_neighbors pairs; an edge found on one crossed face
+    // only (a boundary, or a neighbour without a crossing or culled) or on more than two is left unpaired.
+    auto& edges = cs.edges;
+    edges.clear();
+    const std::size_t nu = verts.size();
+    const int slot_bits = std::max(1, static_cast<int>(std::bit_width(nu)));
+    for (std::size_t r = 0; r < nc; ++r)
+        for (std::size_t e = 0; e < 3; ++e)
+            if (faces[r].mask >> e & 1) {
+                const std::uint64_t a = faces[r].slot[e], b = faces[r].slot[(e + 1) % 3];
+                const std::uint64_t key = std::min(a, b) << slot_bits | std::max(a, b);
+                edges.push_back(key << 32 | (3 * r + e));
+            }
+    if (2 * slot_bits <= 32) radix_sort_high(edges, cs.tmp, 2 * slot_bits);
+    else std::sort(edges.begin(), edges.end());
+    for (std::size_t i = 0; i < edges.size();) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && edges[j] >> 32 == edges[i] >> 32) ++j;
+        if (j == i + 2) {
+            const auto c0 = static_cast<std::size_t>(edges[i] & 0xffffffffu), c1 = static_cast<std::size_t>(edges[i + 1] & 0xffffffffu);
+            const std::size_t r0 = c0 / 3, e0 = c0 % 3, r1 = c1 / 3, e1 = c1 % 3;
+            if (r0 != r1) {
+                faces[r0].next[e0] = static_cast<std::uint32_t>(r1);
+                faces[r0].entry[e0] = static_cast<std::int8_t>(e1);
+                faces[r1].next[e1] = static_cast<std::uint32_t>(r0);
+                faces[r1].entry[e1] = static_cast<std::int8_t>(e0);
+            }
+        }
+        i = j;
+    }
+
+    const auto point_on = [&](std::size_t r, int e) {
+        const auto ue = static_cast<std::size_t>(e);
+        const ChainVertex* va = &verts[faces[r].slot[ue]];
+        const ChainVertex* vb = &verts[faces[r].slot[(ue + 1) % 3]];
+        if (va->id > vb->id) std::swap(va, vb);
+        const Index a = va->id, b = vb->id;
+        const VertexSample &sa = va->sample, &sb = vb->sample;
+        const float fa = sa.value, fb = sb.value;
+        float t = 0.0f;
+        if constexpr (HermiteZeroCrossing<Z>) {
+            const Vec3 edge = vb->position - va->position;
+            t = static_cast<float>(crossing(fa, fb, glm::dot(in.gradients[a], edge), glm::dot(in.gradients[b], edge)));
+        } else {
+            t = static_cast<float>(crossing(fa, fb));
+        }
+        t = std::clamp(t, 0.0f, 1.0f);
+        LinePoint p;
+        p.edge = {a, b};
+        p.t = t;
+        p.face = crossed.faces[r];
+        p.position = va->position + t * (vb->position - va->position);
+        const Vec3 n = va->normal + t * (vb->normal - va->normal);
+        const float len = glm::length(n);
+        p.normal = len > 0.0f ? n / len : va->normal;
+        p.value = fa + t * (fb - fa);
+        p.test = has_test ? sa.test + t * (sb.test - sa.test) : 0.0f;
+        p.ndotv = sa.ndotv + t * (sb.ndotv - sa.ndotv);
+        p.depth = glm::distance(in.eye, p.position);
+        return p;
+    };
+    const auto other_edge = [&](std::size_t r, int e) {
+        const std::uint8_t m = faces[r].mask;
+        for (int j = 0; j < 3; ++j)
+            if (j != e && (m >> j & 1)) return j;
+        return -1;
+    };
+    auto& visited = cs.visited;
+    visited.assign(nc, 0);
+    // Walks out of record `start` through edge `e`, appending crossings until a boundary, a face without a
+    // crossing, or `start` again (then the line is closed).
+    const auto walk = [&](std::size_t start, int e, std::vector<LinePoint>& out) {
+        std::size_t r = start;
+        for (;;) {
+            out.push_back(point_on(r, e));
+            const auto ue = static_cast<std::size_t>(e);
+            const std::uint32_t q = faces[r].next[ue];
+            if (q == no_record) return false;
+            if (q == start) return true;
+            if (visited[q]) return false;  // only on inconsistent topology
+            const int j = faces[r].entry[ue];
+            if (j < 0) return false;
+            visited[q] = 1;
+            const int next = other_edge(q, j);
+            if (next < 0) return false;
+            r = q;
+            e = next;
+        }
+    };
+
+    std::vector<Polyline> lines;
+    std::vector<LinePoint> backward;
+    for (std::size_t k = 0; k < nc; ++k) {
+        if (visited[k]) continue;
+        visited[k] = 1;
+        const int ea = other_edge(k, -1);
+        const int eb = other_edge(k, ea);
+        Polyline line{in.family, false, {}};
+        if (walk(k, eb, line.points)) {
+            line.closed = true;
+        } else {
+            backward.clear();
+            walk(k, ea, backward);
+            line.points.insert(line.points.begin(), backward.rbegin(), backward.rend());
+        }
+        if (has_test) detail::split_by_test(std::move(line), lines, in.test_rule);
+        else lines.push_back(std::move(line));
+    }
+    return lines;
+}
+
+}  // namespace detail
+
+}  // namespace zahir

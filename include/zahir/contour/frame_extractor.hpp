@@ -1,0 +1,230 @@
+#pragma once
+// The frame path: every family of a frame from one sign pass and one face scan, with n.v, kr and D_w kr
+// computed only at the vertices of crossed faces (a few thousand of a million). Same lines as extract_zero_set
+// given the full view terms: the sign bytes are the values' signs (sign_pass.hpp), the per-vertex values are the
+// same expressions (SignPassFunction), and the face scan and chaining are the same code.
+
+#include <span>
+#include <stdexcept>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "zahir/contour/chaining.hpp"
+#include "zahir/contour/face_scan.hpp"
+#include "zahir/contour/functions.hpp"
+#include "zahir/contour/sign_pass.hpp"
+#include "zahir/contour/view.hpp"
+#include "zahir/core/parallel.hpp"
+
+namespace zahir {
+
+/// The families the frame path draws: those whose value and test are per-vertex expressions of n.v, kr and
+/// D_w kr (contour/functions.hpp's SignPassFunction).
+using FrameFamily = std::variant<Silhouette, LocallyVisibleSilhouette, SuggestiveContour, SuggestiveHighlight>;
+
+template <class F>
+inline constexpr bool is_frame_family = false;
+template <>
+inline constexpr bool is_frame_family<Silhouette> = true;
+template <>
+inline constexpr bool is_frame_family<LocallyVisibleSilhouette> = true;
+template <>
+inline constexpr bool is_frame_family<SuggestiveContour> = true;
+template <>
+inline constexpr bool is_frame_family<SuggestiveHighlight> = true;
+
+/// Buffers the frame path reuses from frame to frame.
+struct FrameScratch {
+    std::vector<std::uint8_t> signs;
+    std::vector<detail::CrossedFaces> crossed;
+    std::vector<detail::ChainScratch> chains;  // one per block of families chained together
+};
+
+namespace detail {
+
+inline bool frame_needs_curvature(std::span<const FrameFamily> families) {
+    bool any = false;
+    for (const auto& f : families) any |= std::visit([](const auto& g) { return needs_curvature<std::decay_t<decltype(g)>>; }, f);
+    return any;
+}
+
+/// What the sign pass of a frame reads: curvature when a family needs it or `with_curvature`.
+template <TopologicalSurface S>
+SignPassInput frame_sign_input(const S& surface, const LineView& view, std::span<const FrameFamily> families,
+                               bool with_curvature) {
+    SignPassInput in{surface.positions(), surface.normals(), nullptr, nullptr, view.eye};
+    if (with_curvature || frame_needs_curvature(families)) {
+        // A surface that caches its curvature (SurfaceBase; contour/ridges.hpp's CurvedSurface).
+        if constexpr (requires {
+                          { surface.curvature() } -> std::convertible_to<const PrincipalCurvatures&>;
+                          { surface.curvature_derivatives() } -> std::convertible_to<const CurvatureDerivatives&>;
+                      }) {
+            in.curvature = &surface.curvature();
+            in.derivatives = &surface.curvature_derivatives();
+        } else {
+            throw std::invalid_argument("zahir: this line family needs curvature, which this surface type does not "
+                                        "provide (curvature() and curvature_derivatives())");
+        }
+    }
+    // A surface that keeps a compact copy of these inputs while it stays still (SurfaceBase): the same signs.
+    if constexpr (requires { { surface.still_view_geometry(true) } -> std::convertible_to<const CompactViewGeometry*>; })
+        in.compact = surface.still_view_geometry(in.curvature != nullptr);
+    return in;
+}
+
+/// Where each family reads its sign in the sign byte, and whether it culls back faces.
+inline std::vector<SignSelect> frame_selects(std::span<const FrameFamily> families) {
+    std::vector<SignSelect> sel(families.size());
+    for (std::size_t k = 0; k < families.size(); ++k)
+        sel[k] = std::visit([](const auto& g) {
+            using F = std::decay_t<decltype(g)>;
+            return SignSelect{F::sign_source == SignSource::ndotv ? sign_bits::ndotv_nonnegative
+                                                                  : sign_bits::kr_sin2_nonnegative,
+                              F::cull_back_faces};
+        }, families[k]);
+    return sel;
+}
+
+/// Steps 1 and 2 of the frame path: the sign bytes (scratch.signs) and every family's crossed faces
+/// (scratch.crossed).
+template <TopologicalSurface S>
+void frame_signs_and_faces(const S& surface, const SignPassInput& in, std::span<const SignSelect> sel,
+                           FrameScratch& scratch, unsigned threads) {
+    const std::size_t nk = sel.size();
+    scratch.signs.resize(in.positions.size() + sign_padding);
+    sign_pass(in, std::span(scratch.signs).first(in.positions.size()), threads);
+    scratch.crossed.resize(nk);
+    std::vector<CrossedFaces*> crossed(nk);
+    for (std::size_t k = 0; k < nk; ++k) crossed[k] = &scratch.crossed[k];
+    scan_faces(surface.triangles(), scratch.signs.data(), sel, crossed, threads);
+}
+
+/// A frame family's value, test and n.v at a vertex, from the view terms computed there (what
+/// compute_view_terms would store for it, or n.v alone for a family without curvature).
+template <class F>
+struct FrameSampler {
+    const F& family;
+    const SignPassInput& in;
+
+    VertexSample operator()(Index v) const {
+        VertexViewTerms t;
+        if constexpr (needs_curvature<F>) {
+            t = vertex_view_terms(v, in.positions, in.normals, *in.curvature, *in.derivatives, in.eye);
+        } else {
+            t.ndotv = in.curvature ? glm::dot(in.normals[v], unit_view(in.positions[v], in.normals[v], in.eye))
+                                   : vertex_ndotv(in.positions[v], in.normals[v], in.eye);
+        }
+        VertexSample out{family.value_at(t), 0.0f, t.ndotv};
+        if constexpr (FilteredSignPassFunction<F>) out.test = family.test_at(t);
+        return out;
+    }
+    /// The curvature data operator() will read at v (positions and normals are the chaining's).
+    void prefetch(Index v) const {
+        if constexpr (needs_curvature<F>) {
+            detail::prefetch(&in.curvature->d1[v]);
+            detail::prefetch(&in.curvature->d2[v]);
+            detail::prefetch(&in.curvature->k1[v]);
+            detail::prefetch(&in.curvature->k2[v]);
+            detail::prefetch(&in.derivatives->c[v]);
+        }
+    }
+};
+
+/// Step 3 of the frame path: each family's crossed faces chained (chain_crossed_faces), with its value, test
+/// and n.v computed at the vertices of its crossed faces only. Families are independent: with threads > 1
+/// they are chained on several threads, each list the same as on one.
+template <TopologicalSurface S, ZeroCrossing Z>
+    requires(!HermiteZeroCrossing<Z>)
+void frame_chain(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing, const SignPassInput& in, FrameScratch& scratch,
+                 std::vector<std::vector<Polyline>>& out, unsigned threads) {
+    const std::size_t nk = families.size();
+    const std::span<const Vec3> positions = in.positions, normals = in.normals;
+    const std::span<const Triangle> tri = surface.triangles();
+    out.resize(nk);
+    if (scratch.chains.size() < nk) scratch.chains.resize(nk);
+    parallel_for(nk, threads, [&](std::size_t begin, std::size_t end) {
+        ChainScratch& cs = scratch.chains[begin];  // one per block: blocks start at distinct families
+        for (std::size_t k = begin; k < end; ++k) {
+            std::visit([&](const auto& g) {
+                using F = std::decay_t<decltype(g)>;
+                const FrameSampler<F> sample{g, in};
+                const ZeroSetInput zin{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
+                                       view.eye,  F::cull_back_faces, F::family, {}, test_rule_of(g)};
+                out[k] = chain_crossed_faces(zin, crossing, sample, FilteredSignPassFunction<F>, scratch.crossed[k], cs);
+            }, families[k]);
+        }
+    }, 2);
+}
+
+/// The frame path for `families` (one list of polylines per family, in order). `with_curvature` makes n.v that
+/// of the curvature view terms (surface.view_terms(eye)) even when no family needs kr, for callers that mix
+/// these lines with families computed from those terms.
+template <TopologicalSurface S, ZeroCrossing Z>
+    requires(!HermiteZeroCrossing<Z>)
+void extract_frame(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing,
+                   FrameScratch& scratch, std::vector<std::vector<Polyline>>& out, bool with_curvature = false,
+                   unsigned threads = 0) {
+    out.assign(families.size(), {});
+    if (families.empty()) return;
+    const SignPassInput in = frame_sign_input(surface, view, families, with_curvature);
+    const std::vector<SignSelect> sel = frame_selects(families);
+    // 1. One byte of signs per vertex; 2. one scan of the triangles for every family.
+    frame_signs_and_faces(surface, in, sel, scratch, threads);
+    // 3. Chaining, family by family, as extract_zero_set does.
+    frame_chain(surface, view, families, crossing, in, scratch, out, threads);
+}
+
+}  // namespace detail
+
+/// Extracts several families of one view together: silhouettes, locally visible silhouettes, suggestive
+/// contours and highlights (FrameFamily), from one sign pass over the vertices (n.v and kr signs from position,
+/// normal, d1, k1, k2) and one scan of the triangles, with the view terms computed only where lines are. The
+/// lines are those ContourExtractor gives each family from the full view terms (surface.view_terms(eye) when a
+/// family needs curvature, compute_view_terms(surface, view) otherwise), without visibility: apply a policy
+/// to each list. Not shared between threads (it keeps scratch).
+template <ZeroCrossing Crossing = LinearCrossing>
+    requires(!HermiteZeroCrossing<Crossing>)
+class FrameExtractor {
+public:
+    explicit FrameExtractor(std::vector<FrameFamily> families, Crossing crossing = {})
+        : families_(std::move(families)), crossing_(std::move(crossing)) {}
+
+    /// n.v from the curvature view terms even without a curvature family (to match lines of other families
+    /// extracted from surface.view_terms(eye)).
+    FrameExtractor& with_curvature_terms(bool on = true) {
+        with_curvature_ = on;
+        return *this;
+    }
+    /// Threads for the sign pass, the face scan and the chaining (families on separate threads; 0:
+    /// default_threads()). The lines are the same for any count.
+    FrameExtractor& threads(unsigned n) {
+        threads_ = n;
+        return *this;
+    }
+
+    /// One list of polylines per family, in the order of `families()`.
+    template <TopologicalSurface S>
+    std::vector<std::vector<Polyline>> extract(const S& surface, const LineView& view) const {
+        std::vector<std::vector<Polyline>> out;
+        extract(surface, view, out);
+        return out;
+    }
+    template <TopologicalSurface S>
+    void extract(const S& surface, const LineView& view, std::vector<std::vector<Polyline>>& out) const {
+        detail::extract_frame(surface, view, families_, crossing_, scratch_, out, with_curvature_, threads_);
+    }
+
+    const std::vector<FrameFamily>& families() const { return families_; }
+
+private:
+    std::vector<FrameFamily> families_;
+    [[no_unique_address]] Crossing crossing_;
+    bool with_curvature_ = false;
+    unsigned threads_ = 0;
+    mutable FrameScratch scratch_;
+};
+
+}  // namespace zahir
