@@ -16,7 +16,8 @@ option(ZAHIR_BUILD_FUZZERS "Build the libFuzzer targets over the loaders (clang;
 include(ZahirDependencies)
 
 # --- the library: header-only INTERFACE targets ------------------------------------------------------------
-# zahir::core   concepts, math, meshes (OpenMesh), surfaces and loaders
+# zahir::core   concepts, math, meshes (OpenMesh), surfaces and loaders (image decoding for MD2 skins: libstb)
+# zahir::gltf   the glTF 2.0 loader (io/gltf.hpp: tinygltf); zahir/zahir.hpp does not include it
 # zahir::image  PNG reading and writing, animated PNG (io/png.hpp, io/apng.hpp: stb_image, stb_image_write from libstb)
 # zahir::gl     the GL layer and renderers (gl/, render/): libepoxy, which loads EGL and GL at run time
 # zahir::zahir  everything
@@ -27,12 +28,17 @@ target_compile_features(zahir_core INTERFACE cxx_std_20)
 target_include_directories(zahir_core INTERFACE
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(zahir_core INTERFACE OpenMeshCore Eigen3::Eigen glm::glm TinyGLTF::TinyGLTF)
+target_link_libraries(zahir_core INTERFACE OpenMeshCore Eigen3::Eigen glm::glm PkgConfig::zahir_stb)
+
+add_library(zahir_gltf INTERFACE)
+add_library(zahir::gltf ALIAS zahir_gltf)
+set_target_properties(zahir_gltf PROPERTIES EXPORT_NAME gltf)
+target_link_libraries(zahir_gltf INTERFACE zahir_core TinyGLTF::TinyGLTF)
 
 add_library(zahir_image INTERFACE)
 add_library(zahir::image ALIAS zahir_image)
 set_target_properties(zahir_image PROPERTIES EXPORT_NAME image)
-target_link_libraries(zahir_image INTERFACE zahir_core PkgConfig::zahir_stb)
+target_link_libraries(zahir_image INTERFACE zahir_core)
 
 add_library(zahir_gl INTERFACE)
 add_library(zahir::gl ALIAS zahir_gl)
@@ -42,7 +48,7 @@ target_link_libraries(zahir_gl INTERFACE zahir_core zahir_image PkgConfig::zahir
 add_library(zahir INTERFACE)
 add_library(zahir::zahir ALIAS zahir)
 set_target_properties(zahir PROPERTIES EXPORT_NAME zahir)
-target_link_libraries(zahir INTERFACE zahir_core zahir_image zahir_gl)
+target_link_libraries(zahir INTERFACE zahir_core zahir_gltf zahir_image zahir_gl)
 
 # --- our own code's warnings (never forced on consumers) --------------------------------------------------
 add_library(zahir_warnings INTERFACE)
@@ -67,7 +73,7 @@ endif()
 # --- install and export ---------------------------------------------------------------------------------------
 if(ZAHIR_INSTALL)
     install(DIRECTORY include/zahir DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-    install(TARGETS zahir_core zahir_image zahir_gl zahir EXPORT zahirTargets)
+    install(TARGETS zahir_core zahir_gltf zahir_image zahir_gl zahir EXPORT zahirTargets)
     install(EXPORT zahirTargets NAMESPACE zahir:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)
     configure_package_config_file(cmake/zahirConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/zahirConfig.cmake
         INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)

@@ -42,6 +42,11 @@ foreach(src IN LISTS zahir_unit_sources)
 endforeach()
 doctest_discover_tests(zahir_unit PROPERTIES LABELS unit)
 
+# --- no header includes a higher layer's (tests/layering/check_layers.cmake lists the layers) --------------
+add_test(NAME layering.no_upward_includes
+    COMMAND ${CMAKE_COMMAND} -DZAHIR_INCLUDE_DIR=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.cmake)
+set_tests_properties(layering.no_upward_includes PROPERTIES LABELS unit)
+
 # --- GL tests: a real EGL context, label gl ------------------------------------------------------------------
 include(gl/gl_tests.cmake)
 

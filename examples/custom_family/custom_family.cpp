@@ -20,7 +20,7 @@
 #include <zahir/contour/ridges.hpp>  // CurvedSurface: a surface with cached curvature
 #include <zahir/contour/visibility.hpp>
 #include <zahir/io/load.hpp>
-#include <zahir/io/svg.hpp>
+#include <zahir/render/svg.hpp>
 #include <zahir/render/camera.hpp>
 
 struct AngleContour {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "zahir/io/detail/text.hpp"
 #include "zahir/io/gltf.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/surface/mesh_report.hpp"

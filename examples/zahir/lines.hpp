@@ -10,7 +10,7 @@
 #include "view_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
 #include "zahir/io/lines_json.hpp"
-#include "zahir/io/svg.hpp"
+#include "zahir/render/svg.hpp"
 
 #include "zahir/render/camera.hpp"
 #include "zahir/render/line_renderer.hpp"

@@ -1,5 +1,7 @@
 #pragma once
-// Zahir: one header that includes the whole library.
+// Zahir: one header that includes the library's meshes, surfaces, curvature, lines and loaders (zahir::core).
+// Not in it: the glTF loader (zahir/io/gltf.hpp, target zahir::gltf: tinygltf) and the GL renderers (gl/, render/,
+// target zahir::gl), so a program that only computes lines links neither.
 
 #include "zahir/core/bounding_sphere.hpp"
 #include "zahir/core/concepts.hpp"
@@ -8,7 +10,6 @@
 #include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
 #include "zahir/io/keyframe_sequence.hpp"
-#include "zahir/io/gltf.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/io/md2.hpp"
 #include "zahir/io/md2_normals.hpp"

@@ -29,7 +29,7 @@ set(zahir_fuzz_first "")
 foreach(name off ply stl obj mtl md2 image gltf)
     set(target fuzz_${name})
     add_executable(${target} fuzz_${name}.cpp)
-    target_link_libraries(${target} PRIVATE zahir::core)
+    target_link_libraries(${target} PRIVATE zahir::core zahir::gltf)
     target_compile_options(${target} PRIVATE ${zahir_fuzz_flags})
     target_link_options(${target} PRIVATE ${zahir_fuzz_flags})
     # OpenMesh and Eigen are most of each compile: parse them once for all targets.

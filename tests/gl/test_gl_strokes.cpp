@@ -15,7 +15,7 @@
 #include "zahir/contour/extractor.hpp"
 #include "zahir/contour/visibility.hpp"
 #include "zahir/io/load.hpp"
-#include "zahir/io/svg.hpp"
+#include "zahir/render/svg.hpp"
 #include "zahir/render/line_renderer.hpp"
 
 using namespace zahir;

@@ -17,7 +17,7 @@
 #include "zahir/io/gif.hpp"
 #include "zahir/io/lines_json.hpp"
 #include "zahir/io/png.hpp"
-#include "zahir/io/svg.hpp"
+#include "zahir/render/svg.hpp"
 #include "zahir/io/write_mesh.hpp"
 
 using namespace zahir;

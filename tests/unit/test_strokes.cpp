@@ -10,7 +10,7 @@
 #include "support.hpp"
 #include "zahir/contour/extractor.hpp"
 #include "zahir/gl/null_backend.hpp"
-#include "zahir/io/svg.hpp"
+#include "zahir/render/svg.hpp"
 #include "zahir/render/line_renderer.hpp"
 #include "zahir/surface/static_surface.hpp"
 

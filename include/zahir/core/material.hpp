@@ -5,7 +5,7 @@
 #include <string>
 
 #include "zahir/core/types.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 
 namespace zahir {
 

@@ -21,7 +21,7 @@
 
 #include "zahir/core/error.hpp"
 #include "zahir/io/detail/animation_file.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 
 // Compiled into libstb (stb_image_write's implementation) but declared by stb_image_write.h only inside that
 // implementation; this is its signature there. The result is malloc'd (STBIW_FREE is free).

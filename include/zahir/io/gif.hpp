@@ -23,7 +23,7 @@
 
 #include "zahir/core/error.hpp"
 #include "zahir/io/detail/animation_file.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 
 namespace zahir::io {
 

@@ -15,7 +15,7 @@
 #include "zahir/io/detail/image_header.hpp"
 #include "zahir/io/detail/read_file.hpp"
 #include "zahir/io/detail/output.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 
 namespace zahir::io {
 

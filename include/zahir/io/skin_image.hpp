@@ -12,7 +12,7 @@
 #include "zahir/core/error.hpp"
 #include "zahir/io/detail/stb_decode.hpp"
 #include "zahir/io/detail/text.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 
 namespace zahir::io {
 

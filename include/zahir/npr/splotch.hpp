@@ -14,7 +14,7 @@
 
 #include "zahir/core/error.hpp"
 #include "zahir/core/types.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 
 namespace zahir::npr {
 

@@ -33,7 +33,7 @@
 
 #include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 
 namespace zahir::npr {
 

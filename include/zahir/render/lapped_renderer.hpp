@@ -9,7 +9,7 @@
 #include <glm/matrix.hpp>
 
 #include "zahir/gl/resources.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 #include "zahir/npr/lapped.hpp"
 #include "zahir/render/gpu_mesh.hpp"
 #include "zahir/render/render_target.hpp"

@@ -6,7 +6,7 @@
 #include <tuple>
 #include <utility>
 
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 #include "zahir/render/image_renderer.hpp"
 #include "zahir/render/render_target.hpp"
 #include "zahir/render/surface_renderer.hpp"

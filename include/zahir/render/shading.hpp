@@ -23,7 +23,7 @@
 #include "zahir/core/error.hpp"
 #include "zahir/core/material.hpp"
 #include "zahir/gl/backend.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 #include "zahir/render/view.hpp"
 
 namespace zahir::render {

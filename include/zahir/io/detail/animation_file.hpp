@@ -10,7 +10,7 @@
 
 #include "zahir/core/error.hpp"
 #include "zahir/io/detail/output.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 
 namespace zahir::io::detail {
 
