@@ -220,7 +220,9 @@ const StaticSurface* real_mesh(const std::string& path) {
 /// through FrameExtractor over the 16-view orbit of bench::orbit_views (3 radii, 15 degrees up), the views taken
 /// in turn. Counters, as means over the 16 views: `crossed` faces (both families, before the suggestive test),
 /// `segments` that survive it (points - 1 of each polyline, both families). Bytes: what a frame must read (44 B
-/// a vertex from the floats, 12 B a face), for the floor.
+/// a vertex from the floats, 12 B a face), for the floor. `skip` 1: the chaining leaves out the faces the suggestive
+/// test drops whole (the default); 0: it chains the whole zero set and trims after (as before), the same lines;
+/// `skipped` counts the faces left out per view.
 void scan_frame(benchmark::State& state, const std::string& path) {
     const StaticSurface* s = real_mesh(path);
     if (!s) {
@@ -232,9 +234,10 @@ void scan_frame(benchmark::State& state, const std::string& path) {
     (void)s->curvature_derivatives();
     const auto vs = bench::orbit_views(s->bounding_sphere());
     const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{s->feature_size()}};
-    const FrameExtractor<> extractor(families);
+    FrameExtractor<> extractor(families);
+    extractor.skip_dropped_faces(state.range(1) != 0);
     std::vector<std::vector<Polyline>> lines;
-    double crossed = 0.0, segments = 0.0;
+    double crossed = 0.0, segments = 0.0, skipped = 0.0;
     {
         const auto sel = detail::frame_selects(families);
         FrameScratch scratch;
@@ -243,6 +246,7 @@ void scan_frame(benchmark::State& state, const std::string& path) {
             detail::frame_signs_and_faces(*s, in, sel, scratch, threads);
             for (const auto& c : scratch.crossed) crossed += static_cast<double>(c.size());
             extractor.extract(*s, view, lines);
+            for (const std::size_t n : extractor.skipped_faces()) skipped += static_cast<double>(n);
             for (const auto& family : lines)
                 for (const auto& l : family) segments += static_cast<double>(l.points.size() - (l.points.empty() ? 0 : 1));
         }
@@ -255,6 +259,7 @@ void scan_frame(benchmark::State& state, const std::string& path) {
     state.counters["faces"] = static_cast<double>(s->num_faces());
     state.counters["crossed"] = crossed / static_cast<double>(vs.size());
     state.counters["segments"] = segments / static_cast<double>(vs.size());
+    state.counters["skipped"] = skipped / static_cast<double>(vs.size());
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
                             static_cast<std::int64_t>(44 * s->num_vertices() + 12 * s->num_faces()));
     set_default_threads(0);
@@ -294,8 +299,8 @@ int main(int argc, char** argv) {
         {"torus_1012500", "torus"}};
     for (const auto& [name, path] : meshes)
         benchmark::RegisterBenchmark((std::string("contours/scan_frame/") + name).c_str(), scan_frame, path.string())
-            ->ArgsProduct({{1, 2}})
-            ->ArgNames({"threads"})
+            ->ArgsProduct({{1, 2}, {0, 1}})
+            ->ArgNames({"threads", "skip"})
             ->Unit(benchmark::kMillisecond);
     return zahir::bench::run_with_floor(argc, argv);
 }

@@ -23,4 +23,5 @@ zahir_failtest(not_a_surface "required for the satisfaction of 'Surface<S>'|cons
 zahir_failtest(not_topological "TopologicalSurface")
 zahir_failtest(not_a_shading_model "ShadingModel")
 zahir_failtest(handle_kinds "no matching function|cannot convert|could not convert")
+zahir_failtest(contour_function_typo "ContourFunction: the function type has no member .void values")
 zahir_failtest(feature_size_required "no matching function for call to .*SuggestiveLine|no matching constructor")

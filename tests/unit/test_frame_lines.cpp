@@ -166,7 +166,11 @@ std::vector<Polyline> reference_chain(const StaticSurface& s, const LineView& vi
 std::size_t compare_with_reference(const StaticSurface& s) {
     const float fs = s.feature_size();
     const SuggestiveContour sc{fs};
-    const FrameExtractor<> frame({Silhouette{}, sc});
+    // The reference walks the whole zero set and trims after: compare with the chaining that does the same (the
+    // skip of faces the test drops whole gives the same segments, possibly walked from the other end: see
+    // test_dropped_faces.cpp).
+    FrameExtractor<> frame({Silhouette{}, sc});
+    frame.skip_dropped_faces(false);
     std::size_t points = 0;
     for (const LineView& view : eyes_around(s)) {
         const ViewTerms terms = s.view_terms(view.eye);

@@ -46,6 +46,22 @@ struct ChainFace {
     std::uint8_t mask = 0;
 };
 
+/// A crossing on an edge: the edge's ends, lower-numbered vertex first, and the parameter t from it.
+struct EdgeCrossing {
+    const ChainVertex* a;
+    const ChainVertex* b;
+    float t;
+};
+
+/// The test and n.v at parameter t between two samples. Never inlined: the face filter and the points of the walk
+/// must get the same bits (one copy of the arithmetic, contracted into FMAs or not the same way for both).
+struct TestSample {
+    float test, ndotv;
+};
+[[gnu::noinline]] inline TestSample interpolate_test(const VertexSample& a, const VertexSample& b, float t) {
+    return {a.test + t * (b.test - a.test), a.ndotv + t * (b.ndotv - a.ndotv)};
+}
+
 /// Buffers of one family's chaining, reused from frame to frame.
 struct ChainScratch {
     std::vector<std::uint64_t> keys, tmp;  // (vertex << 32 | corner), sorted to give each vertex one entry
@@ -53,6 +69,10 @@ struct ChainScratch {
     std::vector<ChainVertex> vertices;
     std::vector<ChainFace> faces;
     std::vector<std::uint8_t> visited;
+    /// Leave out of the pairing and the walk the crossed faces whose two crossings the test drops (the same
+    /// trimmed lines, less work); off only to compare against the full chaining (tests, benchmarks).
+    bool skip_dropped_faces = true;
+    std::size_t skipped = 0;  // faces left out in the last call
 };
 
 /// Chains one family's crossed faces (from scan_faces) into polylines, splitting them by the test when there
@@ -104,6 +124,45 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
         x.normal = in.normals[x.id];
         x.sample = sample(x.id);
     }
+    // The crossing on edge e of record r, from the edge's lower-numbered vertex, so the two faces of an edge agree
+    // on it bit for bit.
+    const auto crossing_on = [&](std::size_t r, int e) {
+        const auto ue = static_cast<std::size_t>(e);
+        const ChainVertex* va = &verts[faces[r].slot[ue]];
+        const ChainVertex* vb = &verts[faces[r].slot[(ue + 1) % 3]];
+        if (va->id > vb->id) std::swap(va, vb);
+        const float fa = va->sample.value, fb = vb->sample.value;
+        float t = 0.0f;
+        if constexpr (HermiteZeroCrossing<Z>) {
+            const Vec3 edge = vb->position - va->position;
+            t = static_cast<float>(
+                crossing(fa, fb, glm::dot(in.gradients[va->id], edge), glm::dot(in.gradients[vb->id], edge)));
+        } else {
+            t = static_cast<float>(crossing(fa, fb));
+        }
+        return EdgeCrossing{va, vb, std::clamp(t, 0.0f, 1.0f)};
+    };
+    // 2b. Faces the test drops whole: both their crossings dropped, decided from the interpolated test and n.v as
+    // split_by_test decides it. Such a face adds nothing to the trimmed lines (split_by_test keeps runs of kept
+    // points and cuts only between a kept point and a dropped one), so it is marked done before the pairing and
+    // the walk: the work after this step is in proportion to the lines that survive the test.
+    auto& visited = cs.visited;
+    visited.assign(nc, 0);
+    cs.skipped = 0;
+    if (has_test && cs.skip_dropped_faces) {
+        for (std::size_t r = 0; r < nc; ++r) {
+            bool kept = false;
+            for (int e = 0; e < 3; ++e)
+                if (faces[r].mask >> e & 1) {
+                    const EdgeCrossing c = crossing_on(r, e);
+                    const TestSample ts = interpolate_test(c.a->sample, c.b->sample, c.t);
+                    kept = kept || test_keeps(ts.test, ts.ndotv, in.test_rule);
+                }
+            visited[r] = !kept;
+            cs.skipped += !kept;
+        }
+    }
+
     // 3. Across each crossed edge: the other record that carries the same edge (the same two vertices), and the
     // edge's number there, by a radix sort of the crossed edges on their vertex pair (no read of the mesh's
     // neighbour table, whose entries for the crossed faces are scattered cache misses). An edge of a manifold
@@ -115,7 +174,7 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
     const int slot_bits = std::max(1, static_cast<int>(std::bit_width(nu)));
     for (std::size_t r = 0; r < nc; ++r)
         for (std::size_t e = 0; e < 3; ++e)
-            if (faces[r].mask >> e & 1) {
+            if (!visited[r] && (faces[r].mask >> e & 1)) {
                 const std::uint64_t a = faces[r].slot[e], b = faces[r].slot[(e + 1) % 3];
                 const std::uint64_t key = std::min(a, b) << slot_bits | std::max(a, b);
                 edges.push_back(key << 32 | (3 * r + e));
@@ -139,21 +198,11 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
     }
 
     const auto point_on = [&](std::size_t r, int e) {
-        const auto ue = static_cast<std::size_t>(e);
-        const ChainVertex* va = &verts[faces[r].slot[ue]];
-        const ChainVertex* vb = &verts[faces[r].slot[(ue + 1) % 3]];
-        if (va->id > vb->id) std::swap(va, vb);
+        const auto [va, vb, t] = crossing_on(r, e);
         const Index a = va->id, b = vb->id;
         const VertexSample &sa = va->sample, &sb = vb->sample;
         const float fa = sa.value, fb = sb.value;
-        float t = 0.0f;
-        if constexpr (HermiteZeroCrossing<Z>) {
-            const Vec3 edge = vb->position - va->position;
-            t = static_cast<float>(crossing(fa, fb, glm::dot(in.gradients[a], edge), glm::dot(in.gradients[b], edge)));
-        } else {
-            t = static_cast<float>(crossing(fa, fb));
-        }
-        t = std::clamp(t, 0.0f, 1.0f);
+        const TestSample ts = interpolate_test(sa, sb, t);
         LinePoint p;
         p.edge = {a, b};
         p.t = t;
@@ -163,8 +212,8 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
         const float len = glm::length(n);
         p.normal = len > 0.0f ? n / len : va->normal;
         p.value = fa + t * (fb - fa);
-        p.test = has_test ? sa.test + t * (sb.test - sa.test) : 0.0f;
-        p.ndotv = sa.ndotv + t * (sb.ndotv - sa.ndotv);
+        p.test = has_test ? ts.test : 0.0f;
+        p.ndotv = ts.ndotv;
         p.depth = glm::distance(in.eye, p.position);
         return p;
     };
@@ -174,8 +223,6 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
             if (j != e && (m >> j & 1)) return j;
         return -1;
     };
-    auto& visited = cs.visited;
-    visited.assign(nc, 0);
     // Walks out of record `start` through edge `e`, appending crossings until a boundary, a face without a
     // crossing, or `start` again (then the line is closed).
     const auto walk = [&](std::size_t start, int e, std::vector<LinePoint>& out) {

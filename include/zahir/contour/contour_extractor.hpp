@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "zahir/contour/family_checks.hpp"
 #include "zahir/contour/frame_extractor.hpp"
 #include "zahir/contour/functions.hpp"
 #include "zahir/contour/gradients.hpp"
@@ -35,8 +36,9 @@ public:
         : function_(std::move(function)), crossing_(std::move(crossing)), visibility_(std::move(visibility)) {}
 
     template <TopologicalSurface S>
-        requires(ContourFunction<Function, S> || SegmentFamily<Function, S>) && VisibilityPolicy<Visibility, S>
+        requires VisibilityPolicy<Visibility, S>
     std::vector<Polyline> extract(const S& surface, const LineView& view, const ViewTerms& terms) const {
+        static_assert(detail::check_line_family<Function, S>());  // names the missing member, if one is
         std::vector<Polyline> lines;
         if constexpr (SegmentFamily<Function, S>) lines = function_.lines(surface, terms);
         else lines = zero_set(surface, view, terms);
@@ -48,8 +50,9 @@ public:
     /// the families it knows with a linear crossing, else the full view terms (with curvature when the family
     /// needs it). Extract several families of one view with one FrameExtractor, or from one ViewTerms.
     template <TopologicalSurface S>
-        requires(ContourFunction<Function, S> || SegmentFamily<Function, S>) && VisibilityPolicy<Visibility, S>
+        requires VisibilityPolicy<Visibility, S>
     std::vector<Polyline> extract(const S& surface, const LineView& view) const {
+        static_assert(detail::check_line_family<Function, S>());
         if constexpr (is_frame_family<Function> && !HermiteZeroCrossing<Crossing>) {
             const FrameFamily family = function_;
             detail::extract_frame(surface, view, std::span<const FrameFamily>(&family, 1), crossing_, frame_scratch_,

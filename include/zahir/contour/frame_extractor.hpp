@@ -41,6 +41,8 @@ struct FrameScratch {
     std::vector<std::uint8_t> signs;
     std::vector<detail::CrossedFaces> crossed;
     std::vector<detail::ChainScratch> chains;  // one per block of families chained together
+    bool skip_dropped_faces = true;             // see ChainScratch
+    std::vector<std::size_t> skipped;           // per family: crossed faces its test dropped whole, last frame
 };
 
 namespace detail {
@@ -144,9 +146,11 @@ void frame_chain(const S& surface, const LineView& view, std::span<const FrameFa
     const std::span<const Vec3> positions = in.positions, normals = in.normals;
     const std::span<const Triangle> tri = surface.triangles();
     out.resize(nk);
+    scratch.skipped.assign(nk, 0);
     if (scratch.chains.size() < nk) scratch.chains.resize(nk);
     parallel_for(nk, threads, [&](std::size_t begin, std::size_t end) {
         ChainScratch& cs = scratch.chains[begin];  // one per block: blocks start at distinct families
+        cs.skip_dropped_faces = scratch.skip_dropped_faces;
         for (std::size_t k = begin; k < end; ++k) {
             std::visit([&](const auto& g) {
                 using F = std::decay_t<decltype(g)>;
@@ -154,6 +158,7 @@ void frame_chain(const S& surface, const LineView& view, std::span<const FrameFa
                 const ZeroSetInput zin{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
                                        view.eye,  F::cull_back_faces, F::family, {}, test_rule_of(g)};
                 out[k] = chain_crossed_faces(zin, crossing, sample, FilteredSignPassFunction<F>, scratch.crossed[k], cs);
+                scratch.skipped[k] = cs.skipped;
             }, families[k]);
         }
     }, 2);
@@ -215,6 +220,23 @@ public:
     template <TopologicalSurface S>
     void extract(const S& surface, const LineView& view, std::vector<std::vector<Polyline>>& out) const {
         detail::extract_frame(surface, view, families_, crossing_, scratch_, out, with_curvature_, threads_);
+    }
+
+    /// Whether the chaining leaves out the crossed faces a family's test drops whole (default: yes). The lines
+    /// are the same either way (the same segments, bit for bit; a line may be walked from its other end); off, the
+    /// chaining does the work of the whole zero set, for comparing the two in tests and benchmarks.
+    FrameExtractor& skip_dropped_faces(bool on) {
+        scratch_.skip_dropped_faces = on;
+        return *this;
+    }
+
+    /// Per family, the crossed faces of the last extract() whose test dropped them whole (0 without a test).
+    const std::vector<std::size_t>& skipped_faces() const { return scratch_.skipped; }
+    /// Per family, the faces its zero set crossed in the last extract() (before any test).
+    std::vector<std::size_t> crossed_faces() const {
+        std::vector<std::size_t> n;
+        for (const auto& c : scratch_.crossed) n.push_back(c.size());
+        return n;
     }
 
     const std::vector<FrameFamily>& families() const { return families_; }

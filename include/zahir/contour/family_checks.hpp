@@ -1,0 +1,50 @@
+#pragma once
+// Named checks of the line-family concepts (contour/functions.hpp), as Eigen's named static assertions: where a
+// family type is first used (ContourExtractor::extract), a static_assert per member says which
+// one is missing and of which concept, instead of "no matching function" or a constraint trace that names the
+// member only with -fconcepts-diagnostics-depth=3.
+
+#include <concepts>
+#include <span>
+#include <vector>
+
+#include "zahir/contour/functions.hpp"
+#include "zahir/contour/polyline.hpp"
+#include "zahir/contour/view.hpp"
+
+namespace zahir::detail {
+
+/// Checks F against ContourFunction<F, S> (or SegmentFamily<F, S> when F has a `lines` member, which is how a
+/// segment family is told apart), one static_assert per member. Always true: the assertions are the check.
+template <class F, class S>
+consteval bool check_line_family() {
+    static_assert(requires { { F::family } -> std::convertible_to<LineFamily>; },
+                  "zahir::ContourFunction / SegmentFamily: the family type has no `static constexpr LineFamily "
+                  "family` (which lines it draws, and their default style)");
+    if constexpr (requires(const F& f, const S& s, const ViewTerms& t) { f.lines(s, t); }) {
+        static_assert(requires(const F& f, const S& s, const ViewTerms& t) {
+                          { f.lines(s, t) } -> std::same_as<std::vector<Polyline>>;
+                      },
+                      "zahir::SegmentFamily: `lines(const S&, const ViewTerms&) const` must return "
+                      "std::vector<Polyline>");
+    } else {
+        static_assert(requires { { F::cull_back_faces } -> std::convertible_to<bool>; },
+                      "zahir::ContourFunction: the function type has no `static constexpr bool cull_back_faces` "
+                      "(whether faces with no corner towards the eye are skipped)");
+        static_assert(requires(const F& f, const S& s, const ViewTerms& t, std::span<float> out) {
+                          f.values(s, t, out);
+                      },
+                      "zahir::ContourFunction: the function type has no member `void values(const S& surface, const "
+                      "ViewTerms& terms, std::span<float> out) const` (one value per vertex; its zero set is the "
+                      "line). A segment family has `lines(surface, terms)` instead");
+        if constexpr (requires { &F::test; } || requires { &F::test_values; })
+            static_assert(requires(const F& f, const S& s, const ViewTerms& t, std::span<float> out) {
+                              f.tests(s, t, out);
+                          },
+                          "zahir::FilteredContourFunction: a test is named `tests(const S&, const ViewTerms&, "
+                          "std::span<float>) const` (one value per vertex, the line kept where >= 0)");
+    }
+    return true;
+}
+
+}  // namespace zahir::detail
