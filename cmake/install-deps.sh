@@ -6,14 +6,17 @@ set -eu
 
 # build tools; meshes and math; offscreen OpenGL (EGL + Mesa's llvmpipe, loaded through libepoxy);
 # images (PNG through libpng, stb for the other formats); glTF (tinygltf and the JSON it parses with);
-# tests and benchmarks (gifsicle: a second GIF decoder for the animate tests)
+# tests and benchmarks (gifsicle: a second GIF decoder for the animate tests);
+# zahir run's pipeline files (toml++, header-only: it gives every node's line and column, which the
+# pipeline's error messages name) and GNU parallel (the batch tests and examples/batch/ run shards with it)
 packages="cmake g++ make pkg-config
 libopenmesh-dev libeigen3-dev libglm-dev
 libegl-dev libegl1-mesa-dev libgl1-mesa-dri libepoxy-dev
 libpng-dev libstb-dev
 libtinygltf-dev nlohmann-json3-dev
 doctest-dev libbenchmark-dev
-gifsicle"
+gifsicle
+libtomlplusplus-dev parallel"
 # `install-deps.sh fuzz`: also clang and its runtimes for the libFuzzer targets (the fuzz preset, CI)
 if [ "${1:-}" = "fuzz" ]; then
     packages="$packages clang libclang-rt-14-dev"
