@@ -126,6 +126,15 @@ public:
         return v;
     }
 
+    /// The options asked for, in command-line order, each with its value (none for a flag): what
+    /// --print-pipeline writes.
+    std::vector<std::pair<std::string, std::optional<std::string>>> given() const {
+        std::vector<std::pair<std::string, std::optional<std::string>>> out;
+        for (const auto& o : options_)
+            if (o.used) out.emplace_back(o.name, o.value ? o.value : o.next && is_consumed(*o.next_index) ? o.next : std::nullopt);
+        return out;
+    }
+
     /// The command these arguments are for (messages start with it).
     const std::string& command() const { return command_; }
 

@@ -7,6 +7,7 @@
 #include "cli.hpp"
 #include "instant_input.hpp"
 #include "line_options.hpp"
+#include "print_pipeline.hpp"
 #include "view_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
 #include "zahir/io/lines_json.hpp"
@@ -35,6 +36,7 @@ options:
   The camera is zahir render's (the same options and defaults give the same view); --size is the SVG's.
 )" + std::string(view_help) + R"(
   --force                 replace OUT if it exists
+  --print-pipeline        print the pipeline file (zahir run) that writes the same bytes, and write nothing
   -h, --help              this text
 )";
 
@@ -56,6 +58,36 @@ render::DepthImage surface_depth(const S& s, const render::View& view) {
     return depth;
 }
 
+/// What `zahir lines` writes for a surface (`ext` ".json" or ".svg"), and how many polylines and points it has.
+struct LinesText {
+    std::string text;
+    std::size_t polylines = 0, points = 0;
+};
+
+template <class S>
+LinesText lines_text(const S& s, const LineOptions& line_options, const ViewOptions& view_options,
+                     const std::string& ext) {
+    const render::View view = make_view(view_options, s.bounding_sphere());
+    auto lines = extract_lines(s, line_options, view.camera.eye);
+    // JSON lists points: with --visibility depth they are marked against the rendered depth here (strokes get
+    // their own per-sample depth test below).
+    std::ostringstream text;
+    if (ext == ".json") {
+        if (line_options.visibility == "depth") {
+            LineView line_view;
+            line_view.eye = view.camera.eye;
+            apply_visibility("depth", s, line_view, view.camera, view.width, view.height, lines);
+        }
+        io::write_lines_json(text, lines, view.camera.eye, s.feature_size(), s.bounding_sphere());
+    } else {
+        const auto builder = stroke_builder(line_options, s);
+        std::optional<render::DepthImage> depth;
+        if (builder.depth_test) depth = surface_depth(s, view);
+        io::write_strokes_svg(text, builder.build(lines, view, depth ? &*depth : nullptr));
+    }
+    return {text.str(), lines.size(), count_points(lines)};
+}
+
 inline int run_lines(std::span<const std::string_view> argv) {
     Args args("lines", argv);
     if (args.help()) {
@@ -67,6 +99,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const LineOptions line_options = parse_line_options("lines", args, "silhouette,boundary");
     const ViewOptions view_options = parse_view_options("lines", args);
     const bool force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const Instant instant = Instant::parse(args);
     const Orient orient = parse_orient(args);
     const auto files = args.finish();
@@ -80,34 +113,22 @@ inline int run_lines(std::span<const std::string_view> argv) {
     if (format && ext != "." + *format)
         throw UsageError("lines: --format " + *format + " but " + *out + " is " + ext.substr(1));
     const std::filesystem::path input = files[0], output = *out;
+    if (print_pipeline) {
+        refuse_stdout("lines --print-pipeline", output, "the pipeline's output");
+        write_stdout(pipeline::pipeline_text("lines", args, input, output));
+        return exit_ok;
+    }
     check_output(output, std::span(&input, 1), force);
 
     std::size_t polylines = 0, points = 0;
     visit_instant(input, instant, "lines", orient, [&](const auto& s) {
         check_coordinates(input.string(), s.positions());
         check_not_inputs(std::span(&output, 1), material_files(s.materials()));
-        const render::View view = make_view(view_options, s.bounding_sphere());
-        auto lines = extract_lines(s, line_options, view.camera.eye);
-        // JSON lists points: with --visibility depth they are marked against the rendered depth here (strokes get
-        // their own per-sample depth test below).
-        std::ostringstream text;
-        if (ext == ".json") {
-            if (line_options.visibility == "depth") {
-                LineView line_view;
-                line_view.eye = view.camera.eye;
-                apply_visibility("depth", s, line_view, view.camera, view.width, view.height, lines);
-            }
-            io::write_lines_json(text, lines, view.camera.eye, s.feature_size(), s.bounding_sphere());
-        } else {
-            const auto builder = stroke_builder(line_options, s);
-            std::optional<render::DepthImage> depth;
-            if (builder.depth_test) depth = surface_depth(s, view);
-            io::write_strokes_svg(text, builder.build(lines, view, depth ? &*depth : nullptr));
-        }
-        if (is_stdout(output)) write_stdout(text.str());
-        else io::detail::write_file_atomically(output, text.str());
-        polylines = lines.size();
-        points = count_points(lines);
+        const LinesText text = lines_text(s, line_options, view_options, ext);
+        if (is_stdout(output)) write_stdout(text.text);
+        else io::detail::write_file_atomically(output, text.text);
+        polylines = text.polylines;
+        points = text.points;
     });
     std::cerr << "lines: " << polylines << " polylines, " << points << " points -> "
               << (is_stdout(output) ? std::string("standard output") : output.string()) << "\n";

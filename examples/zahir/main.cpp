@@ -16,8 +16,10 @@
 #include "info.hpp"
 #include "lapped.hpp"
 #include "lines.hpp"
+#include "manifest.hpp"
 #include "pose.hpp"
 #include "render.hpp"
+#include "run.hpp"
 #include "tam.hpp"
 #include "zahir/core/error.hpp"
 
@@ -43,6 +45,10 @@ const Command commands[] = {
     {"render", "draw a mesh offscreen in one NPR style into a PNG", render_help, run_render},
     {"gallery", "draw a mesh in every style into a folder of PNGs", gallery_help, run_gallery},
     {"lapped", "cover a mesh with lapped-texture patches and draw them into a PNG", lapped_help, run_lapped},
+    {"run", "run a pipeline file (TOML): inputs x views x frames to PNG, SVG, JSON; shards, resume", run_help,
+     run_run},
+    {"manifest", "merge the manifests of a run's shards; report missing and failed jobs", manifest_help,
+     run_manifest},
     {"tam", "generate a tonal art map (hatching textures) as PNG files", tam_help, run_tam},
 };
 

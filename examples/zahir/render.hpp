@@ -12,6 +12,7 @@
 #include "instant_input.hpp"
 #include "orient_input.hpp"
 #include "line_options.hpp"
+#include "print_pipeline.hpp"
 #include "view_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
 #include "zahir/io/load.hpp"
@@ -55,6 +56,7 @@ Draws FILE (any format zahir info reads; an animated one at --animation and --ti
                        Default phong.
   -o, --output OUT.png the file to write
   --force              replace OUT.png if it exists (an input is never replaced)
+  --print-pipeline     print the pipeline file (zahir run) that draws the same bytes, and draw nothing
 )") + std::string(render_common_help);
 
 inline const std::string gallery_help = std::string(R"(usage: zahir gallery FILE -o DIR [options]
@@ -211,6 +213,13 @@ inline Image render_style(Backend& b, const render::GpuMesh<Backend>& mesh, Styl
     return std::visit([&](auto& p) { return p.run(b, mesh, view, o.samples, o.background); }, pipeline);
 }
 
+/// The picture `zahir render` draws: `style`, with the strokes of `line_options` over it when it names families.
+inline Image draw_picture(Backend& b, const render::GpuMesh<Backend>& mesh, const StaticSurface& surface, Style style,
+                          const RenderOptions& o, const LineOptions& line_options, const render::View& view) {
+    if (line_options.any()) return render_style(b, mesh, style, o, view, line_drawing(surface, line_options, view));
+    return render_style(b, mesh, style, o, view);
+}
+
 /// The per-corner attributes a style reads beyond position, normal and uv (hatching's stroke coordinates). A
 /// tile of the tonal art map spans half the bounding radius at 800 pixels and below that as much of the picture
 /// (more of the model): small pictures get fewer, relatively larger strokes, as a hand would draw them.
@@ -266,6 +275,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     const RenderOptions options = parse_render_options("render", args);
     const LineOptions line_options = parse_line_options("render", args, "");
     const bool force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("render: missing FILE");
@@ -280,6 +290,10 @@ inline int run_render(std::span<const std::string_view> argv) {
     const Style style = Style(it - style_names.begin());
     if (line_options.any() && style == Style::edges)
         throw UsageError("render: --lines does not combine with --style edges (image-space edges); use gooch or lines");
+    if (print_pipeline) {
+        write_stdout(pipeline::pipeline_text("render", args, files[0], output));
+        return exit_ok;
+    }
     std::vector<std::filesystem::path> inputs{files[0]};
     if (options.texture) inputs.emplace_back(*options.texture);
     check_output(output, inputs, force);
@@ -292,11 +306,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     check_gl_size(backend, options);
     const render::GpuMesh<Backend> mesh(backend, surface, style_attributes(style == Style::hatching, surface, options));
     const render::View view = make_view(options, surface.bounding_sphere());
-    if (line_options.any())
-        io::write_png(output, render_style(backend, mesh, style, options, view,
-                                           line_drawing(surface, line_options, view)));
-    else
-        io::write_png(output, render_style(backend, mesh, style, options, view));
+    io::write_png(output, draw_picture(backend, mesh, surface, style, options, line_options, view));
     return exit_ok;
 }
 

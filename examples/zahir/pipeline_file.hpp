@@ -1,0 +1,446 @@
+#pragma once
+// A pipeline file (zahir run) read and checked: its inputs, its views, its frames and its outputs, each output
+// with the command-line options it stands for (pipeline_keys.hpp). Every error names the file, the line and the
+// key: FILE:LINE: key 'x': message, a UsageError (exit 2), raised before any work.
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "cli.hpp"
+#include "gltf_info.hpp"
+#include "keyframe_input.hpp"
+#include "pipeline_keys.hpp"
+#include "zahir/io/detail/read_file.hpp"
+
+namespace zahir::cli::pipeline {
+
+/// FILE:LINE: key 'KEY': MESSAGE (the key left out when there is none).
+inline UsageError error_at(const std::filesystem::path& file, std::size_t line, std::string_view key,
+                           const std::string& message) {
+    std::string where = file.string() + ":" + std::to_string(line) + ": ";
+    if (!key.empty()) where += "key '" + std::string(key) + "': ";
+    return UsageError(where + message);
+}
+
+/// FNV-1a, 64 bits: a simple, stable hash of a file's bytes for the manifest (not against tampering).
+inline std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t h = 0xcbf29ce484222325ULL) {
+    for (const char c : bytes) h = (h ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+    return h;
+}
+
+inline std::string hex64(std::uint64_t h) {
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+/// An option a key stands for, and where the key was written (to name it in the option parser's errors).
+struct OptionArg {
+    std::string option;
+    std::optional<std::string> value;  // none for a flag
+    std::string key;
+    std::size_t line = 0;
+};
+
+enum class Command { render, lines };
+
+/// One [[render]] or [[lines]] table: what each job writes.
+struct OutputSpec {
+    Command command = Command::render;
+    std::string name;  // the output's name template
+    std::size_t line = 0;
+    std::vector<std::string> styles;  // render: one picture per style ({style})
+    std::vector<OptionArg> args;      // [input]'s, [camera]'s (those of this command) and the table's
+};
+
+struct ViewSpec {
+    std::string name;
+    std::optional<float> azimuth, elevation;
+};
+
+struct FrameSpec {
+    std::string name;  // {frame}
+    std::optional<double> time;
+};
+
+struct Pipeline {
+    std::filesystem::path file;
+    std::uint64_t hash = 0;
+    std::vector<std::filesystem::path> inputs;
+    std::optional<std::string> animation;
+    std::vector<FrameSpec> frames;
+    std::vector<ViewSpec> views;
+    std::vector<OutputSpec> outputs;
+    std::optional<std::filesystem::path> manifest;
+};
+
+/// The reader: one pipeline file, its folder (which relative paths start from) and what the checks found.
+class PipelineReader {
+public:
+    explicit PipelineReader(std::filesystem::path file) : file_(std::move(file)) {
+        base_ = file_.parent_path();
+    }
+
+    Pipeline read() {
+        std::string text;
+        try {
+            text = io::detail::read_file(file_, 1u << 20);
+        } catch (const LoadError& e) {
+            throw UsageError(file_.string() + ": " + e.reason());
+        }
+        Pipeline p;
+        p.file = file_;
+        p.hash = fnv1a64(text);
+        toml::table root;
+        try {
+            root = toml::parse(text, file_.string());
+        } catch (const toml::parse_error& e) {
+            throw error_at(file_, e.source().begin.line, "", "not TOML: " + std::string(e.description()));
+        }
+        for (auto&& [k, v] : root) {
+            const std::string name(k.str());
+            if (name != "input" && name != "camera" && name != "render" && name != "lines" && name != "manifest")
+                throw error_at(file_, line(k), name, "unknown key (a pipeline has [input], [camera], [[render]], "
+                                                     "[[lines]] and manifest)");
+        }
+        if (const auto* m = root.get("manifest")) p.manifest = path_value("manifest", *m);
+        const toml::table* input = table_at(root, "input", true);
+        const toml::table* camera = table_at(root, "camera", false);
+        read_input(*input, p);
+        std::vector<OptionArg> input_args, camera_args;
+        options_of(*input, Section::input, for_both, input_args);
+        if (camera) {
+            read_views(*camera, p);
+            options_of(*camera, Section::camera, for_both, camera_args);
+        }
+        if (p.views.empty()) p.views.push_back({"view", {}, {}});
+        for (const char* command : {"render", "lines"}) {
+            const toml::node* node = root.get(command);
+            if (!node) continue;
+            const toml::array* list = node->as_array();
+            if (!list || !list->is_array_of_tables())
+                throw error_at(file_, line(*node), command,
+                               "expects tables ([[" + std::string(command) + "]], one per output)");
+            for (const auto& t : *list)
+                p.outputs.push_back(read_output(*t.as_table(), command, input_args, camera_args));
+        }
+        if (p.outputs.empty())
+            throw error_at(file_, 1, "", "no outputs: give a [[render]] (PNG) or a [[lines]] (JSON, SVG) table");
+        return p;
+    }
+
+    std::size_t line(const toml::node& n) const { return n.source().begin.line; }
+    std::size_t line(const toml::key& k) const { return k.source().begin.line; }
+    const std::filesystem::path& file() const { return file_; }
+
+private:
+    const toml::table* table_at(const toml::table& root, const char* name, bool required) {
+        const toml::node* n = root.get(name);
+        if (!n) {
+            if (required) throw error_at(file_, 1, name, "missing: a pipeline needs [" + std::string(name) + "]");
+            return nullptr;
+        }
+        if (!n->is_table()) throw error_at(file_, line(*n), name, "expects a table ([" + std::string(name) + "])");
+        return n->as_table();
+    }
+
+    UsageError wrong_type(const std::string& key, const toml::node& n, std::string_view expects) const {
+        return error_at(file_, line(n), key, "expects " + std::string(expects) + ", got " +
+                                                 std::string(toml::impl::node_type_friendly_names[int(n.type())]));
+    }
+
+    std::string string_value(const std::string& key, const toml::node& n) const {
+        if (!n.is_string()) throw wrong_type(key, n, "a string");
+        return std::string(*n.value<std::string_view>());
+    }
+
+    std::filesystem::path path_value(const std::string& key, const toml::node& n) const {
+        const std::filesystem::path p = string_value(key, n);
+        return p.is_absolute() ? p : base_ / p;
+    }
+
+    double number_value(const std::string& key, const toml::node& n) const {
+        if (!n.is_number()) throw wrong_type(key, n, "a number");
+        const double v = *n.value<double>();
+        if (!std::isfinite(v)) throw error_at(file_, line(n), key, "expects a finite number");
+        return v;
+    }
+
+    std::int64_t integer_value(const std::string& key, const toml::node& n, std::int64_t lo, std::int64_t hi) const {
+        if (!n.is_integer()) throw wrong_type(key, n, "an integer");
+        const auto v = *n.value<std::int64_t>();
+        if (v < lo || v > hi)
+            throw error_at(file_, line(n), key, "must be from " + std::to_string(lo) + " to " + std::to_string(hi));
+        return v;
+    }
+
+    /// A string, or an array of strings.
+    std::vector<std::string> strings_value(const std::string& key, const toml::node& n) const {
+        if (n.is_string()) return {string_value(key, n)};
+        const toml::array* a = n.as_array();
+        if (!a) throw wrong_type(key, n, "a string or an array of strings");
+        std::vector<std::string> out;
+        for (const auto& item : *a) out.push_back(string_value(key, item));
+        return out;
+    }
+
+    /// The text of an option's value from a key's value (Kind says which TOML values it takes).
+    std::string option_text(const Key& k, const std::string& name, const toml::node& n) const {
+        if (n.is_string()) {
+            const std::string s(*n.value<std::string_view>());
+            return k.kind == Kind::path ? path_value(name, n).string() : s;
+        }
+        const auto numbers = [&](const toml::node& arr, std::size_t count, const char* sep) {
+            const toml::array* a = arr.as_array();
+            if (!a || (count && a->size() != count)) throw wrong_type(name, arr, kind_expects(k.kind));
+            std::string out;
+            for (std::size_t i = 0; i < a->size(); ++i) {
+                const toml::node& x = *a->get(i);
+                if (!x.is_number()) throw wrong_type(name, x, "a number");
+                out += (i ? sep : "") + (x.is_integer() ? std::to_string(*x.value<std::int64_t>())
+                                                        : number_text(*x.value<double>()));
+            }
+            return out;
+        };
+        switch (k.kind) {
+            case Kind::integer:
+                if (n.is_integer()) return std::to_string(*n.value<std::int64_t>());
+                break;
+            case Kind::number:
+                if (n.is_integer()) return std::to_string(*n.value<std::int64_t>());
+                if (n.is_floating_point()) return number_text(number_value(name, n));
+                break;
+            case Kind::list: {
+                std::string out;
+                for (const auto& s : strings_value(name, n)) out += (out.empty() ? "" : ",") + s;
+                return out;
+            }
+            case Kind::numbers: return numbers(n, 0, ",");
+            case Kind::size: return numbers(n, 2, "x");
+            case Kind::vec3: return numbers(n, 3, ",");
+            case Kind::color4: return numbers(n, 4, ",");
+            case Kind::line_color:
+                if (const toml::table* t = n.as_table()) {
+                    std::string out;
+                    for (auto&& [family, color] : *t)
+                        out += (out.empty() ? "" : "/") + std::string(family.str()) + ":" + numbers(color, 3, ",");
+                    return out;
+                }
+                return numbers(n, 3, ",");
+            default: break;
+        }
+        throw wrong_type(name, n, kind_expects(k.kind));
+    }
+
+    /// The options the keys of `t` in `section` stand for, for `commands`; a key of the section that the table
+    /// gives but no such command takes is left to the caller's unknown-key check.
+    void options_of(const toml::table& t, Section section, unsigned commands, std::vector<OptionArg>& out) const {
+        for (auto&& [k, v] : t) {
+            const std::string name(k.str());
+            const Key* key = key_named(name);
+            if (!key || key->section != section || !(key->commands & commands)) continue;
+            OptionArg a{std::string(key->option), std::nullopt, name, line(k)};
+            if (key->kind == Kind::flag) {
+                if (!v.is_boolean()) throw wrong_type(name, v, kind_expects(key->kind));
+                if (!*v.value<bool>()) continue;
+            } else {
+                a.value = option_text(*key, name, v);
+            }
+            out.push_back(std::move(a));
+        }
+    }
+
+    /// Refuses a key of `t` that is neither one of `own` nor one of the table's option keys.
+    void check_keys(const toml::table& t, const std::string& table, Section section, unsigned commands,
+                    std::initializer_list<std::string_view> own) const {
+        for (auto&& [k, v] : t) {
+            const std::string_view name = k.str();
+            if (std::find(own.begin(), own.end(), name) != own.end()) continue;
+            const Key* key = key_named(name);
+            if (key && key->section == section && (key->commands & commands)) continue;
+            throw error_at(file_, line(k), name, "unknown key in [" + table + "]");
+        }
+    }
+
+    void add_input(Pipeline& p, const std::filesystem::path& path, const std::string& key, std::size_t at) const {
+        std::uintmax_t size = 0;
+        std::error_code ec;
+        if (!std::filesystem::is_directory(path, ec))
+            if (const auto why = io::detail::unreadable_reason(path, io::detail::max_input_bytes, size))
+                throw error_at(file_, at, key, path.string() + ": " + *why);
+        p.inputs.push_back(path);
+    }
+
+    /// Files of `pattern`'s folder whose names match its last part (* any run of characters, ? one), sorted.
+    static std::vector<std::filesystem::path> glob(const std::filesystem::path& pattern) {
+        const std::string name = pattern.filename().string();
+        const auto match = [](std::string_view p, std::string_view s) {
+            std::size_t pi = 0, si = 0, star = std::string_view::npos, mark = 0;
+            while (si < s.size()) {
+                if (pi < p.size() && (p[pi] == '?' || p[pi] == s[si])) ++pi, ++si;
+                else if (pi < p.size() && p[pi] == '*') star = pi++, mark = si;
+                else if (star != std::string_view::npos) pi = star + 1, si = ++mark;
+                else return false;
+            }
+            while (pi < p.size() && p[pi] == '*') ++pi;
+            return pi == p.size();
+        };
+        std::vector<std::filesystem::path> out;
+        std::error_code ec;
+        for (const auto& e : std::filesystem::directory_iterator(pattern.parent_path(), ec))
+            if (match(name, e.path().filename().string())) out.push_back(e.path());
+        std::sort(out.begin(), out.end());
+        return out;
+    }
+
+    void read_input(const toml::table& t, Pipeline& p) {
+        check_keys(t, "input", Section::input, for_both,
+                   {"files", "glob", "list", "animation", "time", "times", "frames", "fps"});
+        if (const auto* n = t.get("files"))
+            for (const auto& f : strings_value("files", *n))
+                add_input(p, f.starts_with('/') ? std::filesystem::path(f) : base_ / f, "files", line(*n));
+        if (const auto* n = t.get("glob"))
+            for (const auto& g : strings_value("glob", *n)) {
+                const auto found = glob(g.starts_with('/') ? std::filesystem::path(g) : base_ / g);
+                if (found.empty()) throw error_at(file_, line(*n), "glob", "'" + g + "' matches no file");
+                for (const auto& f : found) add_input(p, f, "glob", line(*n));
+            }
+        if (const auto* n = t.get("list")) {
+            const auto list = path_value("list", *n);
+            std::string text;
+            try {
+                text = io::detail::read_file(list, 64u << 20);
+            } catch (const LoadError& e) {
+                throw error_at(file_, line(*n), "list", list.string() + ": " + e.reason());
+            }
+            std::istringstream in(text);
+            for (std::string s; std::getline(in, s);) {
+                while (!s.empty() && (s.back() == '\r' || s.back() == ' ')) s.pop_back();
+                if (s.empty() || s[0] == '#') continue;
+                add_input(p, s[0] == '/' ? std::filesystem::path(s) : list.parent_path() / s, "list", line(*n));
+            }
+        }
+        if (p.inputs.empty()) throw error_at(file_, line(t), "files", "no inputs: give files, glob or list");
+        if (const auto* n = t.get("animation"))
+            p.animation = n->is_integer() ? std::to_string(integer_value("animation", *n, 0, 1 << 20))
+                                          : string_value("animation", *n);
+        read_frames(t, p);
+    }
+
+    void read_frames(const toml::table& t, Pipeline& p) {
+        const char* given = nullptr;
+        for (const char* k : {"time", "times", "frames"})
+            if (t.get(k)) {
+                if (given)
+                    throw error_at(file_, line(*t.get(k)), k, std::string("does not go with '") + given + "'");
+                given = k;
+            }
+        if (const auto* n = t.get("fps"); n && std::string_view(given ? given : "") != "frames")
+            throw error_at(file_, line(*n), "fps", "is for 'frames' (frame numbers to seconds)");
+        if (given) {
+            const toml::node& n = *t.get(given);
+            std::error_code ec;
+            for (const auto& in : p.inputs)
+                if (!is_gltf_path(in) && !is_md2_path(in) && !std::filesystem::is_directory(in, ec))
+                    throw error_at(file_, line(n), given, in.string() + " is one mesh; '" + given +
+                                                              "' is for animated inputs (.md2, .gltf, .glb, "
+                                                              "a folder of frames)");
+        }
+        if (!given || std::string_view(given) == "time") {
+            const auto* n = t.get("time");
+            p.frames.push_back({"0", n ? std::optional(number_value("time", *n)) : std::nullopt});
+        } else if (std::string_view(given) == "times") {
+            const toml::array* a = t.get("times")->as_array();
+            if (!a || a->empty()) throw wrong_type("times", *t.get("times"), "a non-empty array of seconds");
+            for (std::size_t i = 0; i < a->size(); ++i)
+                p.frames.push_back({std::to_string(i), number_value("times", *a->get(i))});
+        } else {
+            const toml::node& n = *t.get("frames");
+            const toml::array* a = n.as_array();
+            if (!a || a->size() < 2 || a->size() > 3) throw wrong_type("frames", n, "[FIRST, LAST] or [FIRST, LAST, STEP]");
+            const auto first = integer_value("frames", *a->get(0), 0, 1 << 24);
+            const auto last = integer_value("frames", *a->get(1), first, first + 100000);
+            const auto step = a->size() == 3 ? integer_value("frames", *a->get(2), 1, 100000) : 1;
+            double fps = 24.0;
+            if (const auto* f = t.get("fps")) fps = number_value("fps", *f);
+            if (!(fps > 0)) throw error_at(file_, line(*t.get("fps")), "fps", "must be positive");
+            for (auto f = first; f <= last; f += step) p.frames.push_back({std::to_string(f), double(f) / fps});
+        }
+    }
+
+    void read_views(const toml::table& t, Pipeline& p) {
+        check_keys(t, "camera", Section::camera, for_both, {"orbit", "views", "projection"});
+        if (const auto* n = t.get("projection")) {
+            const std::string v = string_value("projection", *n);
+            if (v == "orthographic")
+                throw error_at(file_, line(*n), "projection", "orthographic is not available yet (Zahir's camera "
+                                                              "is perspective; give fov instead)");
+            if (v != "perspective") throw error_at(file_, line(*n), "projection", "must be perspective, got '" + v + "'");
+        }
+        const auto* orbit = t.get("orbit");
+        const auto* views = t.get("views");
+        for (const auto* n : {orbit, views})
+            if (n && t.get("eye"))
+                throw error_at(file_, line(*n), n == orbit ? "orbit" : "views",
+                               "does not go with 'eye' (which places one camera)");
+        if (orbit && views) throw error_at(file_, line(*views), "views", "does not go with 'orbit'");
+        if (orbit) {
+            const auto n = integer_value("orbit", *orbit, 1, 3600);
+            const float azimuth = t.get("azimuth") ? float(number_value("azimuth", *t.get("azimuth"))) : 30.0f;
+            const int width = int(std::to_string(n - 1).size());
+            for (std::int64_t i = 0; i < n; ++i) {
+                std::string index = std::to_string(i);
+                index.insert(0, std::size_t(width) - index.size(), '0');
+                p.views.push_back({"orbit" + index, azimuth + 360.0f * float(i) / float(n), std::nullopt});
+            }
+        }
+        if (views) {
+            static constexpr std::pair<std::string_view, std::array<float, 2>> named[] = {
+                {"front", {0, 0}},   {"back", {180, 0}}, {"right", {90, 0}},
+                {"left", {-90, 0}}, {"top", {0, 90}},   {"bottom", {0, -90}}};
+            for (const auto& v : strings_value("views", *views)) {
+                const auto* it = std::find_if(std::begin(named), std::end(named), [&](auto& x) { return x.first == v; });
+                if (it == std::end(named))
+                    throw error_at(file_, line(*views), "views",
+                                   "unknown view '" + v + "' (front, back, left, right, top, bottom)");
+                p.views.push_back({v, it->second[0], it->second[1]});
+            }
+        }
+    }
+
+    OutputSpec read_output(const toml::table& t, const std::string& command, const std::vector<OptionArg>& input_args,
+                           const std::vector<OptionArg>& camera_args) {
+        const bool render = command == "render";
+        const unsigned mask = render ? for_render : for_lines;
+        OutputSpec o;
+        o.command = render ? Command::render : Command::lines;
+        o.line = line(t);
+        if (render) check_keys(t, command, Section::output, mask, {"output", "style"});
+        else check_keys(t, command, Section::output, mask, {"output"});
+        const auto* out = t.get("output");
+        if (!out) throw error_at(file_, o.line, "output", "missing: each [[" + command + "]] names its file");
+        o.name = path_value("output", *out).string();
+        o.line = line(*out);
+        if (render) {
+            o.styles = t.get("style") ? strings_value("style", *t.get("style")) : std::vector<std::string>{"phong"};
+            if (o.styles.empty()) throw error_at(file_, line(*t.get("style")), "style", "is empty");
+        }
+        o.args = input_args;
+        for (const auto& a : camera_args)
+            if (key_named(a.key)->commands & mask) o.args.push_back(a);
+        options_of(t, Section::output, mask, o.args);
+        return o;
+    }
+
+    std::filesystem::path file_, base_;
+};
+
+}  // namespace zahir::cli::pipeline
