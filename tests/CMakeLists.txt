@@ -53,6 +53,7 @@ if(ZAHIR_BUILD_EXAMPLES)
     include(cli/example_tests.cmake)
     include(cli/io_edges_tests.cmake)
     include(cli/misuse_tests.cmake)
+    include(cli/pipeline_tests.cmake)
 endif()
 
 # --- misuse that must not compile ----------------------------------------------------------------------------

@@ -59,6 +59,11 @@ struct OutputSpec {
     std::size_t line = 0;
     std::vector<std::string> styles;  // render: one picture per style ({style})
     std::vector<OptionArg> args;      // [input]'s, [camera]'s (those of this command) and the table's
+    // render: an image pass over the picture, its GLSL from a file (shader_pass.hpp)
+    std::optional<std::filesystem::path> shader;
+    std::string shader_source;
+    std::size_t shader_line = 0;
+    std::vector<std::pair<std::string, std::vector<float>>> uniforms;
 };
 
 struct ViewSpec {
@@ -404,15 +409,44 @@ private:
         }
         if (views) {
             static constexpr std::pair<std::string_view, std::array<float, 2>> named[] = {
-                {"front", {0, 0}},   {"back", {180, 0}}, {"right", {90, 0}},
-                {"left", {-90, 0}}, {"top", {0, 90}},   {"bottom", {0, -90}}};
+                {"front", {0, NAN}},  {"back", {180, NAN}}, {"right", {90, NAN}},
+                {"left", {-90, NAN}}, {"top", {0, 90}},     {"bottom", {0, -90}}};
             for (const auto& v : strings_value("views", *views)) {
                 const auto* it = std::find_if(std::begin(named), std::end(named), [&](auto& x) { return x.first == v; });
                 if (it == std::end(named))
                     throw error_at(file_, line(*views), "views",
                                    "unknown view '" + v + "' (front, back, left, right, top, bottom)");
-                p.views.push_back({v, it->second[0], it->second[1]});
+                // The side views keep the camera's elevation; top and bottom look straight down and up.
+                const float el = it->second[1];
+                p.views.push_back({v, it->second[0], std::isnan(el) ? std::nullopt : std::optional(el)});
             }
+        }
+    }
+
+    /// shader = "FILE" (read now) and [render.uniforms]: NAME = number, [x, y, z] or [x, y, z, w].
+    void read_shader(const toml::table& t, OutputSpec& o) const {
+        const auto* uniforms = t.get("uniforms");
+        const auto* shader = t.get("shader");
+        if (uniforms && !shader) throw error_at(file_, line(*uniforms), "uniforms", "are for a shader (give shader)");
+        if (!shader) return;
+        o.shader = path_value("shader", *shader);
+        o.shader_line = line(*shader);
+        try {
+            o.shader_source = io::detail::read_file(*o.shader, 1u << 20);
+        } catch (const LoadError& e) {
+            throw error_at(file_, o.shader_line, "shader", o.shader->string() + ": " + e.reason());
+        }
+        if (!uniforms) return;
+        const toml::table* u = uniforms->as_table();
+        if (!u) throw wrong_type("uniforms", *uniforms, "a table of NAME = value");
+        for (auto&& [k, v] : *u) {
+            const std::string name(k.str());
+            std::vector<float> values;
+            if (v.is_number()) values.push_back(float(number_value(name, v)));
+            else if (const toml::array* a = v.as_array(); a && (a->size() == 3 || a->size() == 4))
+                for (const auto& x : *a) values.push_back(float(number_value(name, x)));
+            else throw wrong_type(name, v, "a number, [x, y, z] or [x, y, z, w]");
+            o.uniforms.emplace_back(name, std::move(values));
         }
     }
 
@@ -423,7 +457,7 @@ private:
         OutputSpec o;
         o.command = render ? Command::render : Command::lines;
         o.line = line(t);
-        if (render) check_keys(t, command, Section::output, mask, {"output", "style"});
+        if (render) check_keys(t, command, Section::output, mask, {"output", "style", "shader", "uniforms"});
         else check_keys(t, command, Section::output, mask, {"output"});
         const auto* out = t.get("output");
         if (!out) throw error_at(file_, o.line, "output", "missing: each [[" + command + "]] names its file");
@@ -433,6 +467,7 @@ private:
             o.styles = t.get("style") ? strings_value("style", *t.get("style")) : std::vector<std::string>{"phong"};
             if (o.styles.empty()) throw error_at(file_, line(*t.get("style")), "style", "is empty");
         }
+        if (render) read_shader(t, o);
         o.args = input_args;
         for (const auto& a : camera_args)
             if (key_named(a.key)->commands & mask) o.args.push_back(a);

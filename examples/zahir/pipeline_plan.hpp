@@ -20,6 +20,7 @@ struct RenderPlan {
     std::string style_name;
     RenderOptions options;
     LineOptions lines;
+    const OutputSpec* spec = nullptr;  // its shader, when it has one
 };
 
 /// One JSON or SVG per job: `zahir lines` with these options.
@@ -103,6 +104,7 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
             });
             plan.style = Style(it - style_names.begin());
             plan.style_name = style_name;
+            plan.spec = &o;
             if (plan.lines.any() && plan.style == Style::edges)
                 throw error_at(p.file, o.line, "style",
                                "lines do not combine with style edges (image-space edges); use gooch or lines");

@@ -20,6 +20,7 @@
 
 #include "manifest.hpp"
 #include "pipeline_jobs.hpp"
+#include "shader_pass.hpp"
 
 namespace zahir::cli {
 
@@ -29,7 +30,8 @@ inline constexpr std::string_view run_help = R"(usage: zahir run PIPELINE.toml [
 Runs a pipeline file: its inputs ([input]: files, glob, list; animation with time, times or frames and fps),
 its views ([camera]: the view options of zahir render, orbit N or views front|back|left|right|top|bottom) and its
 outputs ([[render]]: a PNG per style, the options of zahir render; [[lines]]: JSON or SVG, those of zahir
-lines), names made from {model}, {view}, {style}, {frame} and {time}. Keys are those options' names with '_' for
+lines; shader = "FILE.frag" runs a GLSL fragment program of yours over the picture, reading it as
+sampler2D u_input0, with [render.uniforms] NAME = number | [x, y, z] | [x, y, z, w]), names made from {model}, {view}, {style}, {frame} and {time}. Keys are those options' names with '_' for
 '-' (line_width for --line-width); relative paths start at the pipeline file's folder. The file is checked
 whole before any work: an unknown key, a wrong type, a missing input or an output that cannot be written is
 one line FILE:LINE: key 'KEY': message and exit 2, with nothing written.
@@ -134,19 +136,35 @@ public:
         }
     }
 
+    /// Makes the GL context when a job draws, and checks what needs one before any work: the pictures' sizes,
+    /// the shaders (a compile error is FILE:LINE: message).
+    void prepare() {
+        shaders_.resize(plans_.size());
+        if (todo() == 0 || !std::any_of(plans_.begin(), plans_.end(), [](const auto& o) {
+                return std::holds_alternative<pipeline::RenderPlan>(o.what);
+            }))
+            return;
+        backend_.reset(new Backend(open_backend()));
+        for (std::size_t k = 0; k < plans_.size(); ++k)
+            if (const auto* r = std::get_if<pipeline::RenderPlan>(&plans_[k].what)) {
+                check_gl_size(*backend_, r->options);
+                if (!r->spec->shader) continue;
+                std::vector<ShaderUniform> uniforms;
+                for (const auto& [name, values] : r->spec->uniforms) uniforms.push_back({name, values});
+                try {
+                    shaders_[k].emplace(*backend_, *r->spec->shader, r->spec->shader_source, std::move(uniforms));
+                } catch (const UsageError& e) {
+                    throw pipeline::error_at(p_.file, r->spec->shader_line, "shader", e.what());
+                }
+            }
+    }
+
     /// Runs the jobs not kept; the number that failed.
     std::size_t run(detail::ManifestWriter& manifest) {
         for (const auto& [j, e] : kept_) manifest.write(e);
-        std::unique_ptr<Backend> backend;  // made once (not movable: a unique_ptr)
-        if (todo() > 0 && std::any_of(plans_.begin(), plans_.end(), [](const auto& o) {
-                return std::holds_alternative<pipeline::RenderPlan>(o.what);
-            })) {
-            backend.reset(new Backend(open_backend()));
-            for (const auto& o : plans_)
-                if (const auto* r = std::get_if<pipeline::RenderPlan>(&o.what)) check_gl_size(*backend, r->options);
-        }
+        Backend* backend = backend_.get();
         stop_after_ = std::getenv("ZAHIR_TEST_STOP_AFTER_JOBS") ? std::atoi(std::getenv("ZAHIR_TEST_STOP_AFTER_JOBS")) : -1;
-        for (std::size_t i = 0; i < p_.inputs.size(); ++i) run_input(i, backend.get(), manifest);
+        for (std::size_t i = 0; i < p_.inputs.size(); ++i) run_input(i, backend, manifest);
         if (progress == "text" && ::isatty(STDERR_FILENO)) std::cerr << "\n";
         std::cerr << "run: " << mine_.size() << " jobs" << (shards_ > 1 ? " (shard " + shard_text() + ")" : "") << ": "
                   << done_ - failed_ << " done, " << kept_.size() << " kept from the manifest, " << failed_ << " failed\n";
@@ -278,7 +296,9 @@ private:
                 if (it == meshes.end())
                     it = meshes.try_emplace(key, *backend, *still, style_attributes(hatching, *still, o)).first;
                 const render::View view = make_view(o, still->bounding_sphere());
-                io::write_png(path, draw_picture(*backend, it->second, *still, r->style, o, r->lines, view));
+                Image picture = draw_picture(*backend, it->second, *still, r->style, o, r->lines, view);
+                if (shaders_[k]) picture = shaders_[k]->apply(picture);
+                io::write_png(path, picture);
             } else {
                 const auto& l = std::get<pipeline::LinesPlan>(plans_[k].what);
                 ViewOptions o = l.view;
@@ -298,6 +318,8 @@ private:
     std::map<std::size_t, ManifestEntry> kept_;
     std::size_t done_ = 0, failed_ = 0;
     long stop_after_ = -1;
+    std::unique_ptr<Backend> backend_;  // one GL context a process (not movable: held by pointer)
+    std::vector<std::optional<FileShaderPass<Backend>>> shaders_;  // by plan
 };
 
 inline int run_run(std::span<const std::string_view> argv) {
@@ -334,6 +356,7 @@ inline int run_run(std::span<const std::string_view> argv) {
     if (resume && !manifest) throw UsageError("run: --resume needs the manifest of the run (--manifest FILE)");
     run.resume_from(manifest, resume);
     run.check_outputs(force || resume);
+    run.prepare();
     std::optional<detail::ManifestWriter> writer;
     if (manifest) {
         std::error_code ec;

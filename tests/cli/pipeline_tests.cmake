@@ -1,0 +1,70 @@
+# zahir run (issue 20): pipelines from files, checked before any work; --print-pipeline round trips; shards,
+# manifests and resume. The scenarios are in run_pipeline.cmake; those that draw are labelled gl and skipped when
+# the tool cannot make a GL context.
+
+set(pipeline_dir ${CMAKE_CURRENT_BINARY_DIR}/cli-pipeline)
+function(zahir_pipeline_test name mode)
+    cmake_parse_arguments(T "" "PIPELINE;EXPECT;EXT" "ARGS" ${ARGN})
+    string(REPLACE ";" "|" args "${T_ARGS}")
+    add_test(NAME cli.pipeline_${name}
+        COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli> -DMODE=${mode} -DDIR=${pipeline_dir}/${name}
+                "-DARGS=${args}" -DEXT=${T_EXT} -DPIPELINE=${T_PIPELINE} "-DEXPECT=${T_EXPECT}"
+                -DBUNDLED=${ZAHIR_BUNDLED_DATA_DIR} -DDATA=${ZAHIR_TEST_DATA_DIR} -DSHARED=${ZAHIR_SHARED_DATA_DIR}
+                -DSOURCE=${PROJECT_SOURCE_DIR}
+                -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_pipeline.cmake)
+    set_tests_properties(cli.pipeline_${name} PROPERTIES LABELS "cli;gl" SKIP_REGULAR_EXPRESSION "cannot render: no")
+    if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+        # Mesa's llvmpipe leak at exit, which LeakSanitizer cannot attribute (see tests/gl/gl_tests.cmake).
+        set_tests_properties(cli.pipeline_${name} PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+endfunction()
+
+# Hostile pipeline files: exit 2, FILE:LINE: key 'KEY' named, nothing written.
+set(hostile ${ZAHIR_TEST_DATA_DIR}/hostile/pipelines)
+zahir_pipeline_test(bad_toml hostile PIPELINE ${hostile}/bad_toml.toml EXPECT "pipeline.toml:4: not TOML: ")
+zahir_pipeline_test(unknown_key hostile PIPELINE ${hostile}/unknown_key.toml
+    EXPECT "pipeline.toml:4: key 'sise': unknown key in \\[camera\\]")
+zahir_pipeline_test(wrong_type hostile PIPELINE ${hostile}/wrong_type.toml
+    EXPECT "pipeline.toml:5: key 'samples': expects an integer, got boolean")
+zahir_pipeline_test(bad_value hostile PIPELINE ${hostile}/bad_value.toml
+    EXPECT "pipeline.toml:5: key 'lines': unknown line family 'ridgez'")
+zahir_pipeline_test(missing_input hostile PIPELINE ${hostile}/missing_input.toml
+    EXPECT "pipeline.toml:2: key 'files': .*no_such_model.obj: no such file")
+zahir_pipeline_test(unwritable_output hostile PIPELINE ${hostile}/unwritable_output.toml
+    EXPECT "pipeline.toml:5: key 'output': .*spot_triangulated.obj.* not a folder")
+zahir_pipeline_test(impossible_views hostile PIPELINE ${hostile}/impossible_views.toml
+    EXPECT "pipeline.toml:5: key 'orbit': does not go with 'eye'")
+zahir_pipeline_test(same_name hostile PIPELINE ${hostile}/same_name.toml
+    EXPECT "pipeline.toml:6: key 'output': .*spot_triangulated.png would be written by job spot_triangulated/0/front and by job spot_triangulated/0/back")
+zahir_pipeline_test(time_of_static hostile PIPELINE ${hostile}/time_of_static.toml
+    EXPECT "pipeline.toml:3: key 'times': .*spot_triangulated.obj is one mesh")
+
+# --print-pipeline: zahir run on what it prints writes the bytes the command writes.
+set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
+zahir_pipeline_test(roundtrip_render roundtrip EXT png ARGS render ${spot} --style toon --size 96x64 --azimuth -150
+    --elevation=-10 --samples 2 --background 10,20,30,255 --bands 4 --lines silhouette,suggestive --line-width 1.5
+    --line-color silhouette:255,0,0 --orient keep)
+zahir_pipeline_test(roundtrip_render_eye roundtrip EXT png ARGS render ${spot} --style gooch --size 64x64
+    --eye 2,1,3 --up 0,1,0 --fov 40 --lines silhouette,crease --crease-angle 40 --fade --taper 3 --cap flat)
+zahir_pipeline_test(roundtrip_lines_svg roundtrip EXT svg ARGS lines ${spot} --lines silhouette,boundary,crease
+    --hidden dashed --size 200x100 --spline catmull-rom --line-spacing 3 --width-by depth)
+zahir_pipeline_test(roundtrip_lines_json roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive
+    --sug-thresh 0.02 --visibility none --azimuth 75)
+zahir_pipeline_test(roundtrip_md2 roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
+    --style toon --size 64x64 --samples 1 --time 0.3)
+
+# Batches: shards under GNU parallel, kill and resume, a model that fails.
+zahir_pipeline_test(shards shards PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_batch.toml)
+zahir_pipeline_test(resume resume PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_batch.toml)
+zahir_pipeline_test(bad_model badmodel PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_bad_model.toml)
+
+# The shipped pipelines (examples/batch/), at 64x64.
+file(GLOB shipped_pipelines ${PROJECT_SOURCE_DIR}/examples/batch/*.toml)
+foreach(p IN LISTS shipped_pipelines)
+    get_filename_component(stem ${p} NAME_WE)
+    zahir_pipeline_test(shipped_${stem} shipped PIPELINE ${p})
+endforeach()
+
+# A fragment program from a file that does not compile: the driver's error at its line, exit 2, nothing written.
+zahir_pipeline_test(bad_shader hostile PIPELINE ${hostile}/bad_shader.toml
+    EXPECT "pipeline.toml:7: key 'shader': .*bad_shader.frag:5: .*u_undeclared")
