@@ -91,7 +91,9 @@ struct Pipeline {
 class PipelineReader {
 public:
     explicit PipelineReader(std::filesystem::path file) : file_(std::move(file)) {
-        base_ = file_.parent_path();
+        // Absolute, so that the manifest's paths do not depend on the folder a shard was started in.
+        std::error_code ec;
+        base_ = std::filesystem::absolute(file_, ec).parent_path().lexically_normal();
     }
 
     Pipeline read() {
@@ -350,14 +352,14 @@ private:
             }
         if (const auto* n = t.get("fps"); n && std::string_view(given ? given : "") != "frames")
             throw error_at(file_, line(*n), "fps", "is for 'frames' (frame numbers to seconds)");
-        if (given) {
-            const toml::node& n = *t.get(given);
+        // Times and animations are for animated inputs; a static mesh among the inputs is refused at the key.
+        if (const char* key = given ? given : t.get("animation") ? "animation" : nullptr) {
             std::error_code ec;
             for (const auto& in : p.inputs)
                 if (!is_gltf_path(in) && !is_md2_path(in) && !std::filesystem::is_directory(in, ec))
-                    throw error_at(file_, line(n), given, in.string() + " is one mesh; '" + given +
-                                                              "' is for animated inputs (.md2, .gltf, .glb, "
-                                                              "a folder of frames)");
+                    throw error_at(file_, line(*t.get(key)), key, in.string() + " is one mesh; '" + key +
+                                                                      "' is for animated inputs (.md2, .gltf, "
+                                                                      ".glb, a folder of frames)");
         }
         if (!given || std::string_view(given) == "time") {
             const auto* n = t.get("time");

@@ -56,6 +56,7 @@ zahir_pipeline_test(roundtrip_md2 roundtrip EXT png ARGS render ${ZAHIR_SHARED_D
 # Batches: shards under GNU parallel, kill and resume, a model that fails.
 zahir_pipeline_test(shards shards PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_batch.toml)
 zahir_pipeline_test(resume resume PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_batch.toml)
+zahir_pipeline_test(frames frames PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_frames.toml)
 zahir_pipeline_test(bad_model badmodel PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_bad_model.toml)
 
 # The shipped pipelines (examples/batch/), at 64x64.
@@ -68,3 +69,5 @@ endforeach()
 # A fragment program from a file that does not compile: the driver's error at its line, exit 2, nothing written.
 zahir_pipeline_test(bad_shader hostile PIPELINE ${hostile}/bad_shader.toml
     EXPECT "pipeline.toml:7: key 'shader': .*bad_shader.frag:5: .*u_undeclared")
+zahir_pipeline_test(animation_of_static hostile PIPELINE ${hostile}/animation_of_static.toml
+    EXPECT "pipeline.toml:3: key 'animation': .*spot_triangulated.obj is one mesh")
