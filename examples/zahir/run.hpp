@@ -125,7 +125,13 @@ public:
     /// Refuses, before any work, outputs that cannot be written (folders included), or that exist without
     /// --force or --resume, naming the output's line.
     void check_outputs(bool replace) const {
-        std::vector<std::filesystem::path> inputs = p_.inputs;
+        std::vector<std::filesystem::path> inputs = p_.inputs;  // and the pipeline, its shaders and textures
+        inputs.push_back(p_.file);
+        for (const auto& o : p_.outputs)
+            if (o.shader) inputs.push_back(*o.shader);
+        for (const auto& o : plans_)
+            if (const auto* r = std::get_if<pipeline::RenderPlan>(&o.what); r && r->options.texture)
+                inputs.push_back(*r->options.texture);
         for (const auto j : mine_) {
             if (kept_.count(j)) continue;
             for (std::size_t o = 0; o < plans_.size(); ++o) try {
