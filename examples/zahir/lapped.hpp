@@ -7,6 +7,8 @@
 #include <iostream>
 #include <string>
 
+#include <unistd.h>
+
 #include "cli.hpp"
 #include "render.hpp"
 #include "zahir/io/write_mesh.hpp"
@@ -17,10 +19,11 @@ namespace zahir::cli {
 
 inline const std::string lapped_help = std::string(R"(usage: zahir lapped FILE -o OUT.png [--texture PNG] [options]
 
-Covers FILE with lapped-texture patches (Praun, Finkelstein, Hoppe 2000): patches grown from random uncovered
-faces, each flattened onto the texture by least squares aligned with a tangent field, until every face lies in
-some patch's opaque region; then draws the patches in order, alpha-blended, offscreen. Prints one JSON line
-(patches, faces, draws per face, seconds).
+Covers FILE with lapped-texture patches (Praun, Finkelstein, Hoppe 2000): patches grown from uncovered faces
+next to the covered region, each flattened onto the texture by least squares aligned with a tangent field, until every face lies in
+some patch's opaque region; each patch then drops the faces a later patch hides; then draws the patches in
+order, alpha-blended, offscreen. Prints one JSON line (patches, faces, draws per face, seconds); progress goes
+to stderr when it is a terminal.
   -o, --output OUT.png the image to write
   --texture PNG        the patch image; its alpha is the splotch's shape (fully opaque somewhere). An image with
                        no alpha gets the default splotch mask. Default: a built-in splotch of grass-like strokes
@@ -42,6 +45,31 @@ struct LappedCliOptions {
     int smooth = 20;
     float max_stretch = 2.0f;
     std::uint64_t seed = 1;
+};
+
+/// "covered N/M faces" on stderr, redrawn in place at most every half second once a run has taken over a
+/// second (a small mesh prints nothing); silent when stderr is not a terminal.
+class LappedProgress {
+public:
+    LappedProgress(std::ostream& out, bool enabled) : out_(out), enabled_(enabled) {}
+    void update(std::size_t covered, std::size_t faces) {
+        if (!enabled_) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(500)) return;
+        last_ = now;
+        shown_ = true;
+        out_ << "\rzahir lapped: " << covered << "/" << faces << " faces covered (" << covered * 100 / std::max<std::size_t>(faces, 1)
+             << "%)" << std::flush;
+    }
+    void finish() {
+        if (shown_) out_ << "\n" << std::flush;
+    }
+
+private:
+    std::ostream& out_;
+    bool enabled_;
+    bool shown_ = false;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
 };
 
 /// The splotch image: --texture (an image without alpha gets the default mask) or the built-in one.
@@ -130,7 +158,10 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     npr::LappedOptions opt;
     opt.seed = lo.seed;
     opt.max_stretch = lo.max_stretch;
+    LappedProgress progress(std::cerr, isatty(STDERR_FILENO) == 1);
+    opt.progress = [&](std::size_t covered, std::size_t faces) { progress.update(covered, faces); };
     const npr::LappedTextures lapped = npr::lapped_textures(s, field, splotch, opt);
+    progress.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     auto backend = open_backend();

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "support.hpp"
+#include "zahir/io/load.hpp"
 #include "zahir/npr/lapped.hpp"
 #include "zahir/surface/static_surface.hpp"
 
@@ -217,6 +218,7 @@ std::pair<long, bool> euler_and_connected(const StaticSurface& s, const std::vec
 TEST_CASE("lapped textures: every face is covered, within the distortion bound, by disc patches") {
     const SphereCase c;
     npr::LappedOptions o;
+    o.drop_hidden = false;  // every patch as grown (a disc); dropping hidden faces is tested below
     const auto lapped = npr::lapped_textures(c.surface, c.field, c.splotch, o);
     REQUIRE(!lapped.patches.empty());
     CHECK(lapped.degenerate_faces == 0);
@@ -245,9 +247,9 @@ TEST_CASE("lapped textures: every face is covered, within the distortion bound, 
     const auto& p0 = lapped.patches.front();
     const Vec2 centroid = (p0.uvs[0] + p0.uvs[1] + p0.uvs[2]) / 3.0f;
     CHECK(glm::length(centroid - Vec2(0.5f)) < 1e-5f);
-    // Overlap: a sphere of 5120 faces needs well over one draw per face but nowhere near one patch per face
-    // (Praun reports 1.6 draws per face on the bunny; this splotch, with its feathered rim and the conservative
-    // cell test of coverage, gives about 6.3): 1.2..8 brackets a sane overlap.
+    // Overlap of the whole patches: a sphere of 5120 faces needs well over one draw per face but nowhere near
+    // one patch per face (this splotch, with its feathered rim and the conservative cell test of coverage, gives
+    // about 6 before hidden faces are dropped): 1.2..8 brackets a sane overlap.
     const double draws = double(lapped.patch_faces()) / double(c.surface.num_faces());
     MESSAGE(lapped.patches.size() << " patches, " << draws << " draws per face");
     CHECK(draws > 1.2);
@@ -283,6 +285,17 @@ TEST_CASE("lapped textures: the same seed gives the same patches, another seed o
         CHECK(a.patches[k].faces == b.patches[k].faces);
         CHECK(a.patches[k].uvs == b.patches[k].uvs);  // bit for bit
     }
+    // Patches of a batch are grown on several threads; the thread count changes nothing, bit for bit.
+    for (const unsigned threads : {1u, 3u}) {
+        npr::LappedOptions t = o;
+        t.threads = threads;
+        const auto e = npr::lapped_textures(c.surface, c.field, c.splotch, t);
+        REQUIRE(e.patches.size() == a.patches.size());
+        for (std::size_t k = 0; k < a.patches.size(); ++k) {
+            CHECK(e.patches[k].faces == a.patches[k].faces);
+            CHECK(e.patches[k].uvs == a.patches[k].uvs);
+        }
+    }
     o.seed = 43;
     const auto d = npr::lapped_textures(c.surface, c.field, c.splotch, o);
     CHECK(d.patches.front().seed_face != a.patches.front().seed_face);
@@ -312,4 +325,106 @@ TEST_CASE("lapped textures: wrong input is refused") {
     npr::LappedOptions bad;
     bad.max_stretch = 1.0f;
     CHECK_THROWS_AS(npr::lapped_textures(c.surface, c.field, c.splotch, bad), std::invalid_argument);
+    npr::LappedOptions no_batch;
+    no_batch.batch = 0;
+    CHECK_THROWS_AS(npr::lapped_textures(c.surface, c.field, c.splotch, no_batch), std::invalid_argument);
+}
+
+TEST_CASE("lapped textures: progress reports rising coverage, ending with every face") {
+    const SphereCase c;
+    npr::LappedOptions o;
+    std::vector<std::size_t> seen;
+    o.progress = [&](std::size_t covered, std::size_t faces) {
+        CHECK(faces == c.surface.num_faces());
+        seen.push_back(covered);
+    };
+    const auto lapped = npr::lapped_textures(c.surface, c.field, c.splotch, o);
+    REQUIRE(seen.size() > 1);
+    CHECK(std::is_sorted(seen.begin(), seen.end()));
+    CHECK(seen.back() == c.surface.num_faces());
+    CHECK(seen.size() <= lapped.patches.size());  // once per batch, not per face
+}
+
+TEST_CASE("lapped textures: dropping hidden faces keeps every face drawn where it shows, and covered") {
+    // The same patches (dropping runs after placement): a face leaves patch k only if a later patch's opaque
+    // region holds it, and each face stays covered by the patches still drawing it.
+    const SphereCase c;
+    npr::LappedOptions whole;
+    whole.drop_hidden = false;
+    const auto a = npr::lapped_textures(c.surface, c.field, c.splotch, whole);
+    const auto b = npr::lapped_textures(c.surface, c.field, c.splotch, {});
+    REQUIRE(a.patches.size() == b.patches.size());
+    std::vector<std::size_t> last(c.surface.num_faces(), 0);
+    std::vector<int> covered(c.surface.num_faces(), 0);
+    for (std::size_t k = 0; k < a.patches.size(); ++k)
+        for (std::size_t i = 0; i < a.patches[k].faces.size(); ++i) {
+            const auto& u = a.patches[k].uvs;
+            if (c.splotch.covers({u[3 * i], u[3 * i + 1], u[3 * i + 2]})) last[a.patches[k].faces[i]] = k;
+        }
+    std::size_t dropped = 0;
+    for (std::size_t k = 0; k < a.patches.size(); ++k) {
+        const auto& pa = a.patches[k];
+        const auto& pb = b.patches[k];
+        std::size_t j = 0;
+        for (std::size_t i = 0; i < pa.faces.size(); ++i) {
+            const Index f = pa.faces[i];
+            if (j < pb.faces.size() && pb.faces[j] == f) {
+                CHECK(pb.uvs[3 * j] == pa.uvs[3 * i]);  // a kept face keeps its uvs, bit for bit
+                const auto& u = pb.uvs;
+                if (c.splotch.covers({u[3 * j], u[3 * j + 1], u[3 * j + 2]})) covered[f] = 1;
+                ++j;
+            } else {
+                CHECK_MESSAGE(last[f] > k, "face " << f << " dropped from patch " << k << " with no later cover");
+                ++dropped;
+            }
+        }
+        CHECK(j == pb.faces.size());  // the kept faces are a subsequence, in growth order
+    }
+    for (std::size_t f = 0; f < covered.size(); ++f) CHECK_MESSAGE(covered[f] == 1, "face " << f << " uncovered");
+    for (Index n : b.coverage) CHECK(n > 0);
+    const double before = double(a.patch_faces()) / double(c.surface.num_faces());
+    const double after = double(b.patch_faces()) / double(c.surface.num_faces());
+    MESSAGE("draws per face " << before << " whole, " << after << " with hidden faces dropped");
+    CHECK(dropped > 0);
+    CHECK(after < before);
+}
+
+namespace {
+
+// The tool's defaults (examples/zahir/lapped.hpp): the smoothed least-curvature field, 20 smoothing steps, a
+// texture width of 0.4 x the bounding sphere's radius, the built-in 256^2 splotch.
+npr::LappedTextures lapped_as_the_tool_does(const StaticSurface& s) {
+    npr::PrincipalFieldOptions p;
+    p.scale = 0.4f * s.bounding_sphere().radius;
+    p.smoothing_iterations = 20;
+    const auto field = npr::principal_direction_field(s, p);
+    return npr::lapped_textures(s, field, npr::Splotch(npr::example_texture(), "example"), {});
+}
+
+}  // namespace
+
+TEST_CASE("lapped textures: at most 2.5 draws per face on the shared bunny and armadillo, every face covered") {
+    // Issue 19's goal (Praun 2000 reports 1.6 on a 15k-face bunny); before hidden faces were dropped these were
+    // 6.6 (bunny, 7k faces) and 18.2 (armadillo, 86k).
+    if (!test::has_shared_data()) {
+        MESSAGE("../shared/data is absent: skipped");
+        return;
+    }
+    std::vector<std::string> files{"static/bunny/bunny_libigl.off"};
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+    // 70k and 86k faces: in the optimised build only (each takes minutes in Debug and under ASan).
+    files.push_back("static/bunny/bunny_pmp.off");
+    files.push_back("static/armadillo/armadillo_libigl.obj");
+#endif
+    for (const auto& name : files) {
+        CAPTURE(name);
+        const auto loaded = io::load_surface(test::shared_data(name));
+        const auto lapped = lapped_as_the_tool_does(loaded.surface);
+        const double draws = double(lapped.patch_faces()) / double(loaded.surface.num_faces());
+        MESSAGE(name << ": " << lapped.patches.size() << " patches, " << draws << " draws per face");
+        CHECK(draws <= 2.5);
+        std::size_t uncovered = 0;
+        for (Index n : lapped.coverage) uncovered += n == 0;
+        CHECK(uncovered == 0);
+    }
 }
