@@ -219,6 +219,7 @@ TEST_CASE("lapped textures: every face is covered, within the distortion bound, 
     const SphereCase c;
     npr::LappedOptions o;
     o.drop_hidden = false;  // every patch as grown (a disc); dropping hidden faces is tested below
+    o.max_rounds = 4;       // solved again after out-of-bounds faces go, keeping what reaches the seed: a disc
     const auto lapped = npr::lapped_textures(c.surface, c.field, c.splotch, o);
     REQUIRE(!lapped.patches.empty());
     CHECK(lapped.degenerate_faces == 0);
@@ -387,6 +388,12 @@ TEST_CASE("lapped textures: dropping hidden faces keeps every face drawn where i
     MESSAGE("draws per face " << before << " whole, " << after << " with hidden faces dropped");
     CHECK(dropped > 0);
     CHECK(after < before);
+    // A margin (for a renderer whose alpha is mipmapped) hides less: more faces stay drawn.
+    npr::LappedOptions margin;
+    margin.hidden_margin = 1.0f / 32.0f;
+    const auto m = npr::lapped_textures(c.surface, c.field, c.splotch, margin);
+    CHECK(m.patch_faces() > b.patch_faces());
+    CHECK(m.patch_faces() < a.patch_faces());
 }
 
 namespace {

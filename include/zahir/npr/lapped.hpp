@@ -35,7 +35,10 @@ struct LappedOptions {
     // [1 / max_stretch, max_stretch], and no face is flipped. Praun 2000's own thresholds were not retrieved;
     // 2 (the fact sheet's "within 2x of 1/|T|") is what the tests and pictures use.
     float max_stretch = 2.0f;
-    int max_rounds = 4;       // parameterise, drop faces out of bounds, again (the remaining faces move a little)
+    // Least-squares solves per patch: each drops the faces then out of bounds and solves the rest again (they
+    // move a little). One solve keeps the faces within bounds as solved: on the shared bunny (70k faces) the
+    // same 1.53 draws per face as four, for 40% less work in all, so it is the default.
+    int max_rounds = 1;
     // The next seed is the uncovered face nearest to `seed_distance` scales (surface distance over the face
     // graph) from the covered faces, or the farthest one when none is that far; distances are tracked up to
     // `seed_cap` scales. 0.25 puts the new opaque region's edge a little over the covered one's (the default
@@ -45,6 +48,10 @@ struct LappedOptions {
     // Drop from each patch the faces a later patch's opaque region hides (the picture is unchanged; patches
     // are then no longer whole discs). Off keeps every patch as grown.
     bool drop_hidden = true;
+    // How far inside the opaque region (in texture widths) a later patch must hold a face to hide it. 0 when
+    // the renderer takes alpha from the texture's finest level (LappedRenderer does; a mipmapped alpha would
+    // blur the opaque rim over a few texels when the patch is seen small, and then needs about 1/32).
+    float hidden_margin = 0.0f;
     // Seeds per batch, grown in parallel: part of the algorithm (another batch size places other patches), not
     // of the machine, so any `threads` gives the same patches. 0 threads: the default count.
     std::size_t batch = 16;
@@ -80,8 +87,22 @@ namespace detail {
 
 /// Patches are pasted in order, later over earlier, and a face's uv image inside a patch's opaque region hides
 /// everything drawn under it there: so patch k need not draw face f when a later patch covers f (k before
-/// last_cover[f]). Dropping those faces leaves the picture as it was and is most of the cut in draws per face.
-/// Coverage is recounted over what is still drawn (at least 1: the last covering patch keeps the face).
+/// last_cover[f]) hidden_margin inside the opaque region. Dropping those faces leaves the picture as it was
+/// (with the alpha as covers() reads it: the finest level, bilinear) and is most of the cut in draws per face.
+/// Coverage is recounted over what is still drawn (at least 1).
+/// The uv triangle with every edge moved out by `margin` (about its incentre), so that covers() of it means the
+/// triangle lies at least `margin` inside the opaque region.
+inline UvTriangle widened(const UvTriangle& t, float margin) {
+    const float a = glm::length(t[1] - t[2]), b = glm::length(t[2] - t[0]), c = glm::length(t[0] - t[1]);
+    const float perimeter = a + b + c;
+    const Vec2 e1 = t[1] - t[0], e2 = t[2] - t[0];
+    const float area = 0.5f * std::abs(e1.x * e2.y - e1.y * e2.x);
+    if (!(margin > 0.0f) || !(perimeter > 0.0f) || !(area > 0.0f)) return t;
+    const Vec2 incentre = (a * t[0] + b * t[1] + c * t[2]) / perimeter;
+    const float inradius = 2.0f * area / perimeter, k = (inradius + margin) / inradius;
+    return {incentre + (t[0] - incentre) * k, incentre + (t[1] - incentre) * k, incentre + (t[2] - incentre) * k};
+}
+
 inline void drop_hidden_faces(LappedTextures& out, std::span<const Index> last_cover, const Splotch& splotch) {
     std::fill(out.coverage.begin(), out.coverage.end(), 0u);
     for (std::size_t k = 0; k < out.patches.size(); ++k) {
@@ -177,7 +198,7 @@ inline LappedTextures lapped_textures(std::span<const Vec3> positions, std::span
             for (std::size_t k = 0; k < patch.faces.size(); ++k) {
                 const UvTriangle uv{patch.uvs[3 * k], patch.uvs[3 * k + 1], patch.uvs[3 * k + 2]};
                 if (splotch.covers(uv)) {
-                    last_cover[patch.faces[k]] = patch_index;
+                    if (splotch.covers(detail::widened(uv, o.hidden_margin))) last_cover[patch.faces[k]] = patch_index;
                     if (out.coverage[patch.faces[k]]++ == 0) patch.covered.push_back(patch.faces[k]);
                 }
             }

@@ -36,6 +36,9 @@ void main() {
     if (!gl_FrontFacing) n = -n;
     float ndl = max(dot(n, normalize(u_light_dir)), 0.0);
     vec4 t = texture(u_texture, v_uv);
+    // Alpha from the finest level only (bilinear): the mipmaps would blur the opaque rim when the patch is seen
+    // small, and the patch loop counts a face as covered, and drops what a later patch hides, by that level.
+    t.a = textureLod(u_texture, v_uv, 0.0).a;
     // Outside the unit square the splotch is empty (the texture clamps; its edge texels need not be clear).
     if (any(lessThan(v_uv, vec2(0.0))) || any(greaterThan(v_uv, vec2(1.0)))) t.a = 0.0;
     vec3 albedo = u_base == 1 ? u_base_color : t.rgb;
