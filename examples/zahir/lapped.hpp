@@ -2,9 +2,11 @@
 // zahir lapped: covers a mesh with lapped-texture patches (Praun 2000) and draws them offscreen into a PNG; the
 // patches' uvs can be written as an OBJ.
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
 #include <unistd.h>
@@ -34,6 +36,8 @@ to stderr when it is a terminal.
   --smooth N           smoothing steps of the principal field (default 20)
   --max-stretch B      the distortion bound: each patch face's stretch within [1/B, B] (default 2)
   --seed N             the random seed (default 1); the same seed gives the same patches
+  (an animated input at --time: the patches are made on its pose at time 0 and carried by the motion, so
+  they stick to the surface: the same faces and uvs at every time)
   --uv-out OUT.obj     also write the patches as an OBJ: each patch's faces, with that patch's corner uvs
   --force              replace existing outputs (an input is never replaced)
   -h, --help           this text
@@ -148,19 +152,31 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     const StaticSurface s = surface_at(files[0], instant, "lapped", options.orient);
     if (s.num_faces() == 0) throw LoadError(files[0], "no faces to cover");
     check_coordinates(files[0], s.positions());
+    // An animated input at --time: the patches and their uvs are made once on the rest pose (time 0 of the same
+    // animation) and drawn on the posed surface, so they stick to the skin as it moves (the same faces, the
+    // same uvs at every time).
+    std::optional<StaticSurface> rest_pose;
+    if (instant.time && *instant.time != 0.0) {
+        rest_pose.emplace(surface_at(files[0], Instant{instant.animation, 0.0}, "lapped", options.orient));
+        if (rest_pose->triangles().size() != s.triangles().size() ||
+            !std::equal(s.triangles().begin(), s.triangles().end(), rest_pose->triangles().begin()))
+            throw LoadError(files[0], "the faces at time 0 differ from those at --time: patches cannot be carried");
+        check_coordinates(files[0], rest_pose->positions());
+    }
+    const StaticSurface& rest = rest_pose ? *rest_pose : s;
     std::vector<std::filesystem::path> outputs{output};
     if (uv_out) outputs.emplace_back(*uv_out);
     check_not_inputs(outputs, material_files(s.materials()));
-    const float scale = lo.scale.value_or(0.4f * s.bounding_sphere().radius);
+    const float scale = lo.scale.value_or(0.4f * rest.bounding_sphere().radius);
 
     const auto start = std::chrono::steady_clock::now();
-    const npr::TangentField field = lapped_field(s, lo, scale);
+    const npr::TangentField field = lapped_field(rest, lo, scale);
     npr::LappedOptions opt;
     opt.seed = lo.seed;
     opt.max_stretch = lo.max_stretch;
     LappedProgress progress(std::cerr, isatty(STDERR_FILENO) == 1);
     opt.progress = [&](std::size_t covered, std::size_t faces) { progress.update(covered, faces); };
-    const npr::LappedTextures lapped = npr::lapped_textures(s, field, splotch, opt);
+    const npr::LappedTextures lapped = npr::lapped_textures(rest, field, splotch, opt);
     progress.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -174,7 +190,8 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     std::cout << "{\"patches\": " << lapped.patches.size() << ", \"faces\": " << s.num_faces()
               << ", \"draws_per_face\": " << double(lapped.patch_faces()) / double(s.num_faces())
               << ", \"forced_seeds\": " << lapped.forced_seeds << ", \"degenerate_faces\": " << lapped.degenerate_faces
-              << ", \"scale\": " << scale << ", \"seconds\": " << seconds << "}\n";
+              << ", \"scale\": " << scale << ", \"patches_from_time\": 0"
+              << ", \"seconds\": " << seconds << "}\n";
     return exit_ok;
 }
 

@@ -33,3 +33,16 @@ zahir_cli_gl_test(lapped_spot_axis ARGS lapped ${spot} -o ${lapped_out}/spot-axi
 zahir_cli_test(lapped_refuses_overwrite ARGS lapped ${spot} -o ${spot} CODE 2 STDERR "is an input")
 zahir_cli_gl_test(lapped_gltf ARGS lapped ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --time 1
     -o ${lapped_out}/simpleskin-lapped.png --size 48x48 --force CODE 0 OUTPUT ${lapped_out}/simpleskin-lapped.png)
+
+# Moving surfaces: patches made on the rest pose (time 0) and carried by the motion. The uv OBJs at two times
+# must hold the same texture coordinates (the patches stick to the skin) and different positions (it moved).
+zahir_cli_gl_test(lapped_md2_t0 ARGS lapped ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --time 0
+    -o ${lapped_out}/tetra-t0.png --uv-out ${lapped_out}/tetra-t0.obj --size 32x32 --force CODE 0
+    JSON "patches_from_time=0")
+zahir_cli_gl_test(lapped_md2_t1 ARGS lapped ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 --time 0.06
+    -o ${lapped_out}/tetra-t1.png --uv-out ${lapped_out}/tetra-t1.obj --size 32x32 --force CODE 0
+    JSON "patches_from_time=0")
+set_tests_properties(cli.lapped_md2_t0 cli.lapped_md2_t1 PROPERTIES FIXTURES_SETUP lapped_md2_objs)
+add_test(NAME cli.lapped_md2_sticks COMMAND ${CMAKE_COMMAND} -DA=${lapped_out}/tetra-t0.obj
+    -DB=${lapped_out}/tetra-t1.obj -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/lapped_same_uvs.cmake)
+set_tests_properties(cli.lapped_md2_sticks PROPERTIES FIXTURES_REQUIRED lapped_md2_objs LABELS "cli;gl")
