@@ -5,6 +5,7 @@
 // (and the mesh, field and splotch): patches of one batch are grown on several threads, each with its own
 // scratch, and come out the same whatever the thread count.
 
+#include <cstddef>
 #include <cstdint>
 #include <queue>
 #include <span>

@@ -5,7 +5,7 @@
 // brings the draws per face from 6-18 down to about 2).
 
 #include <cstdint>
-#include <limits>
+#include <iterator>
 #include <queue>
 #include <set>
 #include <span>
