@@ -2,10 +2,14 @@
 // zahir lapped: covers a mesh with lapped-texture patches (Praun 2000) and draws them offscreen into a PNG; the
 // patches' uvs can be written as an OBJ.
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
+
+#include <unistd.h>
 
 #include "cli.hpp"
 #include "render.hpp"
@@ -17,10 +21,11 @@ namespace zahir::cli {
 
 inline const std::string lapped_help = std::string(R"(usage: zahir lapped FILE -o OUT.png [--texture PNG] [options]
 
-Covers FILE with lapped-texture patches (Praun, Finkelstein, Hoppe 2000): patches grown from random uncovered
-faces, each flattened onto the texture by least squares aligned with a tangent field, until every face lies in
-some patch's opaque region; then draws the patches in order, alpha-blended, offscreen. Prints one JSON line
-(patches, faces, draws per face, seconds).
+Covers FILE with lapped-texture patches (Praun, Finkelstein, Hoppe 2000): patches grown from uncovered faces
+next to the covered region, each flattened onto the texture by least squares aligned with a tangent field, until every face lies in
+some patch's opaque region; each patch then drops the faces a later patch hides; then draws the patches in
+order, alpha-blended, offscreen. Prints one JSON line (patches, faces, draws per face, seconds); progress goes
+to stderr when it is a terminal.
   -o, --output OUT.png the image to write
   --texture PNG        the patch image; its alpha is the splotch's shape (fully opaque somewhere). An image with
                        no alpha gets the default splotch mask. Default: a built-in splotch of grass-like strokes
@@ -31,6 +36,8 @@ some patch's opaque region; then draws the patches in order, alpha-blended, offs
   --smooth N           smoothing steps of the principal field (default 20)
   --max-stretch B      the distortion bound: each patch face's stretch within [1/B, B] (default 2)
   --seed N             the random seed (default 1); the same seed gives the same patches
+  (an animated input at --time: the patches are made on its pose at time 0 and carried by the motion, so
+  they stick to the surface: the same faces and uvs at every time)
   --uv-out OUT.obj     also write the patches as an OBJ: each patch's faces, with that patch's corner uvs
   --force              replace existing outputs (an input is never replaced)
   -h, --help           this text
@@ -42,6 +49,31 @@ struct LappedCliOptions {
     int smooth = 20;
     float max_stretch = 2.0f;
     std::uint64_t seed = 1;
+};
+
+/// "covered N/M faces" on stderr, redrawn in place at most every half second once a run has taken over a
+/// second (a small mesh prints nothing); silent when stderr is not a terminal.
+class LappedProgress {
+public:
+    LappedProgress(std::ostream& out, bool enabled) : out_(out), enabled_(enabled) {}
+    void update(std::size_t covered, std::size_t faces) {
+        if (!enabled_) return;
+        const auto now = std::chrono::steady_clock::now();
+        if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(500)) return;
+        last_ = now;
+        shown_ = true;
+        out_ << "\rzahir lapped: " << covered << "/" << faces << " faces covered (" << covered * 100 / std::max<std::size_t>(faces, 1)
+             << "%)" << std::flush;
+    }
+    void finish() {
+        if (shown_) out_ << "\n" << std::flush;
+    }
+
+private:
+    std::ostream& out_;
+    bool enabled_;
+    bool shown_ = false;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
 };
 
 /// The splotch image: --texture (an image without alpha gets the default mask) or the built-in one.
@@ -120,17 +152,32 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     const StaticSurface s = surface_at(files[0], instant, "lapped", options.orient);
     if (s.num_faces() == 0) throw LoadError(files[0], "no faces to cover");
     check_coordinates(files[0], s.positions());
+    // An animated input at --time: the patches and their uvs are made once on the rest pose (time 0 of the same
+    // animation) and drawn on the posed surface, so they stick to the skin as it moves (the same faces, the
+    // same uvs at every time).
+    std::optional<StaticSurface> rest_pose;
+    if (instant.time && *instant.time != 0.0) {
+        rest_pose.emplace(surface_at(files[0], Instant{instant.animation, 0.0}, "lapped", options.orient));
+        if (rest_pose->triangles().size() != s.triangles().size() ||
+            !std::equal(s.triangles().begin(), s.triangles().end(), rest_pose->triangles().begin()))
+            throw LoadError(files[0], "the faces at time 0 differ from those at --time: patches cannot be carried");
+        check_coordinates(files[0], rest_pose->positions());
+    }
+    const StaticSurface& rest = rest_pose ? *rest_pose : s;
     std::vector<std::filesystem::path> outputs{output};
     if (uv_out) outputs.emplace_back(*uv_out);
     check_not_inputs(outputs, material_files(s.materials()));
-    const float scale = lo.scale.value_or(0.4f * s.bounding_sphere().radius);
+    const float scale = lo.scale.value_or(0.4f * rest.bounding_sphere().radius);
 
     const auto start = std::chrono::steady_clock::now();
-    const npr::TangentField field = lapped_field(s, lo, scale);
+    const npr::TangentField field = lapped_field(rest, lo, scale);
     npr::LappedOptions opt;
     opt.seed = lo.seed;
     opt.max_stretch = lo.max_stretch;
-    const npr::LappedTextures lapped = npr::lapped_textures(s, field, splotch, opt);
+    LappedProgress progress(std::cerr, isatty(STDERR_FILENO) == 1);
+    opt.progress = [&](std::size_t covered, std::size_t faces) { progress.update(covered, faces); };
+    const npr::LappedTextures lapped = npr::lapped_textures(rest, field, splotch, opt);
+    progress.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     auto backend = open_backend();
@@ -143,7 +190,8 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     std::cout << "{\"patches\": " << lapped.patches.size() << ", \"faces\": " << s.num_faces()
               << ", \"draws_per_face\": " << double(lapped.patch_faces()) / double(s.num_faces())
               << ", \"forced_seeds\": " << lapped.forced_seeds << ", \"degenerate_faces\": " << lapped.degenerate_faces
-              << ", \"scale\": " << scale << ", \"seconds\": " << seconds << "}\n";
+              << ", \"scale\": " << scale << ", \"patches_from_time\": 0"
+              << ", \"seconds\": " << seconds << "}\n";
     return exit_ok;
 }
 
