@@ -14,7 +14,7 @@
 #include "cli.hpp"
 #include "zahir/gl/backend.hpp"
 #include "zahir/gl/resources.hpp"
-#include "zahir/io/image.hpp"
+#include "zahir/core/image.hpp"
 #include "zahir/render/image_renderer.hpp"
 #include "zahir/render/render_target.hpp"
 
