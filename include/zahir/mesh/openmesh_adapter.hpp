@@ -2,12 +2,16 @@
 // The OpenMesh adapter: the only header that includes OpenMesh. It turns a PolygonSoup into an OpenMesh
 // triangle mesh plus the flat arrays (triangles, corner UVs, face materials, face neighbours) that algorithms use.
 
+#include <memory>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <OpenMesh/Core/Mesh/TriMesh_ArrayKernelT.hh>
 #include <OpenMesh/Core/System/omstream.hh>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/core/types.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 #include "zahir/mesh/triangulate.hpp"
@@ -34,77 +38,19 @@ struct BuildReport {
     std::size_t dropped_non_manifold = 0;     // triangles OpenMesh refused (complex edge or vertex)
 };
 
-/// A triangle mesh and its flat arrays; face f of `mesh` is `triangles[f]`.
+/// A triangle mesh's flat arrays; `neighbors[f][i]` is the face across edge (v_i, v_{i+1}) of triangle f.
+/// `mesh` is the OpenMesh half-edge copy when building needed it (a dirty mesh, where OpenMesh decides which
+/// triangles stay), else empty: to_openmesh makes it from the arrays when something asks (StaticSurface::mesh()).
 struct BuiltMesh {
-    TriMesh mesh;
+    std::shared_ptr<TriMesh> mesh;
     std::vector<Vec3> positions;
     std::vector<Triangle> triangles;
     std::vector<Vec2> corner_uvs;        // 3 per triangle, or empty
     std::vector<Index> face_material;    // one per triangle
     std::vector<Index> face_polygon;     // the polygon of the file each triangle came from
+    std::vector<FaceNeighbors> neighbors;
     BuildReport report;
 };
-
-/// Triangulates and inserts every polygon, in file order, keeping vertex order and isolated vertices.
-inline BuiltMesh build_mesh(const PolygonSoup& soup) {
-    BuiltMesh out;
-    out.positions = soup.positions;
-    auto& m = out.mesh;
-    m.reserve(soup.positions.size(), soup.corner_vertex.size(), soup.corner_vertex.size());
-    for (const Vec3& p : soup.positions) m.add_vertex(TriMesh::Point(p.x, p.y, p.z));
-
-    const bool has_uv = !soup.corner_uv.empty();
-    const bool has_material = !soup.polygon_material.empty();
-    out.report.polygons = soup.num_polygons();
-    std::vector<std::array<Index, 3>> local;
-    // OpenMesh reports refused faces on its error stream; we count them instead.
-    const bool was_enabled = omerr().is_enabled();
-    omerr().disable();
-    for (std::size_t k = 0; k < soup.num_polygons(); ++k) {
-        const std::span<const Index> corners(soup.corner_vertex.data() + soup.offsets[k], soup.polygon_size(k));
-        local.clear();
-        if (corners.size() > 3) ++out.report.non_triangles;
-        triangulate_polygon(soup.positions, corners, local);
-        for (const auto& t : local) {
-            const Triangle tri{corners[t[0]], corners[t[1]], corners[t[2]]};
-            if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
-                ++out.report.dropped_repeated_vertex;
-                continue;
-            }
-            const auto fh = m.add_face(m.vertex_handle(tri[0]), m.vertex_handle(tri[1]), m.vertex_handle(tri[2]));
-            if (!fh.is_valid()) {
-                ++out.report.dropped_non_manifold;
-                continue;
-            }
-            out.triangles.push_back(tri);
-            out.face_polygon.push_back(static_cast<Index>(k));
-            out.face_material.push_back(has_material ? soup.polygon_material[k] : 0);
-            if (has_uv) {
-                for (int c = 0; c < 3; ++c) {
-                    const Index uv = soup.corner_uv[soup.offsets[k] + t[c]];
-                    out.corner_uvs.push_back(uv == invalid_index ? Vec2(0.0f) : soup.uvs[uv]);
-                }
-            }
-        }
-    }
-    if (was_enabled) omerr().enable();
-
-    // Keep the UVs on OpenMesh's halfedges too, for users who walk the half-edge structure.
-    if (has_uv) {
-        for (std::size_t f = 0; f < out.triangles.size(); ++f) {
-            const auto fh = m.face_handle(static_cast<int>(f));
-            for (auto heh : m.fh_range(fh)) {
-                const Index v = static_cast<Index>(m.to_vertex_handle(heh).idx());
-                for (int c = 0; c < 3; ++c)
-                    if (out.triangles[f][c] == v) {
-                        const Vec2 uv = out.corner_uvs[3 * f + c];
-                        m.set_texcoord2D(heh, TriMesh::TexCoord2D(uv.x, uv.y));
-                    }
-            }
-        }
-    }
-    return out;
-}
 
 /// For each face corner i, the face across edge (v_i, v_{i+1}), or invalid_index at a boundary.
 inline std::vector<FaceNeighbors> face_neighbors(const TriMesh& m, std::span<const Triangle> triangles) {
@@ -115,6 +61,238 @@ inline std::vector<FaceNeighbors> face_neighbors(const TriMesh& m, std::span<con
             if (!heh.is_valid()) continue;
             const auto opposite = m.face_handle(m.opposite_halfedge_handle(heh));
             if (opposite.is_valid()) out[f][i] = static_cast<Index>(opposite.idx());
+        }
+    }
+    return out;
+}
+
+/// The OpenMesh half-edge mesh of triangles every one of which OpenMesh accepts (what build_mesh kept), with
+/// positions, normals (when given) and corner UVs (when given) on its vertices and half-edges. Face f is
+/// triangles[f]. Throws std::logic_error if OpenMesh refuses one: that is a bug in build_mesh's manifold test.
+inline TriMesh to_openmesh(std::span<const Vec3> positions, std::span<const Vec3> normals,
+                           std::span<const Triangle> triangles, std::span<const Vec2> corner_uvs) {
+    TriMesh m;
+    m.reserve(positions.size(), 3 * triangles.size(), triangles.size());
+    for (const Vec3& p : positions) m.add_vertex(TriMesh::Point(p.x, p.y, p.z));
+    for (std::size_t v = 0; v < normals.size() && v < positions.size(); ++v)
+        m.set_normal(m.vertex_handle(static_cast<int>(v)), TriMesh::Normal(normals[v].x, normals[v].y, normals[v].z));
+    const bool was_enabled = omerr().is_enabled();
+    omerr().disable();
+    for (const Triangle& t : triangles) {
+        const auto fh = m.add_face(m.vertex_handle(static_cast<int>(t[0])), m.vertex_handle(static_cast<int>(t[1])),
+                                   m.vertex_handle(static_cast<int>(t[2])));
+        if (!fh.is_valid()) {
+            if (was_enabled) omerr().enable();
+            throw std::logic_error("to_openmesh: OpenMesh refused triangle " + std::to_string(m.n_faces()) +
+                                   " of a mesh build_mesh judged manifold");
+        }
+    }
+    if (was_enabled) omerr().enable();
+    // Keep the UVs on OpenMesh's halfedges too, for users who walk the half-edge structure.
+    if (!corner_uvs.empty()) {
+        for (std::size_t f = 0; f < triangles.size(); ++f) {
+            for (auto heh : m.fh_range(m.face_handle(static_cast<int>(f)))) {
+                const Index v = static_cast<Index>(m.to_vertex_handle(heh).idx());
+                for (int c = 0; c < 3; ++c)
+                    if (triangles[f][c] == v) {
+                        const Vec2 uv = corner_uvs[3 * f + c];
+                        m.set_texcoord2D(heh, TriMesh::TexCoord2D(uv.x, uv.y));
+                    }
+            }
+        }
+    }
+    return m;
+}
+
+namespace detail {
+
+/// The corners of a triangle mesh grouped by vertex (compressed rows): corner 3f + i of vertex v = t_i is an
+/// entry {next = t_i+1, prev = t_i+2, corner}, so the edge v -> next leaves v and prev -> v enters it; the
+/// entries of v are entry[first[v] .. first[v + 1]).
+struct CornerTable {
+    struct Entry {
+        Index next, prev, corner;
+    };
+    std::vector<Index> first;
+    std::vector<Entry> entry;
+
+    CornerTable(std::span<const Triangle> triangles, std::size_t num_vertices) : first(num_vertices + 1, 0) {
+        for (const Triangle& t : triangles)
+            for (int i = 0; i < 3; ++i) ++first[t[i] + 1];
+        for (std::size_t v = 0; v < num_vertices; ++v) first[v + 1] += first[v];
+        reserve_huge(entry, 3 * triangles.size());
+        entry.resize(3 * triangles.size());
+        std::vector<Index> fill(first.begin(), first.end() - 1);
+        for (std::size_t f = 0; f < triangles.size(); ++f) {
+            const Triangle& t = triangles[f];
+            entry[fill[t[0]]++] = {t[1], t[2], static_cast<Index>(3 * f)};
+            entry[fill[t[1]]++] = {t[2], t[0], static_cast<Index>(3 * f + 1)};
+            entry[fill[t[2]]++] = {t[0], t[1], static_cast<Index>(3 * f + 2)};
+        }
+    }
+    std::span<const Entry> of(std::size_t v) const { return {entry.data() + first[v], entry.data() + first[v + 1]}; }
+};
+
+/// Whether the corners around one vertex form one fan, open or closed, given that no two share a `next`
+/// (every directed edge once): turning from a corner to the one whose `next` is its `prev` visits them all.
+inline bool one_fan(std::span<const CornerTable::Entry> around) {
+    if (around.empty()) return true;
+    const auto with_next = [&](Index w) -> std::size_t {
+        for (std::size_t k = 0; k < around.size(); ++k)
+            if (around[k].next == w) return k;
+        return around.size();
+    };
+    // Turning leads from corner j to the corner whose next is j's prev; an open fan starts at the corner no
+    // other leads to (its next is nobody's prev: the edge v -> next is a boundary).
+    std::size_t start = 0, starts = 0;
+    for (std::size_t k = 0; k < around.size(); ++k) {
+        bool led_to = false;
+        for (const auto& e : around) led_to |= e.prev == around[k].next;
+        if (!led_to) start = k, ++starts;
+    }
+    if (starts > 1) return false;
+    std::size_t visited = 0;
+    for (std::size_t k = start; k < around.size() && visited <= around.size();) {
+        ++visited;
+        k = with_next(around[k].prev);
+        if (k == start) break;
+    }
+    return visited == around.size();
+}
+
+/// The neighbour table of `triangles` when OpenMesh would accept every one of them in any order: every directed
+/// edge is used once (so an edge has at most two faces, wound oppositely) and the faces around each vertex form
+/// one fan (open or closed). Empty when that does not hold; then build_mesh lets OpenMesh decide.
+inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> triangles, std::size_t num_vertices) {
+    const CornerTable table(triangles, num_vertices);
+    // The tests below are quadratic in a vertex's valence; past this (no real mesh, but hostile files) OpenMesh
+    // decides, as it did before this test existed.
+    constexpr std::size_t max_valence = 256;
+    for (std::size_t v = 0; v < num_vertices; ++v)
+        if (table.first[v + 1] - table.first[v] > max_valence) return {};
+    std::vector<FaceNeighbors> nb;
+    reserve_huge(nb, triangles.size());
+    nb.assign(triangles.size(), FaceNeighbors{invalid_index, invalid_index, invalid_index});
+    for (std::size_t v = 0; v < num_vertices; ++v) {
+        const auto around = table.of(v);
+        for (std::size_t k = 0; k < around.size(); ++k)
+            for (std::size_t j = 0; j < k; ++j)
+                if (around[j].next == around[k].next) return {};  // the directed edge v -> next twice
+        if (!one_fan(around)) return {};
+        // The face across v -> next is the one whose edge runs next -> v: a corner of `next` whose next is v.
+        for (const auto& e : around) {
+            if (e.next < v) continue;  // set from the other side
+            for (const auto& o : table.of(e.next))
+                if (o.next == v) {
+                    nb[e.corner / 3][e.corner % 3] = o.corner / 3;
+                    nb[o.corner / 3][o.corner % 3] = e.corner / 3;
+                    break;
+                }
+        }
+    }
+    return nb;
+}
+
+}  // namespace detail
+
+/// Triangulates every polygon, in file order, keeping vertex order and isolated vertices, and drops triangles
+/// that name a vertex twice. When the rest is manifold (detail::manifold_neighbors), that is the mesh and no
+/// OpenMesh copy is made; otherwise the triangles are inserted into OpenMesh in order and those it refuses
+/// (complex edge or vertex) are dropped and counted, as OpenMesh's half-edge mesh cannot hold them.
+inline BuiltMesh build_mesh(const PolygonSoup& soup) {
+    BuiltMesh out;
+    reserve_huge(out.positions, soup.positions.size());
+    out.positions.assign(soup.positions.begin(), soup.positions.end());
+    const bool has_uv = !soup.corner_uv.empty();
+    const bool has_material = !soup.polygon_material.empty();
+    out.report.polygons = soup.num_polygons();
+    // Candidate triangles, and for each its polygon and the polygon corners it uses.
+    std::vector<Triangle> candidates;
+    std::vector<Index> polygon_of;
+    std::vector<std::array<Index, 3>> corner_of;
+    const std::size_t most = soup.corner_vertex.size();  // a polygon of n corners gives n - 2 triangles
+    reserve_huge(candidates, most / 3 + 1);
+    reserve_huge(polygon_of, most / 3 + 1);
+    if (has_uv) reserve_huge(corner_of, most / 3 + 1);
+    std::vector<std::array<Index, 3>> local;
+    for (std::size_t k = 0; k < soup.num_polygons(); ++k) {
+        const std::span<const Index> corners(soup.corner_vertex.data() + soup.offsets[k], soup.polygon_size(k));
+        local.clear();
+        if (corners.size() == 3) {
+            local.push_back({0, 1, 2});
+        } else {
+            if (corners.size() > 3) ++out.report.non_triangles;
+            triangulate_polygon(soup.positions, corners, local);
+        }
+        for (const auto& t : local) {
+            const Triangle tri{corners[t[0]], corners[t[1]], corners[t[2]]};
+            if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+                ++out.report.dropped_repeated_vertex;
+                continue;
+            }
+            candidates.push_back(tri);
+            polygon_of.push_back(static_cast<Index>(k));
+            if (has_uv) corner_of.push_back({soup.offsets[k] + t[0], soup.offsets[k] + t[1], soup.offsets[k] + t[2]});
+        }
+    }
+
+    std::vector<char> kept;  // empty: all kept
+    out.neighbors = detail::manifold_neighbors(candidates, soup.positions.size());
+    if (out.neighbors.empty() && !candidates.empty()) {
+        // Not manifold: OpenMesh decides which triangles stay, in file order.
+        out.mesh = std::make_shared<TriMesh>();
+        auto& m = *out.mesh;
+        m.reserve(soup.positions.size(), soup.corner_vertex.size(), soup.corner_vertex.size());
+        for (const Vec3& p : soup.positions) m.add_vertex(TriMesh::Point(p.x, p.y, p.z));
+        kept.assign(candidates.size(), 0);
+        const bool was_enabled = omerr().is_enabled();
+        omerr().disable();  // OpenMesh reports refused faces on its error stream; we count them instead
+        for (std::size_t c = 0; c < candidates.size(); ++c) {
+            const Triangle& tri = candidates[c];
+            kept[c] = m.add_face(m.vertex_handle(tri[0]), m.vertex_handle(tri[1]), m.vertex_handle(tri[2])).is_valid();
+            if (!kept[c]) ++out.report.dropped_non_manifold;
+        }
+        if (was_enabled) omerr().enable();
+    }
+    const std::size_t total = candidates.size();
+    const std::size_t n = total - out.report.dropped_non_manifold;
+    reserve_huge(out.face_material, n);
+    if (has_uv) reserve_huge(out.corner_uvs, 3 * n);
+    if (kept.empty()) {
+        out.triangles = std::move(candidates);
+        out.face_polygon = std::move(polygon_of);
+    } else {
+        reserve_huge(out.triangles, n);
+        reserve_huge(out.face_polygon, n);
+    }
+    for (std::size_t c = 0; c < total; ++c) {
+        if (!kept.empty()) {
+            if (!kept[c]) continue;
+            out.triangles.push_back(candidates[c]);
+            out.face_polygon.push_back(polygon_of[c]);
+        }
+        const Index polygon = kept.empty() ? out.face_polygon[c] : polygon_of[c];
+        out.face_material.push_back(has_material ? soup.polygon_material[polygon] : 0);
+        if (has_uv)
+            for (int k = 0; k < 3; ++k) {
+                const Index uv = soup.corner_uv[corner_of[c][k]];
+                out.corner_uvs.push_back(uv == invalid_index ? Vec2(0.0f) : soup.uvs[uv]);
+            }
+    }
+    if (out.mesh) {
+        out.neighbors = face_neighbors(*out.mesh, out.triangles);
+        // The UVs on OpenMesh's halfedges too, for users who walk the half-edge structure.
+        if (has_uv) {
+            auto& m = *out.mesh;
+            for (std::size_t f = 0; f < out.triangles.size(); ++f)
+                for (auto heh : m.fh_range(m.face_handle(static_cast<int>(f)))) {
+                    const Index v = static_cast<Index>(m.to_vertex_handle(heh).idx());
+                    for (int c = 0; c < 3; ++c)
+                        if (out.triangles[f][c] == v) {
+                            const Vec2 uv = out.corner_uvs[3 * f + c];
+                            m.set_texcoord2D(heh, TriMesh::TexCoord2D(uv.x, uv.y));
+                        }
+                }
         }
     }
     return out;

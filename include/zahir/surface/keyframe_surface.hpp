@@ -89,7 +89,7 @@ public:
         for (const auto& a : animations_)
             if (a.frame_count == 0 || a.first_frame + std::size_t{a.frame_count} > frames_.size() || !(a.fps > 0.0))
                 throw std::invalid_argument("KeyframeSurface: animation '" + a.name + "' is out of range");
-        neighbors_ = mesh::face_neighbors(built_.mesh, built_.triangles);
+        neighbors_ = built_.neighbors;
         normals_.resize(nv);
         select_all_frames();
     }

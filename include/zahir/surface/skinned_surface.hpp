@@ -156,7 +156,7 @@ public:
         }
         built_ = mesh::build_mesh(soup);
         materials_ = std::move(soup.materials);
-        neighbors_ = mesh::face_neighbors(built_.mesh, built_.triangles);
+        neighbors_ = built_.neighbors;
 
         // Bind normals.
         std::vector<Vec3> bind_normals(nv, Vec3(0.0f));

@@ -1,12 +1,15 @@
 #pragma once
 // StaticSurface: a triangle mesh on OpenMesh with normals, optional corner UVs, materials, and flat views.
 
+#include <memory>
+#include <mutex>
 #include <span>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "zahir/core/concepts.hpp"
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/mesh/openmesh_adapter.hpp"
 #include "zahir/surface/normals.hpp"
 #include "zahir/surface/surface_base.hpp"
@@ -20,9 +23,15 @@ public:
     explicit StaticSurface(const mesh::PolygonSoup& soup, NormalWeighting weighting = NormalWeighting::max1999)
         : built_(mesh::build_mesh(soup)), materials_(soup.materials), weighting_(weighting) {
         if (materials_.empty()) materials_.emplace_back();
-        neighbors_ = mesh::face_neighbors(built_.mesh, built_.triangles);
+        reserve_huge(normals_, built_.positions.size());
         normals_.resize(built_.positions.size());
         update_normals();
+        if (built_.mesh) {
+            lazy_ = std::make_shared<Lazy>();
+            std::call_once(lazy_->once, [] {});
+            lazy_->mesh = std::move(built_.mesh);
+            mesh::write_normals(*lazy_->mesh, normals_);
+        }
     }
 
     // The Surface concept.
@@ -30,7 +39,7 @@ public:
     std::span<const Vec3> normals() const { return normals_; }
     std::span<const Triangle> triangles() const { return built_.triangles; }
     // TopologicalSurface.
-    std::span<const FaceNeighbors> face_neighbors() const { return neighbors_; }
+    std::span<const FaceNeighbors> face_neighbors() const { return built_.neighbors; }
     // MaterialSurface.
     std::span<const Material> materials() const { return materials_; }
     std::span<const Index> face_materials() const { return built_.face_material; }
@@ -43,8 +52,16 @@ public:
     /// The file polygon each triangle came from.
     std::span<const Index> face_polygons() const { return built_.face_polygon; }
 
-    /// The half-edge mesh, kept in step with positions() and normals(), for topology walks.
-    const mesh::TriMesh& mesh() const { return built_.mesh; }
+    /// The OpenMesh half-edge mesh of triangles(), at the current positions() and normals(), for topology walks.
+    /// Made on the first call after construction or set_positions (Zahir's own algorithms never ask for it: they
+    /// read the flat arrays); safe to call from several threads.
+    const mesh::TriMesh& mesh() const {
+        std::call_once(lazy_->once, [this] {
+            lazy_->mesh = std::make_shared<mesh::TriMesh>(
+                mesh::to_openmesh(built_.positions, normals_, built_.triangles, built_.corner_uvs));
+        });
+        return *lazy_->mesh;
+    }
 
     /// Replaces every position (a deformation); recomputes normals and drops cached quantities.
     void set_positions(std::span<const Vec3> positions) {
@@ -53,20 +70,25 @@ public:
                                         " positions given for " + std::to_string(built_.positions.size()) +
                                         " vertices");
         std::copy(positions.begin(), positions.end(), built_.positions.begin());
-        mesh::write_points(built_.mesh, built_.positions);
         update_normals();
+        lazy_ = std::make_shared<Lazy>();  // a copy of this surface keeps the mesh of its own positions
         invalidate_geometry();
     }
 
 private:
     void update_normals() {
         compute_vertex_normals(built_.positions, built_.triangles, normals_, weighting_);
-        mesh::write_normals(built_.mesh, normals_);
     }
 
+    // The OpenMesh copy, made once; shared by copies of the surface until one of them moves its vertices.
+    struct Lazy {
+        std::once_flag once;
+        std::shared_ptr<mesh::TriMesh> mesh;
+    };
+
     mesh::BuiltMesh built_;
+    std::shared_ptr<Lazy> lazy_ = std::make_shared<Lazy>();
     std::vector<Material> materials_;
-    std::vector<FaceNeighbors> neighbors_;
     std::vector<Vec3> normals_;
     NormalWeighting weighting_;
 };
