@@ -39,7 +39,8 @@ inline MeshFormat detect_format(const std::filesystem::path& path, std::string_v
 
 /// Reads the file's polygons, unchanged (no triangulation, no welding).
 inline mesh::PolygonSoup load_polygons(const std::filesystem::path& path) {
-    const std::string data = detail::read_file(path);
+    const detail::FileBytes bytes = detail::read_file_bytes(path);
+    const std::string_view data = bytes.view();
     const std::string name = path.string();
     if (data.empty()) throw LoadError(name, "empty file");
     switch (detect_format(path, data)) {

@@ -2,11 +2,14 @@
 // Wavefront OBJ reader with MTL materials (Kd, Ks, Ka, Ns, d/Tr, map_Kd). Missing .mtl files, unknown
 // materials and missing textures are warnings; malformed geometry is an error naming the line.
 
+#include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <unordered_map>
 #include <vector>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/io/detail/text.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 
@@ -129,6 +132,34 @@ inline mesh::PolygonSoup parse_obj(std::string_view data, const std::string& fil
         return raw - 1;  // checked against the final count once the whole file is read
     };
 
+    // Room for what the file holds, counted from its lines' first letters (one memchr pass), so that the arrays
+    // are filled without regrowing: copying them as they grew was most of the time on 1M-face files.
+    {
+        std::size_t v = 0, vt = 0, corners = 0, faces = 0;
+        for (std::size_t i = 0; i < data.size();) {
+            while (i < data.size() && (data[i] == ' ' || data[i] == '\t')) ++i;
+            const std::size_t end = std::min(data.size(), [&] {
+                const void* nl = std::memchr(data.data() + i, '\n', data.size() - i);
+                return nl ? static_cast<std::size_t>(static_cast<const char*>(nl) - data.data()) : data.size();
+            }());
+            if (end - i >= 2 && data[i + 1] == ' ' && data[i] == 'v') ++v;
+            else if (end - i >= 2 && data[i] == 'v' && data[i + 1] == 't') ++vt;
+            else if (end - i >= 2 && data[i] == 'f' && (data[i + 1] == ' ' || data[i + 1] == '\t')) {
+                ++faces;
+                for (std::size_t k = i + 1; k < end; ++k)
+                    corners += is_space(data[k]) && k + 1 < end && !is_space(data[k + 1]);
+            }
+            i = end + 1;
+        }
+        reserve_huge(soup.positions, v);
+        reserve_huge(soup.uvs, vt);
+        reserve_huge(soup.offsets, faces + 1);
+        reserve_huge(soup.polygon_material, faces);
+        reserve_huge(polygon_line, faces);
+        reserve_huge(raw_vertex, corners);
+        reserve_huge(raw_uv, corners);
+    }
+
     while (lines.next(line)) {
         const auto hash = line.find('#');
         std::string_view rest = hash == std::string_view::npos ? line : line.substr(0, hash);
@@ -245,6 +276,7 @@ inline mesh::PolygonSoup parse_obj(std::string_view data, const std::string& fil
         }
     }
     if (soup.num_polygons() == 0) throw LoadError(file, "no faces");
+    reserve_huge(soup.corner_vertex, raw_vertex.size());
     soup.corner_vertex.assign(raw_vertex.begin(), raw_vertex.end());
     if (any_texcoord_corner) {
         soup.corner_uv.resize(raw_uv.size());

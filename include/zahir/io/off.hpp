@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/io/detail/text.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 
@@ -63,7 +64,7 @@ inline mesh::PolygonSoup parse_off(std::string_view data, const std::string& fil
     if (nf == 0) throw LoadError(file, "no faces (the header says 0)", counts_at.line);
 
     mesh::PolygonSoup soup;
-    soup.positions.reserve(static_cast<std::size_t>(nv));
+    reserve_huge(soup.positions, static_cast<std::size_t>(nv));
     if (has_uv) soup.uvs.reserve(static_cast<std::size_t>(nv));
     for (long long i = 0; i < nv; ++i) {
         if (!next_content(rest))
@@ -87,8 +88,8 @@ inline mesh::PolygonSoup parse_off(std::string_view data, const std::string& fil
         }
     }
 
-    soup.offsets.reserve(static_cast<std::size_t>(nf) + 1);
-    soup.corner_vertex.reserve(static_cast<std::size_t>(nf) * 3);
+    reserve_huge(soup.offsets, static_cast<std::size_t>(nf) + 1);
+    reserve_huge(soup.corner_vertex, static_cast<std::size_t>(nf) * 3);
     std::vector<Index> polygon;
     for (long long f = 0; f < nf; ++f) {
         if (!next_content(rest))

@@ -3,11 +3,14 @@
 // faces with a vertex index list (and an optional per-corner texcoord list), triangle strips (the
 // `tristrips` element trimesh2 and many scanners write); other elements are skipped.
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/io/detail/text.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 
@@ -84,16 +87,28 @@ public:
     }
 
     double read(PlyType type, std::string_view what) {
+        return read_as(type, [&] { return std::string(what); });
+    }
+
+    /// read, with the value named by `what()`, called only to report an error (an item's name is built from its
+    /// number: a string per value read made binary PLY ten times slower).
+    template <class Describe>
+    double read_as(PlyType type, Describe&& what) {
         if (format_ == PlyFormat::ascii) {
             const Where at{file_, line_no()};
             const std::string_view token = next_token(line_);
-            if (token.empty()) throw LoadError(file_, "missing value for " + std::string(what), at.line);
-            if (ply_type_is_integer(type)) return static_cast<double>(parse_integer(token, at, what));
-            return static_cast<double>(parse_float(token, at, what));
+            if (token.empty()) throw LoadError(file_, "missing value for " + what(), at.line);
+            try {
+                if (ply_type_is_integer(type)) return static_cast<double>(parse_integer(token, at, "value"));
+                return static_cast<double>(parse_float(token, at, "value"));
+            } catch (const LoadError&) {
+                if (ply_type_is_integer(type)) return static_cast<double>(parse_integer(token, at, what()));
+                return static_cast<double>(parse_float(token, at, what()));
+            }
         }
         const std::size_t size = ply_type_size(type);
         if (pos_ + size > data_.size())
-            throw LoadError(file_, "truncated: the file ends inside " + std::string(what), std::nullopt, pos_);
+            throw LoadError(file_, "truncated: the file ends inside " + what(), std::nullopt, pos_);
         unsigned char bytes[8];
         std::memcpy(bytes, data_.data() + pos_, size);
         const bool swap = (format_ == PlyFormat::binary_big_endian) != (std::endian::native == std::endian::big);
@@ -111,14 +126,12 @@ public:
             case PlyType::uint32: return get(std::uint32_t{});
             case PlyType::float32: {
                 const float v = get(float{});
-                if (!std::isfinite(v))
-                    throw LoadError(file_, std::string(what) + " is not finite", std::nullopt, at);
+                if (!std::isfinite(v)) throw LoadError(file_, what() + " is not finite", std::nullopt, at);
                 return v;
             }
             case PlyType::float64: {
                 const double v = get(double{});
-                if (!std::isfinite(v))
-                    throw LoadError(file_, std::string(what) + " is not finite", std::nullopt, at);
+                if (!std::isfinite(v)) throw LoadError(file_, what() + " is not finite", std::nullopt, at);
                 return v;
             }
         }
@@ -134,17 +147,18 @@ public:
         return ascii() ? LoadError(file_, what, at.line) : LoadError(file_, what, std::nullopt, at.offset);
     }
     /// A list's element count, refused when negative or larger than the bytes left; `item` names the item.
-    std::size_t list_count(PlyType count_type, const ItemStart& at, const std::string& item) {
+    template <class Name>
+    std::size_t list_count(PlyType count_type, const ItemStart& at, Name&& item) {
         const double n = read(count_type, "list count");
         if (n < 0 || n > static_cast<double>(remaining_bytes()))
-            throw error_at(at, item + ": list count " + std::to_string(static_cast<long long>(n)) + " out of range");
+            throw error_at(at, item() + ": list count " + std::to_string(static_cast<long long>(n)) + " out of range");
         return static_cast<std::size_t>(n);
     }
 
     /// One item of `e`: scalar properties read past, each list's count read and checked, then
     /// `on_list(k, property, count)` reads (or skips) its `count` values.
-    template <class OnList>
-    void read_lists(const PlyElement& e, const ItemStart& at, const std::string& item, OnList&& on_list) {
+    template <class Name, class OnList>
+    void read_lists(const PlyElement& e, const ItemStart& at, Name&& item, OnList&& on_list) {
         for (std::size_t k = 0; k < e.properties.size(); ++k) {
             const auto& p = e.properties[k];
             if (!p.is_list) {
@@ -157,6 +171,13 @@ public:
 
     std::size_t remaining_bytes() const { return data_.size() - pos_; }
     std::size_t offset() const { return pos_; }
+    /// Binary in this machine's byte order: values can be copied as they are.
+    bool native_binary() const {
+        return format_ != PlyFormat::ascii &&
+               (format_ == PlyFormat::binary_big_endian) == (std::endian::native == std::endian::big);
+    }
+    const char* here() const { return data_.data() + pos_; }
+    void advance(std::size_t bytes) { pos_ += bytes; }
     std::size_t line_no() const { return line_base_ + lines_.line_number(); }
     bool ascii() const { return format_ == PlyFormat::ascii; }
 
@@ -197,7 +218,7 @@ inline void read_tristrips(PlyBody& body, const PlyElement& e, std::size_t nv, m
     for (std::size_t item = 0; item < e.count; ++item) {
         body.begin_item("tristrips");
         const auto start = body.item_start();
-        const std::string name = "tristrips " + std::to_string(item);
+        const auto name = [&] { return "tristrips " + std::to_string(item); };
         body.read_lists(e, start, name, [&](std::size_t k, const PlyProperty& p, std::size_t count) {
             if (static_cast<int>(k) != indices) {
                 for (std::size_t j = 0; j < count; ++j) body.read(p.type, p.name);
@@ -210,7 +231,7 @@ inline void read_tristrips(PlyBody& body, const PlyElement& e, std::size_t nv, m
                     continue;
                 }
                 if (v < 0 || v >= static_cast<double>(nv))
-                    throw body.error_at(start, name + ": vertex index " + std::to_string(static_cast<long long>(v)) +
+                    throw body.error_at(start, name() + ": vertex index " + std::to_string(static_cast<long long>(v)) +
                                                    " out of range [0, " + std::to_string(nv) + ")");
                 strip.push_back(static_cast<Index>(v));
             }
@@ -218,6 +239,73 @@ inline void read_tristrips(PlyBody& body, const PlyElement& e, std::size_t nv, m
         });
         body.end_item();
     }
+}
+
+/// The fast path of binary PLY in native byte order for vertices of fixed-size scalars with float x y z (and
+/// float u v): reads vertices from `first` on while each is whole and finite, and returns the next one's number.
+/// The general loop takes over from there (and reports what stopped this one, in its words).
+inline std::size_t read_vertices_fast(PlyBody& body, const PlyElement& e, const int (&slot)[5], bool uv,
+                                      mesh::PolygonSoup& soup) {
+    if (!body.native_binary()) return 0;
+    std::size_t stride = 0, offset[5] = {};
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+        const auto& p = e.properties[k];
+        if (p.is_list) return 0;
+        for (int j = 0; j < 5; ++j)
+            if (slot[j] == static_cast<int>(k)) {
+                if (p.type != PlyType::float32) return 0;
+                offset[j] = stride;
+            }
+        stride += ply_type_size(p.type);
+    }
+    const std::size_t n = std::min(e.count, body.remaining_bytes() / std::max<std::size_t>(stride, 1));
+    const char* at = body.here();
+    std::size_t i = 0;
+    for (; i < n; ++i, at += stride) {
+        float v[5] = {0, 0, 0, 0, 0};
+        for (int j = 0; j < (uv ? 5 : 3); ++j) std::memcpy(&v[j], at + offset[j], 4);
+        if (!(std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]) &&
+              std::isfinite(v[4])))
+            break;
+        soup.positions.emplace_back(v[0], v[1], v[2]);
+        if (uv) soup.uvs.emplace_back(v[3], v[4]);
+    }
+    body.advance(i * stride);
+    return i;
+}
+
+/// The same for faces whose only property is a vertex index list with a uchar count and int or uint indices:
+/// reads faces while each is whole, has 3 or more corners and indices below `nv`; returns the next one's number.
+inline std::size_t read_faces_fast(PlyBody& body, const PlyElement& e, std::size_t nv, mesh::PolygonSoup& soup) {
+    if (!body.native_binary() || e.properties.size() != 1) return 0;
+    const PlyProperty& p = e.properties[0];
+    if (!p.is_list || p.count_type != PlyType::uint8 || (p.type != PlyType::int32 && p.type != PlyType::uint32))
+        return 0;
+    const char* const begin = body.here();
+    const char* at = begin;
+    const char* const end = begin + body.remaining_bytes();
+    std::size_t f = 0;
+    for (; f < e.count; ++f) {
+        if (at == end) break;
+        const auto n = static_cast<unsigned char>(*at);
+        if (n < 3 || static_cast<std::size_t>(end - at - 1) < 4 * std::size_t{n}) break;
+        const std::size_t first = soup.corner_vertex.size();
+        bool ok = true;
+        for (std::size_t j = 0; j < n; ++j) {
+            std::uint32_t v;
+            std::memcpy(&v, at + 1 + 4 * j, 4);  // an int below 0 reads as 2^31 or more: out of range either way
+            ok &= v < nv;
+            soup.corner_vertex.push_back(v);
+        }
+        if (!ok) {
+            soup.corner_vertex.resize(first);
+            break;
+        }
+        soup.offsets.push_back(static_cast<Index>(soup.corner_vertex.size()));
+        at += 1 + 4 * std::size_t{n};
+    }
+    body.advance(static_cast<std::size_t>(at - begin));
+    return f;
 }
 
 }  // namespace detail
@@ -316,9 +404,10 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
             }
             if (ix < 0 || iy < 0 || iz < 0) throw LoadError(file, "vertex element lacks x, y or z", e.header_line);
             vertex_uv = iu >= 0 && iv >= 0;
-            soup.positions.reserve(e.count);
-            if (vertex_uv) soup.uvs.reserve(e.count);
-            for (std::size_t i = 0; i < e.count; ++i) {
+            reserve_huge(soup.positions, e.count);
+            if (vertex_uv) reserve_huge(soup.uvs, e.count);
+            const int slot[5] = {ix, iy, iz, iu, iv};
+            for (std::size_t i = read_vertices_fast(body, e, slot, vertex_uv, soup); i < e.count; ++i) {
                 body.begin_item("vertex");
                 double values[5] = {0, 0, 0, 0, 0};
                 for (std::size_t k = 0; k < e.properties.size(); ++k) {
@@ -330,7 +419,8 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                         for (std::size_t j = 0; j < static_cast<std::size_t>(n); ++j) body.read(p.type, p.name);
                         continue;
                     }
-                    const double value = body.read(p.type, "vertex " + std::to_string(i) + " " + p.name);
+                    const double value =
+                        body.read_as(p.type, [&] { return "vertex " + std::to_string(i) + " " + p.name; });
                     const int ki = static_cast<int>(k);
                     if (ki == ix) values[0] = value; else if (ki == iy) values[1] = value;
                     else if (ki == iz) values[2] = value; else if (ki == iu) values[3] = value;
@@ -355,13 +445,13 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                 throw LoadError(file, "vertex_indices are not integers", e.header_line);
             corner_uv = texcoords >= 0;
             const std::size_t nv = soup.positions.size();
-            soup.offsets.reserve(e.count + 1);
-            soup.corner_vertex.reserve(e.count * 3);
-            for (std::size_t f = 0; f < e.count; ++f) {
+            reserve_huge(soup.offsets, e.count + 1);
+            reserve_huge(soup.corner_vertex, e.count * 3);
+            for (std::size_t f = corner_uv ? 0 : read_faces_fast(body, e, nv, soup); f < e.count; ++f) {
                 body.begin_item("face");
                 const auto start = body.item_start();
-                const std::string name = "face " + std::to_string(f);
-                const auto fail = [&](const std::string& reason) { return body.error_at(start, name + ": " + reason); };
+                const auto name = [&] { return "face " + std::to_string(f); };
+                const auto fail = [&](const std::string& reason) { return body.error_at(start, name() + ": " + reason); };
                 polygon.clear();
                 const std::size_t uv_start = soup.uvs.size();
                 body.read_lists(e, start, name, [&](std::size_t k, const PlyProperty& p, std::size_t count) {

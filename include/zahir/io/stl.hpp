@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/io/detail/text.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 #include "zahir/mesh/weld.hpp"
@@ -25,9 +26,9 @@ inline mesh::PolygonSoup parse_stl_binary(std::string_view data, const std::stri
                         std::nullopt, 80);
     if (count == 0) throw LoadError(file, "no faces (binary STL with 0 triangles)", std::nullopt, 80);
     mesh::PolygonSoup soup;
-    soup.positions.reserve(3 * std::size_t{count});
-    soup.corner_vertex.reserve(3 * std::size_t{count});
-    soup.offsets.reserve(std::size_t{count} + 1);
+    reserve_huge(soup.positions, 3 * std::size_t{count});
+    reserve_huge(soup.corner_vertex, 3 * std::size_t{count});
+    reserve_huge(soup.offsets, std::size_t{count} + 1);
     for (std::size_t t = 0; t < count; ++t) {
         const std::size_t at = 84 + 50 * t;
         float v[9];

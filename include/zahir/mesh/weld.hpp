@@ -1,37 +1,51 @@
 #pragma once
 // Duplicate vertices: counting them (exact positions) and, when the user asks, welding them.
 
+#include <array>
+#include <cstdint>
 #include <cstring>
-#include <unordered_map>
 #include <vector>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 
 namespace zahir::mesh {
 
 /// For each vertex, the first vertex at a bit-identical position (itself when it is the first); -0 equals +0.
+/// An open-addressing table of vertex numbers (a power of two, at most half full) keyed by the position's bits.
 inline std::vector<Index> first_at_same_position(std::span<const Vec3> positions) {
-    struct Key {
-        std::uint32_t bits[3];
-        bool operator==(const Key&) const = default;
-    };
-    struct Hash {
-        std::size_t operator()(const Key& k) const noexcept {
-            std::uint64_t h = 1469598103934665603ull;
-            for (auto b : k.bits) h = (h ^ b) * 1099511628211ull;
-            return static_cast<std::size_t>(h);
+    const auto bits = [&](std::size_t v) {
+        std::array<std::uint32_t, 3> b;
+        for (int k = 0; k < 3; ++k) {
+            const float x = positions[v][k] == 0.0f ? 0.0f : positions[v][k];
+            std::memcpy(&b[static_cast<std::size_t>(k)], &x, 4);
         }
+        return b;
     };
-    std::unordered_map<Key, Index, Hash> first;
-    first.reserve(positions.size());
-    std::vector<Index> out(positions.size());
+    std::size_t capacity = 16;
+    while (capacity < 2 * positions.size()) capacity *= 2;
+    std::vector<Index> table, out;
+    reserve_huge(table, capacity);
+    table.assign(capacity, invalid_index);
+    reserve_huge(out, positions.size());
+    out.resize(positions.size());
     for (std::size_t v = 0; v < positions.size(); ++v) {
-        Vec3 p = positions[v];
-        for (int k = 0; k < 3; ++k)
-            if (p[k] == 0.0f) p[k] = 0.0f;
-        Key key;
-        std::memcpy(key.bits, &p, sizeof key.bits);
-        out[v] = first.try_emplace(key, static_cast<Index>(v)).first->second;
+        const auto key = bits(v);
+        std::uint64_t h = 1469598103934665603ull;
+        for (auto b : key) h = (h ^ b) * 1099511628211ull;
+        std::size_t slot = static_cast<std::size_t>(h ^ (h >> 29)) & (capacity - 1);
+        while (true) {
+            const Index w = table[slot];
+            if (w == invalid_index) {
+                table[slot] = out[v] = static_cast<Index>(v);
+                break;
+            }
+            if (bits(w) == key) {
+                out[v] = w;
+                break;
+            }
+            slot = (slot + 1) & (capacity - 1);
+        }
     }
     return out;
 }

@@ -7,6 +7,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/core/types.hpp"
 
 namespace zahir {
@@ -22,17 +23,37 @@ enum class NormalWeighting {
 /// documented placeholder, never NaN. Faces with a zero-length edge are skipped under max1999 weighting.
 inline void compute_vertex_normals(std::span<const Vec3> positions, std::span<const Triangle> triangles,
                                    std::span<Vec3> out, NormalWeighting weighting = NormalWeighting::max1999) {
-    std::vector<DVec3> sum(positions.size(), DVec3(0.0));
-    for (const Triangle& t : triangles) {
+    std::vector<DVec3> sum;
+    reserve_huge(sum, positions.size());
+    sum.assign(positions.size(), DVec3(0.0));
+    if (weighting == NormalWeighting::max1999) {
+        // The three corners share one cross product (twice the face's area vector); each corner divides it by
+        // the squared lengths of its two edges.
+        for (const Triangle& t : triangles) {
+            const DVec3 p0(positions[t[0]]), p1(positions[t[1]]), p2(positions[t[2]]);
+            const DVec3 e01 = p1 - p0, e12 = p2 - p1, e20 = p0 - p2;
+            const DVec3 n = glm::cross(e01, -e20);
+            const double l01 = glm::dot(e01, e01), l12 = glm::dot(e12, e12), l20 = glm::dot(e20, e20);
+            if (!(l01 > 0.0 && l12 > 0.0 && l20 > 0.0)) {
+                // A zero-length edge: only the corners whose two edges have length take part.
+                if (l01 > 0.0 && l20 > 0.0) sum[t[0]] += n / (l01 * l20);
+                if (l01 > 0.0 && l12 > 0.0) sum[t[1]] += n / (l01 * l12);
+                if (l12 > 0.0 && l20 > 0.0) sum[t[2]] += n / (l12 * l20);
+                continue;
+            }
+            sum[t[0]] += n / (l01 * l20);
+            sum[t[1]] += n / (l01 * l12);
+            sum[t[2]] += n / (l12 * l20);
+        }
+    }
+    for (const Triangle& t : weighting == NormalWeighting::max1999 ? std::span<const Triangle>{} : triangles) {
         const DVec3 p[3] = {DVec3(positions[t[0]]), DVec3(positions[t[1]]), DVec3(positions[t[2]])};
         for (int c = 0; c < 3; ++c) {
             const DVec3 a = p[(c + 1) % 3] - p[c];
             const DVec3 b = p[(c + 2) % 3] - p[c];
             const DVec3 n = glm::cross(a, b);
-            const double la = glm::dot(a, a), lb = glm::dot(b, b);
             switch (weighting) {
                 case NormalWeighting::max1999:
-                    if (la > 0.0 && lb > 0.0) sum[t[c]] += n / (la * lb);
                     break;
                 case NormalWeighting::area:
                     sum[t[c]] += n;

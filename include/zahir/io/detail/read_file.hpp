@@ -6,6 +6,10 @@
 // filesystem_error thrown from deep inside std::filesystem.
 
 #include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <string_view>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -13,6 +17,7 @@
 #include <system_error>
 
 #include "zahir/core/error.hpp"
+#include "zahir/core/huge_pages.hpp"
 
 namespace zahir::io::detail {
 
@@ -63,6 +68,45 @@ void read_file_into(const std::filesystem::path& path, Bytes& out, std::uintmax_
     in.read(reinterpret_cast<char*>(out.data()), static_cast<std::streamsize>(out.size()));
     if (static_cast<std::uintmax_t>(in.gcount()) != size)
         throw LoadError(path.string(), "read failed (the file is shorter than its size, or changed while read)");
+}
+
+/// A file's bytes in a buffer that is neither zero-filled first nor copied again: what the mesh loaders parse.
+/// Buffers of 2 MiB and more are aligned to 2 MiB and offered to the kernel as transparent huge pages, so that
+/// reading 100 MB costs 50 page faults rather than 25,000.
+class FileBytes {
+public:
+    FileBytes() = default;
+    explicit FileBytes(std::size_t size) : size_(size) {
+        if (size == 0) return;
+        constexpr std::size_t huge = huge_page_bytes;
+        const std::size_t rounded = (size + huge - 1) / huge * huge;
+        void* p = size >= huge ? std::aligned_alloc(huge, rounded) : std::malloc(size);
+        if (!p) throw std::bad_alloc();
+        if (size >= huge) advise_huge_pages(p, rounded);
+        data_.reset(static_cast<char*>(p));
+    }
+    char* data() { return data_.get(); }
+    std::size_t size() const { return size_; }
+    std::string_view view() const { return {data_.get(), size_}; }
+
+private:
+    struct Free {
+        void operator()(char* p) const { std::free(p); }
+    };
+    std::unique_ptr<char, Free> data_;
+    std::size_t size_ = 0;
+};
+
+/// read_file_into for FileBytes.
+inline FileBytes read_file_bytes(const std::filesystem::path& path, std::uintmax_t limit = max_input_bytes) {
+    const std::uintmax_t size = checked_file_size(path, limit);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw LoadError(path.string(), "cannot be opened for reading");
+    FileBytes out(static_cast<std::size_t>(size));
+    in.read(out.data(), static_cast<std::streamsize>(out.size()));
+    if (static_cast<std::uintmax_t>(in.gcount()) != size)
+        throw LoadError(path.string(), "read failed (the file is shorter than its size, or changed while read)");
+    return out;
 }
 
 inline std::string read_file(const std::filesystem::path& path, std::uintmax_t limit = max_input_bytes) {
