@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli.hpp"
+#include "summary.hpp"
 #include "zahir/io/gltf.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/surface/mesh_report.hpp"
@@ -33,6 +34,7 @@ inline int run_gltf_info(const std::string& file) {
     json.field("primitives", info.primitives).field("morph_targets", info.morph_targets);
     json.field("vertices", info.vertices).field("faces", info.triangles);
     json.field("welded_vertices", welded.num_vertices()).field("components", report.components);
+    write_orientation(json, orientation(welded));
     json.field("has_normals", info.has_normals).field("has_uvs", info.has_uvs);
     json.field("skinned", info.skinned).field("joints", info.joints).field("influences", info.influences);
     json.key("joint_names").begin_array();

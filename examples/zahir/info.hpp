@@ -30,7 +30,8 @@ one JSON object:
 Vertex order is the file's; polygons are triangulated; OpenMesh refuses non-manifold triangles,
 which are counted and reported.
 For .md2 models the object adds frames, frame_names, animations [{name, first_frame, frames, fps}],
-skins, skin_size, skin_image, skin_decoded, texture_coordinates, file_triangles, gl_commands; geometry is frame 0's.
+skins, skin_size, skin_image, skin_decoded, texture_coordinates, file_triangles, gl_commands; geometry is frame 0's
+(orientation too, of the triangles as Zahir winds them after loading).
 
 options:
   --weld     merge vertices at identical positions before building the mesh
@@ -39,7 +40,8 @@ options:
     "\nFor .gltf and .glb (glTF 2.0) the object holds instead: file, format, nodes, meshes, skins, materials,\n"
     "textures, images, mesh_node (the first), mesh_nodes and skins_used (of the default scene, all loaded),\n"
     "primitives, morph_targets (not applied), vertices and faces (glTF primitives merged), welded_vertices and\n"
-    "components (vertices with identical position and skin merged), has_normals, has_uvs, skinned, joints,\n"
+    "components (vertices with identical position and skin merged), orientation and orientation_components (of the\n"
+    "welded bind pose, as for other formats), has_normals, has_uvs, skinned, joints,\n"
     "influences, joint_names, animations [{index, name, duration, channels, samplers, ignored_channels}],\n"
     "warnings.\n";
 
@@ -75,10 +77,7 @@ inline int run_info(std::span<const std::string_view> argv) {
     json.end_array();
     json.field("has_uvs", s.has_uvs());
     // As the file winds its faces (before --orient): closed components by the sign of their volume.
-    json.field("orientation", loaded.orientation.summary());
-    json.key("orientation_components").begin_object();
-    json.field("outward", loaded.orientation.outward).field("inward", loaded.orientation.inward);
-    json.field("open", loaded.orientation.open).end_object();
+    write_orientation(json, loaded.orientation);
     json.field("reversed_faces", loaded.reversed_faces);
     write_geometry_summary(json, s, report);
     write_dirty(json, report, build, [&] {

@@ -20,25 +20,31 @@
 
 namespace zahir::cli {
 
-/// Which instant of an animated input: --animation NAME|INDEX and --time SECONDS (looping past the end).
+/// Which instant of an animated input: --animation NAME|INDEX and --time SECONDS (looping past the end), or
+/// --frame N (a keyframe of an MD2 or a folder of frames, exactly).
 struct Instant {
     std::optional<std::string> animation;
     std::optional<double> time;
+    std::optional<long long> frame;
 
     static Instant parse(Args& args) {
         Instant i;
         i.animation = args.value("--animation");
         i.time = args.number<double>("--time");
+        i.frame = args.number<long long>("--frame");
         if (i.time && !std::isfinite(*i.time)) throw UsageError(args.command() + ": --time must be finite");
+        if (i.time && i.frame) throw UsageError(args.command() + ": give --time or --frame, not both");
+        if (i.frame && *i.frame < 0) throw UsageError(args.command() + ": --frame must be 0 or more");
         return i;
     }
-    bool given() const { return animation || time; }
+    bool given() const { return animation || time || frame; }
 };
 
 inline constexpr std::string_view instant_help =
     R"(  --animation NAME|INDEX  for an .md2 or a .gltf/.glb: the animation (see zahir info; default: an MD2's
                           frames in order, a glTF's clip 0); a folder of frame files is an animation too
   --time SECONDS          for an animated input: seconds into the animation (default 0), looping
+  --frame N               for an .md2 or a folder of frames: keyframe N of the animation (0-based), exactly
 )";
 
 /// Calls f(surface) with FILE's surface at `at`: a StaticSurface for a mesh file, a KeyframeSurface (linear
@@ -53,6 +59,7 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
     };
     std::error_code ec;
     if (is_gltf_path(file)) {
+        if (at.frame) throw UsageError(command + ": --frame is for keyframe files; give a glTF clip --time");
         io::GltfFile g = io::load_gltf(file);
         const std::size_t clip = find_clip(g.model, at.animation, command, file.string());
         orient_model(g.model, orient);
@@ -68,13 +75,17 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
         md2.y_up = true;
         LinearKeyframes s(load_keyframe_input(file, 24.0, warnings, md2, orient));
         select_animation(s, at.animation, command, file);
-        warn(warnings);
-        s.set_time(at.time.value_or(0.0));
+        if (at.frame && static_cast<unsigned long long>(*at.frame) >= s.animation().frame_count)
+            throw UsageError(command + ": --frame " + std::to_string(*at.frame) + " is beyond the " +
+                             std::to_string(s.animation().frame_count) + " frames of '" + s.animation().name + "'");
+        warn(warnings);  // after the usage checks: a refused command prints one line
+        if (at.frame) s.set_frame(static_cast<Index>(*at.frame));
+        else s.set_time(at.time.value_or(0.0));
         f(s);
     } else {
         if (at.given())
             throw UsageError(command + ": --animation and --time are for animated inputs (.md2, .gltf, .glb, a "
-                             "folder of frames); " + file.string() + " is one mesh");
+                             "folder of frames; --frame for the keyframe ones); " + file.string() + " is one mesh");
         const auto loaded = load_oriented(file, orient);
         f(loaded.surface);
     }

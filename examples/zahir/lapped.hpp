@@ -34,7 +34,7 @@ some patch's opaque region; then draws the patches in order, alpha-blended, offs
   --uv-out OUT.obj     also write the patches as an OBJ: each patch's faces, with that patch's corner uvs
   --force              replace existing outputs (an input is never replaced)
   -h, --help           this text
-)") + std::string(view_help) + std::string(image_help) + std::string(egl_help);
+)") + std::string(instant_help) + std::string(view_help) + std::string(image_help) + std::string(egl_help);
 
 struct LappedCliOptions {
     std::string field = "principal";

@@ -40,6 +40,7 @@ inline int run_info_md2(const std::string& file) {
                                                                           : loaded.model.source_vertex.size() - std::size_t(f.header.num_xyz));
     json.field("file_triangles", f.triangles.size());
     json.field("boundary_edges", report.boundary_edges).field("components", report.components);
+    write_orientation(json, orientation(s));
     json.field("has_uvs", s.has_uvs()).field("texture_coordinates", f.st.size());
     json.field("frames", f.frames.size());
     json.key("frame_names").begin_array();

@@ -4,6 +4,7 @@
 #include "zahir/io/json.hpp"
 #include "zahir/mesh/openmesh_adapter.hpp"
 #include "zahir/surface/mesh_report.hpp"
+#include "zahir/surface/orientation.hpp"
 
 namespace zahir::cli {
 
@@ -21,6 +22,13 @@ void write_geometry_summary(io::JsonWriter& json, const S& s, const MeshReport& 
 }
 
 /// The "dirty" fields every loaded mesh has; `extra` writes format-specific ones before the object closes.
+/// info's orientation fields: the summary ("outward" | "inward" | "mixed" | "open") and the component counts.
+inline void write_orientation(io::JsonWriter& json, const OrientationReport& o) {
+    json.field("orientation", o.summary());
+    json.key("orientation_components").begin_object();
+    json.field("outward", o.outward).field("inward", o.inward).field("open", o.open).end_object();
+}
+
 template <class Extra>
 void write_dirty(io::JsonWriter& json, const MeshReport& report, const mesh::BuildReport& build, Extra&& extra) {
     json.key("dirty").begin_object();

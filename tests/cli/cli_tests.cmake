@@ -106,6 +106,20 @@ zahir_cli_test(lines_gltf_svg ARGS lines ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.
     -o ${lines_out}/simpleskin.svg --force CODE 0 OUTPUT ${lines_out}/simpleskin.svg EXPECT_OUTPUT "<g id=\"boundary\"[^<]*<path d=\"M")
 zahir_cli_test(lines_time_on_static ARGS lines ${spot} --time 1 -o ${lines_out}/x.json CODE 2
     STDERR "--animation and --time are for animated inputs")
+# --frame N (issue 17): keyframe N exactly, on every command that takes a model (lines here; render, gallery
+# and lapped read the instant the same way, through instant_input.hpp).
+zahir_cli_test(lines_md2_frame ARGS lines ${tetra} --animation wave --frame 1 -o ${lines_out}/tetra-f1.json
+    --lines silhouette --force CODE 0 OUTPUT ${lines_out}/tetra-f1.json
+    EXPECT_OUTPUT "\"silhouette\".*, 6, -9\\.[0-9]+\\].*, 6, 0\\]")
+zahir_cli_test(lines_frame_beyond ARGS lines ${tetra} --animation wave --frame 2 -o ${lines_out}/x.json CODE 2
+    STDERR "lines: --frame 2 is beyond the 2 frames of 'wave'")
+zahir_cli_test(lines_frame_and_time ARGS lines ${tetra} --frame 1 --time 0.1 -o ${lines_out}/x.json CODE 2
+    STDERR "give --time or --frame, not both")
+zahir_cli_test(lines_frame_on_gltf ARGS lines ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --frame 1
+    -o ${lines_out}/x.json CODE 2 STDERR "--frame is for keyframe files")
+zahir_cli_test(render_frame_on_static ARGS render ${spot} --frame 1 -o ${lines_out}/x.png CODE 2
+    STDERR "--frame for the keyframe ones")
+zahir_cli_test(lapped_help_frame ARGS lapped --help CODE 0 STDOUT "--frame N")
 zahir_cli_test(lines_gltf_no_such_clip ARGS lines ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf --animation 3
     -o ${lines_out}/x.json CODE 2 STDERR "has no animation '3'")
 zahir_cli_test(lines_md2_no_such_animation ARGS lines ${tetra} --animation jump -o ${lines_out}/x.json CODE 2
@@ -166,6 +180,11 @@ zahir_cli_test(curvature_both_smooth ARGS curvature ${spot} -o x.csv --smooth 1 
 zahir_cli_test(curvature_missing_file ARGS curvature /nonexistent/cow.obj -o x.csv CODE 2
     STDERR "/nonexistent/cow.obj: no such file")
 # --- vertex-animated surfaces: MD2 info and export (tests/data/md2/tetra.md2 is test_md2.cpp's synthetic file) ---
+# info's orientation for .md2 and .glb too (issue 17): the tetrahedron, Fox and CesiumMan are closed and outward.
+zahir_cli_test(info_md2_orientation ARGS info ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 0
+    JSON "orientation=outward;orientation_components.outward=1;orientation_components.inward=0")
+zahir_cli_test(info_gltf_orientation ARGS info ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf CODE 0
+    JSON "orientation=open;orientation_components.outward=0")
 zahir_cli_test(info_md2_tetra ARGS info ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 0
     JSON "format=md2;vertices=4;file_vertices=4;duplicated_vertices=0;faces=4;frames=3;frame_names.2=run1;animations.0.name=wave;animations.0.frames=2;animations.1.name=run;animations.1.first_frame=2;skins.0=models/test/skin.pcx;skin_decoded=OFF;gl_commands.strips=1;gl_commands.fans=1")
 zahir_cli_test(info_md2_truncated ARGS info ${ZAHIR_TEST_DATA_DIR}/bad/truncated.md2 CODE 2
@@ -261,7 +280,7 @@ zahir_cli_test(info_gltf_truncated ARGS info ${ZAHIR_TEST_DATA_DIR}/bad/truncate
 if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/skinned)
     set(d ${ZAHIR_SHARED_DATA_DIR}/skinned)
     zahir_cli_test(shared_fox ARGS info ${d}/fox/Fox.glb CODE 0
-        JSON "format=glb;vertices=1728;faces=576;joints=24;animations.0.name=Survey;animations.1.name=Walk;animations.2.name=Run")
+        JSON "format=glb;orientation=outward;orientation_components.outward=1;vertices=1728;faces=576;joints=24;animations.0.name=Survey;animations.1.name=Walk;animations.2.name=Run")
     zahir_cli_test(shared_cesiumman ARGS info ${d}/cesiumman/CesiumMan.glb CODE 0
         JSON "vertices=3273;faces=4672;joints=19;animations.0.index=0")
     zahir_cli_test(pose_fox_walk ARGS pose ${d}/fox/Fox.glb --animation Walk --time 0.4 --skinning dqs --weld --force
