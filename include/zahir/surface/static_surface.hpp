@@ -1,5 +1,5 @@
 #pragma once
-// StaticSurface: a triangle mesh on OpenMesh with normals, optional corner UVs, materials, and flat views.
+// StaticSurface: a triangle mesh with normals, optional corner UVs, materials, flat views; OpenMesh copy on request.
 
 #include <memory>
 #include <mutex>
