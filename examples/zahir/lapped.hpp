@@ -41,7 +41,7 @@ to stderr when it is a terminal.
   --uv-out OUT.obj     also write the patches as an OBJ: each patch's faces, with that patch's corner uvs
   --force              replace existing outputs (an input is never replaced)
   -h, --help           this text
-)") + std::string(view_help) + std::string(image_help) + std::string(egl_help);
+)") + std::string(instant_help) + std::string(view_help) + std::string(image_help) + std::string(egl_help);
 
 struct LappedCliOptions {
     std::string field = "principal";
