@@ -126,7 +126,7 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
         return;
     }
     if (out.style == Style::textured) check_textures(file, s, out.render);
-    const render::View view = make_view(out.render, animation_sphere(s, schedule, file));
+    const render::View view = make_render_view(out.render, animation_sphere(s, schedule, file));
     auto backend = open_backend();
     check_gl_size(backend, out.render);
     // Hatching's stroke coordinates are made once, on the first frame, and move with the surface after it.

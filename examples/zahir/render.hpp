@@ -3,6 +3,7 @@
 
 #include <array>
 #include <charconv>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -16,6 +17,7 @@
 #include "zahir/gl/egl_backend.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/io/png.hpp"
+#include "zahir/npr/tam_io.hpp"
 #include "zahir/render/hatching.hpp"
 #include "zahir/render/line_renderer.hpp"
 #include "zahir/render/pipeline.hpp"
@@ -36,6 +38,11 @@ surfaceless,device to change the order). Colours are written linearly, 8-bit RGB
 inline const std::string render_common_help = std::string(view_help) + std::string(image_help) + R"(styles:
   --texture PNG        textured: the diffuse texture, for every material (default: each material's map_Kd)
   --bands N            toon: number of tones (default 3)
+  --light X,Y,Z        the direction toward the light, in model coordinates, for every shaded style (and
+                       the isophotes of --lines); default: a key light fixed to the camera, upper left, in front
+  --stroke-scale PX    hatching: one tile of the tonal art map spans PX pixels at the model's centre
+                       (default: half the bounding radius, at most 800 pixels' worth of the picture)
+  --tam DIR            hatching: the tonal art map `zahir tam -o DIR` wrote (default: generated, 8 tones)
 model:
 )" + std::string(orient_help) + std::string(instant_help) + R"(  -h, --help           this text
 
@@ -78,6 +85,9 @@ struct RenderOptions : ViewOptions {
     std::optional<std::filesystem::path> texture;
     int bands = 3;
     Orient orient = Orient::automatic;
+    std::optional<Vec3> light;                        // toward the light, model space (unnormalised)
+    float stroke_scale = 0.0f;                        // pixels per map tile; 0: the default rule
+    std::shared_ptr<const npr::TonalArtMap> tam;      // --tam DIR; null: the default map
 };
 
 /// The view options, then the image's (`toon`: with --bands, and --texture for the textured style).
@@ -106,7 +116,26 @@ inline RenderOptions parse_render_options(const std::string& command, Args& args
         if (*v < 2 || *v > 32) throw UsageError(command + ": --bands must be from 2 to 32");
         o.bands = *v;
     }
+    if (const auto v = args.value("--light")) {
+        const auto c = detail::parse_numbers(command + ": --light", *v, 3, ',');
+        const Vec3 l(c[0], c[1], c[2]);
+        if (!(glm::length(l) > 0.0f) || !std::isfinite(glm::length(l)))
+            throw UsageError(command + ": --light must be a nonzero direction, got '" + *v + "'");
+        o.light = l;
+    }
+    if (const auto v = args.number<float>("--stroke-scale")) {
+        if (!(*v >= 4.0f && *v <= 100000.0f)) throw UsageError(command + ": --stroke-scale must be 4 to 100000 pixels");
+        o.stroke_scale = *v;
+    }
+    if (const auto v = args.value("--tam")) o.tam = std::make_shared<const npr::TonalArtMap>(npr::load_tam(*v));
     return o;
+}
+
+/// make_view with --light applied (turned from model into view space, where the shaders light).
+inline render::View make_render_view(const RenderOptions& o, const BoundingSphere& sphere) {
+    render::View view = make_view(o, sphere);
+    if (o.light) view.light.direction = glm::normalize(glm::mat3(view.camera.view()) * glm::normalize(*o.light));
+    return view;
 }
 
 using Backend = gl::EglBackend;
@@ -146,7 +175,11 @@ auto with_shade_pass(Backend& b, Style style, const RenderOptions& o, F&& f) {
         case Style::textured: return f(ShadePass<Backend, TexturedShading>(b, {o.texture}));
         case Style::normals: return f(ShadePass<Backend, NormalShading>(b));
         case Style::depth: return f(ShadePass<Backend, DepthShading>(b));
-        case Style::hatching: return f(ShadePass<Backend, HatchingShading>(b));
+        case Style::hatching: {
+            HatchingShading h;
+            h.tam = o.tam;
+            return f(ShadePass<Backend, HatchingShading>(b, h));
+        }
         case Style::edges:
         case Style::lines: break;
     }
@@ -211,15 +244,34 @@ inline Image render_style(Backend& b, const render::GpuMesh<Backend>& mesh, Styl
     return std::visit([&](auto& p) { return p.run(b, mesh, view, o.samples, o.background); }, pipeline);
 }
 
-/// The per-corner attributes a style reads beyond position, normal and uv (hatching's stroke coordinates). A
-/// tile of the tonal art map spans half the bounding radius at 800 pixels and below that as much of the picture
-/// (more of the model): small pictures get fewer, relatively larger strokes, as a hand would draw them.
+/// Model units one tile of the tonal art map spans: --stroke-scale pixels at the distance of the model's
+/// centre, or by default half the bounding radius at 800 pixels and below that as much of the picture (more
+/// of the model): small pictures get fewer, relatively larger strokes, as a hand would draw them.
+inline float hatch_tile(const RenderOptions& o, const BoundingSphere& sphere) {
+    if (o.stroke_scale > 0.0f) {
+        const render::View v = make_view(o, sphere);
+        const float distance = glm::length(v.camera.eye - sphere.center);
+        const float per_pixel = 2.0f * distance * std::tan(glm::radians(v.camera.fov_y) / 2.0f) / float(o.height);
+        return o.stroke_scale * per_pixel;
+    }
+    return 0.5f * sphere.radius * std::max(1.0f, 800.0f / float(std::min(o.width, o.height)));
+}
+
+/// The per-corner attributes a style reads beyond position, normal and uv (hatching's stroke coordinates).
 template <Surface S>
 std::vector<render::CornerAttribute> style_attributes(bool hatching, const S& s, const RenderOptions& o) {
     if (!hatching) return {};
     npr::HatchFieldOptions field;
-    field.tile = 0.5f * s.bounding_sphere().radius * std::max(1.0f, 800.0f / float(std::min(o.width, o.height)));
-    return render::hatch_attributes(npr::hatch_coordinates(s, field));
+    field.tile = hatch_tile(o, s.bounding_sphere());
+    // Large meshes take seconds (the field's and the stripes' sparse factorisations): say so on stderr.
+    const bool large = s.num_faces() > 200000;
+    const auto start = std::chrono::steady_clock::now();
+    if (large) std::cerr << "zahir: hatching: stroke field of " << s.num_faces() << " faces...\n";
+    auto attributes = render::hatch_attributes(npr::hatch_coordinates(s, field));
+    if (large)
+        std::cerr << "zahir: hatching: stroke field done in "
+                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
+    return attributes;
 }
 
 inline Backend open_backend() {
@@ -291,7 +343,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     auto backend = open_backend();
     check_gl_size(backend, options);
     const render::GpuMesh<Backend> mesh(backend, surface, style_attributes(style == Style::hatching, surface, options));
-    const render::View view = make_view(options, surface.bounding_sphere());
+    const render::View view = make_render_view(options, surface.bounding_sphere());
     if (line_options.any())
         io::write_png(output, render_style(backend, mesh, style, options, view,
                                            line_drawing(surface, line_options, view)));
@@ -343,7 +395,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     auto backend = open_backend();
     check_gl_size(backend, options);
     const render::GpuMesh<Backend> mesh(backend, surface, style_attributes(true, surface, options));
-    const render::View view = make_view(options, surface.bounding_sphere());
+    const render::View view = make_render_view(options, surface.bounding_sphere());
     std::optional<LineDrawing> drawing;
     if (line_options.any()) drawing = line_drawing(surface, line_options, view);
     for (std::size_t i = 0; i < style_names.size(); ++i) {

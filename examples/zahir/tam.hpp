@@ -20,7 +20,7 @@ coarser level is in the finer ones. Writes DIR/tam-T-L.png (tone T from 0, light
 and DIR/tam-sheet.png (all of them, tones left to right, finest level on top), and prints the files written.
   -o, --output DIR     the folder to write (created if missing)
   --tones D1,D2,...    target mean darkness of each tone, increasing, each in (0, 0.95), at most 8
-                       (default 0.08,0.17,0.28,0.41,0.56,0.72)
+                       (default 0.03,0.1,0.2,0.33,0.48,0.63,0.78,0.9)
   --size N             side of the finest level, a power of two (default 256)
   --levels N           levels with their own strokes (default 4: 256, 128, 64, 32)
   --width PX           stroke width in pixels at every level (default 1.6)

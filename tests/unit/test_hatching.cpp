@@ -110,7 +110,7 @@ TEST_CASE("hatching: the tone blend gives the light's darkness up to the darkest
     render::HatchingShading h;
     h.tam = small_tam();
     const auto tones = h.tones();
-    REQUIRE(tones.size() == 6);
+    REQUIRE(tones.size() == 8);
     for (float ndl = -0.5f; ndl <= 1.0f; ndl += 0.01f) {
         const float d = h.darkness(ndl);
         const auto w = h.tone_weights(d);
@@ -149,13 +149,13 @@ TEST_CASE("hatching on the null backend: two mipmapped map textures, the stroke 
     for (const auto& c : b.calls()) {
         map_textures += c.op == "create_texture" && c.detail.rfind("64x64", 0) == 0;
         bound += c.op == "bind_texture" && (c.detail == "2" || c.detail == "3");
-        if (c.op == "set_uniform") CHECK(c.detail != "u_tone[6]");
+        if (c.op == "set_uniform") CHECK(c.detail != "u_tone[8]");
     }
     CHECK(map_textures == 2);
     CHECK(bound == 2);
     CHECK(b.count("draw") == 1);
     CHECK(std::count_if(b.calls().begin(), b.calls().end(),
-                        [](const auto& c) { return c.op == "set_uniform" && c.detail == "u_tone[5]"; }) == 1);
+                        [](const auto& c) { return c.op == "set_uniform" && c.detail == "u_tone[7]"; }) == 1);
 }
 
 TEST_CASE("extra corner attributes: reserved locations and wrong sizes are refused") {

@@ -34,7 +34,7 @@ const TonalArtMap& small_map() {
 
 TEST_CASE("tonal art map: every darker tone holds every pixel of ink of the lighter one") {
     const auto& tam = small_map();
-    REQUIRE(tam.tones() == 6);
+    REQUIRE(tam.tones() == 8);
     for (int t = 1; t < tam.tones(); ++t)
         for (int l = 0; l < tam.levels(); ++l) {
             const auto& light = tam.darkness(t - 1, l);

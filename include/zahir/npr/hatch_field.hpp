@@ -5,14 +5,11 @@
 // tones, v across them) by least squares.
 //
 // Choices (the paper fits quadrics on a simplified mesh, smooths with Hertzmann-Zorin's global non-linear
-// energy and lets lapped patches absorb what cannot be integrated; we do the simpler thing below and test what
-// matters: the field follows curvature where curvature is anisotropic, and the coordinates follow the field):
-// - Seed: per vertex the principal direction of larger |k| (strokes go round a cylinder, as cross-contour
-//   hatching does), with confidence (|k_a| - |k_b|) / (|k_a| + |k_b| + 1/r), r the bounding radius, so
-//   umbilic and flat regions have little say.
-// - Smoothing: `iterations` lazy Jacobi steps of a line-field average (180-degree symmetry: each neighbour's
-//   direction is flipped to agree before adding), weighted by confidence, with each vertex pulled back toward
-//   its own seed by `anchor` times its confidence, projected into the vertex's tangent plane.
+// energy and lets lapped patches absorb what cannot be integrated; we test what matters: the field follows
+// curvature where curvature is anisotropic, has few singularities, and the coordinates follow the field):
+// - Field: the globally optimal line field of npr/direction_field.hpp (Knöppel et al. 2013): smooth over the
+//   whole surface, aligned to the principal direction of larger |k| (strokes go round a cylinder, as
+//   cross-contour hatching does) where |k1| - |k2| is large at the feature size, with few singularities.
 // - Orientation: a maximum spanning tree on |t_i . t_j| fixes signs, so the flips a line field cannot avoid
 //   (around its singularities) sit on edges where the field turns most.
 // - Coordinates: u and v are each a phase modulo one tile (the map is toroidal), per vertex, from the
@@ -36,13 +33,13 @@
 
 #include "zahir/core/concepts.hpp"
 #include "zahir/core/types.hpp"
+#include "zahir/npr/direction_field.hpp"
 #include "zahir/surface/curvature.hpp"
 
 namespace zahir::npr {
 
 struct HatchFieldOptions {
-    int iterations = 40;   // smoothing steps (more: smoother, less faithful to curvature)
-    float anchor = 0.5f;   // pull toward each vertex's own principal direction, times its confidence
+    DirectionFieldOptions field{};  // the stroke direction: a line field (symmetry 2)
     float tile = 0.0f;     // model units one tonal-art-map tile spans; 0: 0.5 x the bounding radius
     int eigen_iterations = 30;  // inverse-iteration steps for the stroke coordinates
 };
@@ -97,35 +94,7 @@ inline HatchField hatch_field(std::span<const Vec3> positions, std::span<const V
     f.tile = o.tile > 0.0f ? o.tile : 0.5f * radius;
     const auto nb = detail::vertex_neighbours(n, triangles);
 
-    // Seed directions and confidence.
-    std::vector<Vec3> seed(n);
-    std::vector<float> conf(n);
-    const float k0 = 1.0f / radius;
-    for (std::size_t i = 0; i < n; ++i) {
-        const float a1 = std::abs(curv.k1[i]), a2 = std::abs(curv.k2[i]);
-        seed[i] = a1 >= a2 ? curv.d1[i] : curv.d2[i];
-        conf[i] = std::abs(a1 - a2) / (a1 + a2 + k0);
-        if (!std::isfinite(conf[i])) conf[i] = 0.0f;
-    }
-
-    // Line-field smoothing (Jacobi, so the result does not depend on vertex order).
-    std::vector<Vec3> t = seed, next(n);
-    const auto aligned = [](const Vec3& v, const Vec3& ref) { return glm::dot(v, ref) < 0.0f ? -v : v; };
-    for (int it = 0; it < o.iterations; ++it) {
-        for (std::size_t i = 0; i < n; ++i) {
-            // The vertex keeps as much weight as its neighbours together (a lazy step: plain neighbour averages
-            // let high-frequency modes oscillate instead of decaying).
-            Vec3 sum = o.anchor * conf[i] * aligned(seed[i], t[i]);
-            float total = 0.0f;
-            for (Index j : nb[i]) {
-                sum += (conf[j] + 0.05f) * aligned(t[j], t[i]);
-                total += conf[j] + 0.05f;
-            }
-            sum += total * t[i];
-            next[i] = detail::tangent_or(sum, normals[i], t[i]);
-        }
-        std::swap(t, next);
-    }
+    std::vector<Vec3> t = direction_field(positions, normals, triangles, curv, radius, o.field).direction;
 
     // Orientation: Prim's maximum spanning tree on |t_i . t_j|.
     std::vector<char> done(n, 0);

@@ -38,8 +38,10 @@
 namespace zahir::npr {
 
 struct TamOptions {
-    /// Target mean darkness of each tone, lightest first (the paper's figures show 6 tones).
-    std::vector<float> targets{0.08f, 0.17f, 0.28f, 0.41f, 0.56f, 0.72f};
+    /// Target mean darkness of each tone, lightest first (the paper's figures show 6 tones). The lightest is
+    /// close to paper white and the darkest, cross-hatched, close to black, so a picture's lit side can be nearly
+    /// white and its shadow nearly black; the steps between them grow with darkness (strokes overlap more).
+    std::vector<float> targets{0.03f, 0.1f, 0.2f, 0.33f, 0.48f, 0.63f, 0.78f, 0.9f};
     int finest = 256;             // side of the finest level, a power of two (the paper: 256)
     int levels = 4;               // levels with their own strokes: finest, finest / 2, ...
     float stroke_width = 1.6f;    // pixels, at every level
