@@ -62,6 +62,8 @@ inline constexpr Key keys[] = {
     // [[render]]: the style's parameters (render.hpp)
     {"texture",         "--texture",         Section::output, Kind::path,       for_render},
     {"bands",           "--bands",           Section::output, Kind::integer,    for_render},
+    {"stroke_scale",    "--stroke-scale",    Section::output, Kind::number,     for_render},
+    {"tam",             "--tam",             Section::output, Kind::path,       for_render},
     // [[lines]]: the output's format (lines.hpp)
     {"format",          "--format",          Section::output, Kind::text,       for_lines},
     // both: the line families, their thresholds and their strokes (line_options.hpp)

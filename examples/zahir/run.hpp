@@ -301,7 +301,7 @@ private:
                 auto it = meshes.find(key);
                 if (it == meshes.end())
                     it = meshes.try_emplace(key, *backend, *still, style_attributes(hatching, *still, o)).first;
-                const render::View view = make_view(o, still->bounding_sphere());
+                const render::View view = make_render_view(o, still->bounding_sphere());
                 Image picture = draw_picture(*backend, it->second, *still, r->style, o, r->lines, view);
                 if (shaders_[k]) picture = shaders_[k]->apply(picture);
                 io::write_png(path, picture);
