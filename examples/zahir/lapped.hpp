@@ -157,7 +157,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     // same uvs at every time).
     std::optional<StaticSurface> rest_pose;
     if (instant.time && *instant.time != 0.0) {
-        rest_pose.emplace(surface_at(files[0], Instant{instant.animation, 0.0}, "lapped", options.orient));
+        rest_pose.emplace(surface_at(files[0], Instant{instant.animation, 0.0, std::nullopt}, "lapped", options.orient));
         if (rest_pose->triangles().size() != s.triangles().size() ||
             !std::equal(s.triangles().begin(), s.triangles().end(), rest_pose->triangles().begin()))
             throw LoadError(files[0], "the faces at time 0 differ from those at --time: patches cannot be carried");

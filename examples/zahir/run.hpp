@@ -235,7 +235,7 @@ private:
         };
         const std::string file = p_.inputs[i].string();
         try {
-            Instant at{p_.animation, p_.frames[jobs_[todo[0]].frame].time};
+            Instant at{p_.animation, p_.frames[jobs_[todo[0]].frame].time, std::nullopt};
             visit_instant(p_.inputs[i], at, "run", orient_, [&](auto& s) {
                 check_coordinates(file, s.positions());
                 while (next < todo.size()) {
