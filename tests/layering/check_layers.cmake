@@ -1,5 +1,6 @@
 # Fails when a header of include/zahir/ includes one of a layer above its own (issue 18: no upward includes).
-# Layers, lowest first: core and gl (the GL traits) at the bottom; mesh; surface; contour; npr and io; render; bench
+# Layers, lowest first: core and gl (the GL traits) at the bottom; mesh; surface; contour; io; npr (it reads tonal
+# art maps from PNG files); render; bench
 # (the benchmark helpers) beside render. A module may include its own layer's headers and any lower layer's.
 # Run: cmake -DZAHIR_INCLUDE_DIR=include -P tests/layering/check_layers.cmake
 cmake_minimum_required(VERSION 3.25)
@@ -8,7 +9,7 @@ set(allowed_gl core gl)
 set(allowed_mesh core mesh)
 set(allowed_surface core mesh surface)
 set(allowed_contour core mesh surface contour)
-set(allowed_npr core mesh surface contour npr)
+set(allowed_npr core mesh surface contour io npr)
 set(allowed_io core mesh surface contour io)
 set(allowed_render core gl mesh surface contour npr io render)
 set(allowed_bench core mesh surface contour io bench)

@@ -23,6 +23,28 @@ inline std::filesystem::path bundled_data(const std::string& name) { return std:
 inline std::filesystem::path shared_data(const std::string& name) { return std::filesystem::path(ZAHIR_SHARED_DATA_DIR) / name; }
 inline bool has_shared_data() { return std::filesystem::is_directory(ZAHIR_SHARED_DATA_DIR); }
 
+/// The bundled Spot and every static mesh of ../shared/data (those present), the 1.38M-face armadillo_loop2.ply
+/// in optimised builds only: the meshes the line tests run over.
+inline std::vector<std::filesystem::path> static_meshes() {
+    std::vector<std::filesystem::path> files{bundled_data("spot/spot_triangulated.obj")};
+    if (has_shared_data()) {
+        for (const char* f : {"static/bunny/bunny_pmp.off", "static/bunny/bunny_libigl.off", "static/bunny/bun_zipper.ply",
+                              "static/armadillo/armadillo_libigl.obj", "static/fandisk/fandisk_pmp.off",
+                              "static/maxplanck/max-planck.obj", "static/sphere/sphere_pmp.off",
+                              "static/sphere/hemisphere_pmp.off", "static/sphere/sphere_low_pmp.off",
+                              "static/camelhead/camelhead_libigl.off", "static/teapot/teapot.obj",
+                              "static/bob/bob_tri.obj", "static/spot/spot_quadrangulated.obj"})
+            files.push_back(shared_data(f));
+#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
+        // 1.38M faces: in the optimised build only (its curvature alone takes minutes in Debug and under ASan).
+        files.push_back(shared_data("static/armadillo/armadillo_loop2.ply"));
+#endif
+    } else {
+        MESSAGE("../shared/data is absent: Spot alone");
+    }
+    return files;
+}
+
 /// A fresh folder under the system temp folder, removed when the test ends.
 class TempDir {
 public:

@@ -74,22 +74,7 @@ RuleCounts compare_rules(const StaticSurface& s) {
 }  // namespace
 
 TEST_CASE("Suggestive contours, RTSC's test rule: the same lines where n.v > 0, RTSC's own pieces behind, on real meshes") {
-    std::vector<std::filesystem::path> files{test::bundled_data("spot/spot_triangulated.obj")};
-    if (test::has_shared_data()) {
-        for (const char* f : {"static/bunny/bunny_pmp.off", "static/bunny/bunny_libigl.off", "static/bunny/bun_zipper.ply",
-                              "static/armadillo/armadillo_libigl.obj", "static/fandisk/fandisk_pmp.off",
-                              "static/maxplanck/max-planck.obj", "static/sphere/sphere_pmp.off",
-                              "static/sphere/hemisphere_pmp.off", "static/sphere/sphere_low_pmp.off",
-                              "static/camelhead/camelhead_libigl.off", "static/teapot/teapot.obj",
-                              "static/bob/bob_tri.obj", "static/spot/spot_quadrangulated.obj"})
-            files.push_back(test::shared_data(f));
-#if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
-        // 1.38M faces: in the optimised build only (its curvature alone takes minutes in Debug and under ASan).
-        files.push_back(test::shared_data("static/armadillo/armadillo_loop2.ply"));
-#endif
-    } else {
-        MESSAGE("../shared/data is absent: Spot alone");
-    }
+    const std::vector<std::filesystem::path> files = test::static_meshes();
     std::size_t back_rtsc = 0, front = 0;
     for (const auto& f : files) {
         CAPTURE(f.string());
