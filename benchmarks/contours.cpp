@@ -184,7 +184,7 @@ void frame_phase(benchmark::State& state) {
 void face_scan(benchmark::State& state) {
     const StaticSurface& s = torus_of(static_cast<int>(state.range(0)));
     const auto isa = static_cast<detail::ScanIsa>(state.range(1));
-    if (!detail::scan_isa_available(isa)) {
+    if (!isa_available(isa)) {
         state.SkipWithError("this CPU lacks the loop");
         return;
     }

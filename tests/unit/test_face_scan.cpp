@@ -60,8 +60,8 @@ std::vector<CrossedFaces> scan(const std::vector<Triangle>& tri, const std::uint
     std::vector<CrossedFaces*> ptr;
     for (auto& c : out) ptr.push_back(&c);
     const ScanIsa ran = detail::scan_faces(tri, sign, families, ptr, threads, isa);
-    CHECK(ran == detail::runnable_scan_isa(isa));
-    if (detail::scan_isa_available(isa)) CHECK(ran == isa);
+    CHECK(ran == runnable_isa(isa));
+    if (isa_available(isa)) CHECK(ran == isa);
     return out;
 }
 
@@ -104,12 +104,12 @@ std::vector<Triangle> random_faces(std::size_t nf, Index nv, std::mt19937& rng) 
 TEST_CASE("Face scan: which loops run here") {
     // The test cases below compare every loop; this one says which of them this CPU really runs, so a report
     // that the wide loops match is not read as covering a loop that fell back.
-    CHECK(detail::scan_isa_available(ScanIsa::scalar));
+    CHECK(isa_available(ScanIsa::scalar));
     for (const ScanIsa isa : all_isas) {
-        const ScanIsa r = detail::runnable_scan_isa(isa);
+        const ScanIsa r = runnable_isa(isa);
         CHECK(r <= isa);
-        CHECK(detail::scan_isa_available(r));
-        if (!detail::scan_isa_available(isa))
+        CHECK(isa_available(r));
+        if (!isa_available(isa))
             MESSAGE("this CPU has no " << isa_name(isa) << ": asking for it runs the " << isa_name(r) << " loop");
     }
 }

@@ -74,10 +74,6 @@ using ScanIsa = Isa;
 /// signed 32-bit).
 inline constexpr std::size_t sign_padding = 3;
 
-/// Whether the loop `isa` can run here; the loop scan_faces runs when asked for `isa`.
-inline bool scan_isa_available(ScanIsa isa) { return isa_available(isa); }
-inline ScanIsa runnable_scan_isa(ScanIsa isa) { return runnable_isa(isa); }
-
 static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Index) == 4,
               "the wide face scans read faces as 32-bit words");
 
@@ -106,7 +102,7 @@ static_assert(sizeof(Triangle) == 3 * sizeof(Index) && sizeof(Index) == 4,
 inline ScanIsa scan_faces(std::span<const Triangle> tri, const std::uint8_t* sign, std::span<const SignSelect> families,
                           std::span<CrossedFaces* const> crossed, unsigned threads = 0, ScanIsa isa = ScanIsa::scalar) {
     const std::size_t nf = tri.size(), nk = families.size();
-    const ScanIsa run = runnable_scan_isa(isa);
+    const ScanIsa run = runnable_isa(isa);
     std::size_t width = 8;
     std::size_t (*next_changed)(const Triangle*, const std::uint8_t*, std::uint8_t, std::size_t, std::size_t) =
         next_changed_scalar;

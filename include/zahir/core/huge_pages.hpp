@@ -1,7 +1,7 @@
 #pragma once
 // advise_huge_pages: asks the kernel for transparent huge pages under a large buffer before it is first written,
 // so that filling 100 MB costs 50 page faults rather than 25,000 (page faults dominated loading 1M-face meshes
-// on virtual machines). Advice only: where the kernel or the platform does not take it, nothing changes.
+// on hypervisor guests). Advice only: where the kernel or the platform does not take it, nothing changes.
 
 #include <cstddef>
 #include <cstdint>

@@ -56,7 +56,4 @@ inline Isa runnable_isa(Isa isa) {
     return isa;
 }
 
-/// The widest instruction set this CPU runs.
-inline Isa widest_isa() { return runnable_isa(Isa::avx512); }
-
 }  // namespace zahir
