@@ -29,16 +29,18 @@ struct NoVisibility {
 
 /// Extracts one family: `Function` says what (silhouette, suggestive...), `Crossing` where on an edge,
 /// `Visibility` what can be seen. Several extractors share one ViewTerms per view.
-template <class Function, ZeroCrossing Crossing = LinearCrossing, class Visibility = NoVisibility>
+template <class Function, class Crossing = LinearCrossing, class Visibility = NoVisibility>
 class ContourExtractor {
+    static_assert(detail::check_zero_crossing<Crossing>());  // names what the crossing type lacks
+
 public:
     explicit ContourExtractor(Function function = {}, Crossing crossing = {}, Visibility visibility = {})
         : function_(std::move(function)), crossing_(std::move(crossing)), visibility_(std::move(visibility)) {}
 
     template <TopologicalSurface S>
-        requires VisibilityPolicy<Visibility, S>
     std::vector<Polyline> extract(const S& surface, const LineView& view, const ViewTerms& terms) const {
         static_assert(detail::check_line_family<Function, S>());  // names the missing member, if one is
+        static_assert(detail::check_visibility_policy<Visibility, S>());
         std::vector<Polyline> lines;
         if constexpr (SegmentFamily<Function, S>) lines = function_.lines(surface, terms);
         else lines = zero_set(surface, view, terms);
@@ -50,9 +52,9 @@ public:
     /// the families it knows with a linear crossing, else the full view terms (with curvature when the family
     /// needs it). Extract several families of one view with one FrameExtractor, or from one ViewTerms.
     template <TopologicalSurface S>
-        requires VisibilityPolicy<Visibility, S>
     std::vector<Polyline> extract(const S& surface, const LineView& view) const {
         static_assert(detail::check_line_family<Function, S>());
+        static_assert(detail::check_visibility_policy<Visibility, S>());
         if constexpr (is_frame_family<Function> && !HermiteZeroCrossing<Crossing>) {
             const FrameFamily family = function_;
             detail::extract_frame(surface, view, std::span<const FrameFamily>(&family, 1), crossing_, frame_scratch_,

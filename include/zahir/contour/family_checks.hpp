@@ -1,5 +1,5 @@
 #pragma once
-// Named checks of the line-family concepts (contour/functions.hpp), as Eigen's named static assertions: where a
+// Named checks of the contour concepts (line families, crossings, visibility policies), as Eigen's named static assertions: where a
 // family type is first used (ContourExtractor::extract), a static_assert per member says which
 // one is missing and of which concept, instead of "no matching function" or a constraint trace that names the
 // member only with -fconcepts-diagnostics-depth=3.
@@ -44,6 +44,27 @@ consteval bool check_line_family() {
                           "zahir::FilteredContourFunction: a test is named `tests(const S&, const ViewTerms&, "
                           "std::span<float>) const` (one value per vertex, the line kept where >= 0)");
     }
+    return true;
+}
+
+/// Checks Z against ZeroCrossing: a call giving t in [0, 1] from the two end values (or with their derivatives).
+template <class Z>
+consteval bool check_zero_crossing() {
+    static_assert(ZeroCrossing<Z>,
+                  "zahir::ZeroCrossing: the crossing type has no `float operator()(float fa, float fb) const` (where "
+                  "on an edge the zero lies, t in [0, 1] from a to b), nor the Hermite form `float operator()(float "
+                  "fa, float fb, float da, float db) const`");
+    return true;
+}
+
+/// Checks V against VisibilityPolicy for surfaces of type S.
+template <class V, class S>
+consteval bool check_visibility_policy() {
+    static_assert(requires(const V& v, const S& s, const LineView& view, std::vector<Polyline>& lines) {
+                      v.apply(s, view, lines);
+                  },
+                  "zahir::VisibilityPolicy: the visibility type has no member `void apply(const S& surface, const "
+                  "LineView& view, std::vector<Polyline>& lines) const` (it sets each point's `visible`)");
     return true;
 }
 

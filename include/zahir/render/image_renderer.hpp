@@ -6,6 +6,7 @@
 #include <string_view>
 
 #include "zahir/gl/resources.hpp"
+#include "zahir/render/render_checks.hpp"
 #include "zahir/render/render_target.hpp"
 
 namespace zahir::render {
@@ -134,8 +135,10 @@ concept ImageFilter = std::copy_constructible<F> && requires {
     { F::inputs } -> std::convertible_to<int>;
 };
 
-template <gl::GlBackend B, ImageFilter F>
+template <gl::GlBackend B, class F>
 class ImageRenderer {
+    static_assert(detail::check_image_filter<F, B>());  // names the missing member or the mistyped hook
+
 public:
     explicit ImageRenderer(B& b, F filter = {}) : backend_(&b), filter_(std::move(filter)) {
         program_ = gl::make_program(b, std::string("image/") + std::string(F::name), detail::fullscreen_vertex_glsl,
@@ -153,7 +156,7 @@ public:
         if (!target_ || target_->width() != width || target_->height() != height || target_->format() != format)
             target_.emplace(*backend_, width, height, format, 1, false);
         target_->begin(gl::ClearValue{});
-        if constexpr (requires { filter_.set_uniforms(*backend_, program_.get()); })
+        if constexpr (zahir::detail::member_named_set_uniforms<F>)
             filter_.set_uniforms(*backend_, program_.get());
         for (std::size_t i = 0; i < inputs.size(); ++i) backend_->bind_texture(int(i), inputs[i]);
         backend_->draw(program_.get(), vao_.get(), 0, 3, gl::DrawState{false, false});

@@ -32,8 +32,19 @@ struct Frame {
 template <class P, class B>
 concept RenderPass = requires(P& p, Frame<B>& f) { p.run(f); };
 
+namespace detail {
+/// The named check of RenderPass, where Pipeline first uses a pass type.
+template <class P, class B>
+consteval bool check_render_pass() {
+    static_assert(RenderPass<P, B>,
+                  "zahir::render::RenderPass: a pass type of this Pipeline has no member `void run(Frame<B>& "
+                  "frame)` (it reads the frame's textures and writes its own, and may set frame.output)");
+    return true;
+}
+}  // namespace detail
+
 /// Shades the surface with S into frame.color (multisampled, cleared to the background); the frame's output.
-template <gl::GlBackend B, ShadingModel S>
+template <gl::GlBackend B, class S>
 class ShadePass {
 public:
     explicit ShadePass(B& b, S shading = {}) : rtt_(b, SurfaceRenderer<B, S>(b, std::move(shading))) {}
@@ -94,8 +105,9 @@ private:
 };
 
 template <gl::GlBackend B, class... Passes>
-    requires(RenderPass<Passes, B> && ...)
 class Pipeline {
+    static_assert((detail::check_render_pass<Passes, B>() && ...));  // names the pass's missing member
+
 public:
     explicit Pipeline(Passes... passes) : passes_(std::move(passes)...) {}
 

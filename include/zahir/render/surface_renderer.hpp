@@ -9,6 +9,7 @@
 #include "zahir/gl/resources.hpp"
 #include "zahir/io/png.hpp"
 #include "zahir/render/gpu_mesh.hpp"
+#include "zahir/render/render_checks.hpp"
 #include "zahir/render/shading.hpp"
 #include "zahir/render/vertex_glsl.hpp"
 #include "zahir/render/view.hpp"
@@ -52,16 +53,18 @@ void main() {
 /// Texture units surface programs use; a policy's own textures() take units from policy_texture_unit on.
 inline constexpr int texture_unit = 0, ramp_unit = 1, policy_texture_unit = 2;
 
-template <gl::GlBackend B, ShadingModel S>
+template <gl::GlBackend B, class S>
 class SurfaceRenderer {
+    static_assert(detail::check_shading_model<S, B>());  // names the missing member or the mistyped hook
+
 public:
     explicit SurfaceRenderer(B& backend, S shading = {}) : backend_(&backend), shading_(std::move(shading)) {
         const std::string fragment =
             std::string(detail::surface_fragment_prelude) + S::glsl() + std::string(detail::surface_fragment_main);
         std::string vertex = surface_vertex_glsl();
-        if constexpr (requires { S::vertex_glsl(); }) vertex = S::vertex_glsl();
+        if constexpr (zahir::detail::member_named_vertex_glsl<S>) vertex = S::vertex_glsl();
         program_ = gl::make_program(backend, std::string("surface/") + std::string(S::name), vertex, fragment);
-        if constexpr (requires { shading_.textures(); }) {
+        if constexpr (zahir::detail::member_named_textures<S>) {
             int unit = policy_texture_unit;
             for (const ShaderTexture& t : shading_.textures()) {
                 const int levels = int(t.levels.size());
@@ -73,7 +76,7 @@ public:
                 backend.set_uniform(program_.get(), t.uniform, unit++);
             }
         }
-        if constexpr (requires { shading_.ramp(); }) {
+        if constexpr (zahir::detail::member_named_ramp<S>) {
             const Image r = shading_.ramp();
             ramp_ = gl::make_texture(backend, {r.width, r.height, gl::TextureFormat::rgba8, 1, gl::Filter::nearest},
                                      r.rgba);
@@ -98,11 +101,11 @@ public:
         b.set_uniform(p, "u_ambient", view.light.ambient);
         b.set_uniform(p, "u_near", view.camera.near_plane);
         b.set_uniform(p, "u_far", view.camera.far_plane);
-        if constexpr (requires { shading_.set_uniforms(b, p, view); }) shading_.set_uniforms(b, p, view);
+        if constexpr (zahir::detail::member_named_set_uniforms<S>) shading_.set_uniforms(b, p, view);
         if (ramp_) b.bind_texture(ramp_unit, ramp_.get());
         for (std::size_t i = 0; i < policy_textures_.size(); ++i)
             b.bind_texture(policy_texture_unit + int(i), policy_textures_[i].get());
-        if constexpr (requires { shading_.texture_sources(mesh.materials(), true); }) prepare_textures(mesh);
+        if constexpr (zahir::detail::member_named_texture_sources<S>) prepare_textures(mesh);
         for (const auto& r : mesh.ranges()) {
             const Material& m = mesh.materials()[std::min<std::size_t>(r.material, mesh.materials().size() - 1)];
             b.set_uniform(p, "u_ka", m.ambient);
