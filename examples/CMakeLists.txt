@@ -29,3 +29,15 @@ endforeach()
 target_link_libraries(example_custom_family PRIVATE zahir::core zahir_warnings)
 target_link_libraries(example_animated_lines PRIVATE zahir::core zahir::gltf zahir_warnings)
 target_link_libraries(example_custom_pipeline PRIVATE zahir::zahir zahir_warnings)
+
+# bin/benchmark_family: your line family timed against the built-in one with the library's benchmark helpers
+# (zahir/bench/: the memory-floor probe, the 16-view orbit, the shared real meshes). Needs Google Benchmark.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+    find_package(Threads REQUIRED)
+    add_executable(example_benchmark_family benchmark_family/benchmark_family.cpp)
+    set_target_properties(example_benchmark_family PROPERTIES OUTPUT_NAME benchmark_family
+        RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+    target_link_libraries(example_benchmark_family PRIVATE zahir::core benchmark::benchmark Threads::Threads
+        zahir_warnings)
+endif()

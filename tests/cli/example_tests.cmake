@@ -31,3 +31,17 @@ endif()
 # An EGL context: the gl label, and the GL tests' leak setting under ASan (tests/gl/gl_tests.cmake: Mesa keeps
 # 112 bytes that LeakSanitizer cannot attribute).
 set_tests_properties(example.custom_pipeline PROPERTIES LABELS "gl;example" ENVIRONMENT "${zahir_gl_env}")
+
+# The benchmark example on the bundled model (the shared meshes are too slow to load in Debug and ASan): one
+# short run must print both rows and the floor.
+if(TARGET example_benchmark_family)
+    add_test(NAME example.benchmark_family COMMAND ${CMAKE_COMMAND}
+        "-DCOMMAND=$<TARGET_FILE:example_benchmark_family>;--benchmark_min_time=0.01;${spot}"
+        "-DSTDOUT_CONTAINS=family/spot_triangulated/builtin;family/spot_triangulated/yours;floor/triad"
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_example.cmake)
+    set_tests_properties(example.benchmark_family PROPERTIES LABELS "cli;example")
+    add_test(NAME example.benchmark_family_bad_mesh COMMAND example_benchmark_family
+        ${ZAHIR_TEST_DATA_DIR}/no_such_mesh.obj)
+    set_tests_properties(example.benchmark_family_bad_mesh PROPERTIES LABELS "cli;example"
+        PASS_REGULAR_EXPRESSION "benchmark_family: [^\n]*no_such_mesh.obj: no such file")
+endif()

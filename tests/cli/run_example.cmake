@@ -1,6 +1,7 @@
 # Runs one example program as a user would and checks what it wrote:
-#   cmake -DCOMMAND="prog;arg;..." -DOUTPUTS="file;..." [-DCONTAINS=text] -P run_example.cmake
-# Every output must exist, be new (removed first) and hold more than 200 bytes; an SVG output must hold CONTAINS.
+#   cmake -DCOMMAND="prog;arg;..." -DOUTPUTS="file;..." [-DCONTAINS=text] [-DSTDOUT_CONTAINS="text;..."] -P run_example.cmake
+# Every output must exist, be new (removed first) and hold more than 200 bytes; an SVG output must hold CONTAINS;
+# the program's standard output must hold each of STDOUT_CONTAINS.
 foreach(o IN LISTS OUTPUTS)
     file(REMOVE ${o})
 endforeach()
@@ -9,6 +10,12 @@ message("${out}${err}")
 if(NOT rc EQUAL 0)
     message(FATAL_ERROR "exit ${rc}")
 endif()
+foreach(text IN LISTS STDOUT_CONTAINS)
+    string(FIND "${out}" "${text}" at)
+    if(at EQUAL -1)
+        message(FATAL_ERROR "the output holds no '${text}'")
+    endif()
+endforeach()
 foreach(o IN LISTS OUTPUTS)
     if(NOT EXISTS ${o})
         message(FATAL_ERROR "${o} was not written")
