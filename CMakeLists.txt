@@ -51,6 +51,26 @@ set_target_properties(zahir PROPERTIES EXPORT_NAME zahir)
 target_link_libraries(zahir INTERFACE zahir_core zahir_gltf zahir_image zahir_gl)
 
 # --- our own code's warnings (never forced on consumers) --------------------------------------------------
+# The optional compiled core (libigl's static-library mode, include/zahir/core/compiled.hpp): the non-template
+# cores compiled once into a static library; a program links zahir::compiled in place of zahir::core and its
+# translation units see declarations only (the loaders: about half of a small -O2 program's compile time).
+# Built on demand (a target that links it), installed with ZAHIR_COMPILED_CORE=ON.
+option(ZAHIR_COMPILED_CORE "Install the compiled core (zahir::compiled) beside the header-only targets" OFF)
+set(zahir_compiled_sources include/zahir/compiled/io_load.cpp)
+if(ZAHIR_COMPILED_CORE)
+    add_library(zahir_compiled_objects STATIC ${zahir_compiled_sources})
+else()
+    add_library(zahir_compiled_objects STATIC EXCLUDE_FROM_ALL ${zahir_compiled_sources})
+endif()
+set_target_properties(zahir_compiled_objects PROPERTIES EXPORT_NAME compiled_objects POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(zahir_compiled_objects PUBLIC zahir_core)
+target_compile_definitions(zahir_compiled_objects PRIVATE ZAHIR_COMPILED_CORE ZAHIR_COMPILED_CORE_IMPL)
+add_library(zahir_compiled INTERFACE)
+add_library(zahir::compiled ALIAS zahir_compiled)
+set_target_properties(zahir_compiled PROPERTIES EXPORT_NAME compiled)
+target_compile_definitions(zahir_compiled INTERFACE ZAHIR_COMPILED_CORE)
+target_link_libraries(zahir_compiled INTERFACE zahir_core zahir_compiled_objects)
+
 add_library(zahir_warnings INTERFACE)
 target_compile_options(zahir_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
     $<$<BOOL:${ZAHIR_WARNINGS_AS_ERRORS}>:-Werror>)
@@ -72,8 +92,12 @@ endif()
 
 # --- install and export ---------------------------------------------------------------------------------------
 if(ZAHIR_INSTALL)
-    install(DIRECTORY include/zahir DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-    install(TARGETS zahir_core zahir_gltf zahir_image zahir_gl zahir EXPORT zahirTargets)
+    install(DIRECTORY include/zahir DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN "*.cpp" EXCLUDE)
+    set(zahir_installed zahir_core zahir_gltf zahir_image zahir_gl zahir)
+    if(ZAHIR_COMPILED_CORE)
+        list(APPEND zahir_installed zahir_compiled_objects zahir_compiled)
+    endif()
+    install(TARGETS ${zahir_installed} EXPORT zahirTargets)
     install(EXPORT zahirTargets NAMESPACE zahir:: DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)
     configure_package_config_file(cmake/zahirConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/zahirConfig.cmake
         INSTALL_DESTINATION ${CMAKE_INSTALL_DATADIR}/cmake/zahir)

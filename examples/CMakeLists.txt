@@ -27,6 +27,11 @@ foreach(example custom_family animated_lines custom_pipeline)
         RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 endforeach()
 target_link_libraries(example_custom_family PRIVATE zahir::core zahir_warnings)
+# The same program against the compiled core (zahir::compiled): the tests check it writes the same bytes.
+add_executable(example_custom_family_compiled custom_family/custom_family.cpp)
+set_target_properties(example_custom_family_compiled PROPERTIES OUTPUT_NAME custom_family_compiled
+    RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(example_custom_family_compiled PRIVATE zahir::compiled zahir_warnings)
 target_link_libraries(example_animated_lines PRIVATE zahir::core zahir::gltf zahir_warnings)
 target_link_libraries(example_custom_pipeline PRIVATE zahir::zahir zahir_warnings)
 

@@ -7,8 +7,8 @@
 //   acos(c) (c = 0 is the silhouette; c > 0 draws an inner outline at a fixed slant).
 // - ParabolicLines: the zero set of Gaussian curvature k1 k2 on front faces, where the surface changes from
 //   convex to saddle-shaped (Koenderink's parabolic lines), from the surface's cached curvature.
-// A family states its values per vertex, whether back faces are culled, and which stroke family it is drawn as
-// (today one of zahir::LineFamily's names: here isophote and ridge). ContourExtractor then finds the zero
+// A family states its values per vertex, whether back faces are culled, and its own name and stroke colour (a
+// zahir::LineFamily: the SVG group id, the JSON "type"). ContourExtractor then finds the zero
 // crossings on edges, chains them through each face's neighbours and applies the visibility policy.
 
 #include <cstdio>
@@ -24,7 +24,7 @@
 #include <zahir/render/camera.hpp>
 
 struct AngleContour {
-    static constexpr zahir::LineFamily family = zahir::LineFamily::isophote;
+    static constexpr zahir::LineFamily family{"angle_contour", 0x2060c0};  // its name and default colour
     static constexpr bool cull_back_faces = false;
     float c = 0.3f;
 
@@ -35,7 +35,7 @@ struct AngleContour {
 };
 
 struct ParabolicLines {
-    static constexpr zahir::LineFamily family = zahir::LineFamily::ridge;
+    static constexpr zahir::LineFamily family{"parabolic", 0xa04010};
     static constexpr bool cull_back_faces = true;
 
     template <zahir::CurvedSurface S>

@@ -32,7 +32,7 @@ inline std::string default_colors_help(std::size_t indent, std::size_t width = 1
     };
     std::vector<std::pair<std::string, std::string>> groups;  // (colour, families)
     for (const auto& [family, name] : line_family_names) {
-        const std::string c = text(colors[std::size_t(family)]);
+        const std::string c = text(colors[std::size_t(family.builtin)]);
         auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == c; });
         if (it == groups.end()) groups.emplace_back(c, std::string(name));
         else it->second += ", " + std::string(name);
@@ -207,7 +207,7 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
                 const auto family = detail::family_named(item.substr(0, colon));
                 if (colon == std::string::npos || !family)
                     throw UsageError(command + ": --line-color expects FAMILY:R,G,B, got '" + item + "'");
-                o.colors[std::size_t(*family)] = detail::parse_color(command + ": --line-color", item.substr(colon + 1));
+                o.colors[std::size_t(family->builtin)] = detail::parse_color(command + ": --line-color", item.substr(colon + 1));
             }
         }
     }

@@ -5,7 +5,14 @@ set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
 
 add_test(NAME example.custom_family COMMAND ${CMAKE_COMMAND}
     "-DCOMMAND=$<TARGET_FILE:example_custom_family>;${spot};${zahir_examples_out}/custom_family.svg"
-    -DOUTPUTS=${zahir_examples_out}/custom_family.svg "-DCONTAINS=<path" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_example.cmake)
+    -DOUTPUTS=${zahir_examples_out}/custom_family.svg "-DCONTAINS=<g id=\"angle_contour\" fill=\"none\" stroke=\"#2060c0\"" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_example.cmake)
+
+# The compiled core (zahir::compiled) gives the same program the same output, byte for byte.
+add_test(NAME example.custom_family_compiled COMMAND ${CMAKE_COMMAND}
+    "-DCOMMAND=$<TARGET_FILE:example_custom_family_compiled>;${spot};${zahir_examples_out}/custom_family_compiled.svg"
+    -DOUTPUTS=${zahir_examples_out}/custom_family_compiled.svg
+    -DSAME_AS=${zahir_examples_out}/custom_family.svg -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_example.cmake)
+set_tests_properties(example.custom_family_compiled PROPERTIES LABELS "cli;example" DEPENDS example.custom_family)
 
 add_test(NAME example.animated_lines_md2 COMMAND ${CMAKE_COMMAND}
     "-DCOMMAND=$<TARGET_FILE:example_animated_lines>;${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2;${zahir_examples_out}/tetra;2;0.2"

@@ -99,7 +99,7 @@ zahir_cli_test(lapped_help_once ARGS lapped --help CODE 0 STDOUT "--texture PNG"
     NOT_STDOUT "  --texture PNG .*  --texture PNG |--bands|--lines")
 zahir_cli_test(lapped_no_bands ARGS lapped ${spot} -o ${m}/never.png --bands 3 CODE 2 STDERR "unknown option '--bands'")
 zahir_cli_test(animate_help_hatching ARGS animate --help CODE 0 STDOUT "--style STYLE +phong.*lines, hatching")
-zahir_cli_test(help_line_colors ARGS lines --help CODE 0 STDOUT "silhouette, boundary 0,0,0;.*ridge 161,32,32;"
+zahir_cli_test(help_line_colors ARGS lines --help CODE 0 STDOUT "silhouette, boundary 0,0,0;.*ridge 160,32,32;"
     NOT_STDOUT "black outlines")
 zahir_cli_test(version ARGS --version CODE 0 STDOUT "^zahir ${PROJECT_VERSION}.$")
 zahir_cli_test(full_disk_stdout_help ARGS lines --help STDOUT_FILE /dev/full CODE 2 STDERR "standard output: write failed")

@@ -1,7 +1,8 @@
 # Runs one example program as a user would and checks what it wrote:
 #   cmake -DCOMMAND="prog;arg;..." -DOUTPUTS="file;..." [-DCONTAINS=text] [-DSTDOUT_CONTAINS="text;..."] -P run_example.cmake
 # Every output must exist, be new (removed first) and hold more than 200 bytes; an SVG output must hold CONTAINS;
-# the program's standard output must hold each of STDOUT_CONTAINS.
+# the program's standard output must hold each of STDOUT_CONTAINS; with SAME_AS, the first output must have that
+# file's bytes.
 foreach(o IN LISTS OUTPUTS)
     file(REMOVE ${o})
 endforeach()
@@ -32,3 +33,10 @@ foreach(o IN LISTS OUTPUTS)
         endif()
     endif()
 endforeach()
+if(DEFINED SAME_AS)
+    list(GET OUTPUTS 0 first)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${first} ${SAME_AS} RESULT_VARIABLE differ)
+    if(NOT differ EQUAL 0)
+        message(FATAL_ERROR "${first} differs from ${SAME_AS}")
+    endif()
+endif()

@@ -6,6 +6,7 @@
 
 #include <concepts>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "zahir/contour/functions.hpp"
@@ -14,6 +15,15 @@
 
 namespace zahir::detail {
 
+/// A family's name is an SVG id and a JSON string the CLI reads back: letters, digits, '_' and '-', not empty.
+constexpr bool valid_family_name(std::string_view name) {
+    if (name.empty()) return false;
+    for (const char c : name)
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-'))
+            return false;
+    return true;
+}
+
 /// Checks F against ContourFunction<F, S> (or SegmentFamily<F, S> when F has a `lines` member, which is how a
 /// segment family is told apart), one static_assert per member. Always true: the assertions are the check.
 template <class F, class S>
@@ -21,6 +31,10 @@ consteval bool check_line_family() {
     static_assert(requires { { F::family } -> std::convertible_to<LineFamily>; },
                   "zahir::ContourFunction / SegmentFamily: the family type has no `static constexpr LineFamily "
                   "family` (which lines it draws, and their default style)");
+    if constexpr (requires { { F::family } -> std::convertible_to<LineFamily>; })
+        static_assert(valid_family_name(LineFamily(F::family).name),
+                      "zahir::LineFamily: a family's name must be letters, digits, '_' or '-' (it is an SVG id and a "
+                      "JSON string)");
     if constexpr (requires(const F& f, const S& s, const ViewTerms& t) { f.lines(s, t); }) {
         static_assert(requires(const F& f, const S& s, const ViewTerms& t) {
                           { f.lines(s, t) } -> std::same_as<std::vector<Polyline>>;

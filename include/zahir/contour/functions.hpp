@@ -149,9 +149,9 @@ enum class TestRule { nonnegative, rtsc };
 /// cos(theta) >= 0: suggestive contours for Sign = +1, suggestive highlights for Sign = -1 (the two aliases
 /// below), fs the surface's feature size. The feature size has no default (a default of 1 silently scaled
 /// every threshold by the mesh's size): `SuggestiveContour{surface.feature_size()}`.
-template <LineFamily Family, int Sign>
+template <int Sign>
 struct SuggestiveLine {
-    static constexpr LineFamily family = Family;
+    static constexpr LineFamily family = Sign > 0 ? LineFamily::suggestive : LineFamily::suggestive_highlight;
     static constexpr bool cull_back_faces = true;
     static constexpr bool needs_curvature = true;
     static constexpr SignSource sign_source = SignSource::kr_sin2;
@@ -194,12 +194,12 @@ struct SuggestiveLine {
 /// the surface faces the eye, with RTSC's default threshold 0.01.
 /// (RTSC also keeps, on partly back-facing faces, pieces where both that numerator and cos(theta) are
 /// negative, and drops those where the numerator is >= 0 and cos(theta) < 0: TestRule::rtsc does the same.)
-using SuggestiveContour = SuggestiveLine<LineFamily::suggestive, 1>;
+using SuggestiveContour = SuggestiveLine<1>;
 
 /// Suggestive highlights (DeCarlo and Rusinkiewicz 2007): kr = 0 where D_w kr < 0 (maxima of n.v along w), on
 /// front faces; the same zero set as suggestive contours (kr sin^2 theta), with RTSC's test
 /// -sin(theta) D_w kr - (threshold / fs^2) cos(theta) >= 0 and default threshold 0.02.
-using SuggestiveHighlight = SuggestiveLine<LineFamily::suggestive_highlight, -1>;
+using SuggestiveHighlight = SuggestiveLine<-1>;
 
 /// Isophotes: the zero set of n.l - level at the vertex normals, on front faces, with no test.
 struct Isophote {

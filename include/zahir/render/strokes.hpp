@@ -28,19 +28,11 @@ enum class HiddenLines { none, dashed, faint };  // what becomes of hidden runs
 enum class Cap { round, flat };                  // the ends of open strokes
 enum class WidthBy { constant, depth, curvature };
 
-/// Stroke colour of each family, indexed by LineFamily: black outlines, dark grey interior lines.
+/// Stroke colour of each built-in family, indexed by LineFamily::builtin (each family's own default colour); a
+/// user's family, having no index, is drawn in its own `rgb`.
 inline std::array<Vec3, line_family_names.size()> default_family_colors() {
     std::array<Vec3, line_family_names.size()> c;
-    c.fill(Vec3(0.31f));
-    c[std::size_t(LineFamily::silhouette)] = Vec3(0.0f);
-    c[std::size_t(LineFamily::boundary)] = Vec3(0.0f);
-    c[std::size_t(LineFamily::suggestive)] = Vec3(0.125f);
-    c[std::size_t(LineFamily::crease)] = Vec3(0.19f);
-    c[std::size_t(LineFamily::ridge)] = Vec3(0.63f, 0.125f, 0.125f);
-    c[std::size_t(LineFamily::valley)] = Vec3(0.125f, 0.25f, 0.63f);
-    c[std::size_t(LineFamily::isophote)] = Vec3(0.5f);
-    c[std::size_t(LineFamily::suggestive_highlight)] = Vec3(0.75f, 0.44f, 0.06f);
-    c[std::size_t(LineFamily::principal_highlight)] = Vec3(0.06f, 0.5f, 0.31f);
+    for (std::size_t i = 0; i < c.size(); ++i) c[i] = line_family_names[i].first.color();
     return c;
 }
 
@@ -83,7 +75,7 @@ struct DepthTest {
 /// The style policy Zahir ships: width, opacity and colour per point from the line's attributes.
 struct AttributeStyle {
     float width = 2.0f;  // pixels
-    std::array<Vec3, line_family_names.size()> colors = default_family_colors();
+    std::array<Vec3, line_family_names.size()> colors = default_family_colors();  // the built-ins', by index
     /// DeCarlo et al. 2004: suggestive contours fade in as tan(theta) D_w kr grows past the threshold
     /// (SuggestiveContour::fade), so they do not pop on and off as the view changes.
     bool fade = false;
@@ -99,7 +91,9 @@ struct AttributeStyle {
         StrokePoint q;
         q.depth = depth;
         q.width = width;
-        q.color = colors[std::min(std::size_t(line.family), colors.size() - 1)];
+        q.color = line.family.builtin >= 0 && std::size_t(line.family.builtin) < colors.size()
+                      ? colors[std::size_t(line.family.builtin)]
+                      : line.family.color();
         q.visible = p.visible;
         if (fade && line.family == LineFamily::suggestive) q.alpha = SuggestiveContour{feature_size}.fade(p);
         if (width_by == WidthBy::depth && reference_depth > 0.0f && depth > 0.0f)
@@ -290,7 +284,7 @@ struct ScreenProjection {
 
 namespace detail {
 
-inline int family_rank(LineFamily f) { return f == LineFamily::silhouette || f == LineFamily::boundary ? 1 : 0; }
+inline int family_rank(const LineFamily& f) { return f.outline ? 1 : 0; }
 
 /// Splits a resampled stroke into runs of one visibility; where it changes, a point halfway between the two
 /// samples ends one run and starts the next. A closed stroke with no change stays one closed run.

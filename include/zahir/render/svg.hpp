@@ -28,19 +28,11 @@ struct SvgStyle {
     std::string background = "white";
 };
 
-/// Stroke colour of a family (black outlines, grey interior lines, as in most line-drawing figures).
-inline std::string svg_color(LineFamily f) {
-    switch (f) {
-        case LineFamily::silhouette: case LineFamily::boundary: return "#000000";
-        case LineFamily::suggestive: return "#202020";
-        case LineFamily::crease: return "#303030";
-        case LineFamily::ridge: return "#a02020";
-        case LineFamily::valley: return "#2040a0";
-        case LineFamily::isophote: return "#808080";
-        case LineFamily::suggestive_highlight: return "#c07010";
-        case LineFamily::principal_highlight: return "#108050";
-        default: return "#505050";
-    }
+/// Stroke colour of a family: its default, as #rrggbb (black outlines, grey interior lines).
+inline std::string svg_color(const LineFamily& f) {
+    char buf[8];
+    std::snprintf(buf, sizeof buf, "#%06x", static_cast<unsigned>(f.rgb & 0xffffffu));
+    return buf;
 }
 
 /// Writes the SVG text. `view_projection` maps object space to clip space (OpenGL conventions); points behind
