@@ -29,11 +29,11 @@ using Vec4 = glm::vec4;
 using Mat3 = glm::mat3;
 using Mat4 = glm::mat4;
 
-enum class ResourceKind { buffer, vertex_array, texture, framebuffer, program };
-inline constexpr std::size_t resource_kinds = 5;
+enum class ResourceKind { buffer, vertex_array, texture, framebuffer, program, query };
+inline constexpr std::size_t resource_kinds = 6;
 
 inline constexpr std::string_view to_string(ResourceKind k) {
-    constexpr std::string_view names[] = {"buffer", "vertex_array", "texture", "framebuffer", "program"};
+    constexpr std::string_view names[] = {"buffer", "vertex_array", "texture", "framebuffer", "program", "query"};
     return names[static_cast<int>(k)];
 }
 
@@ -50,6 +50,7 @@ using VertexArrayId = Handle<ResourceKind::vertex_array>;
 using TextureId = Handle<ResourceKind::texture>;
 using FramebufferId = Handle<ResourceKind::framebuffer>;
 using ProgramId = Handle<ResourceKind::program>;
+using QueryId = Handle<ResourceKind::query>;  // a GPU timer (gl/compute.hpp)
 
 enum class TextureFormat { r8, rgba8, rgba16f, rgba32f, depth32f };
 enum class Filter { nearest, linear };
@@ -141,7 +142,7 @@ public:
         : GlError("shader '" + program + "' (" + stage + "): " + log),
           program_(std::move(program)), stage_(std::move(stage)), log_(std::move(log)) {}
     const std::string& program() const noexcept { return program_; }
-    const std::string& stage() const noexcept { return stage_; }  // "vertex", "fragment" or "link"
+    const std::string& stage() const noexcept { return stage_; }  // "vertex", "fragment", "compute" or "link"
     const std::string& log() const noexcept { return log_; }
 
 private:

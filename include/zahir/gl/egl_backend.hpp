@@ -8,6 +8,7 @@
 // loading for EGL_EXT_device_enumeration and friends ourselves.
 
 #include <algorithm>
+#include <initializer_list>
 #include <cstdlib>
 #include <map>
 #include <memory>
@@ -21,6 +22,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "zahir/gl/backend.hpp"
+#include "zahir/gl/compute.hpp"
 
 namespace zahir::gl {
 
@@ -266,24 +268,7 @@ public:
             glDeleteShader(vs);
             throw;
         }
-        const GLuint p = glCreateProgram();
-        glAttachShader(p, vs);
-        glAttachShader(p, fs);
-        glLinkProgram(p);
-        glDeleteShader(vs);
-        glDeleteShader(fs);
-        GLint ok = 0;
-        glGetProgramiv(p, GL_LINK_STATUS, &ok);
-        if (!ok) {
-            GLint n = 0;
-            glGetProgramiv(p, GL_INFO_LOG_LENGTH, &n);
-            std::string log(std::size_t(std::max(n, 1)), '\0');
-            glGetProgramInfoLog(p, n, nullptr, log.data());
-            glDeleteProgram(p);
-            throw ShaderError(std::string(name), "link", log.c_str());
-        }
-        ++live_[4];
-        return {p};
+        return link(name, {vs, fs});
     }
 
     void destroy(BufferId h) { glDeleteBuffers(1, &h.id), --live_[0]; }
@@ -291,6 +276,71 @@ public:
     void destroy(TextureId h) { glDeleteTextures(1, &h.id), --live_[2]; }
     void destroy(FramebufferId h) { glDeleteFramebuffers(1, &h.id), --live_[3]; }
     void destroy(ProgramId h) { glDeleteProgram(h.id), --live_[4]; }
+    void destroy(QueryId h) { glDeleteQueries(1, &h.id), --live_[5]; }
+
+    // ComputeBackend (gl/compute.hpp).
+    BufferId create_storage_buffer(std::size_t bytes) {
+        GLuint b = 0;
+        glCreateBuffers(1, &b);
+        // GL refuses an empty store: a zero-byte buffer gets 4 (buffer_bytes still says 0 is usable).
+        glNamedBufferStorage(b, static_cast<GLsizeiptr>(std::max<std::size_t>(bytes, 4)), nullptr,
+                             GL_DYNAMIC_STORAGE_BIT);
+        glClearNamedBufferData(b, GL_R8UI, GL_RED_INTEGER, GL_UNSIGNED_BYTE, nullptr);
+        ++live_[0];
+        return {b};
+    }
+    std::size_t buffer_bytes(BufferId b) const {
+        GLint64 size = 0;
+        glGetNamedBufferParameteri64v(b.id, GL_BUFFER_SIZE, &size);
+        return static_cast<std::size_t>(size);
+    }
+    void write_buffer(BufferId b, std::size_t offset, std::span<const std::byte> data) {
+        check_range("write_buffer", b, offset, data.size());
+        if (!data.empty())
+            glNamedBufferSubData(b.id, static_cast<GLintptr>(offset), static_cast<GLsizeiptr>(data.size()), data.data());
+    }
+    void read_buffer(BufferId b, std::size_t offset, std::span<std::byte> out) {
+        check_range("read_buffer", b, offset, out.size());
+        if (!out.empty())
+            glGetNamedBufferSubData(b.id, static_cast<GLintptr>(offset), static_cast<GLsizeiptr>(out.size()), out.data());
+    }
+    ProgramId create_compute_program(std::string_view name, std::string_view source) {
+        const GLuint cs = compile(name, GL_COMPUTE_SHADER, source);
+        return link(name, {cs});
+    }
+    void bind_storage_buffer(int binding, BufferId b) { glBindBufferBase(GL_SHADER_STORAGE_BUFFER, GLuint(binding), b.id); }
+    void dispatch(ProgramId p, std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+        glUseProgram(p.id);
+        if (x && y && z) glDispatchCompute(x, y, z);
+    }
+    void dispatch_indirect(ProgramId p, BufferId args, std::size_t offset) {
+        check_range("dispatch_indirect", args, offset, 12);
+        glUseProgram(p.id);
+        glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, args.id);
+        glDispatchComputeIndirect(static_cast<GLintptr>(offset));
+        glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, 0);
+    }
+    void memory_barrier(Barrier bits) {
+        GLbitfield b = 0;
+        if (has(bits, Barrier::storage)) b |= GL_SHADER_STORAGE_BARRIER_BIT;
+        if (has(bits, Barrier::command)) b |= GL_COMMAND_BARRIER_BIT;
+        if (has(bits, Barrier::buffer_update)) b |= GL_BUFFER_UPDATE_BARRIER_BIT;
+        if (has(bits, Barrier::vertex_attrib)) b |= GL_VERTEX_ATTRIB_ARRAY_BARRIER_BIT;
+        if (b) glMemoryBarrier(b);
+    }
+    QueryId create_timer() {
+        GLuint q = 0;
+        glCreateQueries(GL_TIME_ELAPSED, 1, &q);
+        ++live_[5];
+        return {q};
+    }
+    void begin_timer(QueryId q) { glBeginQuery(GL_TIME_ELAPSED, q.id); }
+    void end_timer(QueryId) { glEndQuery(GL_TIME_ELAPSED); }
+    std::uint64_t timer_ns(QueryId q) {
+        GLuint64 ns = 0;
+        glGetQueryObjectui64v(q.id, GL_QUERY_RESULT, &ns);
+        return ns;
+    }
 
     // A uniform the driver optimised away has location -1 and is skipped, as GL itself does.
     void set_uniform(ProgramId p, std::string_view n, float v) { glProgramUniform1f(p.id, loc(p, n), v); }
@@ -442,6 +492,31 @@ private:
         caps_.timer_queries = version >= 33;
         check_error("context creation");
     }
+    /// Links the compiled `shaders` into a program (and deletes them); throws ShaderError with the log.
+    ProgramId link(std::string_view name, std::initializer_list<GLuint> shaders) {
+        const GLuint p = glCreateProgram();
+        for (const GLuint s : shaders) glAttachShader(p, s);
+        glLinkProgram(p);
+        for (const GLuint s : shaders) glDeleteShader(s);
+        GLint ok = 0;
+        glGetProgramiv(p, GL_LINK_STATUS, &ok);
+        if (!ok) {
+            GLint n = 0;
+            glGetProgramiv(p, GL_INFO_LOG_LENGTH, &n);
+            std::string log(std::size_t(std::max(n, 1)), '\0');
+            glGetProgramInfoLog(p, n, nullptr, log.data());
+            glDeleteProgram(p);
+            throw ShaderError(std::string(name), "link", log.c_str());
+        }
+        ++live_[4];
+        return {p};
+    }
+    void check_range(const char* op, BufferId b, std::size_t offset, std::size_t bytes) const {
+        const std::size_t size = buffer_bytes(b);
+        if (offset > size || bytes > size - offset)
+            throw GlError(std::string(op) + ": bytes [" + std::to_string(offset) + ", " + std::to_string(offset + bytes) +
+                          ") outside a buffer of " + std::to_string(size));
+    }
     GLint loc(ProgramId p, std::string_view name) const {
         return glGetUniformLocation(p.id, std::string(name).c_str());
     }
@@ -459,7 +534,9 @@ private:
             std::string log(std::size_t(std::max(n, 1)), '\0');
             glGetShaderInfoLog(s, n, nullptr, log.data());
             glDeleteShader(s);
-            throw ShaderError(std::string(name), stage == GL_VERTEX_SHADER ? "vertex" : "fragment", log.c_str());
+            throw ShaderError(std::string(name),
+                              stage == GL_VERTEX_SHADER ? "vertex" : stage == GL_COMPUTE_SHADER ? "compute" : "fragment",
+                              log.c_str());
         }
         return s;
     }
@@ -480,8 +557,10 @@ template <>
 struct BackendTraits<EglBackend> {
     static constexpr std::string_view name = "egl";
     static constexpr bool draws_pixels = true;
+    static constexpr bool computes = true;
 };
 
 static_assert(GlBackend<EglBackend>);
+static_assert(ComputeBackend<EglBackend>);
 
 }  // namespace zahir::gl

@@ -8,7 +8,10 @@
 #include <string>
 #include <vector>
 
+#include <cstring>
+
 #include "zahir/gl/backend.hpp"
+#include "zahir/gl/compute.hpp"
 
 namespace zahir::gl {
 
@@ -78,7 +81,74 @@ public:
         return {id};
     }
 
-    void destroy(BufferId h) { release(h.kind, h.id), buffer_sizes_.erase(h.id); }
+    void destroy(BufferId h) { release(h.kind, h.id), buffer_sizes_.erase(h.id), storage_.erase(h.id); }
+    void destroy(QueryId h) { release(h.kind, h.id); }
+
+    // ComputeBackend: storage buffers keep their bytes (read_buffer returns what was written); dispatches are
+    // recorded, checked (live program and buffers) and compute nothing.
+    BufferId create_storage_buffer(std::size_t bytes) {
+        const auto id = make(ResourceKind::buffer, "create_storage_buffer", std::to_string(bytes));
+        storage_[id].assign(bytes, std::byte{0});
+        return {id};
+    }
+    std::size_t buffer_bytes(BufferId b) const {
+        if (const auto it = storage_.find(b.id); it != storage_.end()) return it->second.size();
+        if (const auto it = buffer_sizes_.find(b.id); it != buffer_sizes_.end()) return it->second * sizeof(float);
+        return 0;
+    }
+    void write_buffer(BufferId b, std::size_t offset, std::span<const std::byte> data) {
+        use(b, "write_buffer");
+        calls_.push_back({"write_buffer", b.id, std::to_string(data.size())});
+        if (std::byte* at = range("write_buffer", b, offset, data.size()); at && !data.empty())
+            std::memcpy(at, data.data(), data.size());
+    }
+    void read_buffer(BufferId b, std::size_t offset, std::span<std::byte> out) {
+        use(b, "read_buffer");
+        calls_.push_back({"read_buffer", b.id, std::to_string(out.size())});
+        if (const std::byte* at = range("read_buffer", b, offset, out.size()); at && !out.empty())
+            std::memcpy(out.data(), at, out.size());
+    }
+    ProgramId create_compute_program(std::string_view name, std::string_view source) {
+        if (source.find("#version") == std::string_view::npos)
+            throw ShaderError(std::string(name), "compute", "no #version line (null backend check)");
+        const auto id = make(ResourceKind::program, "create_compute_program", std::string(name));
+        program_names_[id] = std::string(name);
+        return {id};
+    }
+    void bind_storage_buffer(int binding, BufferId b) {
+        use(b, "bind_storage_buffer");
+        calls_.push_back({"bind_storage_buffer", b.id, std::to_string(binding)});
+    }
+    void dispatch(ProgramId p, std::uint32_t x, std::uint32_t y, std::uint32_t z) {
+        use(p, "dispatch");
+        calls_.push_back({"dispatch", p.id, std::to_string(x) + "x" + std::to_string(y) + "x" + std::to_string(z)});
+    }
+    void dispatch_indirect(ProgramId p, BufferId args, std::size_t offset) {
+        use(p, "dispatch_indirect");
+        use(args, "dispatch_indirect");
+        range("dispatch_indirect", args, offset, 12);
+        calls_.push_back({"dispatch_indirect", p.id, std::to_string(offset)});
+    }
+    void memory_barrier(Barrier bits) {
+        calls_.push_back({"memory_barrier", 0, std::to_string(static_cast<std::uint32_t>(bits))});
+    }
+    QueryId create_timer() { return {make(ResourceKind::query, "create_timer", {})}; }
+    void begin_timer(QueryId q) {
+        use(q, "begin_timer");
+        if (timing_) error("begin_timer: a timer is already running");
+        timing_ = true;
+        calls_.push_back({"begin_timer", q.id, {}});
+    }
+    void end_timer(QueryId q) {
+        use(q, "end_timer");
+        if (!timing_) error("end_timer: no timer running");
+        timing_ = false;
+        calls_.push_back({"end_timer", q.id, {}});
+    }
+    std::uint64_t timer_ns(QueryId q) {
+        use(q, "timer_ns");
+        return 0;
+    }
     void destroy(VertexArrayId h) { release(h.kind, h.id); }
     void destroy(TextureId h) { release(h.kind, h.id), textures_.erase(h.id); }
     void destroy(FramebufferId h) { release(h.kind, h.id); }
@@ -168,6 +238,14 @@ private:
             error(std::string(op) + ": " + std::string(to_string(K)) + " " + std::to_string(h.id) + " is not live");
     }
     void error(std::string message) { errors_.push_back(std::move(message)); }
+    /// Where bytes [offset, offset + bytes) of storage buffer b start, or nullptr (an error recorded) outside it.
+    std::byte* range(const char* op, BufferId b, std::size_t offset, std::size_t bytes) {
+        const auto it = storage_.find(b.id);
+        if (it == storage_.end()) return error(std::string(op) + ": buffer " + std::to_string(b.id) + " is not a storage buffer"), nullptr;
+        if (offset > it->second.size() || bytes > it->second.size() - offset)
+            return error(std::string(op) + ": bytes outside a buffer of " + std::to_string(it->second.size())), nullptr;
+        return it->second.data() + offset;
+    }
 
     Capabilities caps_;
     std::uint32_t next_ = 1;
@@ -175,6 +253,8 @@ private:
     std::map<std::uint32_t, TextureDesc> textures_;
     std::map<std::uint32_t, std::size_t> buffer_sizes_;  // floats
     std::map<std::uint32_t, std::string> program_names_;
+    std::map<std::uint32_t, std::vector<std::byte>> storage_;
+    bool timing_ = false;
     std::vector<Call> calls_;
     std::vector<std::string> errors_;
     FramebufferId bound_{};
@@ -185,8 +265,10 @@ template <>
 struct BackendTraits<NullBackend> {
     static constexpr std::string_view name = "null";
     static constexpr bool draws_pixels = false;
+    static constexpr bool computes = false;
 };
 
 static_assert(GlBackend<NullBackend>);
+static_assert(ComputeBackend<NullBackend>);
 
 }  // namespace zahir::gl

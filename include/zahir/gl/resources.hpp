@@ -1,5 +1,5 @@
 #pragma once
-// RAII ownership of backend objects: Buffer, VertexArray, Texture, Framebuffer, Program.
+// RAII ownership of backend objects: Buffer, VertexArray, Texture, Framebuffer, Program, Query.
 
 #include <utility>
 
@@ -42,6 +42,7 @@ template <GlBackend B> using VertexArray = Owned<B, ResourceKind::vertex_array>;
 template <GlBackend B> using Texture = Owned<B, ResourceKind::texture>;
 template <GlBackend B> using Framebuffer = Owned<B, ResourceKind::framebuffer>;
 template <GlBackend B> using Program = Owned<B, ResourceKind::program>;
+template <GlBackend B> using Query = Owned<B, ResourceKind::query>;  // a GPU timer (gl/compute.hpp)
 
 template <GlBackend B>
 Buffer<B> make_buffer(B& b, std::span<const float> data) { return {b, b.create_buffer(data)}; }

@@ -257,6 +257,8 @@ public:
 
     const Skeleton& skeleton() const { return skeleton_; }
     std::span<const glm::mat4> joint_matrices() const { return joint_matrices_; }
+    /// The bind pose and influences the skinning loop reads (for a skinner of one's own, e.g. the GPU's).
+    const SkinningArrays& skinning_arrays() const { return arrays_; }
     /// For each surface vertex, the first file vertex merged into it; for each file vertex, its surface vertex.
     std::span<const Index> file_of_vertex() const { return file_of_vertex_; }
     std::span<const Index> vertex_of_file() const { return vertex_of_file_; }
