@@ -1,8 +1,8 @@
 // The GPU frame path (gpu/frame.hpp) against the CPU's (contour/frame_extractor.hpp) over the 16-view orbit of
 // bench/orbit.hpp: the sign bytes bitwise equal, the crossed faces and their edge masks identical, the segment
 // end points within 1e-6 of the bounding radius, and the polylines chained from the GPU's faces the CPU's.
-// Meshes: the static meshes of ../shared/data and the bundled Spot; in Debug and under ASan only those of at
-// most 7000 faces, over 3 of the 16 views (CI's budget), every mesh and all 16 views in optimised builds.
+// Meshes: the static meshes of ../shared/data and the bundled Spot; in Debug and under ASan five of at most
+// 7000 faces, over 3 of the 16 views (CI's budget), every mesh and all 16 views in optimised builds.
 
 #include <algorithm>
 #include <filesystem>
@@ -22,24 +22,29 @@ using namespace zahir;
 namespace {
 
 #if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
-constexpr std::size_t max_faces = 2000000;
-constexpr int view_step = 1;  // all 16
+constexpr bool every_mesh = true;
+constexpr int view_step = 1;  // all 16 views
 #else
-constexpr std::size_t max_faces = 7000;
-constexpr int view_step = 5;  // views 0, 5, 10, 15
+constexpr bool every_mesh = false;
+constexpr int view_step = 6;  // views 0, 6 and 12
 #endif
 
+/// The bundled Spot and the shared static meshes: in Debug and under ASan those of a few thousand faces only
+/// (chosen by name: loading the others costs more than the checks).
 std::vector<std::filesystem::path> meshes() {
     std::vector<std::filesystem::path> out{std::filesystem::path(ZAHIR_BUNDLED_DATA_DIR) / "spot/spot_triangulated.obj"};
     const std::filesystem::path shared(ZAHIR_SHARED_DATA_DIR);
     if (!std::filesystem::is_directory(shared)) return out;
-    for (const char* f : {"static/bunny/bunny_pmp.off", "static/bunny/bunny_libigl.off", "static/bunny/bun_zipper.ply",
-                          "static/armadillo/armadillo_libigl.obj", "static/fandisk/fandisk_pmp.off",
-                          "static/maxplanck/max-planck.obj", "static/sphere/sphere_pmp.off",
-                          "static/sphere/hemisphere_pmp.off", "static/sphere/sphere_low_pmp.off",
-                          "static/camelhead/camelhead_libigl.off", "static/teapot/teapot.obj", "static/bob/bob_tri.obj",
-                          "static/spot/spot_quadrangulated.obj", "static/armadillo/armadillo_loop2.ply"})
+    for (const char* f : {"static/bunny/bunny_libigl.off", "static/sphere/hemisphere_pmp.off",
+                          "static/sphere/sphere_low_pmp.off", "static/teapot/teapot.obj"})
         out.push_back(shared / f);
+    if (every_mesh)
+        for (const char* f : {"static/bunny/bunny_pmp.off", "static/bunny/bun_zipper.ply",
+                              "static/armadillo/armadillo_libigl.obj", "static/fandisk/fandisk_pmp.off",
+                              "static/maxplanck/max-planck.obj", "static/sphere/sphere_pmp.off",
+                              "static/camelhead/camelhead_libigl.off", "static/bob/bob_tri.obj",
+                              "static/spot/spot_quadrangulated.obj", "static/armadillo/armadillo_loop2.ply"})
+            out.push_back(shared / f);
     return out;
 }
 
@@ -60,7 +65,6 @@ TEST_CASE_FIXTURE(test::GlTest, "gpu frame: signs, crossed faces and segments ma
         if (!std::filesystem::exists(path)) continue;
         const auto loaded = io::load_surface(path);
         const auto& s = loaded.surface;
-        if (s.triangles().size() > max_faces) continue;
         CAPTURE(path.string());
         ++meshes_run;
         const std::vector<FrameFamily> families{Silhouette{}};

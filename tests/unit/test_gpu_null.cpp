@@ -49,7 +49,7 @@ TEST_CASE("gpu on the null backend: a frame runs the sign pass, then a scan and 
         CHECK_THROWS_AS(frame.run(LineView{}), std::logic_error);
         frame.set_geometry(p, n);
         frame.run(LineView{});
-        CHECK(b.count("dispatch") == 1 + 2 * 1);            // sign pass; per family the scan and its group count
+        CHECK(b.count("dispatch") == 1 + 2 * 2);  // the sign pass; per family the scan and its group count
         CHECK(b.count("dispatch_indirect") == 2);           // per family the segments
         CHECK(b.count("create_compute_program") == 4);
         CHECK(frame.read_signs().size() == 4);
@@ -64,7 +64,7 @@ TEST_CASE("gpu on the null backend: bad input to a frame or a skinner is one cle
     const std::vector<Triangle> t{{0, 1, 7}};
     CHECK_THROWS_WITH_AS(gpu::GpuFrame<gl::NullBackend>(b, t, 3, {Silhouette{}}),
                          "zahir: GpuFrame: a triangle names vertex 7 of 3", std::invalid_argument);
-    CHECK_THROWS_AS(gpu::GpuFrame<gl::NullBackend>(b, {}, 3, {SuggestiveContour{}}), std::invalid_argument);
+    CHECK_THROWS_AS(gpu::GpuFrame<gl::NullBackend>(b, {}, 3, {SuggestiveContour{0.1f}}), std::invalid_argument);
     gpu::GpuFrame<gl::NullBackend> frame(b, {}, 3, {Silhouette{}});
     const std::vector<Vec3> two(2);
     CHECK_THROWS_AS(frame.set_geometry(two, two), std::invalid_argument);
