@@ -128,3 +128,26 @@ TEST_CASE_FIXTURE(test::GlTest, "gl compute: a compute shader that does not comp
         CHECK(!e.log().empty());
     }
 }
+
+TEST_CASE_FIXTURE(test::GlTest, "gl compute: a pass over more than 65535 groups runs as a grid and covers every item") {
+    // 65535 groups of 64 along x is the most GL guarantees; one item more needs a second row.
+    const std::size_t n = std::size_t{gpu::glsl::max_groups_x} * gpu::glsl::group_size + 100;
+    const gpu::Grid g = gpu::grid(n);
+    CHECK(g.y == 2);
+    const std::string source = gpu::glsl::header() + R"(
+layout(std430, binding = 0) writeonly buffer Out { uint out_[]; };
+uniform int n;
+void main() { uint i = zahir_index(); if (i < uint(n)) out_[i] = i + 1u; }
+)";
+    auto out = gpu::make_storage(b, (n + 1) * 4);
+    auto program = gpu::make_compute_program(b, "grid", source);
+    b.set_uniform(program.get(), "n", static_cast<int>(n));
+    b.bind_storage_buffer(0, out.get());
+    gpu::dispatch_items(b, program.get(), n);
+    b.memory_barrier(gl::Barrier::buffer_update);
+    const auto v = gpu::read<std::uint32_t>(b, out.get(), n + 1);
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < n; ++i) wrong += v[i] != i + 1;
+    CHECK(wrong == 0);
+    CHECK(v[n] == 0u);
+}

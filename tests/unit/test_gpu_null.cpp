@@ -83,3 +83,15 @@ TEST_CASE("gpu on the null backend: bad input to a frame or a skinner is one cle
     CHECK(b.count("dispatch") == 1);
     CHECK(b.errors().empty());
 }
+
+TEST_CASE("gpu: dispatch grids stay within 65535 groups a row and cover the items") {
+    CHECK(gpu::grid(0).x == 1);
+    CHECK(gpu::grid(64).x == 1);
+    CHECK(gpu::grid(65).x == 2);
+    for (const std::size_t n : {std::size_t{65535} * 64, std::size_t{65535} * 64 + 1, std::size_t{1} << 28}) {
+        const gpu::Grid g = gpu::grid(n);
+        CHECK(g.x <= 65535);
+        CHECK(std::size_t{g.x} * g.y * 64 >= n);
+        CHECK(std::size_t{g.x} * (g.y - 1) * 64 < n);  // no whole row to spare
+    }
+}

@@ -10,6 +10,7 @@
 
 #include "zahir/gl/compute.hpp"
 #include "zahir/gl/resources.hpp"
+#include "zahir/gpu/glsl.hpp"
 
 namespace zahir::gpu {
 
@@ -52,10 +53,27 @@ gl::Program<B> make_compute_program(B& b, std::string_view name, std::string_vie
     return {b, b.create_compute_program(name, source)};
 }
 
-/// Workgroups of `group` invocations covering `items` (at least one group: a dispatch of zero groups is legal,
-/// but the passes that clear or finish a buffer run in the first invocation).
+/// Workgroups of `group` invocations covering `items` (at least one group).
 inline std::uint32_t groups(std::size_t items, std::size_t group) {
     return static_cast<std::uint32_t>(items == 0 ? 1 : (items + group - 1) / group);
+}
+
+/// The dispatch grid for `items` items of glsl::group_size: rows of at most glsl::max_groups_x groups (GL
+/// refuses more along x), as many rows as needed; shaders number items with zahir_index().
+struct Grid {
+    std::uint32_t x = 1, y = 1;
+};
+inline Grid grid(std::size_t items) {
+    const std::uint32_t g = groups(items, glsl::group_size);
+    const std::uint32_t rows = (g + glsl::max_groups_x - 1) / glsl::max_groups_x;
+    return {(g + rows - 1) / rows, rows};
+}
+
+/// Runs `program` over `items` items (a grid dispatch).
+template <gl::ComputeBackend B>
+void dispatch_items(B& b, gl::ProgramId program, std::size_t items) {
+    const Grid g = grid(items);
+    b.dispatch(program, g.x, g.y, 1);
 }
 
 }  // namespace zahir::gpu

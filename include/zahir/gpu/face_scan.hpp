@@ -15,7 +15,7 @@
 namespace zahir::gpu {
 
 /// The counter buffer a scan writes: the crossed-face count, then (at byte counter_groups_offset) the
-/// indirect dispatch arguments (groups of glsl::group_size crossed faces, 1, 1).
+/// indirect dispatch arguments (the grid of groups of glsl::group_size that covers the crossed faces).
 inline constexpr std::size_t counter_bytes = 32;
 inline constexpr std::size_t counter_groups_offset = 16;
 
@@ -40,7 +40,7 @@ uint sign_of(uint v) { return (sign_[v >> 2u] >> (8u * (v & 3u))) & 255u; }
 void main() {
     if (gl_LocalInvocationIndex == 0u) group_count = 0u;
     barrier();
-    uint f = gl_GlobalInvocationID.x;
+    uint f = zahir_index();
     uint mask = 0u;
     if (f < uint(faces)) {
         uint s0 = sign_of(tri_[3u * f]), s1 = sign_of(tri_[3u * f + 1u]), s2 = sign_of(tri_[3u * f + 2u]);
@@ -63,13 +63,16 @@ void main() {
 )";
 }
 
-/// One invocation: the counter's indirect dispatch arguments.
+/// One invocation: the counter's indirect dispatch arguments (the grid of buffers.hpp's grid() for the count).
 inline std::string face_scan_groups_source() {
     return R"(#version 450 core
 layout(local_size_x = 1) in;
 layout(std430, binding = 2) buffer Counter { uint count_; uint pad_[3]; uvec3 groups_; };
-void main() { groups_ = uvec3(max((count_ + )" + std::to_string(glsl::group_size - 1) + R"(u) / )" +
-           std::to_string(glsl::group_size) + R"(u, 1u), 1u, 1u); }
+void main() {
+    uint g = max((count_ + )" + std::to_string(glsl::group_size - 1) + R"(u) / )" + std::to_string(glsl::group_size) + R"(u, 1u);
+    uint rows = (g + )" + std::to_string(glsl::max_groups_x - 1) + R"(u) / )" + std::to_string(glsl::max_groups_x) + R"(u;
+    groups_ = uvec3((g + rows - 1u) / rows, rows, 1u);
+}
 )";
 }
 
@@ -93,7 +96,7 @@ public:
         b_->set_uniform(scan_.get(), "cull", select.cull_back_faces ? 1 : 0);
         const gl::BufferId bindings[] = {triangles, signs, counter, faces, masks};
         for (int i = 0; i < 5; ++i) b_->bind_storage_buffer(i, bindings[i]);
-        b_->dispatch(scan_.get(), groups(num_faces, glsl::group_size), 1, 1);
+        dispatch_items(*b_, scan_.get(), num_faces);
         b_->memory_barrier(gl::Barrier::storage);
         b_->dispatch(groups_.get(), 1, 1, 1);
         b_->memory_barrier(gl::Barrier::storage | gl::Barrier::command | gl::Barrier::buffer_update);

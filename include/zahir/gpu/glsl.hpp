@@ -18,9 +18,18 @@ namespace zahir::gpu::glsl {
 /// Invocations per workgroup of every pass (a multiple of the 32 or 64 lanes GPUs schedule together).
 inline constexpr unsigned group_size = 64;
 
-/// The first lines of every compute shader.
+/// The most workgroups a dispatch may have along x (GL_MAX_COMPUTE_WORK_GROUP_COUNT's guaranteed minimum):
+/// larger passes are dispatched as a grid of rows of this many groups (buffers.hpp's grid()).
+inline constexpr unsigned max_groups_x = 65535;
+
+/// The first lines of every compute shader, with uint zahir_index(): the invocation's item number across the
+/// rows of a grid dispatch (gl_GlobalInvocationID.x for a dispatch of one row).
 inline std::string header() {
-    return "#version 450 core\nlayout(local_size_x = " + std::to_string(group_size) + ") in;\n";
+    return "#version 450 core\nlayout(local_size_x = " + std::to_string(group_size) + R"() in;
+uint zahir_index() {
+    return (gl_WorkGroupID.y * gl_NumWorkGroups.x + gl_WorkGroupID.x) * gl_WorkGroupSize.x + gl_LocalInvocationID.x;
+}
+)";
 }
 
 /// float zahir_ndotv(vec3 p, vec3 n, vec3 eye): vertex_ndotv's arithmetic.

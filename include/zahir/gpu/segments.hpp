@@ -49,7 +49,7 @@ void crossing(uint f, uint e, uint slot) {
     precise float fb = zahir_ndotv(pb, normal(b), eye);
     precise float t = clamp(fa / (fa - fb), 0.0, 1.0);
     precise vec3 p = pa + t * (pb - pa);
-    uint i = gl_GlobalInvocationID.x;
+    uint i = zahir_index();
     point_[6u * i + 3u * slot] = p.x;
     point_[6u * i + 3u * slot + 1u] = p.y;
     point_[6u * i + 3u * slot + 2u] = p.z;
@@ -58,7 +58,7 @@ void crossing(uint f, uint e, uint slot) {
 }
 
 void main() {
-    uint i = gl_GlobalInvocationID.x;
+    uint i = zahir_index();
     if (i >= count_) return;
     uint m = mask_[i];
     uint e0 = (m & 1u) != 0u ? 0u : 1u;

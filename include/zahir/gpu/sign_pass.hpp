@@ -30,7 +30,7 @@ uniform vec3 eye;
 )" + glsl::packed_vec3_reader("position", "pos_") +
            glsl::packed_vec3_reader("normal", "nrm_") + std::string(glsl::ndotv) + R"(
 void main() {
-    uint w = gl_GlobalInvocationID.x;
+    uint w = zahir_index();
     uint first = 4u * w;
     if (first > uint(vertices)) return;
     uint word = 0u;
@@ -61,7 +61,7 @@ public:
         b_->bind_storage_buffer(0, positions);
         b_->bind_storage_buffer(1, normals);
         b_->bind_storage_buffer(2, signs);
-        b_->dispatch(program_.get(), groups(sign_words(vertices), glsl::group_size), 1, 1);
+        dispatch_items(*b_, program_.get(), sign_words(vertices));
         b_->memory_barrier(gl::Barrier::storage | gl::Barrier::buffer_update);
     }
 

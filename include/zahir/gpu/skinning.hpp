@@ -34,7 +34,7 @@ uniform int vertices;
 uniform int influences;
 
 void main() {
-    uint v = gl_GlobalInvocationID.x;
+    uint v = zahir_index();
     if (v >= uint(vertices)) return;
     uint K = uint(influences);
     vec4 a0 = vec4(0.0), a1 = vec4(0.0), a2 = vec4(0.0);
@@ -105,7 +105,7 @@ public:
         const gl::BufferId bindings[] = {bind_.get(), joints_.get(), weights_.get(), rows_.get(), positions_.get(),
                                          normals_.get()};
         for (int i = 0; i < 6; ++i) b_->bind_storage_buffer(i, bindings[i]);
-        b_->dispatch(program_.get(), groups(vertices_, glsl::group_size), 1, 1);
+        dispatch_items(*b_, program_.get(), vertices_);
         b_->memory_barrier(gl::Barrier::storage | gl::Barrier::vertex_attrib | gl::Barrier::buffer_update);
     }
 
