@@ -77,7 +77,7 @@ TEST_CASE("gpu on the null backend: bad input to a frame or a skinner is one cle
     CHECK_THROWS_AS(gpu::GpuLinearBlend<gl::NullBackend>(b, a, 2), std::invalid_argument);  // joint 3 of 2
     gpu::GpuLinearBlend<gl::NullBackend> skin(b, a, 4);
     std::vector<LinearBlend::JointData> joints(3);
-    CHECK_THROWS_WITH_AS(skin.skin(joints), "GpuLinearBlend::skin: 3 joints, the mesh has 4", std::invalid_argument);
+    CHECK_THROWS_WITH_AS(skin.skin(joints), "gpu linear blend: skin: 3 joints, the mesh has 4", std::invalid_argument);
     joints.resize(4);
     skin.skin(joints);
     CHECK(b.count("dispatch") == 1);
