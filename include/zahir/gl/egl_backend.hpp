@@ -492,6 +492,15 @@ private:
         caps_.timer_queries = version >= 33;
         check_error("context creation");
     }
+    /// The info log of a shader or program (glGetShaderiv and glGetShaderInfoLog, or the program's pair).
+    template <class GetIv, class GetLog>
+    static std::string info_log(GLuint id, GetIv get_iv, GetLog get_log) {
+        GLint n = 0;
+        get_iv(id, GL_INFO_LOG_LENGTH, &n);
+        std::string log(std::size_t(std::max(n, 1)), '\0');
+        get_log(id, n, nullptr, log.data());
+        return log.c_str();
+    }
     /// Links the compiled `shaders` into a program (and deletes them); throws ShaderError with the log.
     ProgramId link(std::string_view name, std::initializer_list<GLuint> shaders) {
         const GLuint p = glCreateProgram();
@@ -501,12 +510,9 @@ private:
         GLint ok = 0;
         glGetProgramiv(p, GL_LINK_STATUS, &ok);
         if (!ok) {
-            GLint n = 0;
-            glGetProgramiv(p, GL_INFO_LOG_LENGTH, &n);
-            std::string log(std::size_t(std::max(n, 1)), '\0');
-            glGetProgramInfoLog(p, n, nullptr, log.data());
+            const std::string log = info_log(p, glGetProgramiv, glGetProgramInfoLog);
             glDeleteProgram(p);
-            throw ShaderError(std::string(name), "link", log.c_str());
+            throw ShaderError(std::string(name), "link", log);
         }
         ++live_[4];
         return {p};
@@ -529,14 +535,10 @@ private:
         GLint ok = 0;
         glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
         if (!ok) {
-            GLint n = 0;
-            glGetShaderiv(s, GL_INFO_LOG_LENGTH, &n);
-            std::string log(std::size_t(std::max(n, 1)), '\0');
-            glGetShaderInfoLog(s, n, nullptr, log.data());
+            const std::string log = info_log(s, glGetShaderiv, glGetShaderInfoLog);
             glDeleteShader(s);
             throw ShaderError(std::string(name),
-                              stage == GL_VERTEX_SHADER ? "vertex" : stage == GL_COMPUTE_SHADER ? "compute" : "fragment",
-                              log.c_str());
+                              stage == GL_VERTEX_SHADER ? "vertex" : stage == GL_COMPUTE_SHADER ? "compute" : "fragment", log);
         }
         return s;
     }

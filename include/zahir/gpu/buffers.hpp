@@ -3,6 +3,7 @@
 // words, Vec3 as three packed floats: std430 arrays of float or uint, never vec3, whose stride is 16 bytes).
 
 #include <cstddef>
+#include <initializer_list>
 #include <span>
 #include <string_view>
 #include <type_traits>
@@ -67,6 +68,13 @@ inline Grid grid(std::size_t items) {
     const std::uint32_t g = groups(items, glsl::group_size);
     const std::uint32_t rows = (g + glsl::max_groups_x - 1) / glsl::max_groups_x;
     return {(g + rows - 1) / rows, rows};
+}
+
+/// Binds `buffers` to storage bindings 0, 1, ... in order.
+template <gl::ComputeBackend B>
+void bind_storage(B& b, std::initializer_list<gl::BufferId> buffers) {
+    int i = 0;
+    for (const gl::BufferId buf : buffers) b.bind_storage_buffer(i++, buf);
 }
 
 /// Runs `program` over `items` items (a grid dispatch).

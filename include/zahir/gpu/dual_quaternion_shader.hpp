@@ -7,12 +7,10 @@
 #include <string>
 #include <vector>
 
+#include "zahir/gpu/skinning_method.hpp"
 #include "zahir/surface/skinning/dual_quaternion.hpp"
 
 namespace zahir::gpu {
-
-template <class M>
-struct GpuSkinningMethod;
 
 template <>
 struct GpuSkinningMethod<DualQuaternion> {

@@ -94,8 +94,7 @@ public:
         b_->set_uniform(scan_.get(), "faces", static_cast<int>(num_faces));
         b_->set_uniform(scan_.get(), "positive", static_cast<int>(select.positive));
         b_->set_uniform(scan_.get(), "cull", select.cull_back_faces ? 1 : 0);
-        const gl::BufferId bindings[] = {triangles, signs, counter, faces, masks};
-        for (int i = 0; i < 5; ++i) b_->bind_storage_buffer(i, bindings[i]);
+        bind_storage(*b_, {triangles, signs, counter, faces, masks});
         dispatch_items(*b_, scan_.get(), num_faces);
         b_->memory_barrier(gl::Barrier::storage);
         b_->dispatch(groups_.get(), 1, 1, 1);

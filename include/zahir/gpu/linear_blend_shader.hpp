@@ -6,12 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "zahir/gpu/skinning_method.hpp"
 #include "zahir/surface/skinning/linear_blend.hpp"
 
 namespace zahir::gpu {
-
-template <class M>
-struct GpuSkinningMethod;
 
 template <>
 struct GpuSkinningMethod<LinearBlend> {

@@ -81,8 +81,7 @@ public:
     void run(gl::BufferId positions, gl::BufferId normals, gl::BufferId triangles, gl::BufferId counter,
              gl::BufferId faces, gl::BufferId masks, Vec3 eye, gl::BufferId points, gl::BufferId edges) {
         b_->set_uniform(program_.get(), "eye", eye);
-        const gl::BufferId bindings[] = {positions, normals, triangles, counter, faces, masks, points, edges};
-        for (int i = 0; i < 8; ++i) b_->bind_storage_buffer(i, bindings[i]);
+        bind_storage(*b_, {positions, normals, triangles, counter, faces, masks, points, edges});
         b_->dispatch_indirect(program_.get(), counter, counter_groups_offset);
         b_->memory_barrier(gl::Barrier::storage | gl::Barrier::vertex_attrib | gl::Barrier::buffer_update);
     }

@@ -58,9 +58,7 @@ public:
     void run(gl::BufferId positions, gl::BufferId normals, std::size_t vertices, Vec3 eye, gl::BufferId signs) {
         b_->set_uniform(program_.get(), "vertices", static_cast<int>(vertices));
         b_->set_uniform(program_.get(), "eye", eye);
-        b_->bind_storage_buffer(0, positions);
-        b_->bind_storage_buffer(1, normals);
-        b_->bind_storage_buffer(2, signs);
+        bind_storage(*b_, {positions, normals, signs});
         dispatch_items(*b_, program_.get(), sign_words(vertices));
         b_->memory_barrier(gl::Barrier::storage | gl::Barrier::buffer_update);
     }

@@ -83,9 +83,7 @@ public:
         write(*b_, rows_.get(), std::span<const float>(packed_));
         b_->set_uniform(program_.get(), "flags", flags);
         b_->memory_barrier(gl::Barrier::buffer_update);
-        const gl::BufferId bindings[] = {bind_.get(), joints_.get(), weights_.get(), rows_.get(), positions_.get(),
-                                         normals_.get()};
-        for (int i = 0; i < 6; ++i) b_->bind_storage_buffer(i, bindings[i]);
+        bind_storage(*b_, {bind_.get(), joints_.get(), weights_.get(), rows_.get(), positions_.get(), normals_.get()});
         dispatch_items(*b_, program_.get(), vertices_);
         b_->memory_barrier(gl::Barrier::storage | gl::Barrier::vertex_attrib | gl::Barrier::buffer_update);
     }
