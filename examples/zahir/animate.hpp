@@ -129,8 +129,14 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
     const render::View view = make_render_view(out.render, animation_sphere(s, schedule, file));
     auto backend = open_backend();
     check_gl_size(backend, out.render);
-    // Hatching's stroke coordinates are made once, on the first frame, and move with the surface after it.
-    s.set_time(schedule.time(0));
+    // Hatching's stroke coordinates are made once, on the rest pose (a skinned mesh's bind pose, else the first
+    // frame), and move with the surface after it: the strokes stick to the skin (tests/gl/test_gl_hatching_motion).
+    if constexpr (requires { s.set_bind_pose(); }) {
+        if (out.style == Style::hatching) s.set_bind_pose();
+        else s.set_time(schedule.time(0));
+    } else {
+        s.set_time(schedule.time(0));
+    }
     render::GpuMesh<Backend> mesh(backend, s, style_attributes(out.style == Style::hatching, s, out.render));
     // With --lines the pipeline has a line pass whose polylines are extracted again for every frame (the
     // curvature the families need is recomputed at each time: the surface's caches drop when it moves).
