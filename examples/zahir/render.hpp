@@ -272,7 +272,8 @@ std::vector<render::CornerAttribute> style_attributes(bool hatching, const S& s,
     if (!hatching) return {};
     npr::HatchFieldOptions field;
     field.tile = hatch_tile(o, s.bounding_sphere());
-    // Large meshes take seconds (the field's and the stripes' sparse factorisations): say so on stderr.
+    // Large meshes take seconds (the field and the stripe phases: multigrid solves beyond 120k vertices): say
+    // so on stderr.
     const bool large = s.num_faces() > 200000;
     const auto start = std::chrono::steady_clock::now();
     if (large) std::cerr << "zahir: hatching: stroke field of " << s.num_faces() << " faces...\n";

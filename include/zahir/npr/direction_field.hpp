@@ -12,7 +12,8 @@
 // surface has that form at the scale of `feature` L: each vertex's target q_i = e^{i n phi_i} is weighted by
 // c_i = a L / (1 + a L), a = ||k1| - |k2||, so umbilics, flats and saddles with |k1| = |k2| have little say, and
 // the field minimises E(u) + (s / L^2) sum_i M_i c_i |u_i - q_i|^2 (M_i a third of the vertex's faces' area): one
-// sparse Hermitian system (A + (s / L^2) C M) u = (s / L^2) C M q, solved by conjugate gradients. It is a
+// sparse Hermitian system (A + (s / L^2) C M) u = (s / L^2) C M q, solved by npr/connection_solver.hpp (LDLT
+// on small meshes, multigrid-preconditioned conjugate gradients on large ones). It is a
 // screened Poisson smoothing of the curvature field at length L: wrinkles smaller than L average out, so the
 // singularities are few and sit where the form itself has them. Where nothing is anisotropic (a sphere) the
 // smoothest field is used instead, the eigenvector of A u = lambda M u of smallest lambda (inverse iteration).
@@ -31,12 +32,11 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <glm/geometric.hpp>
 
 #include "zahir/core/types.hpp"
+#include "zahir/npr/connection_solver.hpp"
 #include "zahir/surface/curvature.hpp"
 
 namespace zahir::npr {
@@ -46,7 +46,7 @@ struct DirectionFieldOptions {
     float feature = 0.0f;    // model units: the smallest form the field follows; 0: 0.15 x bounding radius
     float alignment = 0.1f;  // weight s of the curvature alignment; 0: the smoothest field
     int eigen_iterations = 20;  // inverse-iteration steps of the smoothest field
-    double tolerance = 1e-7;    // relative residual of the conjugate gradients
+    ConnectionSolverOptions solver{};  // LDLT up to solver.direct_limit vertices, multigrid CG beyond
 };
 
 /// A vertex direction field: the complex value per vertex in its frame, the frames, and one unit direction per
@@ -260,8 +260,6 @@ inline Vec3 intrinsic_direction(const FieldMesh& m, std::span<const Vec3> p, std
     return any_tangent(nrm);
 }
 
-using ComplexMatrix = Eigen::SparseMatrix<std::complex<double>>;
-
 /// The Hermitian energy matrix A (+ diagonal `extra` per vertex).
 inline ComplexMatrix field_energy(const FieldMesh& m, int n, const std::vector<double>& extra) {
     const auto dim = Eigen::Index(m.area.size());
@@ -325,22 +323,13 @@ inline DirectionField direction_field(std::span<const Vec3> positions, std::span
 
     const detail::ComplexMatrix A = detail::field_energy(m, sym, extra);
     Eigen::VectorXcd u(static_cast<Eigen::Index>(n));
-    Eigen::SimplicialLDLT<detail::ComplexMatrix> ldlt(A);
-    if (ldlt.info() != Eigen::Success) throw std::runtime_error("direction_field: factorisation failed");
+    ConnectionSolver solver(A, o.solver);
     if (o.alignment > 0.0f && strongest > 1e-3) {
         Eigen::VectorXcd b(static_cast<Eigen::Index>(n));
         for (std::size_t i = 0; i < n; ++i) b[Eigen::Index(i)] = rhs[i];
-        u = ldlt.solve(b);
+        u = solver.solve(b);
     } else {
-        for (std::size_t i = 0; i < n; ++i) u[Eigen::Index(i)] = std::polar(1.0, 0.7 * double(i % 7));
-        for (int it = 0; it < o.eigen_iterations; ++it) {
-            Eigen::VectorXcd mu(u.size());
-            for (std::size_t i = 0; i < n; ++i) mu[Eigen::Index(i)] = m.area[i] * u[Eigen::Index(i)];
-            u = ldlt.solve(mu);
-            const double norm = u.norm();
-            if (!(norm > 0.0) || !std::isfinite(norm)) throw std::runtime_error("direction_field: inverse iteration diverged");
-            u /= norm;
-        }
+        u = solver.smallest_eigenvector(m.area, o.eigen_iterations);
     }
     f.value.resize(n);
     f.direction.resize(n);

@@ -21,13 +21,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <numbers>
 #include <queue>
 #include <span>
 #include <stdexcept>
 #include <vector>
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <glm/geometric.hpp>
 
@@ -122,7 +122,8 @@ inline HatchField hatch_field(std::span<const Vec3> positions, std::span<const V
     // Stroke coordinates, modulo one tile: for u and for v, the phase field psi (a unit complex number per
     // vertex) that best satisfies psi_j = exp(2 pi i d_ij) psi_i on agreeing edges, d_ij the edge in tiles:
     // the smallest eigenvector of the connection Laplacian (Knoppel, Crane, Pinkall, Schroder 2015, "Stripe
-    // patterns on surfaces"), found by inverse iteration on one LDLT factorisation per coordinate.
+    // patterns on surfaces"), found by inverse iteration (npr/connection_solver.hpp: LDLT, or multigrid on a
+    // large mesh).
     f.uv.assign(n, Vec2(0.0f));
     const auto frame_delta = [&](Index i, Index j) {
         const Vec3 e = positions[j] - positions[i];
@@ -131,39 +132,26 @@ inline HatchField hatch_field(std::span<const Vec3> positions, std::span<const V
         return Vec2(glm::dot(e, tm), glm::dot(e, bm)) / f.tile;
     };
     for (int axis = 0; axis < 2; ++axis) {
-        std::vector<Eigen::Triplet<double>> entries;
-        const auto dim = static_cast<Eigen::Index>(2 * n);
-        for (Eigen::Index k = 0; k < dim; ++k) entries.emplace_back(k, k, 1e-6);  // shift: strictly positive
+        // |psi_j - e^{i a} psi_i|^2, a = 2 pi d_ij: a connection matrix (npr/connection_solver.hpp), with a
+        // small shift so it is strictly positive.
+        std::vector<Eigen::Triplet<std::complex<double>>> entries;
+        std::vector<double> diag(n, 1e-6);
         for (std::size_t i = 0; i < n; ++i)
             for (Index j : nb[i]) {
                 if (j <= i || glm::dot(t[i], t[j]) < 0.5f) continue;
                 const double angle = 2.0 * std::numbers::pi * double(frame_delta(Index(i), j)[axis]);
-                const double c = std::cos(angle), sn = std::sin(angle);
-                const auto ii = Eigen::Index(2 * i), jj = Eigen::Index(2 * j);
-                // |psi_j - R psi_i|^2 with R the rotation by angle: blocks I, I on the diagonal, -R and -R^T off it.
-                for (int k = 0; k < 2; ++k) {
-                    entries.emplace_back(ii + k, ii + k, 1.0);
-                    entries.emplace_back(jj + k, jj + k, 1.0);
-                }
-                entries.emplace_back(jj, ii, -c), entries.emplace_back(jj, ii + 1, sn);
-                entries.emplace_back(jj + 1, ii, -sn), entries.emplace_back(jj + 1, ii + 1, -c);
-                entries.emplace_back(ii, jj, -c), entries.emplace_back(ii + 1, jj, sn);
-                entries.emplace_back(ii, jj + 1, -sn), entries.emplace_back(ii + 1, jj + 1, -c);
+                const std::complex<double> r = std::polar(1.0, angle);
+                diag[i] += 1.0, diag[j] += 1.0;
+                entries.emplace_back(Eigen::Index(j), Eigen::Index(i), -r);
+                entries.emplace_back(Eigen::Index(i), Eigen::Index(j), -std::conj(r));
             }
-        Eigen::SparseMatrix<double> A(dim, dim);
+        for (std::size_t i = 0; i < n; ++i) entries.emplace_back(Eigen::Index(i), Eigen::Index(i), diag[i]);
+        detail::ComplexMatrix A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
         A.setFromTriplets(entries.begin(), entries.end());
-        Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(A);
-        if (solver.info() != Eigen::Success) throw std::runtime_error("hatch_field: stroke coordinates: factorisation failed");
-        Eigen::VectorXd x(dim);
-        for (Eigen::Index k = 0; k < dim; ++k) x[k] = k % 2 == 0 ? 1.0 : 0.0;
-        for (int it = 0; it < o.eigen_iterations; ++it) {
-            x = solver.solve(x);
-            const double norm = x.norm();
-            if (!(norm > 0.0) || !std::isfinite(norm)) throw std::runtime_error("hatch_field: stroke coordinates diverged");
-            x /= norm;
-        }
+        ConnectionSolver solver(A, o.field.solver);
+        const Eigen::VectorXcd x = solver.smallest_eigenvector(std::vector<double>(n, 1.0), o.eigen_iterations);
         for (std::size_t i = 0; i < n; ++i)
-            f.uv[i][axis] = float(std::atan2(x[Eigen::Index(2 * i + 1)], x[Eigen::Index(2 * i)]) / (2.0 * std::numbers::pi));
+            f.uv[i][axis] = float(std::arg(x[Eigen::Index(i)]) / (2.0 * std::numbers::pi));
     }
     return f;
 }
