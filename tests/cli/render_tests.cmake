@@ -128,6 +128,17 @@ if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/skinned/fox)
     zahir_animate_test(animate_fox_png ${ZAHIR_SHARED_DATA_DIR}/skinned/fox/Fox.glb 4 --animation Walk --fps 6
         --style textured)
 endif()
+# Hatching on moving surfaces: the stroke coordinates are made once (a skinned mesh's bind pose, an MD2's first
+# frame) and carried by the motion; a small map from cli.tam_small keeps the debug build quick.
+set_tests_properties(cli.tam_small PROPERTIES FIXTURES_SETUP small_tam)
+zahir_animate_test(animate_tetra_hatching ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 3 --animation wave --fps 20
+    --style hatching --tam ${CMAKE_CURRENT_BINARY_DIR}/cli-tam)
+set_tests_properties(cli.animate_tetra_hatching PROPERTIES FIXTURES_REQUIRED small_tam)
+if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/skinned/fox)
+    zahir_animate_test(animate_fox_hatching ${ZAHIR_SHARED_DATA_DIR}/skinned/fox/Fox.glb 3 --animation Walk --fps 6
+        --style hatching --tam ${CMAKE_CURRENT_BINARY_DIR}/cli-tam)
+    set_tests_properties(cli.animate_fox_hatching PROPERTIES FIXTURES_REQUIRED small_tam)
+endif()
 zahir_cli_gl_test(animate_textured_no_uvs ARGS animate ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf -o ${out}/never
     --style textured CODE 2 STDERR "SimpleSkin.gltf: textured style: the mesh has no texture coordinates")
 
