@@ -38,8 +38,9 @@ FILE is a .md2 model, a .gltf/.glb with a skinned mesh, a folder of frame files 
 
 The camera stays fixed over the animation: it frames the smallest sphere found around the bounding spheres of
 all the frames written (so the model stays in the picture as it moves), seen from --azimuth/--elevation, or
---eye/--target/--up. An MD2 (Z-up, facing +X) is turned Y-up for the pictures, so it stands facing +X
-(--azimuth 90 looks at its front); --mesh keeps the file's axes. An MD2 skin beside the model and a glTF base-colour texture (a file or embedded) are
+--eye/--target/--up. An MD2 (Z-up by format, facing +X) is turned Y-up, so it stands facing +X (--azimuth 90
+looks at its front); --up-axis names another file's up. --mesh frames are written turned the same way (a note
+says so), so they load standing as the pictures show them. An MD2 skin beside the model and a glTF base-colour texture (a file or embedded) are
 used by --style textured.
 
 options:
@@ -262,7 +263,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
         if (interpolation_given)
             throw UsageError("animate: --interpolation is for keyframe files; a glTF clip uses its own samplers");
         io::GltfFile f = io::load_gltf(file);
-        orient_model(f.model, out.render.orient);
+        apply_input_options(f.model, out.render.input, file);
         const std::size_t clip = find_clip(f.model, animation, "animate", file);
         print_warnings(clip_warnings(f.model.warnings, clip));
         const bool has_clips = !f.model.clips.empty();
@@ -282,9 +283,9 @@ inline int run_animate(std::span<const std::string_view> argv) {
             any);
     } else {
         if (skinning != "lbs") throw UsageError("animate: --skinning is for glTF files");
-        io::Md2Options md2;
-        md2.y_up = !out.mesh;  // pictures show an MD2 (Z-up) standing; meshes keep the file's axes
-        KeyframeModel model = load_keyframe_input(file, source_fps, warnings, md2, out.render.orient);
+        // Pictures and --mesh files alike show the model turned to its up axis (an MD2 Z-up by format), so a
+        // written frame loads standing as the pictures show it.
+        KeyframeModel model = load_keyframe_input(file, source_fps, warnings, out.render.input);
         print_warnings(warnings);
         AnyKeyframes any = make_keyframe_surface(std::move(model), interpolation);
         std::visit(
@@ -304,6 +305,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     if (out.apng) std::cout << (out.dir ? " and " : " to ") << out.apng->string();
     if (out.gif) std::cout << (out.dir || out.apng ? " and " : " to ") << out.gif->string();
     std::cout << " (" << rate << " fps)\n";
+    if (out.mesh) note_up_axis(file, out.render.input);
     return exit_ok;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "orient_input.hpp"
 #include "zahir/io/detail/output.hpp"
 #include "zahir/io/detail/text.hpp"
 #include "zahir/io/load.hpp"
@@ -35,6 +36,8 @@ options:
   --smooth-edges S       the same with width S median edge lengths (RTSC's own default scale)
   --threads N            worker threads (default: all cores)
   --weld                 merge vertices at identical positions before building the mesh
+  --orient MODE          auto (default): reverse closed components wound inward; keep; flip
+  --up-axis AXIS         the model's up axis, turned to +Y before anything is computed (default y)
   --ascii                write ASCII PLY instead of binary
   --force                replace OUT if it exists
   -h, --help             this text
@@ -52,7 +55,8 @@ inline int run_curvature(std::span<const std::string_view> argv) {
     const auto threads = args.number<unsigned>("--threads");
     io::LoadOptions load_options;
     load_options.weld = args.flag("--weld");
-    load_options.orient = parse_orient(args);
+    const InputOptions input_options = parse_input_options(args);
+    load_options.orient = input_options.orient;
     const bool ascii = args.flag("--ascii");
     const bool force = args.flag("--force");
     const auto files = args.finish();
@@ -70,6 +74,7 @@ inline int run_curvature(std::span<const std::string_view> argv) {
     if (ext != ".csv" && ext != ".ply")
         throw UsageError("curvature: " + *out + ": unknown output format (use .csv or .ply)");
 
+    load_options.up_axis = up_axis_of(input, input_options);
     const auto loaded = io::load_surface(input, load_options);
     const auto& s = loaded.surface;
     check_coordinates(input.string(), s.positions());
@@ -117,6 +122,7 @@ inline int run_curvature(std::span<const std::string_view> argv) {
         ply.binary = !ascii;
         io::write_ply(out_path, s, props, ply);
     }
+    note_up_axis(input, input_options);
     return exit_ok;
 }
 

@@ -33,6 +33,8 @@ options:
   --fps N                     frame rate of a folder of frames (default 24; MD2 animates at 10)
   --force                     replace OUT if it exists
   --orient MODE               auto (default): reverse closed components wound inward; keep; flip
+  --up-axis AXIS              the model's up axis, turned to +Y (default: z for .md2, y otherwise); OUT is
+                              written Y-up, so it loads standing as the pictures of FILE show it
   -h, --help                  this text
 )";
 
@@ -40,10 +42,10 @@ options:
 /// order of the merged glTF primitives (as `pose` writes them), linear-blend skinned.
 inline int export_gltf(const std::filesystem::path& input, const std::filesystem::path& output,
                        const std::optional<std::string>& animation, std::optional<double> time,
-                       std::optional<long long> frame, bool clamp, Orient orient) {
+                       std::optional<long long> frame, bool clamp, const InputOptions& options) {
     if (frame) throw UsageError("export: --frame is for keyframe files; give a glTF clip --time");
     io::GltfFile f = io::load_gltf(input);
-    orient_model(f.model, orient);
+    apply_input_options(f.model, options, input);
     const std::size_t clip = find_clip(f.model, animation, "export", input.string());
     for (const auto& w : clip_warnings(f.model.warnings, clip)) print_warning(input.string() + ": warning: " + w);
     const bool has_clips = !f.model.clips.empty();
@@ -59,6 +61,7 @@ inline int export_gltf(const std::filesystem::path& input, const std::filesystem
                                                             : s.clips()[clip].name;
     std::cout << "wrote " << output.string() << ": " << s.num_vertices() << " vertices, " << s.num_faces()
               << " faces, '" << name << "' at t = " << s.time() << " s\n";
+    note_up_axis(input, options);
     return exit_ok;
 }
 
@@ -76,7 +79,7 @@ inline int run_export(std::span<const std::string_view> argv) {
     const bool clamp = args.flag("--clamp");
     const double fps = args.number<double>("--fps").value_or(24.0);
     const bool force = args.flag("--force");
-    const Orient orient = parse_orient(args);
+    const InputOptions options = parse_input_options(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("export: missing FILE");
     if (files.size() > 1) throw UsageError("export: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -89,9 +92,9 @@ inline int run_export(std::span<const std::string_view> argv) {
     check_output(output, input_files(input), force);
     check_mesh_output("export", output);
 
-    if (is_gltf_path(input)) return export_gltf(input, output, animation, time, frame, clamp, orient);
+    if (is_gltf_path(input)) return export_gltf(input, output, animation, time, frame, clamp, options);
     std::vector<std::string> warnings;
-    AnyKeyframes any = make_keyframe_surface(load_keyframe_input(input, fps, warnings, {}, orient), interpolation);
+    AnyKeyframes any = make_keyframe_surface(load_keyframe_input(input, fps, warnings, options), interpolation);
     std::visit(
         [&](auto& s) {
             select_animation(s, animation, "export", input);
@@ -112,6 +115,7 @@ inline int run_export(std::span<const std::string_view> argv) {
         },
         any);
     for (const auto& w : warnings) print_warning(input.string() + ": warning: " + w);
+    note_up_axis(input, options);
     return exit_ok;
 }
 

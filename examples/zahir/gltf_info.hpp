@@ -11,6 +11,7 @@
 #include "zahir/io/gltf.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/surface/mesh_report.hpp"
+#include "zahir/surface/skinned_up_axis.hpp"
 
 namespace zahir::cli {
 
@@ -19,8 +20,9 @@ inline bool is_gltf_path(const std::filesystem::path& path) {
     return ext == ".gltf" || ext == ".glb";
 }
 
-inline int run_gltf_info(const std::string& file) {
+inline int run_gltf_info(const std::string& file, UpAxis up) {
     io::GltfFile f = io::load_gltf(file);
+    to_y_up(up, f.model);
     const io::GltfInfo info = f.info;
     const std::vector<std::string> warnings = f.model.warnings;
     const SkinnedSurface<LinearBlend> welded(std::move(f.model), Welding::exact);
@@ -36,6 +38,7 @@ inline int run_gltf_info(const std::string& file) {
     json.field("vertices", info.vertices).field("faces", info.triangles);
     json.field("welded_vertices", welded.num_vertices()).field("components", report.components);
     write_orientation(json, orientation(welded));
+    write_up_axis(json, up);
     json.field("has_normals", info.has_normals).field("has_uvs", info.has_uvs);
     json.field("skinned", info.skinned).field("joints", info.joints).field("influences", info.influences);
     json.key("joint_names").begin_array();

@@ -7,6 +7,7 @@
 #include "cli.hpp"
 #include "summary.hpp"
 #include "md2_info.hpp"
+#include "orient_input.hpp"
 #include "gltf_info.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/io/load.hpp"
@@ -26,22 +27,25 @@ one JSON object:
   orientation ("outward" | "inward" | "mixed" | "open": closed components by the sign of their volume, as
   the file winds them; "open" when none is closed), orientation_components {outward, inward, open},
   reversed_faces (by --orient),
+  up_axis (the file's: y unless --up-axis says), axis_conversion (what turned it to +Y on load: none, or
+  for z the text (x, y, z) -> (x, z, -y); the geometry is reported after it),
   warnings (list of strings: problems that did not stop the load).
 Vertex order is the file's; polygons are triangulated; OpenMesh refuses non-manifold triangles,
 which are counted and reported.
 For .md2 models the object adds frames, frame_names, animations [{name, first_frame, frames, fps}],
 skins, skin_size, skin_image, skin_decoded, texture_coordinates, file_triangles, gl_commands; geometry is frame 0's
-(orientation too, of the triangles as Zahir winds them after loading).
+(orientation too, of the triangles as Zahir winds them after loading). An MD2 is Z-up by format: up_axis "z",
+turned Y-up on load (axis_conversion: (x, y, z) -> (x, z, -y)), so it stands as the pictures show it.
 
 options:
   --weld     merge vertices at identical positions before building the mesh
-)") + std::string(orient_help) + R"(  -h, --help this text
+)") + std::string(orient_help) + std::string(up_axis_help) + R"(  -h, --help this text
 )"
     "\nFor .gltf and .glb (glTF 2.0) the object holds instead: file, format, nodes, meshes, skins, materials,\n"
     "textures, images, mesh_node (the first), mesh_nodes and skins_used (of the default scene, all loaded),\n"
     "primitives, morph_targets (not applied), vertices and faces (glTF primitives merged), welded_vertices and\n"
     "components (vertices with identical position and skin merged), orientation and orientation_components (of the\n"
-    "welded bind pose, as for other formats), has_normals, has_uvs, skinned, joints,\n"
+    "welded bind pose, as for other formats), up_axis and axis_conversion, has_normals, has_uvs, skinned, joints,\n"
     "influences, joint_names, animations [{index, name, duration, channels, samplers, ignored_channels}],\n"
     "warnings.\n";
 
@@ -53,13 +57,15 @@ inline int run_info(std::span<const std::string_view> argv) {
     }
     io::LoadOptions options;
     options.weld = args.flag("--weld");
-    options.orient = parse_orient(args);
+    const InputOptions input = parse_input_options(args);
+    options.orient = input.orient;
     const auto files = args.finish();
     if (files.empty()) throw UsageError("info: missing FILE");
     if (files.size() > 1) throw UsageError("info: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
     const std::string& file = files[0];
-    if (is_md2_path(file)) return run_info_md2(file);
-    if (is_gltf_path(file)) return run_gltf_info(file);
+    options.up_axis = up_axis_of(file, input);
+    if (is_md2_path(file)) return run_info_md2(file, options.up_axis);
+    if (is_gltf_path(file)) return run_gltf_info(file, options.up_axis);
 
     const auto loaded = io::load_surface(file, options);
     const auto& s = loaded.surface;
@@ -76,6 +82,7 @@ inline int run_info(std::span<const std::string_view> argv) {
     for (const auto& m : s.materials()) json.value(m.name);
     json.end_array();
     json.field("has_uvs", s.has_uvs());
+    write_up_axis(json, options.up_axis);
     // As the file winds its faces (before --orient): closed components by the sign of their volume.
     write_orientation(json, loaded.orientation);
     json.field("reversed_faces", loaded.reversed_faces);

@@ -48,12 +48,13 @@ inline constexpr std::string_view instant_help =
 )";
 
 /// Calls f(surface) with FILE's surface at `at`: a StaticSurface for a mesh file, a KeyframeSurface (linear
-/// interpolation, MD2 turned Y-up so that it stands as the pictures show it) for .md2 or a folder, a
-/// linear-blend SkinnedSurface (vertices of identical position and skin welded, so lines chain across UV seams)
-/// for .gltf/.glb, each oriented as `orient` says. Warnings of the loaders go to stderr, naming the file.
+/// interpolation) for .md2 or a folder, a linear-blend SkinnedSurface (vertices of identical position and skin
+/// welded, so lines chain across UV seams) for .gltf/.glb, each turned to its up axis (an MD2 Z-up by format
+/// unless --up-axis says otherwise) and oriented as `input` says. Warnings of the loaders go to stderr, naming
+/// the file.
 template <class F>
-void visit_instant(const std::filesystem::path& file, const Instant& at, const std::string& command, Orient orient,
-                   F&& f) {
+void visit_instant(const std::filesystem::path& file, const Instant& at, const std::string& command,
+                   const InputOptions& input, F&& f) {
     const auto warn = [&](const std::vector<std::string>& ws) {
         for (const auto& w : ws) print_warning(file.string() + ": warning: " + w);
     };
@@ -62,7 +63,7 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
         if (at.frame) throw UsageError(command + ": --frame is for keyframe files; give a glTF clip --time");
         io::GltfFile g = io::load_gltf(file);
         const std::size_t clip = find_clip(g.model, at.animation, command, file.string());
-        orient_model(g.model, orient);
+        apply_input_options(g.model, input, file);
         warn(clip_warnings(g.model.warnings, clip));  // after the usage checks: a refused command prints one line
         const bool has_clips = !g.model.clips.empty();
         SkinnedSurface<LinearBlend> s(std::move(g.model), Welding::exact);
@@ -71,9 +72,7 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
         f(s);
     } else if (is_md2_path(file) || std::filesystem::is_directory(file, ec)) {
         std::vector<std::string> warnings;
-        io::Md2Options md2;
-        md2.y_up = true;
-        LinearKeyframes s(load_keyframe_input(file, 24.0, warnings, md2, orient));
+        LinearKeyframes s(load_keyframe_input(file, 24.0, warnings, input));
         select_animation(s, at.animation, command, file);
         if (at.frame && static_cast<unsigned long long>(*at.frame) >= s.animation().frame_count)
             throw UsageError(command + ": --frame " + std::to_string(*at.frame) + " is beyond the " +
@@ -86,7 +85,7 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
         if (at.given())
             throw UsageError(command + ": --animation and --time are for animated inputs (.md2, .gltf, .glb, a "
                              "folder of frames; --frame for the keyframe ones); " + file.string() + " is one mesh");
-        const auto loaded = load_oriented(file, orient);
+        const auto loaded = load_oriented(file, input);
         f(loaded.surface);
     }
 }
@@ -110,9 +109,9 @@ StaticSurface static_copy(const S& s) {
 
 /// FILE at `at` (see visit_instant) as one StaticSurface, for the commands that draw a still picture.
 inline StaticSurface surface_at(const std::filesystem::path& file, const Instant& at, const std::string& command,
-                                Orient orient) {
+                                const InputOptions& input) {
     std::optional<StaticSurface> out;
-    visit_instant(file, at, command, orient, [&](const auto& s) {
+    visit_instant(file, at, command, input, [&](const auto& s) {
         if constexpr (std::is_same_v<std::decay_t<decltype(s)>, StaticSurface>) out.emplace(s);
         else out.emplace(static_copy(s));
     });

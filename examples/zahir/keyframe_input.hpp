@@ -22,21 +22,18 @@ using LinearKeyframes = KeyframeSurface<LinearInterpolation>;
 using SplineKeyframes = KeyframeSurface<CatmullRomInterpolation>;
 using AnyKeyframes = std::variant<LinearKeyframes, SplineKeyframes>;
 
-inline bool is_md2_path(const std::filesystem::path& p) {
-    return io::detail::lowercase(p.extension().string()) == ".md2";
-}
-
 /// Loads FILE: .md2 (with its animations), a folder (every mesh file in it, in name order, one keyframe each,
-/// at `sequence_fps`), or any mesh file (one keyframe). Warnings go to `warnings`; `md2` is how an MD2 loads;
-/// `orient` is --orient's choice (the first keyframe decides which components are inward).
+/// at `sequence_fps`), or any mesh file (one keyframe). Warnings go to `warnings`; `input` is --orient's choice
+/// (the first keyframe decides which components are inward) and --up-axis's (an MD2 is Z-up unless it says).
 inline KeyframeModel load_keyframe_input(const std::filesystem::path& file, double sequence_fps,
-                                         std::vector<std::string>& warnings, const io::Md2Options& md2 = {},
-                                         Orient orient = Orient::automatic) {
+                                         std::vector<std::string>& warnings, const InputOptions& input = {}) {
     if (is_md2_path(file)) {
+        io::Md2Options md2;
+        md2.up_axis = up_axis_of(file, input);
         auto loaded = io::load_md2(file, md2);
         warnings = std::move(loaded.warnings);
         const std::size_t before = loaded.model.warnings.size();
-        orient_model(loaded.model, orient);  // its line joins the model's warnings, which the loader's repeat
+        orient_model(loaded.model, input.orient);  // its line joins the model's warnings, which the loader's repeat
         warnings.insert(warnings.end(), loaded.model.warnings.begin() + static_cast<std::ptrdiff_t>(before),
                         loaded.model.warnings.end());
         return std::move(loaded.model);
@@ -46,12 +43,12 @@ inline KeyframeModel load_keyframe_input(const std::filesystem::path& file, doub
         const auto files = io::keyframe_files(file, "");
         if (files.empty()) throw LoadError(file.string(), "folder holds no .obj, .off, .ply or .stl frames");
         auto model = io::load_keyframe_sequence(files, sequence_fps);
-        orient_model(model, orient);
+        apply_input_options(model, input, file);
         warnings = std::move(model.warnings);
         return model;
     }
     auto model = io::load_keyframe_sequence(std::span(&file, 1), sequence_fps);
-    orient_model(model, orient);
+    apply_input_options(model, input, file);
     warnings = std::move(model.warnings);
     return model;
 }

@@ -41,7 +41,7 @@ to stderr when it is a terminal.
   --uv-out OUT.obj     also write the patches as an OBJ: each patch's faces, with that patch's corner uvs
   --force              replace existing outputs (an input is never replaced)
   -h, --help           this text
-)") + std::string(instant_help) + std::string(view_help) + std::string(image_help) + std::string(egl_help);
+)") + std::string(instant_help) + std::string(orient_help) + std::string(up_axis_help) + std::string(view_help) + std::string(image_help) + std::string(egl_help);
 
 struct LappedCliOptions {
     std::string field = "principal";
@@ -149,7 +149,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     // Inputs first, so a bad texture is reported before any work.
     const Image texture = lapped_texture(options);
     const npr::Splotch splotch(texture, options.texture ? options.texture->string() : "built-in texture");
-    const StaticSurface s = surface_at(files[0], instant, "lapped", options.orient);
+    const StaticSurface s = surface_at(files[0], instant, "lapped", options.input);
     if (s.num_faces() == 0) throw LoadError(files[0], "no faces to cover");
     check_coordinates(files[0], s.positions());
     // An animated input at --time: the patches and their uvs are made once on the rest pose (time 0 of the same
@@ -157,7 +157,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     // same uvs at every time).
     std::optional<StaticSurface> rest_pose;
     if (instant.time && *instant.time != 0.0) {
-        rest_pose.emplace(surface_at(files[0], Instant{instant.animation, 0.0, std::nullopt}, "lapped", options.orient));
+        rest_pose.emplace(surface_at(files[0], Instant{instant.animation, 0.0, std::nullopt}, "lapped", options.input));
         if (rest_pose->triangles().size() != s.triangles().size() ||
             !std::equal(s.triangles().begin(), s.triangles().end(), rest_pose->triangles().begin()))
             throw LoadError(files[0], "the faces at time 0 differ from those at --time: patches cannot be carried");

@@ -32,7 +32,8 @@ options:
   -o, --output PATH       where to write (.json or .svg; - for standard output, JSON unless --format svg)
   --format json|svg       the output's format (default: PATH's extension)
   (--lines defaults to silhouette,boundary)
-)") + std::string(line_families_help) + std::string(instant_help) + std::string(orient_help) + R"(
+)") + std::string(line_families_help) + std::string(instant_help) + std::string(orient_help) +
+                                std::string(up_axis_help) + R"(
   The camera is zahir render's (the same options and defaults give the same view); --size is the SVG's.
 )" + std::string(view_help) + R"(
   --force                 replace OUT if it exists
@@ -101,7 +102,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const bool force = args.flag("--force");
     const bool print_pipeline = args.flag("--print-pipeline");
     const Instant instant = Instant::parse(args);
-    const Orient orient = parse_orient(args);
+    const InputOptions input_options = parse_input_options(args);
     const auto files = args.finish();
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
     if (!out) throw UsageError("lines: missing -o OUT.json");
@@ -121,7 +122,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     check_output(output, std::span(&input, 1), force);
 
     std::size_t polylines = 0, points = 0;
-    visit_instant(input, instant, "lines", orient, [&](const auto& s) {
+    visit_instant(input, instant, "lines", input_options, [&](const auto& s) {
         check_coordinates(input.string(), s.positions());
         check_not_inputs(std::span(&output, 1), material_files(s.materials()));
         const LinesText text = lines_text(s, line_options, view_options, ext);
@@ -130,6 +131,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
         polylines = text.polylines;
         points = text.points;
     });
+    if (ext == ".json") note_up_axis(input, input_options);  // the points are in the turned model's space
     std::cerr << "lines: " << polylines << " polylines, " << points << " points -> "
               << (is_stdout(output) ? std::string("standard output") : output.string()) << "\n";
     return exit_ok;

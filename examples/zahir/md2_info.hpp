@@ -15,8 +15,10 @@
 namespace zahir::cli {
 
 /// Prints the JSON object of `zahir info` for an MD2 file.
-inline int run_info_md2(const std::string& file) {
-    const io::LoadedMd2 loaded = io::load_md2(file);
+inline int run_info_md2(const std::string& file, UpAxis up) {
+    io::Md2Options options;
+    options.up_axis = up;
+    const io::LoadedMd2 loaded = io::load_md2(file, options);
     const auto& f = loaded.file;
     const LinearKeyframes s(loaded.model);
     const MeshReport report = analyze(s);
@@ -42,6 +44,7 @@ inline int run_info_md2(const std::string& file) {
     json.field("boundary_edges", report.boundary_edges).field("components", report.components);
     write_orientation(json, orientation(s));
     json.field("has_uvs", s.has_uvs()).field("texture_coordinates", f.st.size());
+    write_up_axis(json, up);
     json.field("frames", f.frames.size());
     json.key("frame_names").begin_array();
     for (const auto& fr : f.frames) json.value(fr.name);

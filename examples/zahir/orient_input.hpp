@@ -1,9 +1,10 @@
 #pragma once
-// --orient for every input of the zahir tool: a mesh file through load_surface, and the bare triangles of an
-// animated model (glTF, MD2, a folder of frames) before its surface is built.
+// --orient and --up-axis for every input of the zahir tool: a mesh file through load_surface, and the bare
+// triangles of an animated model (glTF, MD2, a folder of frames) before its surface is built.
 
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,13 +13,59 @@
 #include "zahir/surface/keyframes.hpp"
 #include "zahir/surface/orientation.hpp"
 #include "zahir/surface/skinned_surface.hpp"
+#include "zahir/surface/skinned_up_axis.hpp"
+#include "zahir/surface/up_axis.hpp"
 
 namespace zahir::cli {
 
-/// A mesh file loaded with `orient`; the line saying what was reversed, if anything was, goes to stderr (the
-/// other warnings stay with the caller, as before).
-inline io::LoadedSurface load_oriented(const std::filesystem::path& file, Orient orient, io::LoadOptions options = {}) {
-    options.orient = orient;
+inline constexpr std::string_view up_axis_help =
+    R"(  --up-axis AXIS          the model's up axis, turned to +Y on load (the model turns, not the camera): y, z,
+                          -z, x, -x or -y (default: z for .md2, which is Z-up by format, y for other files);
+                          a negative axis is written --up-axis=-z
+)";
+
+inline bool is_md2_path(const std::filesystem::path& p) {
+    return io::detail::lowercase(p.extension().string()) == ".md2";
+}
+
+/// How a command reads its model: --orient and --up-axis.
+struct InputOptions {
+    Orient orient = Orient::automatic;
+    std::optional<UpAxis> up_axis;  // --up-axis; nullopt: the format's own (up_axis_of)
+
+    InputOptions() = default;
+    InputOptions(Orient o) : orient(o) {}  // implicit on purpose: a caller that chooses only --orient
+};
+
+inline InputOptions parse_input_options(Args& args) {
+    InputOptions o(parse_orient(args));
+    if (const auto v = args.value("--up-axis")) {
+        o.up_axis = parse_up_axis(*v);
+        if (!o.up_axis)
+            throw UsageError(args.command() + ": --up-axis must be y, z, -z, x, -x or -y, got '" + *v + "'");
+    }
+    return o;
+}
+
+/// FILE's up axis: --up-axis, else its format's (MD2: z by format; every other file y).
+inline UpAxis up_axis_of(const std::filesystem::path& file, const InputOptions& o) {
+    return o.up_axis.value_or(is_md2_path(file) ? UpAxis::z : UpAxis::y);
+}
+
+/// The one line a command that writes coordinates (a mesh, line points) prints when they are not the file's.
+inline void note_up_axis(const std::filesystem::path& file, const InputOptions& o) {
+    const UpAxis up = up_axis_of(file, o);
+    if (up == UpAxis::y) return;
+    std::cerr << "zahir: " << file.string() << ": note: " << (o.up_axis ? "--up-axis " : "Z-up by format, ")
+              << up_axis_name(up) << " turned to +Y: " << describe_conversion(up) << "\n";
+}
+
+/// A mesh file loaded with `input`'s orientation and up axis; the line saying what was reversed, if anything
+/// was, goes to stderr (the other warnings stay with the caller, as before).
+inline io::LoadedSurface load_oriented(const std::filesystem::path& file, const InputOptions& input,
+                                       io::LoadOptions options = {}) {
+    options.orient = input.orient;
+    options.up_axis = up_axis_of(file, input);
     auto loaded = io::load_surface(file, options);
     if (loaded.reversed_faces)
         for (const auto& w : loaded.warnings)
@@ -82,6 +129,13 @@ inline void orient_model(KeyframeModel& model, Orient orient) {
         if (triangles[i][1] != soup.corner_vertex[soup.offsets[polygon[i]] + 1]) reverse_polygon(soup, polygon[i]);
     for (auto& frame : model.frames) detail::negate_flipped(frame.normals, flipped);
     model.warnings.push_back(w);
+}
+
+/// A loaded model (glTF, keyframes) turned to `file`'s up axis, then oriented: what every command does with one.
+template <class Model>
+void apply_input_options(Model& model, const InputOptions& input, const std::filesystem::path& file) {
+    to_y_up(up_axis_of(file, input), model);
+    orient_model(model, input.orient);
 }
 
 }  // namespace zahir::cli

@@ -32,6 +32,7 @@ options:
   --weld                   merge vertices with identical position, joints and weights (a connected mesh)
   --force                  replace OUT if it exists
   --orient MODE            auto (default): reverse closed components wound inward; keep; flip
+  --up-axis AXIS           the model's up axis, turned to +Y (default y, glTF's own); OUT is written Y-up
   -h, --help               this text
 )";
 
@@ -47,7 +48,7 @@ inline int run_pose(std::span<const std::string_view> argv) {
     const std::string method = args.value("--skinning").value_or("lbs");
     const bool clamp = args.flag("--clamp"), bind = args.flag("--bind"), weld = args.flag("--weld");
     const bool force = args.flag("--force");
-    const Orient orient = parse_orient(args);
+    const InputOptions input_options = parse_input_options(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("pose: missing FILE");
     if (files.size() > 1) throw UsageError("pose: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -63,7 +64,7 @@ inline int run_pose(std::span<const std::string_view> argv) {
     check_mesh_output("pose", output);
 
     io::GltfFile f = io::load_gltf(in);
-    orient_model(f.model, orient);
+    apply_input_options(f.model, input_options, in);
     const std::size_t clips = f.model.clips.size();
     const std::size_t clip = find_clip(f.model, animation, "pose", in.string());
     for (const auto& w : clip_warnings(f.model.warnings, bind ? clips : clip)) print_warning(in.string() + ": warning: " + w);
@@ -81,6 +82,7 @@ inline int run_pose(std::span<const std::string_view> argv) {
         check_not_inputs(std::span(&output, 1), material_files(s.materials()));
         io::write_mesh(output, s);
     }, surface);
+    note_up_axis(in, input_options);
     return exit_ok;
 }
 

@@ -45,7 +45,7 @@ inline const std::string render_common_help = std::string(view_help) + std::stri
                        (default: half the bounding radius, at most 800 pixels' worth of the picture)
   --tam DIR            hatching: the tonal art map `zahir tam -o DIR` wrote (default: generated, 8 tones)
 model:
-)" + std::string(orient_help) + std::string(instant_help) + R"(  -h, --help           this text
+)" + std::string(orient_help) + std::string(up_axis_help) + std::string(instant_help) + R"(  -h, --help           this text
 
 lines (extracted for the view and drawn as strokes over the style; with --style lines, alone over the
 background; `zahir lines` writes the same strokes as SVG):
@@ -86,7 +86,7 @@ struct RenderOptions : ViewOptions {
     gl::Vec4 background{1.0f};
     std::optional<std::filesystem::path> texture;
     int bands = 3;
-    Orient orient = Orient::automatic;
+    InputOptions input;  // --orient, --up-axis
     std::optional<Vec3> light;                        // toward the light, model space (unnormalised)
     float stroke_scale = 0.0f;                        // pixels per map tile; 0: the default rule
     std::shared_ptr<const npr::TonalArtMap> tam;      // --tam DIR; null: the default map
@@ -95,7 +95,7 @@ struct RenderOptions : ViewOptions {
 /// The view options, then the image's (`toon`: with --bands, and --texture for the textured style).
 inline RenderOptions parse_render_options(const std::string& command, Args& args, bool styles = true) {
     RenderOptions o;
-    o.orient = parse_orient(args);
+    o.input = parse_input_options(args);
     static_cast<ViewOptions&>(o) = parse_view_options(command, args);
     if (const auto v = args.number<int>("--samples")) {
         if (*v < 1 || *v > 64) throw UsageError(command + ": --samples must be from 1 to 64");
@@ -350,7 +350,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     if (options.texture) inputs.emplace_back(*options.texture);
     check_output(output, inputs, force);
 
-    const StaticSurface surface = surface_at(files[0], instant, "render", options.orient);
+    const StaticSurface surface = surface_at(files[0], instant, "render", options.input);
     check_coordinates(files[0], surface.positions());
     check_not_inputs(std::span(&output, 1), material_files(surface.materials()));
     if (style == Style::textured) check_textures(files[0], surface, options);
@@ -390,7 +390,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     detail::check_output_folder(dir, true);
     for (const auto& path : outputs) check_output(path, inputs, force, true);
 
-    const StaticSurface surface = surface_at(files[0], instant, "gallery", options.orient);
+    const StaticSurface surface = surface_at(files[0], instant, "gallery", options.input);
     check_coordinates(files[0], surface.positions());
     check_not_inputs(outputs, material_files(surface.materials()));
     const auto& materials = surface.materials();

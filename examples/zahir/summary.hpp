@@ -5,6 +5,7 @@
 #include "zahir/mesh/openmesh_adapter.hpp"
 #include "zahir/surface/mesh_report.hpp"
 #include "zahir/surface/orientation.hpp"
+#include "zahir/surface/up_axis.hpp"
 
 namespace zahir::cli {
 
@@ -27,6 +28,11 @@ inline void write_orientation(io::JsonWriter& json, const OrientationReport& o) 
     json.field("orientation", o.summary());
     json.key("orientation_components").begin_object();
     json.field("outward", o.outward).field("inward", o.inward).field("open", o.open).end_object();
+}
+
+/// info's axis fields: the file's up axis and the conversion that turned it to +Y on load.
+inline void write_up_axis(io::JsonWriter& json, UpAxis up) {
+    json.field("up_axis", std::string(up_axis_name(up))).field("axis_conversion", describe_conversion(up));
 }
 
 template <class Extra>

@@ -58,6 +58,22 @@ zahir_cli_test(info_orientation_flip ARGS info --orient flip ${ZAHIR_TEST_DATA_D
     JSON "orientation=outward;reversed_faces=4")
 zahir_cli_test(info_orientation_bad ARGS info --orient sideways ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 2
     STDERR "--orient must be auto, keep or flip, got 'sideways'")
+# --up-axis (issue 17 point 4): the model is turned so that the named axis points up along +Y, before anything
+# else; an MD2 is Z-up by format, so it is turned unless --up-axis y keeps the file's coordinates. tetra.md2's
+# vertex 0 is (0, 10, 81.5) in the file: Y-up, the top of the box is 81.5 on Y instead of Z.
+zahir_cli_test(info_up_axis_default ARGS info ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off CODE 0
+    JSON "up_axis=y;axis_conversion=none")
+zahir_cli_test(info_up_axis_md2 ARGS info ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 0
+    JSON "up_axis=z;axis_conversion=(x, y, z) -> (x, z, -y);bbox.max.1=81.5")
+zahir_cli_test(info_up_axis_md2_file_axes ARGS info --up-axis y ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 0
+    JSON "up_axis=y;axis_conversion=none;bbox.max.2=81.5")
+zahir_cli_test(info_up_axis_gltf ARGS info --up-axis=-x ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf CODE 0
+    JSON "up_axis=-x;axis_conversion=(x, y, z) -> (y, -x, z)")
+zahir_cli_test(up_axis_bad ARGS lines ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off --up-axis w -o x.json CODE 2
+    STDERR "lines: --up-axis must be y, z, -z, x, -x or -y, got 'w'")
+add_test(NAME cli.up_axis_lines COMMAND ${CMAKE_COMMAND} -DMODE=lines -DZAHIR=$<TARGET_FILE:zahir_cli>
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-up-axis-lines -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_up_axis.cmake)
+set_tests_properties(cli.up_axis_lines PROPERTIES LABELS cli)
 
 # zahir lines: JSON and SVG on the bundled model, refusals that protect the user's files.
 set(lines_out ${CMAKE_CURRENT_BINARY_DIR}/cli-out)

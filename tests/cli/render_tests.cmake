@@ -138,6 +138,16 @@ zahir_cli_gl_test(render_gltf_at_time ARGS render ${simpleskin} --time 2.5 -o ${
     --size 64x64 --force CODE 0 OUTPUT ${out}/simpleskin.png)
 zahir_cli_gl_test(render_md2 ARGS render ${tetra_md2} -o ${out}/tetra-md2.png --size 64x64 --force CODE 0
     OUTPUT ${out}/tetra-md2.png)
+# A Z-up MD2 exported and loaded again renders the same picture (issue 17 point 4; tests/cli/run_up_axis.cmake).
+if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/md2/sydney)
+    add_test(NAME cli.up_axis_md2_export COMMAND ${CMAKE_COMMAND} -DMODE=export -DZAHIR=$<TARGET_FILE:zahir_cli>
+        -DMD2=${ZAHIR_SHARED_DATA_DIR}/md2/sydney/sydney.md2 -DOUT=${out}/up-axis-export
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_up_axis.cmake)
+    set_tests_properties(cli.up_axis_md2_export PROPERTIES LABELS "cli;gl" SKIP_REGULAR_EXPRESSION "cannot render: no")
+    if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+        set_tests_properties(cli.up_axis_md2_export PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+endif()
 zahir_cli_gl_test(gallery_gltf ARGS gallery ${simpleskin} --time 1 -o ${out}/gallery-gltf --size 48x48 --force CODE 0
     STDOUT "SimpleSkin-gooch.png")
 zahir_cli_test(render_time_on_static ARGS render ${spot} --time 1 -o x.png CODE 2

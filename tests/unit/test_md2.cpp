@@ -22,6 +22,14 @@ using zahir::test::TempDir;
 
 namespace {
 
+/// MD2 coordinates as the file stores them (Z-up), not turned Y-up as load_md2 does by default: what the
+/// hand-decoded values and the normal table below are written in.
+io::Md2Options md2_file_axes() {
+    io::Md2Options o;
+    o.up_axis = UpAxis::y;
+    return o;
+}
+
 template <class T>
 void put(std::string& b, std::size_t at, T v) {
     if (b.size() < at + sizeof v) b.resize(at + sizeof v, '\0');
@@ -186,7 +194,7 @@ TEST_CASE("MD2 synthetic: header, skins, st, triangles, frames, names, OpenGL co
     CHECK(f.gl_commands[1].corners[2].xyz == 3);
     CHECK(f.gl_commands[1].corners[2].t == 0.75f);  // already normalised: read as stored
 
-    const KeyframeModel m = io::md2_keyframes(f);
+    const KeyframeModel m = io::md2_keyframes(f, md2_file_axes());
     REQUIRE(m.frames.size() == 3);
     // The fact sheet's example, float arithmetic on exactly representable results but inexact 0.1, 0.2, 0.3:
     // within 1e-5 (a few ulps of 81.5).
@@ -340,7 +348,7 @@ TEST_CASE("MD2 real files: counts from ../shared/data/README.md, frames, animati
     for (const Expected e : {Expected{"md2/sydney/sydney.md2", 342, 456, 679, 3326, 308, 193, "sydney.bmp"},
                              Expected{"md2/faerie/faerie.md2", 366, 487, 654, 3335, 220, 193, "faerie2.bmp"}}) {
         CAPTURE(e.file);
-        const auto loaded = io::load_md2(test::shared_data(e.file));
+        const auto loaded = io::load_md2(test::shared_data(e.file), md2_file_axes());  // the file's box below
         const auto& f = loaded.file;
         CHECK(f.header.num_xyz == e.xyz);
         CHECK(f.st.size() == std::size_t(e.st));
@@ -398,7 +406,7 @@ TEST_CASE("MD2 real files: counts from ../shared/data/README.md, frames, animati
     // Hand-decoded (bytes read with a hex dump, times scale plus translate, 5 decimals): sydney frame 0 vertex 0
     // bytes (156, 169, 91) normal index 41; frame 100 vertex 7 bytes (155, 166, 124) normal index 55.
     // Tolerance 1e-4: the printed decimals; a byte read one off would miss by a whole scale step (> 0.05).
-    const auto sydney = io::load_md2(test::shared_data("md2/sydney/sydney.md2"));
+    const auto sydney = io::load_md2(test::shared_data("md2/sydney/sydney.md2"), md2_file_axes());
     const auto& fr = sydney.model.frames;
     CHECK(fr[0].positions[0].x == doctest::Approx(0.36268).epsilon(1e-4));
     CHECK(fr[0].positions[0].y == doctest::Approx(2.65242).epsilon(1e-4));
@@ -488,7 +496,7 @@ TEST_CASE("MD2 normal table order agrees with real files: recomputed normals, av
     // the files give that index. A wrong order would put means tens of degrees from their entries.
     std::vector<Vec3> sum(io::md2_normal_count, Vec3(0.0f));
     for (const char* file : {"md2/sydney/sydney.md2", "md2/faerie/faerie.md2"}) {
-        const auto loaded = io::load_md2(test::shared_data(file));
+        const auto loaded = io::load_md2(test::shared_data(file), md2_file_axes());
         KeyframeSurface<LinearInterpolation, RecomputedNormals> s(loaded.model);
         for (Index k = 0; k < loaded.file.frames.size(); ++k) {
             s.set_frame(k);

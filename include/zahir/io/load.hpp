@@ -15,6 +15,7 @@
 #include "zahir/surface/mesh_report.hpp"
 #include "zahir/surface/orientation.hpp"
 #include "zahir/surface/static_surface.hpp"
+#include "zahir/surface/up_axis.hpp"
 
 namespace zahir::io {
 
@@ -56,6 +57,7 @@ struct LoadOptions {
     bool weld = false;  // merge vertices at identical positions (changes vertex numbering)
     NormalWeighting normals = NormalWeighting::max1999;
     Orient orient = Orient::automatic;  // inward closed components turned outward (a warning says so)
+    UpAxis up_axis = UpAxis::y;         // the file's up axis, turned to +Y before anything else (surface/up_axis.hpp)
 };
 
 struct LoadedSurface {
@@ -69,6 +71,7 @@ struct LoadedSurface {
 /// A loader's polygons as a surface, welded and oriented as `options` ask; `name` (the file) names errors.
 /// Throws LoadError when no face is left; reports, never hides, what is dirty.
 inline LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, const std::string& name, const LoadOptions& options = {}) {
+    to_y_up(options.up_axis, soup.positions);
     std::size_t welded = 0;
     if (options.weld) welded = mesh::weld_duplicate_vertices(soup);
     std::vector<std::string> warnings = std::move(soup.warnings);

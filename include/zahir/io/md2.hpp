@@ -24,6 +24,7 @@
 #include "zahir/mesh/split_non_manifold.hpp"
 #include "zahir/surface/keyframes.hpp"
 #include "zahir/surface/normals.hpp"
+#include "zahir/surface/up_axis.hpp"
 
 namespace zahir::io {
 
@@ -239,7 +240,9 @@ inline Md2File parse_md2(std::string_view data, const std::string& name) {
 
 struct Md2Options {
     double fps = 10.0;   // Quake II animates at 10 Hz
-    bool y_up = false;   // MD2 is Z-up (X forward, Y left); true maps (x, y, z) to (x, z, -y)
+    // The file's up axis, turned to +Y on load: MD2 is Z-up by format (X forward, Y left), so by default
+    // (x, y, z) -> (x, z, -y) and the model stands facing +X; UpAxis::y keeps the file's coordinates.
+    UpAxis up_axis = UpAxis::z;
 };
 
 /// The keyframe model of a parsed file, on the file's vertices (so topology and curvature see one connected
@@ -274,7 +277,7 @@ inline KeyframeModel md2_keyframes(const Md2File& file, const Md2Options& option
                                  " triangles are kept that a half-edge mesh cannot join to their neighbours "
                                  "(an edge of three or more triangles, or neighbours facing opposite ways)");
     }
-    const auto axis = [&](Vec3 p) { return options.y_up ? Vec3(p.x, p.z, -p.y) : p; };
+    const auto axis = [&](Vec3 p) { return to_y_up(options.up_axis, p); };
     const std::size_t nv = split.source.size();
     for (const auto& fr : file.frames) {
         Keyframe key{fr.name, std::vector<Vec3>(nv), std::vector<Vec3>(nv)};
