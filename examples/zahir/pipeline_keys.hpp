@@ -49,6 +49,7 @@ struct Key {
 inline constexpr Key keys[] = {
     // [input]: how the model is read (orient_input.hpp)
     {"orient",          "--orient",          Section::input,  Kind::text,       for_both},
+    {"up_axis",         "--up-axis",         Section::input,  Kind::text,       for_both},
     // [camera]: the view options (view_options.hpp) and the picture's (render.hpp)
     {"size",            "--size",            Section::camera, Kind::size,       for_both},
     {"azimuth",         "--azimuth",         Section::camera, Kind::number,     for_both},

@@ -77,7 +77,7 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
                         throw UsageError("lines: --format must be json or svg, got '" + *f + "'");
                     l.ext = "." + *f;
                 }
-                parse_orient(args);
+                parse_input_options(args);
                 return l;
             });
             const std::string ext = io::detail::lowercase(std::filesystem::path(o.name).extension().string());
@@ -116,19 +116,22 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
     return out;
 }
 
-/// The input's orientation, from [input]'s orient (the same for every output).
-inline Orient plan_orient(const Pipeline& p) {
+/// How the input is read, from [input]'s orient and up_axis (the same for every output).
+inline InputOptions plan_orient(const Pipeline& p) {
+    InputOptions input;
     for (const auto& a : p.outputs.front().args)
-        if (a.option == "--orient") {
-            const std::vector<std::string_view> words{"--orient", *a.value};
+        if (a.option == "--orient" || a.option == "--up-axis") {
+            const std::vector<std::string_view> words{a.option, *a.value};
             Args args("run", words);
             try {
-                return parse_orient(args);
+                const InputOptions one = parse_input_options(args);
+                if (a.option == "--orient") input.orient = one.orient;
+                else input.up_axis = one.up_axis;
             } catch (const UsageError& e) {
                 throw error_at(p.file, a.line, a.key, e.what());
             }
         }
-    return Orient::automatic;
+    return input;
 }
 
 }  // namespace zahir::cli::pipeline

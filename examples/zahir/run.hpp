@@ -316,7 +316,7 @@ private:
 
     pipeline::Pipeline p_;
     std::vector<pipeline::OutputPlan> plans_;
-    Orient orient_;
+    InputOptions orient_;  // [input]'s orient and up_axis
     std::vector<pipeline::Job> jobs_;
     std::size_t shard_, shards_;
     std::vector<std::size_t> mine_;

@@ -52,6 +52,9 @@ zahir_pipeline_test(roundtrip_lines_json roundtrip EXT json ARGS lines ${spot} -
     --sug-thresh 0.02 --visibility none --azimuth 75)
 zahir_pipeline_test(roundtrip_md2 roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
     --style toon --size 64x64 --samples 1 --time 0.3)
+# up_axis (issue 17): run must turn the model as lines does (the points of a turned Spot differ from Spot's).
+zahir_pipeline_test(roundtrip_up_axis roundtrip EXT json ARGS lines ${spot} --lines silhouette --visibility none
+    --up-axis z)
 
 # Batches: shards under GNU parallel, kill and resume, a model that fails.
 zahir_pipeline_test(shards shards PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_batch.toml)
