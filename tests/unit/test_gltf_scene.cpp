@@ -1,8 +1,13 @@
 // glTF scenes: every mesh node of the default scene, strips and fans, rigid nodes moved by their TRS
-// channels, several skins (RobotExpressive, ../shared/data/multi).
+// channels, several skins (RobotExpressive, ../shared/data/multi), two skinned models in one scene (Fox and
+// CesiumMan merged here into one GLB).
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include <doctest/doctest.h>
 
@@ -50,6 +55,93 @@ std::string rigid_scene_gltf() {
                  "samplers": [{"input": 3, "output": 4, "interpolation": "LINEAR"}]}]})";
 }
 
+/// No image is decoded: the merged scene below leaves textures out (the test is about poses).
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+    return true;
+}
+
+tinygltf::Model read_glb_untextured(const std::filesystem::path& path) {
+    tinygltf::TinyGLTF loader;
+    loader.SetImageLoader(skip_image, nullptr);
+    tinygltf::Model m;
+    std::string err, warn;
+    REQUIRE_MESSAGE(loader.LoadBinaryFromFile(&m, &err, &warn, path.string()), err);
+    REQUIRE(m.buffers.size() == 1);
+    for (auto& mat : m.materials) {
+        mat.pbrMetallicRoughness.baseColorTexture.index = -1;
+        mat.pbrMetallicRoughness.metallicRoughnessTexture.index = -1;
+        mat.normalTexture.index = mat.occlusionTexture.index = mat.emissiveTexture.index = -1;
+    }
+    m.textures.clear(), m.images.clear(), m.samplers.clear();
+    return m;
+}
+
+/// One scene of both models: b's objects after a's (every index b holds shifted by a's counts), b's buffer after
+/// a's in one buffer (so the GLB has one BIN chunk), b's scene roots after a's, and b's first clip's channels
+/// added to a's clip `clip`, so that one clip poses both models at once.
+tinygltf::Model merge_models(tinygltf::Model a, tinygltf::Model b, std::size_t clip) {
+    const auto size = [](const auto& v) { return static_cast<int>(v.size()); };
+    const int nodes = size(a.nodes), meshes = size(a.meshes), skins = size(a.skins), accessors = size(a.accessors);
+    const int views = size(a.bufferViews), materials = size(a.materials);
+    for (auto& n : b.nodes) {
+        if (n.mesh >= 0) n.mesh += meshes;
+        if (n.skin >= 0) n.skin += skins;
+        for (int& c : n.children) c += nodes;
+    }
+    for (auto& mesh : b.meshes)
+        for (auto& p : mesh.primitives) {
+            for (auto& attribute : p.attributes) attribute.second += accessors;
+            if (p.indices >= 0) p.indices += accessors;
+            if (p.material >= 0) p.material += materials;
+            for (auto& target : p.targets)
+                for (auto& attribute : target) attribute.second += accessors;
+        }
+    for (auto& x : b.accessors) {
+        REQUIRE(!x.sparse.isSparse);  // neither file has sparse accessors
+        if (x.bufferView >= 0) x.bufferView += views;
+    }
+    auto& bin = a.buffers[0].data;
+    bin.resize((bin.size() + 3) / 4 * 4);  // accessors stay aligned to their component size
+    const std::size_t base = bin.size();
+    bin.insert(bin.end(), b.buffers[0].data.begin(), b.buffers[0].data.end());
+    for (auto& v : b.bufferViews) v.buffer = 0, v.byteOffset += base;
+    for (auto& skin : b.skins) {
+        for (int& j : skin.joints) j += nodes;
+        if (skin.inverseBindMatrices >= 0) skin.inverseBindMatrices += accessors;
+        if (skin.skeleton >= 0) skin.skeleton += nodes;
+    }
+    for (auto& animation : b.animations) {
+        for (auto& c : animation.channels) c.target_node += nodes;
+        for (auto& s : animation.samplers) s.input += accessors, s.output += accessors;
+    }
+    REQUIRE(clip < a.animations.size());
+    REQUIRE(!b.animations.empty());
+    auto& both = a.animations[clip];
+    const int samplers = size(both.samplers);
+    for (auto c : b.animations[0].channels) c.sampler += samplers, both.channels.push_back(c);
+    both.samplers.insert(both.samplers.end(), b.animations[0].samplers.begin(), b.animations[0].samplers.end());
+    const auto scene = [](const tinygltf::Model& m) { return static_cast<std::size_t>(std::max(m.defaultScene, 0)); };
+    for (const int r : b.scenes[scene(b)].nodes) a.scenes[scene(a)].nodes.push_back(r + nodes);
+    const auto join = [](auto& into, auto& from) { into.insert(into.end(), from.begin(), from.end()); };
+    join(a.nodes, b.nodes), join(a.meshes, b.meshes), join(a.skins, b.skins), join(a.accessors, b.accessors);
+    join(a.bufferViews, b.bufferViews), join(a.materials, b.materials);
+    return a;
+}
+
+/// The posed positions of `path`'s clip `clip` at time t (clamped: the merged clip's range is the union of both).
+std::vector<Vec3> posed(SkinnedModel model, std::size_t clip, double t) {
+    SkinnedSurface<LinearBlend> s(std::move(model), Welding::none);
+    s.select_clip(clip);
+    s.set_playback(Playback::clamp);
+    s.set_time(t);
+    return {s.positions().begin(), s.positions().end()};
+}
+
+float bounding_radius(const SkinnedModel& model) {
+    const SkinnedSurface<LinearBlend> s(model, Welding::none);
+    return s.bounding_sphere().radius;
+}
+
 }  // namespace
 
 TEST_CASE("gltf scene: strips, fans and rigid nodes, each moved by its node's animated transform") {
@@ -91,7 +183,10 @@ TEST_CASE("gltf scene: RobotExpressive loads its 19 meshes and 4 skins and plays
     CHECK(f.model.clips.size() == 14);
     CHECK(f.info.morph_targets == 9);
     bool warned = false;
-    for (const auto& w : f.model.warnings) warned |= w.find("morph targets of 3 meshes not applied") != std::string::npos;
+    // Its 14 clips animate the heads' weights (42 channels), all keys 0: nothing is lost, and the warning says so.
+    for (const auto& w : f.model.warnings)
+        warned |= w.find("9 morph targets of 3 meshes not applied") != std::string::npos &&
+                  w.find("every weight the file gives them (defaults and animation keys) is 0") != std::string::npos;
     CHECK(warned);
 
     SkinnedSurface<LinearBlend> s(f.model, Welding::exact);
@@ -122,5 +217,74 @@ TEST_CASE("gltf scene: RobotExpressive loads its 19 meshes and 4 skins and plays
         CHECK(moved > 0.01f * rest.radius);
         CHECK(farthest < 4.0f * rest.radius);
         MESSAGE(s.clips()[c].name << ": moved " << moved / rest.radius << " r, farthest " << farthest / rest.radius << " r");
+    }
+}
+
+TEST_CASE("gltf scene: morph targets with a weight that is not 0 are reported as changing the shape") {
+    // One triangle with one POSITION target; its mesh's default weight is 0.5 (the one-weight-zero case is
+    // RobotExpressive's, above).
+    std::string b;
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});  // 0: positions
+    append<float>(b, {0, 0, 1, 0, 0, 1, 0, 0, 1});  // 36: the target's deltas
+    const std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+ "nodes": [{"mesh": 0}],
+ "meshes": [{"weights": [0.5], "primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 1}]}]}],
+ "accessors": [
+  {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 1], "max": [0, 0, 1]}],
+ "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
+ "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64,)" + test::base64(b) + R"("}]})";
+    test::TempDir dir;
+    const auto f = io::load_gltf(dir.write("morph.gltf", gltf));
+    CHECK(f.info.morph_targets == 1);
+    bool warned = false;
+    for (const auto& w : f.model.warnings)
+        warned |= w.find("1 morph targets of 1 meshes not applied") != std::string::npos &&
+                  w.find("the meshes keep their base shape") != std::string::npos;
+    CHECK(warned);
+}
+
+TEST_CASE("gltf scene: Fox and CesiumMan in one scene pose both at once, each as it poses alone") {
+    if (!test::has_shared_data()) return;
+    const auto fox_path = test::shared_data("skinned/fox/Fox.glb");
+    const auto man_path = test::shared_data("skinned/cesiumman/CesiumMan.glb");
+    constexpr std::size_t walk = 1;  // Fox's clips: Survey, Walk, Run; CesiumMan's one clip joins Walk
+    test::TempDir dir;
+    const auto scene_path = dir.path() / "fox_and_cesiumman.glb";
+    {
+        const tinygltf::Model merged = merge_models(read_glb_untextured(fox_path), read_glb_untextured(man_path), walk);
+        tinygltf::TinyGLTF writer;
+        REQUIRE(writer.WriteGltfSceneToFile(&merged, scene_path.string(), false, true, false, true));
+    }
+    const io::GltfFile scene = io::load_gltf(scene_path);
+    CHECK(scene.info.mesh_nodes == 2);
+    CHECK(scene.info.skins_used == 2);
+    const io::GltfFile fox = io::load_gltf(fox_path), man = io::load_gltf(man_path);
+    CHECK(scene.info.joints == fox.info.joints + man.info.joints);
+    REQUIRE(scene.model.clips.size() == fox.model.clips.size());
+    CHECK(scene.model.clips[walk].name == "Walk");
+    const std::size_t nf = fox.model.mesh.positions.size(), nm = man.model.mesh.positions.size();
+    REQUIRE(scene.model.mesh.positions.size() == nf + nm);  // the Fox's primitives first (scene order), then his
+
+    // Each vertex goes through the same joint matrices and the same skinning loop as in its own file, so the
+    // positions are expected to agree to rounding; 1e-5 of each model's own radius leaves room for the vector
+    // loop's fused multiply-adds landing on other vertices than alone (the Fox is some 100 units, he 1.5).
+    const float fox_tol = 1e-5f * bounding_radius(fox.model), man_tol = 1e-5f * bounding_radius(man.model);
+    const float walk_end = fox.model.clips[walk].end(), man_end = man.model.clips[0].end();
+    const std::vector<Vec3> man_start = posed(man.model, 0, 0.0);
+    for (const double t : {0.0, 0.3, 0.55}) {
+        CAPTURE(t);
+        REQUIRE(t < std::min(walk_end, man_end));
+        const std::vector<Vec3> both = posed(scene.model, walk, t);
+        const std::vector<Vec3> fox_alone = posed(fox.model, walk, t), man_alone = posed(man.model, 0, t);
+        float fox_err = 0.0f, man_err = 0.0f, man_moved = 0.0f;
+        for (std::size_t v = 0; v < nf; ++v) fox_err = std::max(fox_err, glm::distance(both[v], fox_alone[v]));
+        for (std::size_t v = 0; v < nm; ++v) {
+            man_err = std::max(man_err, glm::distance(both[nf + v], man_alone[v]));
+            man_moved = std::max(man_moved, glm::distance(man_alone[v], man_start[v]));
+        }
+        CHECK(fox_err <= fox_tol);
+        CHECK(man_err <= man_tol);
+        if (t > 0.0) CHECK(man_moved > 100.0f * man_tol);  // he walks: the comparison is not of rest poses
     }
 }

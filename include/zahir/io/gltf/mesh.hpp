@@ -212,9 +212,37 @@ inline void gltf_mesh(const ParsedGltf& parsed, const std::filesystem::path& pat
     warnings.insert(warnings.end(), image_warnings.begin(), image_warnings.end());
     for (const auto& [what, count] : skipped)
         warnings.push_back(std::to_string(count) + " primitives skipped: " + what + " (not triangles)");
-    if (morph_targets)
+    if (morph_targets) {
+        // Whether leaving the targets out changes a shape: only if a weight the file gives is not 0 (a mesh's or
+        // its node's default weights, or a key of an animation channel on a morphed node).
+        bool any_weight = false;
+        std::vector<char> morphed(m.nodes.size(), 0);
+        for (const Part& part : parts) {
+            bool has_targets = false;
+            for (const auto& p : m.meshes[part.mesh].primitives) has_targets = has_targets || !p.targets.empty();
+            if (!has_targets) continue;
+            for (const double w : m.meshes[part.mesh].weights) any_weight = any_weight || w != 0.0;
+            if (part.node == invalid_index) continue;
+            morphed[part.node] = 1;
+            for (const double w : m.nodes[part.node].weights) any_weight = any_weight || w != 0.0;
+        }
+        for (std::size_t a = 0; a < m.animations.size(); ++a)
+            for (const auto& c : m.animations[a].channels) {
+                const auto& samplers = m.animations[a].samplers;
+                if (c.target_path != "weights" || c.target_node < 0 || static_cast<std::size_t>(c.target_node) >= morphed.size() ||
+                    !morphed[static_cast<std::size_t>(c.target_node)] || c.sampler < 0 ||
+                    static_cast<std::size_t>(c.sampler) >= samplers.size())
+                    continue;
+                for (const float w : rd.floats(samplers[static_cast<std::size_t>(c.sampler)].output,
+                                               "animation " + std::to_string(a) + " weights output", 1))
+                    any_weight = any_weight || w != 0.0f;
+            }
         warnings.push_back(std::to_string(morph_targets) + " morph targets of " + std::to_string(morph_meshes) +
-                           " meshes not applied (morph targets are not implemented): the meshes keep their base shape");
+                           " meshes not applied (morph targets are not implemented): " +
+                           (any_weight ? std::string("the meshes keep their base shape")
+                                       : std::string("every weight the file gives them (defaults and animation keys) is "
+                                                     "0, so their base shape is the shape the file means")));
+    }
     if (info.skinned) {
         const WeightReport wr = normalize_weights(K, sm.joints, sm.weights);
         if (wr.renormalised)
