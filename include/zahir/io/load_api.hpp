@@ -11,6 +11,7 @@
 #include "zahir/mesh/polygon_soup.hpp"
 #include "zahir/surface/orientation.hpp"
 #include "zahir/surface/static_surface.hpp"
+#include "zahir/surface/up_axis.hpp"
 
 namespace zahir::io {
 
@@ -20,6 +21,7 @@ struct LoadOptions {
     bool weld = false;  // merge vertices at identical positions (changes vertex numbering)
     NormalWeighting normals = NormalWeighting::max1999;
     Orient orient = Orient::automatic;  // inward closed components turned outward (a warning says so)
+    UpAxis up_axis = UpAxis::y;         // the file's up axis, turned to +Y before anything else (surface/up_axis.hpp)
 };
 
 struct LoadedSurface {

@@ -51,6 +51,7 @@ ZAHIR_CORE_INLINE mesh::PolygonSoup load_polygons(const std::filesystem::path& p
 
 ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, const std::string& name,
                                                       const LoadOptions& options) {
+    to_y_up(options.up_axis, soup.positions);
     std::size_t welded = 0;
     if (options.weld) welded = mesh::weld_duplicate_vertices(soup);
     std::vector<std::string> warnings = std::move(soup.warnings);
