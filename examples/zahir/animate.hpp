@@ -60,6 +60,7 @@ options:
   --clamp                     hold the last key instead of looping
   --source-fps N              frame rate of a folder of frame files (default 24)
   --force                     replace existing frame files, OUT.png and OUT.gif
+  --print-pipeline            print the pipeline file (zahir run) that writes the same files, and write nothing
 )") + std::string(render_common_help);
 
 /// What `zahir animate` writes, and how it draws.
@@ -203,6 +204,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     const bool clamp = args.flag("--clamp");
     const double source_fps = args.number<double>("--source-fps").value_or(24.0);
     out.force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const auto files = args.finish();
     if (files.empty()) throw UsageError("animate: missing FILE");
     if (files.size() > 1) throw UsageError("animate: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -230,6 +232,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     // The schedule's own checks, before loading prints any warning about the file (make_schedule repeats them).
     if (duration && frames) throw UsageError("animate: give --duration or --frames, not both");
     if (fps && (!(*fps > 0.0) || !std::isfinite(*fps))) throw UsageError("animate: --fps must be a positive number");
+    if (print_pipeline || pipeline::options_only()) return pipeline::print_pipeline("animate", args, files[0]);
     const std::string file = files[0];
     std::vector<std::filesystem::path> inputs = input_files(file);
     if (out.render.texture) inputs.emplace_back(*out.render.texture);

@@ -67,6 +67,13 @@ public:
 
     bool help() { return flag("-h") || flag("--help"); }
 
+    /// When set, every option name a parser asks for is added to it (zahir run --check-keys: which options a
+    /// command accepts, so that each can be shown to have a pipeline key).
+    static std::vector<std::string>*& asked_log() {
+        static std::vector<std::string>* log = nullptr;
+        return log;
+    }
+
     /// "-x" and "--name" are options; "-0.5" and "-3,1,2" are values.
     static bool looks_like_option(std::string_view a) {
         if (a.size() < 2 || a[0] != '-') return false;
@@ -76,6 +83,7 @@ public:
 
     /// A boolean flag; true when present. Given twice, it is an error (a slip the user should see).
     bool flag(std::string_view name) {
+        if (asked_log()) asked_log()->emplace_back(name);
         bool found = false;
         for (auto& o : options_)
             if (o.name == name) {
@@ -89,6 +97,7 @@ public:
 
     /// An option with a value. Given twice, it is an error: no value silently wins over another.
     std::optional<std::string> value(std::string_view name) {
+        if (asked_log()) asked_log()->emplace_back(name);
         std::optional<std::string> out;
         for (auto& o : options_)
             if (o.name == name) {

@@ -40,6 +40,7 @@ to stderr when it is a terminal.
   they stick to the surface: the same faces and uvs at every time)
   --uv-out OUT.obj     also write the patches as an OBJ: each patch's faces, with that patch's corner uvs
   --force              replace existing outputs (an input is never replaced)
+  --print-pipeline     print the pipeline file (zahir run) that writes the same files, and write nothing
   -h, --help           this text
 )") + std::string(instant_help) + std::string(view_help) + std::string(image_help) + std::string(egl_help);
 
@@ -109,7 +110,12 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     const auto out = args.output();
     const auto uv_out = args.value("--uv-out");
     LappedCliOptions lo;
-    if (const auto v = args.value("--field")) lo.field = *v;
+    if (const auto v = args.value("--field")) {
+        lo.field = *v;
+        if (lo.field.starts_with("axis:")) detail::parse_vec3("lapped: --field axis", lo.field.substr(5));
+        else if (lo.field != "principal" && lo.field != "principal-max")
+            throw UsageError("lapped: unknown --field '" + lo.field + "' (principal, principal-max, axis:X,Y,Z)");
+    }
     if (const auto v = args.number<float>("--scale")) {
         if (!(*v > 0.0f) || !std::isfinite(*v)) throw UsageError("lapped: --scale must be positive");
         lo.scale = *v;
@@ -128,6 +134,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     }
     const RenderOptions options = parse_render_options("lapped", args, false);
     const bool force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("lapped: missing FILE");
@@ -135,6 +142,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     if (!out) throw UsageError("lapped: missing -o OUT.png");
     const std::filesystem::path output = *out;
     refuse_stdout("lapped", output, "a PNG");
+    if (print_pipeline || pipeline::options_only()) return pipeline::print_pipeline("lapped", args, files[0]);
     std::vector<std::filesystem::path> inputs{files[0]};
     if (options.texture) inputs.emplace_back(*options.texture);
     check_output(output, inputs, force);

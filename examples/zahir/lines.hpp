@@ -115,7 +115,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const std::filesystem::path input = files[0], output = *out;
     if (print_pipeline) {
         refuse_stdout("lines --print-pipeline", output, "the pipeline's output");
-        write_stdout(pipeline::pipeline_text("lines", args, input, output));
+        write_stdout(pipeline::pipeline_text("lines", args, input));
         return exit_ok;
     }
     check_output(output, std::span(&input, 1), force);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -50,13 +51,17 @@ struct OptionArg {
     std::size_t line = 0;
 };
 
-enum class Command { render, lines };
+/// The output tables, in command_names' order.
+enum class Command { render, lines, animate, lapped };
 
-/// One [[render]] or [[lines]] table: what each job writes.
+/// One [[render]], [[lines]], [[animate]] or [[lapped]] table: what each job writes.
 struct OutputSpec {
     Command command = Command::render;
-    std::string name;  // the output's name template
+    std::string name;  // the output's name template (the first of `names`)
     std::size_t line = 0;
+    // Every file (or, for animate's -o, folder) the output writes: (option, name template), -o first when
+    // given, then animate's --apng and --gif, lapped's --uv-out.
+    std::vector<std::pair<std::string, std::string>> names;
     std::vector<std::string> styles;  // render: one picture per style ({style})
     std::vector<OptionArg> args;      // [input]'s, [camera]'s (those of this command) and the table's
     // render: an image pass over the picture, its GLSL from a file (shader_pass.hpp)
@@ -74,6 +79,7 @@ struct ViewSpec {
 struct FrameSpec {
     std::string name;  // {frame}
     std::optional<double> time;
+    std::optional<long long> keyframe;  // [input] frame = N: keyframe N exactly (--frame)
 };
 
 struct Pipeline {
@@ -114,33 +120,40 @@ public:
         }
         for (auto&& [k, v] : root) {
             const std::string name(k.str());
-            if (name != "input" && name != "camera" && name != "render" && name != "lines" && name != "manifest")
+            if (name != "input" && name != "camera" && name != "manifest" && !command_mask(name))
                 throw error_at(file_, line(k), name, "unknown key (a pipeline has [input], [camera], [[render]], "
-                                                     "[[lines]] and manifest)");
+                                                     "[[lines]], [[animate]], [[lapped]] and manifest)");
         }
         if (const auto* m = root.get("manifest")) p.manifest = path_value("manifest", *m);
         const toml::table* input = table_at(root, "input", true);
         const toml::table* camera = table_at(root, "camera", false);
         read_input(*input, p);
         std::vector<OptionArg> input_args, camera_args;
-        options_of(*input, Section::input, for_both, input_args);
+        options_of(*input, Section::input, for_all, input_args);
         if (camera) {
             read_views(*camera, p);
-            options_of(*camera, Section::camera, for_both, camera_args);
+            options_of(*camera, Section::camera, for_all, camera_args);
         }
         if (p.views.empty()) p.views.push_back({"view", {}, {}});
-        for (const char* command : {"render", "lines"}) {
+        for (const std::string_view command_name : command_names) {
+            const std::string command(command_name);
             const toml::node* node = root.get(command);
             if (!node) continue;
             const toml::array* list = node->as_array();
             if (!list || !list->is_array_of_tables())
-                throw error_at(file_, line(*node), command,
-                               "expects tables ([[" + std::string(command) + "]], one per output)");
+                throw error_at(file_, line(*node), command, "expects tables ([[" + command + "]], one per output)");
             for (const auto& t : *list)
                 p.outputs.push_back(read_output(*t.as_table(), command, input_args, camera_args));
+            // animate steps through time itself: the instants of [input] are render's, lines' and lapped's.
+            if (command == "animate")
+                for (const char* k : {"time", "times", "frames", "frame"})
+                    if (const auto* n = input->get(k))
+                        throw error_at(file_, line(*n), k, "does not go with [[animate]] (which writes every frame "
+                                                           "of its fps, duration or frames)");
         }
         if (p.outputs.empty())
-            throw error_at(file_, 1, "", "no outputs: give a [[render]] (PNG) or a [[lines]] (JSON, SVG) table");
+            throw error_at(file_, 1, "", "no outputs: give a [[render]] (PNG), [[lines]] (JSON, SVG), [[animate]] "
+                                         "(frames) or [[lapped]] (PNG) table");
         return p;
     }
 
@@ -267,7 +280,7 @@ private:
 
     /// Refuses a key of `t` that is neither one of `own` nor one of the table's option keys.
     void check_keys(const toml::table& t, const std::string& table, Section section, unsigned commands,
-                    std::initializer_list<std::string_view> own) const {
+                    std::span<const std::string_view> own) const {
         for (auto&& [k, v] : t) {
             const std::string_view name = k.str();
             if (std::find(own.begin(), own.end(), name) != own.end()) continue;
@@ -309,8 +322,9 @@ private:
     }
 
     void read_input(const toml::table& t, Pipeline& p) {
-        check_keys(t, "input", Section::input, for_both,
-                   {"files", "glob", "list", "animation", "time", "times", "frames", "fps"});
+        static constexpr std::string_view own[] = {"files", "glob",   "list", "animation", "time",
+                                                   "times", "frames", "fps",  "frame"};
+        check_keys(t, "input", Section::input, for_all, own);
         if (const auto* n = t.get("files"))
             for (const auto& f : strings_value("files", *n))
                 add_input(p, f.starts_with('/') ? std::filesystem::path(f) : base_ / f, "files", line(*n));
@@ -344,7 +358,7 @@ private:
 
     void read_frames(const toml::table& t, Pipeline& p) {
         const char* given = nullptr;
-        for (const char* k : {"time", "times", "frames"})
+        for (const char* k : {"time", "times", "frames", "frame"})
             if (t.get(k)) {
                 if (given)
                     throw error_at(file_, line(*t.get(k)), k, std::string("does not go with '") + given + "'");
@@ -361,14 +375,17 @@ private:
                                                                       "' is for animated inputs (.md2, .gltf, "
                                                                       ".glb, a folder of frames)");
         }
-        if (!given || std::string_view(given) == "time") {
+        if (given && std::string_view(given) == "frame") {
+            const auto n = integer_value("frame", *t.get("frame"), 0, 1 << 24);
+            p.frames.push_back({std::to_string(n), std::nullopt, n});
+        } else if (!given || std::string_view(given) == "time") {
             const auto* n = t.get("time");
-            p.frames.push_back({"0", n ? std::optional(number_value("time", *n)) : std::nullopt});
+            p.frames.push_back({"0", n ? std::optional(number_value("time", *n)) : std::nullopt, std::nullopt});
         } else if (std::string_view(given) == "times") {
             const toml::array* a = t.get("times")->as_array();
             if (!a || a->empty()) throw wrong_type("times", *t.get("times"), "a non-empty array of seconds");
             for (std::size_t i = 0; i < a->size(); ++i)
-                p.frames.push_back({std::to_string(i), number_value("times", *a->get(i))});
+                p.frames.push_back({std::to_string(i), number_value("times", *a->get(i)), std::nullopt});
         } else {
             const toml::node& n = *t.get("frames");
             const toml::array* a = n.as_array();
@@ -379,12 +396,13 @@ private:
             double fps = 24.0;
             if (const auto* f = t.get("fps")) fps = number_value("fps", *f);
             if (!(fps > 0)) throw error_at(file_, line(*t.get("fps")), "fps", "must be positive");
-            for (auto f = first; f <= last; f += step) p.frames.push_back({std::to_string(f), double(f) / fps});
+            for (auto f = first; f <= last; f += step) p.frames.push_back({std::to_string(f), double(f) / fps, std::nullopt});
         }
     }
 
     void read_views(const toml::table& t, Pipeline& p) {
-        check_keys(t, "camera", Section::camera, for_both, {"orbit", "views", "projection"});
+        static constexpr std::string_view own[] = {"orbit", "views", "projection"};
+        check_keys(t, "camera", Section::camera, for_all, own);
         if (const auto* n = t.get("projection")) {
             const std::string v = string_value("projection", *n);
             if (v == "orthographic")
@@ -454,22 +472,35 @@ private:
 
     OutputSpec read_output(const toml::table& t, const std::string& command, const std::vector<OptionArg>& input_args,
                            const std::vector<OptionArg>& camera_args) {
-        const bool render = command == "render";
-        const unsigned mask = render ? for_render : for_lines;
+        const unsigned mask = command_mask(command);
         OutputSpec o;
-        o.command = render ? Command::render : Command::lines;
+        o.command = Command(std::find(std::begin(command_names), std::end(command_names), command) -
+                            std::begin(command_names));
         o.line = line(t);
-        if (render) check_keys(t, command, Section::output, mask, {"output", "style", "shader", "uniforms"});
-        else check_keys(t, command, Section::output, mask, {"output"});
-        const auto* out = t.get("output");
-        if (!out) throw error_at(file_, o.line, "output", "missing: each [[" + command + "]] names its file");
-        o.name = path_value("output", *out).string();
-        o.line = line(*out);
-        if (render) {
+        // The table's own keys: the files it writes (name templates), render's styles and shader.
+        std::vector<std::pair<std::string_view, std::string_view>> files{{"output", "-o"}};
+        if (o.command == Command::animate) files.insert(files.end(), {{"apng", "--apng"}, {"gif", "--gif"}});
+        if (o.command == Command::lapped) files.push_back({"uv_out", "--uv-out"});
+        std::vector<std::string_view> own;
+        for (const auto& f : files) own.push_back(f.first);
+        if (o.command == Command::render) own.insert(own.end(), {"style", "shader", "uniforms"});
+        check_keys(t, command, Section::output, mask, own);
+        for (const auto& [key, option] : files)
+            if (const auto* n = t.get(key)) {
+                o.names.emplace_back(option, path_value(std::string(key), *n).string());
+                if (o.names.size() == 1) o.line = line(*n);
+            }
+        // animate writes frames to -o DIR, or only the movies; every other output names its file.
+        if (!t.get("output") && !(o.command == Command::animate && !o.names.empty()))
+            throw error_at(file_, o.line, "output",
+                           "missing: each [[" + command + "]] names its file" +
+                               (o.command == Command::animate ? " (output = DIR of frames, apng or gif)" : ""));
+        o.name = o.names.front().second;
+        if (o.command == Command::render) {
             o.styles = t.get("style") ? strings_value("style", *t.get("style")) : std::vector<std::string>{"phong"};
             if (o.styles.empty()) throw error_at(file_, line(*t.get("style")), "style", "is empty");
+            read_shader(t, o);
         }
-        if (render) read_shader(t, o);
         o.args = input_args;
         for (const auto& a : camera_args)
             if (key_named(a.key)->commands & mask) o.args.push_back(a);

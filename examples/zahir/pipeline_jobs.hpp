@@ -15,14 +15,24 @@ namespace zahir::cli::pipeline {
 struct Job {
     std::size_t index = 0, input = 0, frame = 0, view = 0;
     std::string id;                               // MODEL/FRAME/VIEW
-    std::vector<std::filesystem::path> outputs;   // one per OutputPlan
+    std::vector<std::filesystem::path> outputs;   // every file of every OutputPlan, in plan order
+    std::vector<std::size_t> first;               // plan k's files: outputs[first[k]] to outputs[first[k + 1]]
+
+    const std::filesystem::path& output(std::size_t plan) const { return outputs[first[plan]]; }
 };
 
-/// `name` with {model}, {view}, {style}, {frame} and {time} replaced; another {...} is an error at `line`.
-inline std::string expand_name(const Pipeline& p, const OutputPlan& o, const std::string& model,
-                               const std::string& view, const FrameSpec& frame) {
+/// The {style} of an output: render's style, lines' format, animate's style, "lapped".
+inline std::string style_field(const OutputPlan& o) {
+    if (const auto* r = std::get_if<RenderPlan>(&o.what)) return r->style_name;
+    if (const auto* l = std::get_if<LinesPlan>(&o.what)) return l->ext.substr(1);
+    return std::get<CommandPlan>(o.what).style_name;
+}
+
+/// `name` (a template of `o`) with {model}, {view}, {style}, {frame} and {time} replaced; another {...} is an
+/// error at the output's line.
+inline std::string expand_name(const Pipeline& p, const OutputPlan& o, const std::string& name,
+                               const std::string& model, const std::string& view, const FrameSpec& frame) {
     std::string out;
-    const std::string& name = o.name;
     for (std::size_t i = 0; i < name.size(); ++i) {
         if (name[i] != '{') {
             out += name[i];
@@ -34,9 +44,7 @@ inline std::string expand_name(const Pipeline& p, const OutputPlan& o, const std
         else if (field == "view") out += view;
         else if (field == "frame") out += frame.name;
         else if (field == "time") out += number_text(frame.time.value_or(0.0));
-        else if (field == "style")
-            out += std::holds_alternative<RenderPlan>(o.what) ? std::get<RenderPlan>(o.what).style_name
-                                                               : std::get<LinesPlan>(o.what).ext.substr(1);
+        else if (field == "style") out += style_field(o);
         else
             throw error_at(p.file, o.line, "output", "unknown field {" + field +
                                                          "} in '" + name + "' ({model}, {view}, {style}, {frame}, {time})");
@@ -54,17 +62,21 @@ inline std::vector<Job> make_jobs(const Pipeline& p, const std::vector<OutputPla
         const std::string model = p.inputs[i].stem().string();
         for (std::size_t f = 0; f < p.frames.size(); ++f)
             for (std::size_t v = 0; v < p.views.size(); ++v) {
-                Job job{jobs.size(), i, f, v, model + "/" + p.frames[f].name + "/" + p.views[v].name, {}};
+                Job job{jobs.size(), i, f, v, model + "/" + p.frames[f].name + "/" + p.views[v].name, {}, {}};
                 for (const auto& o : plans) {
-                    std::filesystem::path path = expand_name(p, o, model, p.views[v].name, p.frames[f]);
-                    path = path.lexically_normal();
-                    const auto [it, fresh] = written.emplace(path, job.id);
-                    if (!fresh)
-                        throw error_at(p.file, o.line, "output",
-                                       path.string() + " would be written by job " + it->second + " and by job " +
-                                           job.id + "; add {model}, {view}, {frame} or {style} to the name");
-                    job.outputs.push_back(path);
+                    job.first.push_back(job.outputs.size());
+                    for (const auto& [option, name] : o.names) {
+                        std::filesystem::path path = expand_name(p, o, name, model, p.views[v].name, p.frames[f]);
+                        path = path.lexically_normal();
+                        const auto [it, fresh] = written.emplace(path, job.id);
+                        if (!fresh)
+                            throw error_at(p.file, o.line, other_option(option, for_all)->key,
+                                           path.string() + " would be written by job " + it->second + " and by job " +
+                                               job.id + "; add {model}, {view}, {frame} or {style} to the name");
+                        job.outputs.push_back(path);
+                    }
                 }
+                job.first.push_back(job.outputs.size());
                 jobs.push_back(std::move(job));
             }
     }

@@ -15,7 +15,7 @@
 
 namespace zahir::cli::pipeline {
 
-/// Where a key is written: [input], [camera], or an output table ([[render]], [[lines]]).
+/// Where a key is written: [input], [camera], or an output table ([[render]], [[lines]], [[animate]], [[lapped]]).
 enum class Section { input, camera, output };
 
 /// What a key's value is, and how it becomes the option's text. Every kind but flag also takes a string, given
@@ -34,8 +34,20 @@ enum class Kind {
     line_color,  // [0, 0, 0], or { silhouette = [0, 0, 0], crease = [255, 0, 0] } -> silhouette:0,0,0/crease:255,0,0
 };
 
-/// The commands an option belongs to (a camera key reaches the outputs whose command takes it).
-inline constexpr unsigned for_render = 1, for_lines = 2, for_both = 3;
+/// The commands an option belongs to, one bit each (a camera key reaches the outputs whose command takes it).
+inline constexpr unsigned for_render = 1, for_lines = 2, for_animate = 4, for_lapped = 8;
+inline constexpr unsigned for_all = 15;
+inline constexpr unsigned for_pictures = for_render | for_animate | for_lapped;  // the image options
+inline constexpr unsigned for_strokes = for_render | for_lines | for_animate;    // the line options
+inline constexpr unsigned for_styles = for_render | for_animate;                 // the styles' parameters
+
+/// The output tables, and the command each stands for.
+inline constexpr std::string_view command_names[] = {"render", "lines", "animate", "lapped"};
+inline unsigned command_mask(std::string_view command) {
+    for (unsigned i = 0; i < 4; ++i)
+        if (command_names[i] == command) return 1u << i;
+    return 0;
+}
 
 struct Key {
     std::string_view name;    // in the file
@@ -48,47 +60,85 @@ struct Key {
 // clang-format off
 inline constexpr Key keys[] = {
     // [input]: how the model is read (orient_input.hpp)
-    {"orient",          "--orient",          Section::input,  Kind::text,       for_both},
+    {"orient",          "--orient",          Section::input,  Kind::text,       for_all},
     // [camera]: the view options (view_options.hpp) and the picture's (render.hpp)
-    {"size",            "--size",            Section::camera, Kind::size,       for_both},
-    {"azimuth",         "--azimuth",         Section::camera, Kind::number,     for_both},
-    {"elevation",       "--elevation",       Section::camera, Kind::number,     for_both},
-    {"eye",             "--eye",             Section::camera, Kind::vec3,       for_both},
-    {"target",          "--target",          Section::camera, Kind::vec3,       for_both},
-    {"up",              "--up",              Section::camera, Kind::vec3,       for_both},
-    {"fov",             "--fov",             Section::camera, Kind::number,     for_both},
-    {"samples",         "--samples",         Section::camera, Kind::integer,    for_render},
-    {"background",      "--background",      Section::camera, Kind::color4,     for_render},
-    // [[render]]: the style's parameters (render.hpp)
-    {"texture",         "--texture",         Section::output, Kind::path,       for_render},
-    {"bands",           "--bands",           Section::output, Kind::integer,    for_render},
-    {"stroke_scale",    "--stroke-scale",    Section::output, Kind::number,     for_render},
-    {"tam",             "--tam",             Section::output, Kind::path,       for_render},
+    {"size",            "--size",            Section::camera, Kind::size,       for_all},
+    {"azimuth",         "--azimuth",         Section::camera, Kind::number,     for_all},
+    {"elevation",       "--elevation",       Section::camera, Kind::number,     for_all},
+    {"eye",             "--eye",             Section::camera, Kind::vec3,       for_all},
+    {"target",          "--target",          Section::camera, Kind::vec3,       for_all},
+    {"up",              "--up",              Section::camera, Kind::vec3,       for_all},
+    {"fov",             "--fov",             Section::camera, Kind::number,     for_all},
+    {"samples",         "--samples",         Section::camera, Kind::integer,    for_pictures},
+    {"background",      "--background",      Section::camera, Kind::color4,     for_pictures},
+    // [[render]], [[animate]], [[lapped]]: the style's parameters (render.hpp); lapped: the patch image
+    {"texture",         "--texture",         Section::output, Kind::path,       for_pictures},
+    {"bands",           "--bands",           Section::output, Kind::integer,    for_styles},
+    {"stroke_scale",    "--stroke-scale",    Section::output, Kind::number,     for_styles},
+    {"tam",             "--tam",             Section::output, Kind::path,       for_styles},
+    // [[animate]]: one style ([[render]] takes a list of them, one picture each), and the schedule (animate.hpp)
+    {"style",           "--style",           Section::output, Kind::text,       for_animate},
+    {"mesh",            "--mesh",            Section::output, Kind::text,       for_animate},
+    {"fps",             "--fps",             Section::output, Kind::number,     for_animate},
+    {"duration",        "--duration",        Section::output, Kind::number,     for_animate},
+    {"frames",          "--frames",          Section::output, Kind::integer,    for_animate},
+    {"interpolation",   "--interpolation",   Section::output, Kind::text,       for_animate},
+    {"skinning",        "--skinning",        Section::output, Kind::text,       for_animate},
+    {"clamp",           "--clamp",           Section::output, Kind::flag,       for_animate},
+    {"source_fps",      "--source-fps",      Section::output, Kind::number,     for_animate},
+    // [[lapped]]: the patches (lapped.hpp)
+    {"field",           "--field",           Section::output, Kind::text,       for_lapped},
+    {"scale",           "--scale",           Section::output, Kind::number,     for_lapped},
+    {"smooth",          "--smooth",          Section::output, Kind::integer,    for_lapped},
+    {"max_stretch",     "--max-stretch",     Section::output, Kind::number,     for_lapped},
+    {"seed",            "--seed",            Section::output, Kind::integer,    for_lapped},
     // [[lines]]: the output's format (lines.hpp)
     {"format",          "--format",          Section::output, Kind::text,       for_lines},
-    // both: the line families, their thresholds and their strokes (line_options.hpp)
-    {"lines",           "--lines",           Section::output, Kind::list,       for_both},
-    {"visibility",      "--visibility",      Section::output, Kind::text,       for_both},
-    {"hidden",          "--hidden",          Section::output, Kind::text,       for_both},
-    {"sug_thresh",      "--sug-thresh",      Section::output, Kind::number,     for_both},
-    {"sh_thresh",       "--sh-thresh",       Section::output, Kind::number,     for_both},
-    {"sc_test",         "--sc-test",         Section::output, Kind::text,       for_both},
-    {"ph_thresh",       "--ph-thresh",       Section::output, Kind::number,     for_both},
-    {"ridge_thresh",    "--ridge-thresh",    Section::output, Kind::number,     for_both},
-    {"ar_thresh",       "--ar-thresh",       Section::output, Kind::number,     for_both},
-    {"crease_angle",    "--crease-angle",    Section::output, Kind::number,     for_both},
-    {"light",           "--light",           Section::output, Kind::vec3,       for_both},
-    {"isophote_levels", "--isophote-levels", Section::output, Kind::numbers,    for_both},
-    {"spline",          "--spline",          Section::output, Kind::text,       for_both},
-    {"line_spacing",    "--line-spacing",    Section::output, Kind::number,     for_both},
-    {"line_width",      "--line-width",      Section::output, Kind::number,     for_both},
-    {"line_color",      "--line-color",      Section::output, Kind::line_color, for_both},
-    {"fade",            "--fade",            Section::output, Kind::flag,       for_both},
-    {"taper",           "--taper",           Section::output, Kind::number,     for_both},
-    {"width_by",        "--width-by",        Section::output, Kind::text,       for_both},
-    {"cap",             "--cap",             Section::output, Kind::text,       for_both},
+    // render, lines, animate: the line families, their thresholds and their strokes (line_options.hpp)
+    {"lines",           "--lines",           Section::output, Kind::list,       for_strokes},
+    {"visibility",      "--visibility",      Section::output, Kind::text,       for_strokes},
+    {"hidden",          "--hidden",          Section::output, Kind::text,       for_strokes},
+    {"sug_thresh",      "--sug-thresh",      Section::output, Kind::number,     for_strokes},
+    {"sh_thresh",       "--sh-thresh",       Section::output, Kind::number,     for_strokes},
+    {"sc_test",         "--sc-test",         Section::output, Kind::text,       for_strokes},
+    {"ph_thresh",       "--ph-thresh",       Section::output, Kind::number,     for_strokes},
+    {"ridge_thresh",    "--ridge-thresh",    Section::output, Kind::number,     for_strokes},
+    {"ar_thresh",       "--ar-thresh",       Section::output, Kind::number,     for_strokes},
+    {"crease_angle",    "--crease-angle",    Section::output, Kind::number,     for_strokes},
+    {"light",           "--light",           Section::output, Kind::vec3,       for_strokes},
+    {"isophote_levels", "--isophote-levels", Section::output, Kind::numbers,    for_strokes},
+    {"spline",          "--spline",          Section::output, Kind::text,       for_strokes},
+    {"line_spacing",    "--line-spacing",    Section::output, Kind::number,     for_strokes},
+    {"line_width",      "--line-width",      Section::output, Kind::number,     for_strokes},
+    {"line_color",      "--line-color",      Section::output, Kind::line_color, for_strokes},
+    {"fade",            "--fade",            Section::output, Kind::flag,       for_strokes},
+    {"taper",           "--taper",           Section::output, Kind::number,     for_strokes},
+    {"width_by",        "--width-by",        Section::output, Kind::text,       for_strokes},
+    {"cap",             "--cap",             Section::output, Kind::text,       for_strokes},
 };
 // clang-format on
+
+/// Options that are not keys of the table but have their place in a pipeline file: where each goes.
+/// (-o and the movies' and OBJ's files are output names, templated; the instant is [input]'s; the rest are
+/// the command line's alone.)
+struct OtherOption {
+    std::string_view option;
+    std::string_view key;  // "" for an option a pipeline does not need (--force, --print-pipeline, --help)
+    unsigned commands;
+};
+inline constexpr OtherOption other_options[] = {
+    {"-o", "output", for_all},          {"--output", "output", for_all},  {"--apng", "apng", for_animate},
+    {"--gif", "gif", for_animate},      {"--uv-out", "uv_out", for_lapped}, {"--style", "style", for_render},
+    {"--animation", "animation", for_all}, {"--time", "time", for_all},   {"--frame", "frame", for_all},
+    {"--force", "", for_all},           {"--print-pipeline", "", for_all}, {"-h", "", for_all},
+    {"--help", "", for_all},
+};
+
+inline const OtherOption* other_option(std::string_view option, unsigned command) {
+    for (const auto& o : other_options)
+        if (o.option == option && (o.commands & command)) return &o;
+    return nullptr;
+}
 
 inline const Key* key_named(std::string_view name) {
     for (const auto& k : keys)
@@ -96,9 +146,9 @@ inline const Key* key_named(std::string_view name) {
     return nullptr;
 }
 
-inline const Key* key_for_option(std::string_view option) {
+inline const Key* key_for_option(std::string_view option, unsigned command = for_all) {
     for (const auto& k : keys)
-        if (k.option == option) return &k;
+        if (k.option == option && (k.commands & command)) return &k;
     return nullptr;
 }
 

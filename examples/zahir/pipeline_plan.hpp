@@ -8,6 +8,8 @@
 #include <variant>
 #include <vector>
 
+#include "animate.hpp"
+#include "lapped.hpp"
 #include "lines.hpp"
 #include "pipeline_file.hpp"
 #include "render.hpp"
@@ -30,21 +32,57 @@ struct LinesPlan {
     std::string ext;  // ".json" or ".svg"
 };
 
-struct OutputPlan {
-    std::variant<RenderPlan, LinesPlan> what;
-    std::string name;  // the name template
-    std::size_t line = 0;
+/// [[animate]] and [[lapped]]: the command itself (run_animate, run_lapped), run for each job on its command
+/// line: the options the keys stand for, then FILE, the instant and the job's files.
+struct CommandPlan {
+    int (*run)(std::span<const std::string_view>) = nullptr;
+    std::vector<std::string> words;  // the options
+    std::string style_name;          // {style}: animate's style, "lapped"
 };
 
-/// `args` as a command line, parsed by `parse`; a UsageError from it is rethrown naming the key whose option
-/// its message names (else the output's line).
-template <class F>
-auto parse_options(const Pipeline& p, const OutputSpec& o, const std::string& command, F&& parse) {
+struct OutputPlan {
+    std::variant<RenderPlan, LinesPlan, CommandPlan> what;
+    std::string name;  // the name template
+    std::size_t line = 0;
+    std::vector<std::pair<std::string, std::string>> names;  // every file written: (option, name template)
+};
+
+/// The command-line words of the options an output's keys stand for.
+inline std::vector<std::string> option_words(const OutputSpec& o) {
     std::vector<std::string> words;
     for (const auto& a : o.args) {
         if (a.value) words.push_back(a.option + "=" + *a.value);
         else words.push_back(a.option);
     }
+    return words;
+}
+
+/// A command's UsageError about the options of `o`, rethrown naming the key whose option its message names
+/// (else the key one of whose values it quotes, else the output's line).
+[[noreturn]] inline void rethrow_at(const Pipeline& p, const OutputSpec& o, const std::string& command,
+                                    const UsageError& e) {
+    std::string message = e.what();
+    if (message.starts_with(command + ": ")) message.erase(0, command.size() + 2);
+    for (const auto& a : o.args)
+        if (message.find(a.option) != std::string::npos) throw error_at(p.file, a.line, a.key, message);
+    // No option named: the key one of whose values the message quotes ('ridgez' of lines = [..., "ridgez"]).
+    for (const auto& a : o.args)
+        for (const auto& piece : split_list(a.value.value_or(""), ','))
+            if (message.find("'" + piece + "'") != std::string::npos) throw error_at(p.file, a.line, a.key, message);
+    throw error_at(p.file, o.line, "", message);
+}
+
+/// A LoadError of a file an option names, read as it is parsed (--tam DIR), rethrown at its key.
+[[noreturn]] inline void rethrow_load_at(const Pipeline& p, const OutputSpec& o, const LoadError& e) {
+    for (const auto& a : o.args)
+        if (a.option == "--tam") throw error_at(p.file, a.line, a.key, e.what());
+    throw e;
+}
+
+/// `args` as a command line, parsed by `parse`; a UsageError from it is rethrown at its key (rethrow_at).
+template <class F>
+auto parse_options(const Pipeline& p, const OutputSpec& o, const std::string& command, F&& parse) {
+    const std::vector<std::string> words = option_words(o);
     const std::vector<std::string_view> views(words.begin(), words.end());
     Args args(command, views);
     try {
@@ -52,16 +90,44 @@ auto parse_options(const Pipeline& p, const OutputSpec& o, const std::string& co
         args.finish();
         return out;
     } catch (const UsageError& e) {
-        std::string message = e.what();
-        if (message.starts_with(command + ": ")) message.erase(0, command.size() + 2);
-        for (const auto& a : o.args)
-            if (message.find(a.option) != std::string::npos) throw error_at(p.file, a.line, a.key, message);
-        // No option named: the key one of whose values the message quotes ('ridgez' of lines = [..., "ridgez"]).
-        for (const auto& a : o.args)
-            for (const auto& piece : split_list(a.value.value_or(""), ','))
-                if (message.find("'" + piece + "'") != std::string::npos) throw error_at(p.file, a.line, a.key, message);
-        throw error_at(p.file, o.line, "", message);
+        rethrow_at(p, o, command, e);
+    } catch (const LoadError& e) {
+        rethrow_load_at(p, o, e);
     }
+}
+
+/// An [[animate]] or [[lapped]] table checked by its command's own parser (pipeline::options_only: it stops
+/// before reading or writing anything), on the first input with the files' templates.
+inline CommandPlan plan_command(const Pipeline& p, const OutputSpec& o) {
+    const bool animate = o.command == Command::animate;
+    const std::string command = animate ? "animate" : "lapped";
+    CommandPlan plan{animate ? run_animate : run_lapped, option_words(o), animate ? "phong" : "lapped"};
+    for (const auto& a : o.args)
+        if (a.option == "--style") plan.style_name = *a.value;
+    std::vector<std::string> words = plan.words;
+    words.push_back(p.inputs.front().string());
+    for (const auto& [option, name] : o.names) words.push_back(option + "=" + name);
+    const std::vector<std::string_view> views(words.begin(), words.end());
+    struct OnlyOptions {
+        OnlyOptions() { options_only() = true; }
+        ~OnlyOptions() { options_only() = false; }
+    };
+    try {
+        const OnlyOptions only;
+        plan.run(views);
+    } catch (const UsageError& e) {
+        rethrow_at(p, o, command, e);
+    } catch (const LoadError& e) {
+        rethrow_load_at(p, o, e);
+    }
+    // What the command checks only once it runs: the files' kinds.
+    for (const auto& [option, name] : o.names) {
+        const std::string ext = io::detail::lowercase(std::filesystem::path(name).extension().string());
+        const std::string want = option == "--uv-out" ? ".obj" : option == "--gif" ? ".gif" : ".png";
+        if ((option != "-o" || !animate) && ext != want)
+            throw error_at(p.file, o.line, other_option(option, for_all)->key, name + ": write " + want.substr(1));
+    }
+    return plan;
 }
 
 inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
@@ -87,7 +153,11 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
                 throw error_at(p.file, o.line, "output", "format " + plan.ext.substr(1) + " but " + o.name + " is " +
                                                              ext.substr(1));
             plan.ext = ext;
-            out.push_back({plan, o.name, o.line});
+            out.push_back({plan, o.name, o.line, o.names});
+            continue;
+        }
+        if (o.command != Command::render) {
+            out.push_back({plan_command(p, o), o.name, o.line, o.names});
             continue;
         }
         for (const auto& style_name : o.styles) {
@@ -110,7 +180,7 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
                                "lines do not combine with style edges (image-space edges); use gooch or lines");
             if (io::detail::lowercase(std::filesystem::path(o.name).extension().string()) != ".png")
                 throw error_at(p.file, o.line, "output", o.name + ": [[render]] writes PNG (name it .png)");
-            out.push_back({plan, o.name, o.line});
+            out.push_back({plan, o.name, o.line, o.names});
         }
     }
     return out;

@@ -343,7 +343,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     if (line_options.any() && style == Style::edges)
         throw UsageError("render: --lines does not combine with --style edges (image-space edges); use gooch or lines");
     if (print_pipeline) {
-        write_stdout(pipeline::pipeline_text("render", args, files[0], output));
+        write_stdout(pipeline::pipeline_text("render", args, files[0]));
         return exit_ok;
     }
     std::vector<std::filesystem::path> inputs{files[0]};

@@ -12,6 +12,8 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <sstream>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -44,6 +46,8 @@ Jobs are every input x frame x view, numbered in that order; each writes all out
                     replace the other outputs (needs a manifest)
   --force           replace existing outputs
   --progress MODE   text (a line on a terminal; default), json (a JSON line a job on stderr) or none
+  --check-keys      (no PIPELINE) list the options of render, lines, animate and lapped that no pipeline key
+                    stands for, one "COMMAND OPTION" a line; exit 3 when there is one
 Exit codes: 0 every job ok, 3 a job failed (the others ran; see the manifest and stderr), 2 bad pipeline or
 command line, 1 internal error.
 )";
@@ -134,10 +138,24 @@ public:
                 inputs.push_back(*r->options.texture);
         for (const auto j : mine_) {
             if (kept_.count(j)) continue;
-            for (std::size_t o = 0; o < plans_.size(); ++o) try {
-                    check_output(jobs_[j].outputs[o], inputs, replace, true);
-                } catch (const UsageError& e) {
-                    throw pipeline::error_at(p_.file, plans_[o].line, "output", e.what());
+            const pipeline::Job& job = jobs_[j];
+            for (std::size_t o = 0; o < plans_.size(); ++o)
+                for (std::size_t f = job.first[o]; f < job.first[o + 1]; ++f) {
+                    const auto& [option, name] = plans_[o].names[f - job.first[o]];
+                    try {
+                        // animate's -o is the folder of its frames, which it makes.
+                        if (option == "-o" && std::holds_alternative<pipeline::CommandPlan>(plans_[o].what) &&
+                            std::get<pipeline::CommandPlan>(plans_[o].what).run == run_animate) {
+                            detail::check_output_folder(job.outputs[f], true);
+                            if (!replace && std::filesystem::exists(job.outputs[f]))
+                                throw UsageError(job.outputs[f].string() + ": exists; pass --force to replace its frames");
+                        } else {
+                            check_output(job.outputs[f], inputs, replace, true);
+                        }
+                    } catch (const UsageError& e) {
+                        throw pipeline::error_at(p_.file, plans_[o].line, pipeline::other_option(option, pipeline::for_all)->key,
+                                                 e.what());
+                    }
                 }
         }
     }
@@ -234,8 +252,28 @@ private:
             return s;
         };
         const std::string file = p_.inputs[i].string();
+        // Only [[animate]] and [[lapped]] outputs: each command loads the model itself.
+        if (std::all_of(plans_.begin(), plans_.end(),
+                        [](const auto& o) { return std::holds_alternative<pipeline::CommandPlan>(o.what); })) {
+            for (; next < todo.size(); ++next) {
+                const pipeline::Job& job = jobs_[todo[next]];
+                std::string failure;
+                try {
+                    make_folders(job);
+                    for (std::size_t k = 0; k < plans_.size(); ++k)
+                        run_command(std::get<pipeline::CommandPlan>(plans_[k].what), job, k, backend);
+                } catch (const std::bad_alloc&) {
+                    throw;
+                } catch (const std::exception& e) {
+                    failure = e.what();
+                }
+                finish(job, seconds(), failure, manifest);
+            }
+            return;
+        }
         try {
-            Instant at{p_.animation, p_.frames[jobs_[todo[0]].frame].time, std::nullopt};
+            const auto& first = p_.frames[jobs_[todo[0]].frame];
+            Instant at{p_.animation, first.time, first.keyframe};
             visit_instant(p_.inputs[i], at, "run", orient_, [&](auto& s) {
                 check_coordinates(file, s.positions());
                 while (next < todo.size()) {
@@ -289,10 +327,13 @@ private:
             if (v.azimuth) o.azimuth = *v.azimuth;
             if (v.elevation) o.elevation = *v.elevation;
         };
+        make_folders(job);
         for (std::size_t k = 0; k < plans_.size(); ++k) {
-            const auto& path = job.outputs[k];
-            std::error_code ec;
-            if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+            const auto& path = job.output(k);
+            if (const auto* c = std::get_if<pipeline::CommandPlan>(&plans_[k].what)) {
+                run_command(*c, job, k, backend);
+                continue;
+            }
             if (const auto* r = std::get_if<pipeline::RenderPlan>(&plans_[k].what)) {
                 RenderOptions o = r->options;
                 aim(o);
@@ -314,6 +355,40 @@ private:
         }
     }
 
+    static void make_folders(const pipeline::Job& job) {
+        for (const auto& path : job.outputs) {
+            std::error_code ec;
+            if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
+        }
+    }
+
+    /// An [[animate]] or [[lapped]] output of a job: the command on its command line, its summary on stdout
+    /// dropped; then the run's GL context current again.
+    void run_command(const pipeline::CommandPlan& c, const pipeline::Job& job, std::size_t k, Backend* backend) {
+        std::vector<std::string> words = c.words;
+        words.push_back(p_.inputs[job.input].string());
+        if (p_.animation) words.push_back("--animation=" + *p_.animation);
+        if (c.run == run_lapped) {
+            const auto& frame = p_.frames[job.frame];
+            if (frame.time) words.push_back("--time=" + pipeline::number_text(*frame.time));
+            if (frame.keyframe) words.push_back("--frame=" + std::to_string(*frame.keyframe));
+        }
+        for (std::size_t f = job.first[k]; f < job.first[k + 1]; ++f)
+            words.push_back(plans_[k].names[f - job.first[k]].first + "=" + job.outputs[f].string());
+        words.push_back("--force");  // the run checked its outputs before any work
+        const std::vector<std::string_view> views(words.begin(), words.end());
+        struct Quiet {
+            std::ostringstream sink;
+            std::streambuf* was = std::cout.rdbuf(sink.rdbuf());
+            ~Quiet() { std::cout.rdbuf(was); }
+        };
+        {
+            const Quiet quiet;
+            c.run(views);
+        }
+        if (backend) backend->make_current();
+    }
+
     pipeline::Pipeline p_;
     std::vector<pipeline::OutputPlan> plans_;
     Orient orient_;
@@ -328,11 +403,44 @@ private:
     std::vector<std::optional<FileShaderPass<Backend>>> shaders_;  // by plan
 };
 
+/// zahir run --check-keys: every option the parsers of render, lines, animate and lapped ask for (each run on
+/// no arguments, so that it asks for all of them and stops at "missing FILE") that has no place in a pipeline
+/// file, one "COMMAND OPTION" line each; exit 3 when there is one.
+inline int check_pipeline_keys() {
+    const std::pair<std::string_view, int (*)(std::span<const std::string_view>)> commands[] = {
+        {"render", run_render}, {"lines", run_lines}, {"animate", run_animate}, {"lapped", run_lapped}};
+    std::size_t missing = 0;
+    for (const auto& [name, run] : commands) {
+        std::vector<std::string> asked;
+        std::string stopped;
+        Args::asked_log() = &asked;
+        try {
+            run({});
+        } catch (const UsageError& e) {
+            stopped = e.what();
+        }
+        Args::asked_log() = nullptr;
+        if (stopped != std::string(name) + ": missing FILE" && stopped != std::string(name) + ": expected one FILE")
+            throw std::runtime_error("run --check-keys: " + std::string(name) + " stopped at '" + stopped +
+                                     "', not at its missing FILE: its options were not all asked for");
+        const auto unkeyed = pipeline::unkeyed(pipeline::command_mask(name), asked);
+        for (const auto& option : unkeyed) std::cout << name << " " << option << "\n";
+        std::cerr << "run --check-keys: " << name << ": " << asked.size() << " options asked for, " << unkeyed.size()
+                  << " without a pipeline key\n";
+        missing += unkeyed.size();
+    }
+    return missing ? exit_jobs_failed : exit_ok;
+}
+
 inline int run_run(std::span<const std::string_view> argv) {
     Args args("run", argv);
     if (args.help()) {
         std::cout << run_help;
         return exit_ok;
+    }
+    if (args.flag("--check-keys")) {
+        if (!args.finish().empty()) throw UsageError("run: --check-keys takes no PIPELINE");
+        return check_pipeline_keys();
     }
     const auto shard_text = args.value("--shard");
     const auto manifest_arg = args.value("--manifest");

@@ -4,11 +4,12 @@
 
 set(pipeline_dir ${CMAKE_CURRENT_BINARY_DIR}/cli-pipeline)
 function(zahir_pipeline_test name mode)
-    cmake_parse_arguments(T "" "PIPELINE;EXPECT;EXT" "ARGS" ${ARGN})
+    cmake_parse_arguments(T "" "PIPELINE;EXPECT;EXT" "ARGS;SIDE" ${ARGN})
     string(REPLACE ";" "|" args "${T_ARGS}")
+    string(REPLACE ";" "|" side "${T_SIDE}")
     add_test(NAME cli.pipeline_${name}
         COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli> -DMODE=${mode} -DDIR=${pipeline_dir}/${name}
-                "-DARGS=${args}" -DEXT=${T_EXT} -DPIPELINE=${T_PIPELINE} "-DEXPECT=${T_EXPECT}"
+                "-DARGS=${args}" "-DSIDE=${side}" -DEXT=${T_EXT} -DPIPELINE=${T_PIPELINE} "-DEXPECT=${T_EXPECT}"
                 -DBUNDLED=${ZAHIR_BUNDLED_DATA_DIR} -DDATA=${ZAHIR_TEST_DATA_DIR} -DSHARED=${ZAHIR_SHARED_DATA_DIR}
                 -DSOURCE=${PROJECT_SOURCE_DIR}
                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_pipeline.cmake)
@@ -50,6 +51,23 @@ zahir_pipeline_test(roundtrip_lines_svg roundtrip EXT svg ARGS lines ${spot} --l
     --hidden dashed --size 200x100 --spline catmull-rom --line-spacing 3 --width-by depth)
 zahir_pipeline_test(roundtrip_lines_json roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive
     --sug-thresh 0.02 --visibility none --azimuth 75)
+zahir_pipeline_test(roundtrip_animate roundtrip EXT frames ARGS animate ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
+    --style toon --size 48x48 --samples 1 --frames 2 --fps 10 --lines silhouette --azimuth 60 --clamp
+    --interpolation catmull-rom)
+zahir_pipeline_test(roundtrip_animate_movies roundtrip EXT frames SIDE --apng png --gif gif ARGS animate
+    ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2 --animation run --size 32x32 --samples 1 --duration 0.2 --fps 10
+    --style gooch --background 0,0,0,0)
+zahir_pipeline_test(roundtrip_animate_mesh roundtrip EXT frames ARGS animate ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
+    --mesh ply --frames 2 --source-fps 12)
+zahir_pipeline_test(roundtrip_lapped roundtrip EXT png SIDE --uv-out obj ARGS lapped ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
+    --size 48x48 --samples 1 --seed 7 --field axis:0,1,0 --scale 0.8 --max-stretch 3 --smooth 4 --elevation 30)
+zahir_pipeline_test(roundtrip_lapped_time roundtrip EXT png ARGS lapped ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
+    --size 32x32 --samples 1 --time 0.1 --scale 40)
+zahir_pipeline_test(roundtrip_render_frame roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
+    --style toon --size 48x48 --samples 1 --frame 3 --bands 5 --light 1,1,0)
+# Every option of render, lines, animate and lapped has a key (the parsers list what they ask for).
+add_test(NAME cli.pipeline_every_option_keyed COMMAND zahir_cli run --check-keys)
+set_tests_properties(cli.pipeline_every_option_keyed PROPERTIES LABELS cli)
 zahir_pipeline_test(roundtrip_md2 roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
     --style toon --size 64x64 --samples 1 --time 0.3)
 

@@ -1,6 +1,7 @@
 # zahir run, tested as a user runs it. cmake -DZAHIR=bin -DMODE=... -DDIR=scratch [...] -P run_pipeline.cmake
-#   roundtrip  -DARGS="render|FILE|--style|toon..." -DEXT=png: the command, then its --print-pipeline run by
-#              zahir run, write the same bytes
+#   roundtrip  -DARGS="render|FILE|--style|toon..." -DEXT=png [-DSIDE="--uv-out|obj"]: the command, then its
+#              --print-pipeline run by zahir run, write the same bytes (EXT frames: a folder of frames)
+#   keys       zahir run --check-keys: every option of render, lines, animate and lapped has its pipeline key
 #   hostile    -DPIPELINE=template.toml -DEXPECT=regex: exit 2, stderr matching EXPECT, and nothing written
 #   shards     -DPIPELINE=template.toml: 4 shards under GNU parallel write what one run writes, byte for byte,
 #              and their merged manifest lists every job once
@@ -46,8 +47,8 @@ endfunction()
 
 # Every file under a and b the same, and as many (at least `least`).
 function(same_tree a b least)
-    file(GLOB_RECURSE fa RELATIVE ${a} ${a}/*.png ${a}/*.svg ${a}/*.json)
-    file(GLOB_RECURSE fb RELATIVE ${b} ${b}/*.png ${b}/*.svg ${b}/*.json)
+    file(GLOB_RECURSE fa RELATIVE ${a} ${a}/*.png ${a}/*.svg ${a}/*.json ${a}/*.ply ${a}/*.obj ${a}/*.csv)
+    file(GLOB_RECURSE fb RELATIVE ${b} ${b}/*.png ${b}/*.svg ${b}/*.json ${b}/*.ply ${b}/*.obj ${b}/*.csv)
     list(SORT fa)
     list(SORT fb)
     list(LENGTH fa n)
@@ -65,9 +66,21 @@ endfunction()
 set(SPOT ${BUNDLED}/spot/spot_triangulated.obj)
 
 if(MODE STREQUAL "roundtrip")
+    # EXT frames: -o is a folder of frames (animate), compared file by file. SIDE "OPTION;EXT;...": more
+    # files the command writes (--uv-out obj, --apng png), named direct.EXT and piped.EXT too.
+    string(REPLACE "|" ";" SIDE "${SIDE}")
+    set(direct_side)
+    set(piped_side)
+    set(side_exts)
+    while(SIDE)
+        list(POP_FRONT SIDE option ext)
+        list(APPEND direct_side ${option} ${DIR}/direct_side.${ext})
+        list(APPEND piped_side ${option} ${DIR}/piped_side.${ext})
+        list(APPEND side_exts ${ext})
+    endwhile()
     list(GET ARGS 0 command)
-    zahir_ok("the command" ${ARGS} -o ${DIR}/direct.${EXT})
-    execute_process(COMMAND ${ZAHIR} ${ARGS} -o ${DIR}/piped.${EXT} --print-pipeline
+    zahir_ok("the command" ${ARGS} -o ${DIR}/direct.${EXT} ${direct_side})
+    execute_process(COMMAND ${ZAHIR} ${ARGS} -o ${DIR}/piped.${EXT} ${piped_side} --print-pipeline
         OUTPUT_FILE ${DIR}/p.toml RESULT_VARIABLE rc ERROR_VARIABLE err)
     file(READ ${DIR}/p.toml text)
     message("${text}${err}")
@@ -75,10 +88,22 @@ if(MODE STREQUAL "roundtrip")
         message(FATAL_ERROR "--print-pipeline: exit ${rc}, or it wrote the output")
     endif()
     zahir_ok("zahir run" run ${DIR}/p.toml)
-    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/direct.${EXT} ${DIR}/piped.${EXT}
-        RESULT_VARIABLE diff)
-    if(diff)
-        message(FATAL_ERROR "zahir run on the printed pipeline wrote other bytes than zahir ${command}")
+    if(EXT STREQUAL "frames")
+        same_tree(${DIR}/direct.frames ${DIR}/piped.frames 2)
+    else()
+        set(pairs direct.${EXT}|piped.${EXT})
+        foreach(ext IN LISTS side_exts)
+            list(APPEND pairs direct_side.${ext}|piped_side.${ext})
+        endforeach()
+        foreach(pair IN LISTS pairs)
+            string(REPLACE "|" ";" pair "${pair}")
+            list(GET pair 0 a)
+            list(GET pair 1 b)
+            execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/${a} ${DIR}/${b} RESULT_VARIABLE diff)
+            if(diff)
+                message(FATAL_ERROR "zahir run on the printed pipeline wrote other bytes than zahir ${command} (${b})")
+            endif()
+        endforeach()
     endif()
 elseif(MODE STREQUAL "hostile")
     pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
