@@ -130,9 +130,46 @@ inline CommandPlan plan_command(const Pipeline& p, const OutputSpec& o) {
     return plan;
 }
 
+/// What would fail only once a job draws, found now: a camera whose eye is its target, or whose up is zero or
+/// along the view direction (for every view of the pipeline whose direction is known before the model is
+/// loaded), and a --texture that cannot be read. Each an error at its key.
+inline void check_job_values(const Pipeline& p, const OutputSpec& o) {
+    const OptionArg *eye = nullptr, *target = nullptr, *up = nullptr;
+    std::optional<float> azimuth, elevation;
+    for (const auto& a : o.args) {
+        if (a.option == "--eye") eye = &a;
+        else if (a.option == "--target") target = &a;
+        else if (a.option == "--up") up = &a;
+        else if (a.option == "--azimuth") azimuth = std::stof(*a.value);
+        else if (a.option == "--elevation") elevation = std::stof(*a.value);
+        else if (a.option == "--texture") {
+            std::uintmax_t size = 0;
+            if (const auto why = io::detail::unreadable_reason(*a.value, io::detail::max_input_bytes, size))
+                throw error_at(p.file, a.line, a.key, *a.value + ": " + *why);
+        }
+    }
+    const auto vec = [](const OptionArg* a) { return detail::parse_vec3(a->option, *a->value); };
+    if (up && !(glm::length(vec(up)) > 0.0f)) throw error_at(p.file, up->line, up->key, "must not be zero");
+    if (eye && target && vec(eye) == vec(target))
+        throw error_at(p.file, target->line, target->key, "is the eye's point (the camera looks nowhere)");
+    if (!up) return;
+    std::vector<Vec3> directions;  // from the target to the eye
+    if (eye && target) directions.push_back(vec(eye) - vec(target));
+    else if (!eye && !target)
+        for (const auto& v : p.views) {
+            const float az = glm::radians(v.azimuth.value_or(azimuth.value_or(30.0f)));
+            const float el = glm::radians(std::clamp(v.elevation.value_or(elevation.value_or(15.0f)), -89.0f, 89.0f));
+            directions.emplace_back(std::cos(el) * std::sin(az), std::sin(el), std::cos(el) * std::cos(az));
+        }
+    for (const auto& d : directions)
+        if (glm::length(glm::cross(d, vec(up))) == 0.0f)
+            throw error_at(p.file, up->line, up->key, "is along the view direction (the picture would have no up)");
+}
+
 inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
     std::vector<OutputPlan> out;
     for (const auto& o : p.outputs) {
+        check_job_values(p, o);
         if (o.command == Command::lines) {
             LinesPlan plan = parse_options(p, o, "lines", [](Args& args) {
                 LinesPlan l;

@@ -39,6 +39,23 @@ zahir_pipeline_test(same_name hostile PIPELINE ${hostile}/same_name.toml
     EXPECT "pipeline.toml:6: key 'output': .*spot_triangulated.png would be written by job spot_triangulated/0/front and by job spot_triangulated/0/back")
 zahir_pipeline_test(time_of_static hostile PIPELINE ${hostile}/time_of_static.toml
     EXPECT "pipeline.toml:3: key 'times': .*spot_triangulated.obj is one mesh")
+# What would fail only once a job draws, found before any work.
+zahir_pipeline_test(eye_at_target hostile PIPELINE ${hostile}/eye_at_target.toml
+    EXPECT "pipeline.toml:6: key 'target': is the eye's point")
+zahir_pipeline_test(up_along_view hostile PIPELINE ${hostile}/up_along_view.toml
+    EXPECT "pipeline.toml:7: key 'up': is along the view direction")
+zahir_pipeline_test(missing_texture hostile PIPELINE ${hostile}/missing_texture.toml
+    EXPECT "pipeline.toml:6: key 'texture': .*no_such_texture.png: no such file")
+zahir_pipeline_test(missing_tam hostile PIPELINE ${hostile}/missing_tam.toml
+    EXPECT "pipeline.toml:7: key 'tam': .*no_such_tam: not a folder")
+zahir_pipeline_test(missing_lapped_texture hostile PIPELINE ${hostile}/missing_lapped_texture.toml
+    EXPECT "pipeline.toml:6: key 'texture': .*no_such_patch.png: no such file")
+zahir_pipeline_test(frames_folder_is_file hostile PIPELINE ${hostile}/frames_folder_is_file.toml
+    EXPECT "pipeline.toml:6: key 'output': .*spot_triangulated.obj: exists and is not a folder")
+zahir_pipeline_test(animate_with_times hostile PIPELINE ${hostile}/animate_with_times.toml
+    EXPECT "pipeline.toml:4: key 'times': does not go with \\[\\[animate\\]\\]")
+zahir_pipeline_test(bad_uv_out hostile PIPELINE ${hostile}/bad_uv_out.toml
+    EXPECT "pipeline.toml:5: key 'uv_out': .*ply: write obj")
 
 # --print-pipeline: zahir run on what it prints writes the bytes the command writes.
 set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
