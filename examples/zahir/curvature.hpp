@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "print_pipeline.hpp"
 #include "zahir/io/detail/output.hpp"
 #include "zahir/io/detail/text.hpp"
 #include "zahir/io/load.hpp"
@@ -63,6 +64,7 @@ inline int run_curvature(std::span<const std::string_view> argv) {
     for (const auto& s : {smooth, smooth_edges})
         if (s && !(*s >= 0.0f && std::isfinite(*s)))
             throw UsageError("curvature: the smoothing width must be a finite number >= 0");
+    if (pipeline::options_only()) return exit_ok;  // zahir run checks a [[curvature]] table's options
     const std::filesystem::path out_path(*out);
     const std::filesystem::path input(files[0]);
     check_output(out_path, std::span(&input, 1), force);

@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "cli.hpp"
+#include "print_pipeline.hpp"
 #include "gltf_info.hpp"
 #include "keyframe_input.hpp"
 #include "skinned_input.hpp"
@@ -85,6 +86,7 @@ inline int run_export(std::span<const std::string_view> argv) {
     if (time && !std::isfinite(*time)) throw UsageError("export: --time must be finite");
     if (frame && *frame < 0) throw UsageError("export: --frame must be 0 or more");
     if (!(fps > 0.0) || !std::isfinite(fps)) throw UsageError("export: --fps must be positive");
+    if (pipeline::options_only()) return exit_ok;  // zahir run checks an [[export]] table's options
     const std::filesystem::path input = files[0], output = *out;
     check_output(output, input_files(input), force);
     check_mesh_output("export", output);

@@ -52,7 +52,7 @@ struct OptionArg {
 };
 
 /// The output tables, in command_names' order.
-enum class Command { render, lines, animate, lapped };
+enum class Command { render, lines, animate, lapped, curvature, export_ };
 
 /// One [[render]], [[lines]], [[animate]] or [[lapped]] table: what each job writes.
 struct OutputSpec {
@@ -122,7 +122,8 @@ public:
             const std::string name(k.str());
             if (name != "input" && name != "camera" && name != "manifest" && !command_mask(name))
                 throw error_at(file_, line(k), name, "unknown key (a pipeline has [input], [camera], [[render]], "
-                                                     "[[lines]], [[animate]], [[lapped]] and manifest)");
+                                                     "[[lines]], [[animate]], [[lapped]], [[curvature]], [[export]] "
+                                                     "and manifest)");
         }
         if (const auto* m = root.get("manifest")) p.manifest = path_value("manifest", *m);
         const toml::table* input = table_at(root, "input", true);
@@ -153,7 +154,8 @@ public:
         }
         if (p.outputs.empty())
             throw error_at(file_, 1, "", "no outputs: give a [[render]] (PNG), [[lines]] (JSON, SVG), [[animate]] "
-                                         "(frames) or [[lapped]] (PNG) table");
+                                         "(frames), [[lapped]] (PNG), [[curvature]] (CSV, PLY) or [[export]] "
+                                         "(a posed mesh) table");
         return p;
     }
 
@@ -265,8 +267,8 @@ private:
     void options_of(const toml::table& t, Section section, unsigned commands, std::vector<OptionArg>& out) const {
         for (auto&& [k, v] : t) {
             const std::string name(k.str());
-            const Key* key = key_named(name);
-            if (!key || key->section != section || !(key->commands & commands)) continue;
+            const Key* key = key_named(name, commands);
+            if (!key || key->section != section) continue;
             OptionArg a{std::string(key->option), std::nullopt, name, line(k)};
             if (key->kind == Kind::flag) {
                 if (!v.is_boolean()) throw wrong_type(name, v, kind_expects(key->kind));
@@ -284,8 +286,8 @@ private:
         for (auto&& [k, v] : t) {
             const std::string_view name = k.str();
             if (std::find(own.begin(), own.end(), name) != own.end()) continue;
-            const Key* key = key_named(name);
-            if (key && key->section == section && (key->commands & commands)) continue;
+            const Key* key = key_named(name, commands);
+            if (key && key->section == section) continue;
             throw error_at(file_, line(k), name, "unknown key in [" + table + "]");
         }
     }

@@ -65,6 +65,8 @@ inline std::vector<Job> make_jobs(const Pipeline& p, const std::vector<OutputPla
                 Job job{jobs.size(), i, f, v, model + "/" + p.frames[f].name + "/" + p.views[v].name, {}, {}};
                 for (const auto& o : plans) {
                     job.first.push_back(job.outputs.size());
+                    // A file of the model at this instant, not of a view: written by the instant's first job.
+                    if (const auto* c = std::get_if<CommandPlan>(&o.what); c && !c->per_view && v > 0) continue;
                     for (const auto& [option, name] : o.names) {
                         std::filesystem::path path = expand_name(p, o, name, model, p.views[v].name, p.frames[f]);
                         path = path.lexically_normal();

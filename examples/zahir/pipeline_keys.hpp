@@ -15,7 +15,8 @@
 
 namespace zahir::cli::pipeline {
 
-/// Where a key is written: [input], [camera], or an output table ([[render]], [[lines]], [[animate]], [[lapped]]).
+/// Where a key is written: [input], [camera], or an output table ([[render]], [[lines]], [[animate]], [[lapped]],
+/// [[curvature]], [[export]]).
 enum class Section { input, camera, output };
 
 /// What a key's value is, and how it becomes the option's text. Every kind but flag also takes a string, given
@@ -35,16 +36,18 @@ enum class Kind {
 };
 
 /// The commands an option belongs to, one bit each (a camera key reaches the outputs whose command takes it).
-inline constexpr unsigned for_render = 1, for_lines = 2, for_animate = 4, for_lapped = 8;
-inline constexpr unsigned for_all = 15;
+inline constexpr unsigned for_render = 1, for_lines = 2, for_animate = 4, for_lapped = 8, for_curvature = 16,
+                          for_export = 32;
+inline constexpr unsigned for_all = 63;
+inline constexpr unsigned for_views = for_render | for_lines | for_animate | for_lapped;  // the camera options
 inline constexpr unsigned for_pictures = for_render | for_animate | for_lapped;  // the image options
 inline constexpr unsigned for_strokes = for_render | for_lines | for_animate;    // the line options
 inline constexpr unsigned for_styles = for_render | for_animate;                 // the styles' parameters
 
 /// The output tables, and the command each stands for.
-inline constexpr std::string_view command_names[] = {"render", "lines", "animate", "lapped"};
+inline constexpr std::string_view command_names[] = {"render", "lines", "animate", "lapped", "curvature", "export"};
 inline unsigned command_mask(std::string_view command) {
-    for (unsigned i = 0; i < 4; ++i)
+    for (unsigned i = 0; i < std::size(command_names); ++i)
         if (command_names[i] == command) return 1u << i;
     return 0;
 }
@@ -62,13 +65,13 @@ inline constexpr Key keys[] = {
     // [input]: how the model is read (orient_input.hpp)
     {"orient",          "--orient",          Section::input,  Kind::text,       for_all},
     // [camera]: the view options (view_options.hpp) and the picture's (render.hpp)
-    {"size",            "--size",            Section::camera, Kind::size,       for_all},
-    {"azimuth",         "--azimuth",         Section::camera, Kind::number,     for_all},
-    {"elevation",       "--elevation",       Section::camera, Kind::number,     for_all},
-    {"eye",             "--eye",             Section::camera, Kind::vec3,       for_all},
-    {"target",          "--target",          Section::camera, Kind::vec3,       for_all},
-    {"up",              "--up",              Section::camera, Kind::vec3,       for_all},
-    {"fov",             "--fov",             Section::camera, Kind::number,     for_all},
+    {"size",            "--size",            Section::camera, Kind::size,       for_views},
+    {"azimuth",         "--azimuth",         Section::camera, Kind::number,     for_views},
+    {"elevation",       "--elevation",       Section::camera, Kind::number,     for_views},
+    {"eye",             "--eye",             Section::camera, Kind::vec3,       for_views},
+    {"target",          "--target",          Section::camera, Kind::vec3,       for_views},
+    {"up",              "--up",              Section::camera, Kind::vec3,       for_views},
+    {"fov",             "--fov",             Section::camera, Kind::number,     for_views},
     {"samples",         "--samples",         Section::camera, Kind::integer,    for_pictures},
     {"background",      "--background",      Section::camera, Kind::color4,     for_pictures},
     // [[render]], [[animate]], [[lapped]]: the style's parameters (render.hpp); lapped: the patch image
@@ -82,9 +85,9 @@ inline constexpr Key keys[] = {
     {"fps",             "--fps",             Section::output, Kind::number,     for_animate},
     {"duration",        "--duration",        Section::output, Kind::number,     for_animate},
     {"frames",          "--frames",          Section::output, Kind::integer,    for_animate},
-    {"interpolation",   "--interpolation",   Section::output, Kind::text,       for_animate},
+    {"interpolation",   "--interpolation",   Section::output, Kind::text,       for_animate | for_export},
     {"skinning",        "--skinning",        Section::output, Kind::text,       for_animate},
-    {"clamp",           "--clamp",           Section::output, Kind::flag,       for_animate},
+    {"clamp",           "--clamp",           Section::output, Kind::flag,       for_animate | for_export},
     {"source_fps",      "--source-fps",      Section::output, Kind::number,     for_animate},
     // [[lapped]]: the patches (lapped.hpp)
     {"field",           "--field",           Section::output, Kind::text,       for_lapped},
@@ -92,6 +95,14 @@ inline constexpr Key keys[] = {
     {"smooth",          "--smooth",          Section::output, Kind::integer,    for_lapped},
     {"max_stretch",     "--max-stretch",     Section::output, Kind::number,     for_lapped},
     {"seed",            "--seed",            Section::output, Kind::integer,    for_lapped},
+    // [[export]]: the posed mesh (export.hpp); its --fps is a folder of frames' rate, as animate's --source-fps
+    {"source_fps",      "--fps",             Section::output, Kind::number,     for_export},
+    // [[curvature]]: the estimate and the file (curvature.hpp)
+    {"smooth",          "--smooth",          Section::output, Kind::number,     for_curvature},
+    {"smooth_edges",    "--smooth-edges",    Section::output, Kind::number,     for_curvature},
+    {"threads",         "--threads",         Section::output, Kind::integer,    for_curvature},
+    {"weld",            "--weld",            Section::output, Kind::flag,       for_curvature},
+    {"ascii",           "--ascii",           Section::output, Kind::flag,       for_curvature},
     // [[lines]]: the output's format (lines.hpp)
     {"format",          "--format",          Section::output, Kind::text,       for_lines},
     // render, lines, animate: the line families, their thresholds and their strokes (line_options.hpp)
@@ -140,9 +151,9 @@ inline const OtherOption* other_option(std::string_view option, unsigned command
     return nullptr;
 }
 
-inline const Key* key_named(std::string_view name) {
+inline const Key* key_named(std::string_view name, unsigned command = for_all) {
     for (const auto& k : keys)
-        if (k.name == name) return &k;
+        if (k.name == name && (k.commands & command)) return &k;
     return nullptr;
 }
 

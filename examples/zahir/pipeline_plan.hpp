@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "animate.hpp"
+#include "curvature.hpp"
+#include "export.hpp"
 #include "lapped.hpp"
 #include "lines.hpp"
 #include "pipeline_file.hpp"
@@ -32,12 +34,14 @@ struct LinesPlan {
     std::string ext;  // ".json" or ".svg"
 };
 
-/// [[animate]] and [[lapped]]: the command itself (run_animate, run_lapped), run for each job on its command
-/// line: the options the keys stand for, then FILE, the instant and the job's files.
+/// [[animate]], [[lapped]], [[curvature]], [[export]]: the command itself (run_animate...), run for each job
+/// on its command line: the options the keys stand for, then FILE, the instant and the job's files.
 struct CommandPlan {
     int (*run)(std::span<const std::string_view>) = nullptr;
     std::vector<std::string> words;  // the options
-    std::string style_name;          // {style}: animate's style, "lapped"
+    std::string style_name;          // {style}: animate's style, else the command's name
+    bool instant = false;            // given the job's --time or --frame (lapped, export)
+    bool per_view = true;            // false: written once per input and frame (curvature, export)
 };
 
 struct OutputPlan {
@@ -100,10 +104,21 @@ auto parse_options(const Pipeline& p, const OutputSpec& o, const std::string& co
 /// before reading or writing anything), on the first input with the files' templates.
 inline CommandPlan plan_command(const Pipeline& p, const OutputSpec& o) {
     const bool animate = o.command == Command::animate;
-    const std::string command = animate ? "animate" : "lapped";
-    CommandPlan plan{animate ? run_animate : run_lapped, option_words(o), animate ? "phong" : "lapped"};
+    const std::string command(command_names[int(o.command)]);
+    using Run = int (*)(std::span<const std::string_view>);
+    constexpr Run runs[] = {nullptr, nullptr, run_animate, run_lapped, run_curvature, run_export};
+    CommandPlan plan{runs[int(o.command)], option_words(o), animate ? "phong" : command,
+                     o.command == Command::lapped || o.command == Command::export_,
+                     o.command == Command::animate || o.command == Command::lapped};
     for (const auto& a : o.args)
         if (a.option == "--style") plan.style_name = *a.value;
+    // curvature reads one mesh file (no instant of an animation).
+    std::error_code ec;
+    if (o.command == Command::curvature)
+        for (const auto& in : p.inputs)
+            if (is_gltf_path(in) || is_md2_path(in) || std::filesystem::is_directory(in, ec))
+                throw error_at(p.file, o.line, "output", in.string() + " is animated; [[curvature]] reads one mesh "
+                                                         "(write the pose with [[export]], then run on it)");
     std::vector<std::string> words = plan.words;
     words.push_back(p.inputs.front().string());
     for (const auto& [option, name] : o.names) words.push_back(option + "=" + name);
@@ -123,9 +138,14 @@ inline CommandPlan plan_command(const Pipeline& p, const OutputSpec& o) {
     // What the command checks only once it runs: the files' kinds.
     for (const auto& [option, name] : o.names) {
         const std::string ext = io::detail::lowercase(std::filesystem::path(name).extension().string());
-        const std::string want = option == "--uv-out" ? ".obj" : option == "--gif" ? ".gif" : ".png";
-        if ((option != "-o" || !animate) && ext != want)
-            throw error_at(p.file, o.line, other_option(option, for_all)->key, name + ": write " + want.substr(1));
+        std::vector<std::string> want{option == "--uv-out" ? ".obj" : option == "--gif" ? ".gif" : ".png"};
+        if (option == "-o" && o.command == Command::curvature) want = {".csv", ".ply"};
+        if (option == "-o" && o.command == Command::export_) want = {".ply", ".obj", ".off"};
+        if ((option != "-o" || !animate) && std::find(want.begin(), want.end(), ext) == want.end()) {
+            std::string names;
+            for (const auto& w : want) names += (names.empty() ? "" : " or ") + w.substr(1);
+            throw error_at(p.file, o.line, other_option(option, for_all)->key, name + ": write " + names);
+        }
     }
     return plan;
 }

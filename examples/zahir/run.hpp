@@ -46,8 +46,8 @@ Jobs are every input x frame x view, numbered in that order; each writes all out
                     replace the other outputs (needs a manifest)
   --force           replace existing outputs
   --progress MODE   text (a line on a terminal; default), json (a JSON line a job on stderr) or none
-  --check-keys      (no PIPELINE) list the options of render, lines, animate and lapped that no pipeline key
-                    stands for, one "COMMAND OPTION" a line; exit 3 when there is one
+  --check-keys      (no PIPELINE) list the options of render, lines, animate, lapped, curvature and export
+                    that no pipeline key stands for, one "COMMAND OPTION" a line; exit 3 when there is one
 Exit codes: 0 every job ok, 3 a job failed (the others ran; see the manifest and stderr), 2 bad pipeline or
 command line, 1 internal error.
 )";
@@ -365,10 +365,11 @@ private:
     /// An [[animate]] or [[lapped]] output of a job: the command on its command line, its summary on stdout
     /// dropped; then the run's GL context current again.
     void run_command(const pipeline::CommandPlan& c, const pipeline::Job& job, std::size_t k, Backend* backend) {
+        if (job.first[k] == job.first[k + 1]) return;  // written by another view's job
         std::vector<std::string> words = c.words;
         words.push_back(p_.inputs[job.input].string());
-        if (p_.animation) words.push_back("--animation=" + *p_.animation);
-        if (c.run == run_lapped) {
+        if (p_.animation && c.run != run_curvature) words.push_back("--animation=" + *p_.animation);
+        if (c.instant) {
             const auto& frame = p_.frames[job.frame];
             if (frame.time) words.push_back("--time=" + pipeline::number_text(*frame.time));
             if (frame.keyframe) words.push_back("--frame=" + std::to_string(*frame.keyframe));
@@ -403,12 +404,13 @@ private:
     std::vector<std::optional<FileShaderPass<Backend>>> shaders_;  // by plan
 };
 
-/// zahir run --check-keys: every option the parsers of render, lines, animate and lapped ask for (each run on
+/// zahir run --check-keys: every option the parsers of render, lines, animate, lapped, curvature and export ask for (each run on
 /// no arguments, so that it asks for all of them and stops at "missing FILE") that has no place in a pipeline
 /// file, one "COMMAND OPTION" line each; exit 3 when there is one.
 inline int check_pipeline_keys() {
     const std::pair<std::string_view, int (*)(std::span<const std::string_view>)> commands[] = {
-        {"render", run_render}, {"lines", run_lines}, {"animate", run_animate}, {"lapped", run_lapped}};
+        {"render", run_render},       {"lines", run_lines},   {"animate", run_animate},
+        {"lapped", run_lapped},       {"curvature", run_curvature}, {"export", run_export}};
     std::size_t missing = 0;
     for (const auto& [name, run] : commands) {
         std::vector<std::string> asked;

@@ -56,6 +56,8 @@ zahir_pipeline_test(animate_with_times hostile PIPELINE ${hostile}/animate_with_
     EXPECT "pipeline.toml:4: key 'times': does not go with \\[\\[animate\\]\\]")
 zahir_pipeline_test(bad_uv_out hostile PIPELINE ${hostile}/bad_uv_out.toml
     EXPECT "pipeline.toml:5: key 'uv_out': .*ply: write obj")
+zahir_pipeline_test(curvature_of_animated hostile PIPELINE ${hostile}/curvature_of_animated.toml
+    EXPECT "pipeline.toml:5: key 'output': .*faerie.md2 is animated")
 
 # --print-pipeline: zahir run on what it prints writes the bytes the command writes.
 set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
@@ -82,7 +84,7 @@ zahir_pipeline_test(roundtrip_lapped_time roundtrip EXT png ARGS lapped ${ZAHIR_
     --size 32x32 --samples 1 --time 0.1 --scale 40)
 zahir_pipeline_test(roundtrip_render_frame roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
     --style toon --size 48x48 --samples 1 --frame 3 --bands 5 --light 1,1,0)
-# Every option of render, lines, animate and lapped has a key (the parsers list what they ask for).
+# Every option of render, lines, animate, lapped, curvature and export has a key (the parsers list what they ask for).
 add_test(NAME cli.pipeline_every_option_keyed COMMAND zahir_cli run --check-keys)
 set_tests_properties(cli.pipeline_every_option_keyed PROPERTIES LABELS cli)
 zahir_pipeline_test(roundtrip_md2 roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
@@ -92,6 +94,8 @@ zahir_pipeline_test(roundtrip_md2 roundtrip EXT png ARGS render ${ZAHIR_SHARED_D
 zahir_pipeline_test(shards shards PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_batch.toml)
 zahir_pipeline_test(resume resume PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_batch.toml)
 zahir_pipeline_test(frames frames PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_frames.toml)
+zahir_pipeline_test(curvature curvature PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_curvature.toml)
+zahir_pipeline_test(posed posed PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_posed.toml)
 zahir_pipeline_test(bad_model badmodel PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_bad_model.toml)
 
 # The shipped pipelines (examples/batch/), at 64x64.

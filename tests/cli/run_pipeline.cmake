@@ -8,6 +8,8 @@
 #   resume     -DPIPELINE=template.toml: a run killed after 2 jobs, resumed, redoes only the others and writes
 #              what one run writes
 #   frames     -DPIPELINE=template.toml: frame 2 of an MD2 at 10 fps is what render and lines write at --time 0.2
+#   curvature  -DPIPELINE=template.toml: its curvature CSV and PLY are what zahir curvature writes
+#   posed      -DPIPELINE=template.toml: its posed meshes are what zahir export --time writes
 #   badmodel   -DPIPELINE=template.toml: a model that does not load fails its job (exit 3); the other runs
 #   shipped    -DPIPELINE=examples/batch/x.toml -DSOURCE=repo: the shipped pipeline runs (at 64x64, orbit 2)
 # Templates have @SPOT@, @SHARED@ (the shared data folder), @DATA@ (tests/data) and @OUT@ (where outputs go).
@@ -105,6 +107,36 @@ if(MODE STREQUAL "roundtrip")
             endif()
         endforeach()
     endif()
+elseif(MODE STREQUAL "curvature" OR MODE STREQUAL "posed")
+    # The pipeline's curvature files and posed meshes are what zahir curvature and zahir export write.
+    pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
+    zahir_ok("the run" run ${DIR}/pipeline.toml --progress none)
+    if(MODE STREQUAL "curvature")
+        zahir_ok("curvature" curvature ${SPOT} -o ${DIR}/direct.csv)
+        zahir_ok("curvature" curvature ${SPOT} -o ${DIR}/direct.ply --ascii --smooth 0.5)
+        set(pairs direct.csv|out/spot_triangulated.csv direct.ply|out/spot_triangulated-curvature.ply)
+        set(count 4)  # and two views' lines
+    else()
+        set(faerie ${SHARED}/md2/faerie/faerie.md2)
+        zahir_ok("export" export ${faerie} --time 0.1 -o ${DIR}/direct1.ply)
+        zahir_ok("export" export ${faerie} --time 0.2 -o ${DIR}/direct2.ply)
+        set(pairs direct1.ply|out/faerie-1-0.1.ply direct2.ply|out/faerie-2-0.2.ply)
+        set(count 2)  # one a frame, whatever the views
+    endif()
+    file(GLOB written ${DIR}/out/*)
+    list(LENGTH written n)
+    if(NOT n EQUAL count)
+        message(FATAL_ERROR "${n} files written, ${count} expected: ${written}")
+    endif()
+    foreach(pair IN LISTS pairs)
+        string(REPLACE "|" ";" pair "${pair}")
+        list(GET pair 0 a)
+        list(GET pair 1 b)
+        execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/${a} ${DIR}/${b} RESULT_VARIABLE diff)
+        if(diff)
+            message(FATAL_ERROR "${b} differs from what the command wrote (${a})")
+        endif()
+    endforeach()
 elseif(MODE STREQUAL "hostile")
     pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
     zahir(rc err run ${DIR}/pipeline.toml --manifest ${DIR}/out/manifest.jsonl)
