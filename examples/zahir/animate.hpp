@@ -228,6 +228,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     }
     if (out.lines.any() && out.style == Style::edges)
         throw UsageError("animate: --lines does not combine with --style edges (image-space edges); use gooch or lines");
+    refuse_orthographic_lines("animate", out.render, out.lines.any());
     if (!(source_fps > 0.0) || !std::isfinite(source_fps)) throw UsageError("animate: --source-fps must be positive");
     // The schedule's own checks, before loading prints any warning about the file (make_schedule repeats them).
     if (duration && frames) throw UsageError("animate: give --duration or --frames, not both");

@@ -103,6 +103,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const Instant instant = Instant::parse(args);
     const Orient orient = parse_orient(args);
     const auto files = args.finish();
+    refuse_orthographic_lines("lines", view_options, true);
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
     if (!out) throw UsageError("lines: missing -o OUT.json");
     if (format && *format != "json" && *format != "svg")

@@ -403,15 +403,8 @@ private:
     }
 
     void read_views(const toml::table& t, Pipeline& p) {
-        static constexpr std::string_view own[] = {"orbit", "views", "projection"};
+        static constexpr std::string_view own[] = {"orbit", "views"};
         check_keys(t, "camera", Section::camera, for_all, own);
-        if (const auto* n = t.get("projection")) {
-            const std::string v = string_value("projection", *n);
-            if (v == "orthographic")
-                throw error_at(file_, line(*n), "projection", "orthographic is not available yet (Zahir's camera "
-                                                              "is perspective; give fov instead)");
-            if (v != "perspective") throw error_at(file_, line(*n), "projection", "must be perspective, got '" + v + "'");
-        }
         const auto* orbit = t.get("orbit");
         const auto* views = t.get("views");
         for (const auto* n : {orbit, views})

@@ -72,6 +72,8 @@ inline constexpr Key keys[] = {
     {"target",          "--target",          Section::camera, Kind::vec3,       for_views},
     {"up",              "--up",              Section::camera, Kind::vec3,       for_views},
     {"fov",             "--fov",             Section::camera, Kind::number,     for_views},
+    {"projection",      "--projection",      Section::camera, Kind::text,       for_views},
+    {"ortho_height",    "--ortho-height",    Section::camera, Kind::number,     for_views},
     {"samples",         "--samples",         Section::camera, Kind::integer,    for_pictures},
     {"background",      "--background",      Section::camera, Kind::color4,     for_pictures},
     // [[render]], [[animate]], [[lapped]]: the style's parameters (render.hpp); lapped: the patch image

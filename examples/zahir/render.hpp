@@ -260,7 +260,9 @@ inline float hatch_tile(const RenderOptions& o, const BoundingSphere& sphere) {
     if (o.stroke_scale > 0.0f) {
         const render::View v = make_view(o, sphere);
         const float distance = glm::length(v.camera.eye - sphere.center);
-        const float per_pixel = 2.0f * distance * std::tan(glm::radians(v.camera.fov_y) / 2.0f) / float(o.height);
+        const float per_pixel = (v.camera.ortho_height > 0.0f ? v.camera.ortho_height
+                                                               : 2.0f * distance * std::tan(glm::radians(v.camera.fov_y) / 2.0f)) /
+                                float(o.height);
         return o.stroke_scale * per_pixel;
     }
     return 0.5f * sphere.radius * std::max(1.0f, 800.0f / float(std::min(o.width, o.height)));
@@ -342,6 +344,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     const Style style = Style(it - style_names.begin());
     if (line_options.any() && style == Style::edges)
         throw UsageError("render: --lines does not combine with --style edges (image-space edges); use gooch or lines");
+    refuse_orthographic_lines("render", options, line_options.any());
     if (print_pipeline) {
         write_stdout(pipeline::pipeline_text("render", args, files[0]));
         return exit_ok;
@@ -378,6 +381,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     if (files.empty()) throw UsageError("gallery: missing FILE");
     if (files.size() > 1) throw UsageError("gallery: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
     if (!out) throw UsageError("gallery: missing -o DIR");
+    refuse_orthographic_lines("gallery", options, line_options.any());
     const std::filesystem::path dir = *out;
     refuse_stdout("gallery", dir, "a folder of PNGs");
     const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();

@@ -23,6 +23,10 @@ view:
   --target X,Y,Z       point looked at (default: the bounding sphere's centre)
   --up X,Y,Z           up direction (default 0,1,0)
   --fov DEG            vertical field of view in degrees (default 30)
+  --projection P       perspective (default) or orthographic (no --lines with it: their extraction needs an
+                       eye point)
+  --ortho-height H     orthographic: model units the picture spans vertically (default: the bounding sphere
+                       with a 5% margin on the narrower side)
   By default the camera frames the model's bounding sphere.
 )";
 
@@ -37,7 +41,16 @@ struct ViewOptions {
     int width = 800, height = 800;
     float azimuth = 30.0f, elevation = 15.0f, fov = 30.0f;
     std::optional<Vec3> eye, target, up;
+    bool orthographic = false;
+    std::optional<float> ortho_height;
 };
+
+/// Refuses line families with an orthographic camera (extract_lines takes an eye point).
+inline void refuse_orthographic_lines(const std::string& command, const ViewOptions& o, bool lines) {
+    if (o.orthographic && lines)
+        throw UsageError(command + ": --lines does not go with --projection orthographic (line extraction needs "
+                                   "the eye point of a perspective camera)");
+}
 
 inline ViewOptions parse_view_options(const std::string& command, Args& args) {
     ViewOptions o;
@@ -62,6 +75,16 @@ inline ViewOptions parse_view_options(const std::string& command, Args& args) {
                          (azimuth ? "azimuth" : "elevation"));
     if (const auto v = args.value("--target")) o.target = detail::parse_vec3(command + ": --target", *v);
     if (const auto v = args.value("--up")) o.up = detail::parse_vec3(command + ": --up", *v);
+    if (const auto v = args.value("--projection")) {
+        if (*v != "perspective" && *v != "orthographic")
+            throw UsageError(command + ": --projection must be perspective or orthographic, got '" + *v + "'");
+        o.orthographic = *v == "orthographic";
+    }
+    if (const auto v = args.number<float>("--ortho-height")) {
+        if (!o.orthographic) throw UsageError(command + ": --ortho-height is for --projection orthographic");
+        if (!(*v > 0.0f)) throw UsageError(command + ": --ortho-height must be positive");
+        o.ortho_height = *v;
+    }
     return o;
 }
 
@@ -82,6 +105,9 @@ inline render::View make_view(const ViewOptions& o, const BoundingSphere& sphere
     } else {
         view.camera = render::frame_sphere(sphere, view.aspect(), o.azimuth, o.elevation, o.fov);
     }
+    if (o.orthographic)
+        view.camera.ortho_height =
+            o.ortho_height.value_or(2.1f * std::max(sphere.radius, 1e-6f) * std::max(1.0f, 1.0f / view.aspect()));
     return view;
 }
 

@@ -58,6 +58,8 @@ zahir_pipeline_test(bad_uv_out hostile PIPELINE ${hostile}/bad_uv_out.toml
     EXPECT "pipeline.toml:5: key 'uv_out': .*ply: write obj")
 zahir_pipeline_test(curvature_of_animated hostile PIPELINE ${hostile}/curvature_of_animated.toml
     EXPECT "pipeline.toml:5: key 'output': .*faerie.md2 is animated")
+zahir_pipeline_test(ortho_lines hostile PIPELINE ${hostile}/ortho_lines.toml
+    EXPECT "pipeline.toml:5: key 'projection': --lines does not go with --projection orthographic")
 
 # --print-pipeline: zahir run on what it prints writes the bytes the command writes.
 set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
@@ -87,6 +89,11 @@ zahir_pipeline_test(roundtrip_render_frame roundtrip EXT png ARGS render ${ZAHIR
 # Every option of render, lines, animate, lapped, curvature and export has a key (the parsers list what they ask for).
 add_test(NAME cli.pipeline_every_option_keyed COMMAND zahir_cli run --check-keys)
 set_tests_properties(cli.pipeline_every_option_keyed PROPERTIES LABELS cli)
+zahir_pipeline_test(roundtrip_render_ortho roundtrip EXT png ARGS render ${spot} --style gooch --size 64x48
+    --samples 1 --projection orthographic --ortho-height 1.6 --elevation 40)
+zahir_pipeline_test(roundtrip_lapped_ortho roundtrip EXT png ARGS lapped ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
+    --size 32x32 --samples 1 --projection orthographic)
+zahir_pipeline_test(ortho_differs ortho ARGS render ${spot} --style toon --size 48x48 --samples 1)
 zahir_pipeline_test(roundtrip_md2 roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
     --style toon --size 64x64 --samples 1 --time 0.3)
 

@@ -8,6 +8,7 @@
 #   resume     -DPIPELINE=template.toml: a run killed after 2 jobs, resumed, redoes only the others and writes
 #              what one run writes
 #   frames     -DPIPELINE=template.toml: frame 2 of an MD2 at 10 fps is what render and lines write at --time 0.2
+#   ortho      -DARGS="render|FILE|...": with --projection orthographic the picture differs
 #   curvature  -DPIPELINE=template.toml: its curvature CSV and PLY are what zahir curvature writes
 #   posed      -DPIPELINE=template.toml: its posed meshes are what zahir export --time writes
 #   badmodel   -DPIPELINE=template.toml: a model that does not load fails its job (exit 3); the other runs
@@ -137,6 +138,15 @@ elseif(MODE STREQUAL "curvature" OR MODE STREQUAL "posed")
             message(FATAL_ERROR "${b} differs from what the command wrote (${a})")
         endif()
     endforeach()
+elseif(MODE STREQUAL "ortho")
+    # The same command with --projection orthographic draws another picture.
+    zahir_ok("perspective" ${ARGS} -o ${DIR}/perspective.png)
+    zahir_ok("orthographic" ${ARGS} --projection orthographic -o ${DIR}/orthographic.png)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/perspective.png ${DIR}/orthographic.png
+        RESULT_VARIABLE diff)
+    if(NOT diff)
+        message(FATAL_ERROR "--projection orthographic drew the perspective picture")
+    endif()
 elseif(MODE STREQUAL "hostile")
     pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
     zahir(rc err run ${DIR}/pipeline.toml --manifest ${DIR}/out/manifest.jsonl)

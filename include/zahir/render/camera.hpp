@@ -1,5 +1,6 @@
 #pragma once
-// Camera: look-at and perspective, framing a bounding sphere by default, orbiting by azimuth and elevation.
+// Camera: look-at and perspective (or orthographic), framing a bounding sphere by default, orbiting by azimuth and
+// elevation.
 
 #include <algorithm>
 #include <cmath>
@@ -21,9 +22,16 @@ struct Camera {
     float fov_y = 30.0f;  // vertical field of view, degrees
     float near_plane = 0.1f;
     float far_plane = 10.0f;
+    // Above 0: an orthographic camera whose picture spans this many model units vertically (fov_y unused;
+    // the eye still says where the camera is, so depth and the shaders' view vector are as in perspective).
+    float ortho_height = 0.0f;
 
     glm::mat4 view() const { return glm::lookAt(eye, target, up); }
     glm::mat4 projection(float aspect) const {
+        if (ortho_height > 0.0f) {
+            const float h = ortho_height / 2.0f, w = h * aspect;
+            return glm::ortho(-w, w, -h, h, near_plane, far_plane);
+        }
         return glm::perspective(glm::radians(fov_y), aspect, near_plane, far_plane);
     }
 
