@@ -23,8 +23,8 @@ view:
   --target X,Y,Z       point looked at (default: the bounding sphere's centre)
   --up X,Y,Z           up direction (default 0,1,0)
   --fov DEG            vertical field of view in degrees (default 30)
-  --projection P       perspective (default) or orthographic (no --lines with it: their extraction needs an
-                       eye point)
+  --projection P       perspective (default) or orthographic (not with line families, whose extraction needs
+                       an eye point)
   --ortho-height H     orthographic: model units the picture spans vertically (default: the bounding sphere
                        with a 5% margin on the narrower side)
   By default the camera frames the model's bounding sphere.
