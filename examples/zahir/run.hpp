@@ -33,8 +33,11 @@ Runs a pipeline file: its inputs ([input]: files, glob, list; animation with tim
 its views ([camera]: the view options of zahir render, orbit N or views front|back|left|right|top|bottom) and its
 outputs ([[render]]: a PNG per style, the options of zahir render; [[lines]]: JSON or SVG, those of zahir
 lines; shader = "FILE.frag" runs a GLSL fragment program of yours over the picture, reading it as
-sampler2D u_input0, with [render.uniforms] NAME = number | [x, y, z] | [x, y, z, w]), names made from {model}, {view}, {style}, {frame} and {time}. Keys are those options' names with '_' for
-'-' (line_width for --line-width); relative paths start at the pipeline file's folder. The file is checked
+sampler2D u_input0, with [render.uniforms] NAME = number | [x, y, z] | [x, y, z, w]; [[animate]]: output = DIR
+of frames, apng, gif, the options of zahir animate (its own fps, duration, frames); [[lapped]]: a PNG and
+uv_out, those of zahir lapped; [[curvature]]: CSV or PLY, once per model; [[export]]: a posed mesh, once per
+model and frame), names made from {model}, {view}, {style}, {frame} and {time}. Keys are those options' names
+with '_' for '-' (line_width for --line-width); relative paths start at the pipeline file's folder. The file is checked
 whole before any work: an unknown key, a wrong type, a missing input or an output that cannot be written is
 one line FILE:LINE: key 'KEY': message and exit 2, with nothing written.
 
