@@ -150,7 +150,7 @@ inline CommandPlan plan_command(const Pipeline& p, const OutputSpec& o) {
     return plan;
 }
 
-/// What would fail only once a job draws, found now: a camera whose eye is its target, or whose up is zero or
+/// What would fail only once a job draws, found now (after the parsers have checked each value's form): a camera whose eye is its target, or whose up is zero or
 /// along the view direction (for every view of the pipeline whose direction is known before the model is
 /// loaded), and a --texture that cannot be read. Each an error at its key.
 inline void check_job_values(const Pipeline& p, const OutputSpec& o) {
@@ -189,7 +189,6 @@ inline void check_job_values(const Pipeline& p, const OutputSpec& o) {
 inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
     std::vector<OutputPlan> out;
     for (const auto& o : p.outputs) {
-        check_job_values(p, o);
         if (o.command == Command::lines) {
             LinesPlan plan = parse_options(p, o, "lines", [](Args& args) {
                 LinesPlan l;
@@ -242,6 +241,7 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
             out.push_back({plan, o.name, o.line, o.names});
         }
     }
+    for (const auto& o : p.outputs) check_job_values(p, o);  // after the parsers: the values are well formed
     return out;
 }
 
