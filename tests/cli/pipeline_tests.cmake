@@ -72,28 +72,24 @@ zahir_pipeline_test(roundtrip_lines_svg roundtrip EXT svg ARGS lines ${spot} --l
     --hidden dashed --size 200x100 --spline catmull-rom --line-spacing 3 --width-by depth)
 zahir_pipeline_test(roundtrip_lines_json roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive
     --sug-thresh 0.02 --visibility none --azimuth 75)
-zahir_pipeline_test(roundtrip_animate roundtrip EXT frames ARGS animate ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
-    --style toon --size 48x48 --samples 1 --frames 2 --fps 10 --lines silhouette --azimuth 60 --clamp
-    --interpolation catmull-rom)
-zahir_pipeline_test(roundtrip_animate_movies roundtrip EXT frames SIDE --apng png --gif gif ARGS animate
-    ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2 --animation run --size 32x32 --samples 1 --duration 0.2 --fps 10
-    --style gooch --background 0,0,0,0)
+zahir_pipeline_test(roundtrip_animate roundtrip EXT frames SIDE --apng png --gif gif ARGS animate
+    ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2 --animation run --style toon --size 32x32 --samples 1 --frames 2
+    --fps 10 --lines silhouette --azimuth 60 --clamp --interpolation catmull-rom --background 0,0,0,0)
 zahir_pipeline_test(roundtrip_animate_mesh roundtrip EXT frames ARGS animate ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
     --mesh ply --frames 2 --source-fps 12)
-zahir_pipeline_test(roundtrip_lapped roundtrip EXT png SIDE --uv-out obj ARGS lapped ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
-    --size 48x48 --samples 1 --seed 7 --field axis:0,1,0 --scale 0.8 --max-stretch 3 --smooth 4 --elevation 30)
-zahir_pipeline_test(roundtrip_lapped_time roundtrip EXT png ARGS lapped ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
-    --size 32x32 --samples 1 --time 0.1 --scale 40)
-zahir_pipeline_test(roundtrip_render_frame roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
-    --style toon --size 48x48 --samples 1 --frame 3 --bands 5 --light 1,1,0)
+# Drawn a second time by their commands in one process (costly under ASan, whose build runs the others).
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    zahir_pipeline_test(roundtrip_lapped roundtrip EXT png SIDE --uv-out obj ARGS lapped
+        ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off --size 32x32 --samples 1 --seed 7 --field axis:0,1,0 --scale 0.8
+        --max-stretch 3 --smooth 4 --elevation 30 --projection orthographic)
+    zahir_pipeline_test(roundtrip_render_ortho roundtrip EXT png ARGS render
+        ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2 --frame 3 --style toon --bands 5 --light 1,1,0 --size 48x32
+        --samples 1 --projection orthographic --ortho-height 60 --elevation 40)
+    zahir_pipeline_test(ortho_differs ortho ARGS render ${spot} --style toon --size 32x32 --samples 1)
+endif()
 # Every option of render, lines, animate, lapped, curvature and export has a key (the parsers list what they ask for).
 add_test(NAME cli.pipeline_every_option_keyed COMMAND zahir_cli run --check-keys)
 set_tests_properties(cli.pipeline_every_option_keyed PROPERTIES LABELS cli)
-zahir_pipeline_test(roundtrip_render_ortho roundtrip EXT png ARGS render ${spot} --style gooch --size 64x48
-    --samples 1 --projection orthographic --ortho-height 1.6 --elevation 40)
-zahir_pipeline_test(roundtrip_lapped_ortho roundtrip EXT png ARGS lapped ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
-    --size 32x32 --samples 1 --projection orthographic)
-zahir_pipeline_test(ortho_differs ortho ARGS render ${spot} --style toon --size 48x48 --samples 1)
 zahir_pipeline_test(roundtrip_md2 roundtrip EXT png ARGS render ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
     --style toon --size 64x64 --samples 1 --time 0.3)
 

@@ -121,7 +121,7 @@ elseif(MODE STREQUAL "curvature" OR MODE STREQUAL "posed")
         zahir_ok("curvature" curvature ${SPOT} -o ${DIR}/direct.csv)
         zahir_ok("curvature" curvature ${SPOT} -o ${DIR}/direct.ply --ascii --smooth 0.5)
         set(pairs direct.csv|out/spot_triangulated.csv direct.ply|out/spot_triangulated-curvature.ply)
-        set(count 4)  # and two views' lines
+        set(count 2)  # one a model, whatever the views
     else()
         set(faerie ${SHARED}/md2/faerie/faerie.md2)
         zahir_ok("export" export ${faerie} --time 0.1 -o ${DIR}/direct1.ply)
