@@ -386,9 +386,14 @@ private:
             std::streambuf* was = std::cout.rdbuf(sink.rdbuf());
             ~Quiet() { std::cout.rdbuf(was); }
         };
-        {
+        // The command's own context, made and destroyed in it, leaves none current: the run's is made current
+        // again whether the command succeeded or threw.
+        try {
             const Quiet quiet;
             c.run(views);
+        } catch (...) {
+            if (backend) backend->make_current();
+            throw;
         }
         if (backend) backend->make_current();
     }

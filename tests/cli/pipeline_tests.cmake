@@ -98,6 +98,7 @@ zahir_pipeline_test(shards shards PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipel
 zahir_pipeline_test(resume resume PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_batch.toml)
 zahir_pipeline_test(frames frames PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_frames.toml)
 zahir_pipeline_test(curvature curvature PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_curvature.toml)
+zahir_pipeline_test(mixed mixed PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_mixed.toml)
 zahir_pipeline_test(posed posed PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_posed.toml)
 zahir_pipeline_test(bad_model badmodel PIPELINE ${CMAKE_CURRENT_SOURCE_DIR}/cli/pipeline_bad_model.toml)
 

@@ -8,6 +8,7 @@
 #   resume     -DPIPELINE=template.toml: a run killed after 2 jobs, resumed, redoes only the others and writes
 #              what one run writes
 #   frames     -DPIPELINE=template.toml: frame 2 of an MD2 at 10 fps is what render and lines write at --time 0.2
+#   mixed      -DPIPELINE=template.toml: [[render]] after [[lapped]] in one process draws what render draws
 #   ortho      -DARGS="render|FILE|...": with --projection orthographic the picture differs
 #   curvature  -DPIPELINE=template.toml: its curvature CSV and PLY are what zahir curvature writes
 #   posed      -DPIPELINE=template.toml: its posed meshes are what zahir export --time writes
@@ -135,6 +136,15 @@ elseif(MODE STREQUAL "curvature" OR MODE STREQUAL "posed")
         message(FATAL_ERROR "${n} files written, ${count} expected: ${written}")
     endif()
     same_pairs("a file differs from what the command wrote" ${pairs})
+elseif(MODE STREQUAL "mixed")
+    pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
+    zahir_ok("the run" run ${DIR}/pipeline.toml --progress none)
+    zahir_ok("render" render ${DATA}/tetrahedron.off --style toon --size 32x32 --samples 1 --azimuth 180
+        -o ${DIR}/back.png)
+    same_pairs("the picture drawn after lapped's context" back.png|out/tetrahedron-back.png)
+    if(NOT EXISTS ${DIR}/out/tetrahedron-front-lapped.png OR NOT EXISTS ${DIR}/out/tetrahedron-back-lapped.png)
+        message(FATAL_ERROR "a lapped picture is missing")
+    endif()
 elseif(MODE STREQUAL "ortho")
     # The same command with --projection orthographic draws another picture.
     zahir_ok("perspective" ${ARGS} -o ${DIR}/perspective.png)
