@@ -1,7 +1,8 @@
 #pragma once
 // The keys of a pipeline file (zahir run) and the command-line options they stand for, one row a key. A pipeline
-// passes its keys as those options to the parsers render and lines use, so a key means exactly what its option
-// means; adding an option to the pipeline is adding its row here.
+// passes its keys as those options to the parsers of render, lines, animate, lapped, curvature and export, so a
+// key means exactly what its option means; adding an option to a command is adding its row here (zahir run
+// --check-keys, the test cli.pipeline_every_option_keyed, lists an option that has none).
 
 #include <algorithm>
 #include <array>

@@ -1,6 +1,7 @@
 #pragma once
 // A pipeline's outputs as the option structs render and lines parse (their own parsers, fed the options the keys
-// stand for), so that `zahir run` draws with the same code as those commands. Which output type a table is, is
+// stand for), so that `zahir run` draws with the same code as those commands; animate, lapped, curvature and
+// export outputs as those commands' command lines, checked by their parsers before any work. Which output type a table is, is
 // chosen at run time among the compiled ones (a std::variant, no virtual dispatch).
 
 #include <string>
