@@ -104,6 +104,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const Instant instant = Instant::parse(args);
     const InputOptions input_options = parse_input_options(args);
     const auto files = args.finish();
+    refuse_orthographic_lines("lines", view_options, true);
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
     if (!out) throw UsageError("lines: missing -o OUT.json");
     if (format && *format != "json" && *format != "svg")
@@ -116,7 +117,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const std::filesystem::path input = files[0], output = *out;
     if (print_pipeline) {
         refuse_stdout("lines --print-pipeline", output, "the pipeline's output");
-        write_stdout(pipeline::pipeline_text("lines", args, input, output));
+        write_stdout(pipeline::pipeline_text("lines", args, input));
         return exit_ok;
     }
     check_output(output, std::span(&input, 1), force);

@@ -1,12 +1,17 @@
 # zahir run, tested as a user runs it. cmake -DZAHIR=bin -DMODE=... -DDIR=scratch [...] -P run_pipeline.cmake
-#   roundtrip  -DARGS="render|FILE|--style|toon..." -DEXT=png: the command, then its --print-pipeline run by
-#              zahir run, write the same bytes
+#   roundtrip  -DARGS="render|FILE|--style|toon..." -DEXT=png [-DSIDE="--uv-out|obj"]: the command, then its
+#              --print-pipeline run by zahir run, write the same bytes (EXT frames: a folder of frames)
+#   keys       zahir run --check-keys: every option of render, lines, animate and lapped has its pipeline key
 #   hostile    -DPIPELINE=template.toml -DEXPECT=regex: exit 2, stderr matching EXPECT, and nothing written
 #   shards     -DPIPELINE=template.toml: 4 shards under GNU parallel write what one run writes, byte for byte,
 #              and their merged manifest lists every job once
 #   resume     -DPIPELINE=template.toml: a run killed after 2 jobs, resumed, redoes only the others and writes
 #              what one run writes
 #   frames     -DPIPELINE=template.toml: frame 2 of an MD2 at 10 fps is what render and lines write at --time 0.2
+#   mixed      -DPIPELINE=template.toml: [[render]] after [[lapped]] in one process draws what render draws
+#   ortho      -DARGS="render|FILE|...": with --projection orthographic the picture differs
+#   curvature  -DPIPELINE=template.toml: its curvature CSV and PLY are what zahir curvature writes
+#   posed      -DPIPELINE=template.toml: its posed meshes are what zahir export --time writes
 #   badmodel   -DPIPELINE=template.toml: a model that does not load fails its job (exit 3); the other runs
 #   shipped    -DPIPELINE=examples/batch/x.toml -DSOURCE=repo: the shipped pipeline runs (at 64x64, orbit 2)
 # Templates have @SPOT@, @SHARED@ (the shared data folder), @DATA@ (tests/data) and @OUT@ (where outputs go).
@@ -46,8 +51,8 @@ endfunction()
 
 # Every file under a and b the same, and as many (at least `least`).
 function(same_tree a b least)
-    file(GLOB_RECURSE fa RELATIVE ${a} ${a}/*.png ${a}/*.svg ${a}/*.json)
-    file(GLOB_RECURSE fb RELATIVE ${b} ${b}/*.png ${b}/*.svg ${b}/*.json)
+    file(GLOB_RECURSE fa RELATIVE ${a} ${a}/*.png ${a}/*.svg ${a}/*.json ${a}/*.ply ${a}/*.obj ${a}/*.csv)
+    file(GLOB_RECURSE fb RELATIVE ${b} ${b}/*.png ${b}/*.svg ${b}/*.json ${b}/*.ply ${b}/*.obj ${b}/*.csv)
     list(SORT fa)
     list(SORT fb)
     list(LENGTH fa n)
@@ -62,12 +67,37 @@ function(same_tree a b least)
     endforeach()
 endfunction()
 
+# Each "A|B" (paths under DIR) the same bytes; `what` says what failed.
+function(same_pairs what)
+    foreach(pair IN LISTS ARGN)
+        string(REPLACE "|" ";" pair "${pair}")
+        list(GET pair 0 a)
+        list(GET pair 1 b)
+        execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/${a} ${DIR}/${b} RESULT_VARIABLE diff)
+        if(diff)
+            message(FATAL_ERROR "${what}: ${b} is not ${a}")
+        endif()
+    endforeach()
+endfunction()
+
 set(SPOT ${BUNDLED}/spot/spot_triangulated.obj)
 
 if(MODE STREQUAL "roundtrip")
+    # EXT frames: -o is a folder of frames (animate), compared file by file. SIDE "OPTION;EXT;...": more
+    # files the command writes (--uv-out obj, --apng png), named direct.EXT and piped.EXT too.
+    string(REPLACE "|" ";" SIDE "${SIDE}")
+    set(direct_side)
+    set(piped_side)
+    set(side_exts)
+    while(SIDE)
+        list(POP_FRONT SIDE option ext)
+        list(APPEND direct_side ${option} ${DIR}/direct_side.${ext})
+        list(APPEND piped_side ${option} ${DIR}/piped_side.${ext})
+        list(APPEND side_exts ${ext})
+    endwhile()
     list(GET ARGS 0 command)
-    zahir_ok("the command" ${ARGS} -o ${DIR}/direct.${EXT})
-    execute_process(COMMAND ${ZAHIR} ${ARGS} -o ${DIR}/piped.${EXT} --print-pipeline
+    zahir_ok("the command" ${ARGS} -o ${DIR}/direct.${EXT} ${direct_side})
+    execute_process(COMMAND ${ZAHIR} ${ARGS} -o ${DIR}/piped.${EXT} ${piped_side} --print-pipeline
         OUTPUT_FILE ${DIR}/p.toml RESULT_VARIABLE rc ERROR_VARIABLE err)
     file(READ ${DIR}/p.toml text)
     message("${text}${err}")
@@ -75,10 +105,54 @@ if(MODE STREQUAL "roundtrip")
         message(FATAL_ERROR "--print-pipeline: exit ${rc}, or it wrote the output")
     endif()
     zahir_ok("zahir run" run ${DIR}/p.toml)
-    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/direct.${EXT} ${DIR}/piped.${EXT}
+    if(EXT STREQUAL "frames")
+        same_tree(${DIR}/direct.frames ${DIR}/piped.frames 2)
+    else()
+        set(pairs direct.${EXT}|piped.${EXT})
+        foreach(ext IN LISTS side_exts)
+            list(APPEND pairs direct_side.${ext}|piped_side.${ext})
+        endforeach()
+        same_pairs("zahir run on the printed pipeline wrote other bytes than zahir ${command}" ${pairs})
+    endif()
+elseif(MODE STREQUAL "curvature" OR MODE STREQUAL "posed")
+    # The pipeline's curvature files and posed meshes are what zahir curvature and zahir export write.
+    pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
+    zahir_ok("the run" run ${DIR}/pipeline.toml --progress none)
+    if(MODE STREQUAL "curvature")
+        zahir_ok("curvature" curvature ${SPOT} -o ${DIR}/direct.csv)
+        zahir_ok("curvature" curvature ${SPOT} -o ${DIR}/direct.ply --ascii --smooth 0.5)
+        set(pairs direct.csv|out/spot_triangulated.csv direct.ply|out/spot_triangulated-curvature.ply)
+        set(count 2)  # one a model, whatever the views
+    else()
+        set(faerie ${SHARED}/md2/faerie/faerie.md2)
+        zahir_ok("export" export ${faerie} --time 0.1 -o ${DIR}/direct1.ply)
+        zahir_ok("export" export ${faerie} --time 0.2 -o ${DIR}/direct2.ply)
+        set(pairs direct1.ply|out/faerie-1-0.1.ply direct2.ply|out/faerie-2-0.2.ply)
+        set(count 2)  # one a frame, whatever the views
+    endif()
+    file(GLOB written ${DIR}/out/*)
+    list(LENGTH written n)
+    if(NOT n EQUAL count)
+        message(FATAL_ERROR "${n} files written, ${count} expected: ${written}")
+    endif()
+    same_pairs("a file differs from what the command wrote" ${pairs})
+elseif(MODE STREQUAL "mixed")
+    pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
+    zahir_ok("the run" run ${DIR}/pipeline.toml --progress none)
+    zahir_ok("render" render ${DATA}/tetrahedron.off --style toon --size 32x32 --samples 1 --azimuth 180
+        -o ${DIR}/back.png)
+    same_pairs("the picture drawn after lapped's context" back.png|out/tetrahedron-back.png)
+    if(NOT EXISTS ${DIR}/out/tetrahedron-front-lapped.png OR NOT EXISTS ${DIR}/out/tetrahedron-back-lapped.png)
+        message(FATAL_ERROR "a lapped picture is missing")
+    endif()
+elseif(MODE STREQUAL "ortho")
+    # The same command with --projection orthographic draws another picture.
+    zahir_ok("perspective" ${ARGS} -o ${DIR}/perspective.png)
+    zahir_ok("orthographic" ${ARGS} --projection orthographic -o ${DIR}/orthographic.png)
+    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${DIR}/perspective.png ${DIR}/orthographic.png
         RESULT_VARIABLE diff)
-    if(diff)
-        message(FATAL_ERROR "zahir run on the printed pipeline wrote other bytes than zahir ${command}")
+    if(NOT diff)
+        message(FATAL_ERROR "--projection orthographic drew the perspective picture")
     endif()
 elseif(MODE STREQUAL "hostile")
     pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
