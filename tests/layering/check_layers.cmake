@@ -1,7 +1,8 @@
 # Fails when a header of include/zahir/ includes one of a layer above its own (issue 18: no upward includes).
 # Layers, lowest first: core and gl (the GL traits) at the bottom; mesh; surface; contour; io; npr (it reads tonal
 # art maps from PNG files); render; bench
-# (the benchmark helpers) beside render. A module may include its own layer's headers and any lower layer's.
+# (the benchmark helpers) beside render; gpu (compute passes over the GL traits: skinning, sign pass, face scan)
+# above contour, beside io. A module may include its own layer's headers and any lower layer's.
 # Run: cmake -DZAHIR_INCLUDE_DIR=include -P tests/layering/check_layers.cmake
 cmake_minimum_required(VERSION 3.25)
 set(allowed_core core)
@@ -13,6 +14,7 @@ set(allowed_npr core mesh surface contour io npr)
 set(allowed_io core mesh surface contour io)
 set(allowed_render core gl mesh surface contour npr io render)
 set(allowed_bench core mesh surface contour io bench)
+set(allowed_gpu core gl mesh surface contour gpu)
 
 get_filename_component(ZAHIR_INCLUDE_DIR "${ZAHIR_INCLUDE_DIR}" ABSOLUTE)
 file(GLOB_RECURSE headers RELATIVE ${ZAHIR_INCLUDE_DIR}/zahir ${ZAHIR_INCLUDE_DIR}/zahir/*/*.hpp)
