@@ -10,12 +10,12 @@
 
 #include <filesystem>
 #include <map>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "bandwidth.hpp"
 #include "zahir/bench/orbit.hpp"
+#include "zahir/bench/shared_meshes.hpp"
 #include "zahir/contour/extractor.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/core/parallel.hpp"
@@ -207,13 +207,9 @@ void face_scan(benchmark::State& state) {
 /// A mesh of ../shared/data (loaded once), or the issue's torus (R = 1, r = 0.4, 750 x 675 x 2 = 1,012,500 faces)
 /// for "torus"; nullptr when the file is absent.
 const StaticSurface* real_mesh(const std::string& path) {
-    static std::map<std::string, std::unique_ptr<StaticSurface>> cache;
-    auto it = cache.find(path);
-    if (it != cache.end()) return it->second.get();
-    std::unique_ptr<StaticSurface> s;
-    if (path == "torus") s = std::make_unique<StaticSurface>(mesh::torus(750, 675));
-    else if (std::filesystem::exists(path)) s = std::make_unique<StaticSurface>(std::move(io::load_surface(path).surface));
-    return cache.emplace(path, std::move(s)).first->second.get();
+    if (path != "torus") return bench::shared_surface(path);  // loaded once, nullptr when absent
+    static const StaticSurface torus(mesh::torus(750, 675));
+    return &torus;
 }
 
 /// Issue 16's measure on the meshes users bring: silhouettes and suggestive contours (sug_thresh 0.01) chained
