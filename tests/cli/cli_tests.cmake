@@ -145,8 +145,13 @@ zahir_cli_test(lines_time_not_finite ARGS lines ${tetra} --time nan -o ${lines_o
 # Every model under ../shared/data that Zahir reads (meshes, MD2, skinned .glb): every family, valid JSON and SVG
 # (skips when the folder is absent).
 find_program(ZAHIR_XMLLINT xmllint)
+# Debug and the sanitizer build (also Debug, at -O1) leave out files over 10 MB (run_lines_all.cmake says why).
+set(lines_all_max "")
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    set(lines_all_max -DMAX_BYTES=10000000)
+endif()
 add_test(NAME cli.lines_every_model COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli>
-    -DDATA=${ZAHIR_SHARED_DATA_DIR} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-lines-all
+    -DDATA=${ZAHIR_SHARED_DATA_DIR} -DOUT_DIR=${CMAKE_CURRENT_BINARY_DIR}/cli-lines-all ${lines_all_max}
     "-DXMLLINT=${ZAHIR_XMLLINT}" -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_lines_all.cmake)
 set_tests_properties(cli.lines_every_model PROPERTIES LABELS cli)
 zahir_cli_test(lines_svg_strokes ARGS lines ${spot} -o ${lines_out}/spot-strokes.svg --lines silhouette,suggestive

@@ -1,5 +1,8 @@
 # zahir lines on every model under DATA that Zahir reads: every family, JSON and SVG, each output checked.
-#   -DZAHIR=path -DDATA=folder -DOUT_DIR=folder [-DXMLLINT=path]
+#   -DZAHIR=path -DDATA=folder -DOUT_DIR=folder [-DXMLLINT=path] [-DMAX_BYTES=n]
+# MAX_BYTES (set for unoptimised builds): larger files are left out, each named; armadillo_loop2.ply (26 MB,
+# 1.38M faces) alone takes 50 s of CPU at -O0, two thirds of the test. The optimised builds' unit tests and the
+# benchmarks run it.
 # JSON: parsed with CMake's parser; every polyline's type is a family name, it has points, and no number is
 # NaN or infinite. SVG: well-formed XML (xmllint when there is one) with a path per polyline group.
 cmake_policy(SET CMP0057 NEW)
@@ -20,6 +23,13 @@ set(families silhouette suggestive suggestive_highlight ridge valley principal_h
 string(REPLACE ";" "," family_list "${families}")
 foreach(model IN LISTS models)
     get_filename_component(stem ${model} NAME_WE)
+    if(MAX_BYTES)
+        file(SIZE ${model} bytes)
+        if(bytes GREATER MAX_BYTES)
+            message(STATUS "${stem}: left out in this unoptimised build (${bytes} bytes > ${MAX_BYTES})")
+            continue()
+        endif()
+    endif()
     set(json ${OUT_DIR}/${stem}.json)
     set(svg ${OUT_DIR}/${stem}.svg)
     execute_process(COMMAND ${ZAHIR} lines ${model} -o ${json} --lines ${family_list} --force

@@ -90,6 +90,7 @@ ToneScore tone_score(test::Egl& b, const StaticSurface& s, const std::vector<Cor
     std::vector<double> got(n), want(n);
     std::vector<char> mask(n);
     const Vec3 l = glm::normalize(view.light.direction);
+    const float darkest = h.tones().back();  // measured over the finest level: once, not per pixel
     for (int y = 0; y < hgt; ++y)
         for (int x = 0; x < w; ++x) {
             const std::size_t i = std::size_t(y) * std::size_t(w) + std::size_t(x);
@@ -99,7 +100,7 @@ ToneScore tone_score(test::Egl& b, const StaticSurface& s, const std::vector<Cor
             got[i] = 1.0 - p[0] / 255.0;
             Vec3 nv(q[0] / 127.5f - 1.0f, q[1] / 127.5f - 1.0f, q[2] / 127.5f - 1.0f);
             if (glm::length(nv) > 0.0f) nv = glm::normalize(nv);
-            want[i] = std::min(h.darkness(glm::dot(nv, l)), h.tones().back());
+            want[i] = std::min(h.darkness(glm::dot(nv, l)), darkest);
         }
     const double sigma = 6.0;
     const auto bg = masked_blur(got, mask, w, hgt, sigma), bw = masked_blur(want, mask, w, hgt, sigma);
@@ -134,9 +135,10 @@ TEST_CASE_FIXTURE(test::GlTest, "hatching tone tracks the light on spot, bunny a
             MESSAGE("skipped (../shared/data is absent): " << m.file.string());
             continue;
         }
-#if !defined(__OPTIMIZE__) || defined(__SANITIZE_ADDRESS__)
-        // The bunny (70k faces) and Max Planck: optimised builds only. Their field solve and 400-pixel blur take
-        // over ten minutes in Debug and under ASan (Eigen unoptimised); Spot covers the same code there.
+#if !defined(__OPTIMIZE__)
+        // The bunny (70k faces) and Max Planck: optimised builds only (the sanitizer build is -O1, so CI runs
+        // all three there). Their field solves take about 15 s of CPU at -O0 (Eigen unoptimised); Spot covers
+        // the same code in Debug.
         if (m.shared) {
             MESSAGE("skipped in an unoptimised build: " << m.file.string());
             continue;
