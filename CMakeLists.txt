@@ -8,6 +8,9 @@ include(CMakePackageConfigHelpers)
 set(ZAHIR_IS_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
 option(ZAHIR_BUILD_TESTS "Build Zahir's tests" ${ZAHIR_IS_TOP_LEVEL})
 option(ZAHIR_BUILD_EXAMPLES "Build the zahir command-line tool and examples" ${ZAHIR_IS_TOP_LEVEL})
+# The small library programs (examples/custom_family, ...; not the CLI). The sanitizer preset leaves them out:
+# they run on the bundled model only (no hostile input), and under ASan they were a quarter of its build.
+option(ZAHIR_BUILD_LIBRARY_EXAMPLES "Build the library example programs beside the tool" ON)
 option(ZAHIR_BUILD_BENCHMARKS "Build Zahir's benchmarks (Google Benchmark)" ${ZAHIR_IS_TOP_LEVEL})
 option(ZAHIR_WARNINGS_AS_ERRORS "Treat warnings in Zahir's own code as errors" OFF)
 option(ZAHIR_INSTALL "Generate Zahir's install rules" ${ZAHIR_IS_TOP_LEVEL})

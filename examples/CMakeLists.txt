@@ -17,6 +17,10 @@ add_custom_target(demo
     DEPENDS zahir_cli
     VERBATIM)
 
+if(NOT ZAHIR_BUILD_LIBRARY_EXAMPLES)
+    return()
+endif()
+
 # Small programs, one idea each, for people building on the library (README, "Using Zahir in your project"):
 # bin/custom_family (a line family of your own, to SVG), bin/animated_lines (lines on an MD2 or skinned glTF,
 # frame by frame), bin/custom_pipeline (a shading model, strokes and an image pass of your own, to PNG). The
