@@ -1,7 +1,10 @@
-// The EGL backend: the context it reports, shader errors with the driver's log, GL errors caught, RAII.
+// The GL backends: the context they report, shader errors with the driver log, GL errors caught, RAII, and
+// Gl45Backend on a context the caller made.
 
 #include "gl_support.hpp"
 #include "zahir/gl/resources.hpp"
+
+#include <cstdlib>
 
 using namespace zahir;
 
@@ -77,4 +80,36 @@ TEST_CASE("a second context on either platform works beside the shared one") {
     }
     test::gl_backend().make_current();
     CHECK_NOTHROW(test::gl_backend().check_error("after a second context"));
+}
+
+// The caller's own context (issue 18): Gl45Backend draws on whatever context is current, made by someone else.
+// Here "someone else" is an EglContext the test makes and owns, standing for a researcher's window or toolkit.
+TEST_CASE("Gl45Backend renders on a context the caller made, and refuses when none is current") {
+    (void)test::gl_backend();
+    {
+        gl::EglContext mine;  // current on this thread from here
+        gl::Gl45Backend g;    // CurrentContext::check(): EGL sees the caller's context
+        CHECK(g.capabilities().platform == "the caller's EGL context");
+        CHECK(g.capabilities().version.find("4.") == 0);
+        // A clear to a known colour, read back: the calls went to the caller's context.
+        const gl::TextureDesc desc{4, 4};
+        const gl::TextureId t = g.create_texture(desc, {});
+        const gl::TextureId colors[] = {t};
+        const gl::FramebufferId fb = g.create_framebuffer(colors, gl::TextureId{});
+        g.bind_framebuffer(fb, 4, 4);
+        g.clear({gl::Vec4(1.0f, 0.5f, 0.0f, 1.0f), 1.0f});
+        const auto px = g.read_rgba8(fb, 0, 4, 4);
+        CHECK(int(px[0]) == 255);
+        CHECK(std::abs(int(px[1]) - 128) <= 1);  // 0.5 in 8 bits: 127 or 128 by the driver's rounding
+        CHECK(int(px[2]) == 0);
+        g.destroy(fb);
+        g.destroy(t);
+        CHECK(g.live_resources() == 0);
+        CHECK_NOTHROW(g.check_error("caller's context"));
+        // Nothing current: check() refuses in one line instead of calling GL without a context.
+        eglMakeCurrent(mine.display(), EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        CHECK_THROWS_WITH_AS(gl::Gl45Backend{}, doctest::Contains("no OpenGL context is current"), gl::ContextError);
+    }
+    test::gl_backend().make_current();
+    CHECK_NOTHROW(test::gl_backend().check_error("after the caller's context"));
 }
