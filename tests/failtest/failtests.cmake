@@ -1,12 +1,15 @@
 # Misuse that must not compile (Eigen's failtest idea). Each file is built twice: as is, where the build must
 # fail with a message naming the unmet concept, and with ZAHIR_FAILTEST_CONTROL, where it must succeed, so a
-# typo cannot pass for a concept failure.
-
+# typo cannot pass for a concept failure. Both stop after semantic analysis (-fsyntax-only: templates are
+# instantiated and static_asserts fire, no code is generated), which is all either needs and halves their
+# time; object libraries, so there is no link.
 function(zahir_failtest name regex)
-    add_executable(failtest_${name} EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/failtest/${name}.cpp)
+    add_library(failtest_${name} OBJECT EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/failtest/${name}.cpp)
     target_link_libraries(failtest_${name} PRIVATE zahir::zahir)
-    add_executable(failtest_${name}_control EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/failtest/${name}.cpp)
+    add_library(failtest_${name}_control OBJECT EXCLUDE_FROM_ALL ${CMAKE_CURRENT_SOURCE_DIR}/failtest/${name}.cpp)
     target_link_libraries(failtest_${name}_control PRIVATE zahir::zahir)
+    target_compile_options(failtest_${name} PRIVATE -fsyntax-only)
+    target_compile_options(failtest_${name}_control PRIVATE -fsyntax-only)
     target_compile_definitions(failtest_${name}_control PRIVATE ZAHIR_FAILTEST_CONTROL)
 
     add_test(NAME failtest.${name}
