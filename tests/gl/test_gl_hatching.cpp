@@ -14,6 +14,7 @@
 
 #include "gl_support.hpp"
 #include "scenes.hpp"
+#include "zahir/io/load.hpp"
 #include "zahir/render/hatching.hpp"
 
 using namespace zahir;

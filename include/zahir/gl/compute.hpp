@@ -36,7 +36,8 @@ constexpr bool has(Barrier set, Barrier bit) {
 template <class B>
 concept ComputeBackend = GlBackend<B> && requires(B& b, std::span<const std::byte> bytes, std::span<std::byte> out,
                                                   std::size_t n, BufferId buf, ProgramId prog, QueryId q,
-                                                  std::string_view text, int i, std::uint32_t u, Barrier bar) {
+                                                  std::string_view text, int i, std::uint32_t u, Barrier bar, VertexArrayId vao,
+                                                  const DrawState& state) {
     { b.create_storage_buffer(n) } -> std::same_as<BufferId>;
     b.write_buffer(buf, n, bytes);
     b.read_buffer(buf, n, out);
@@ -45,6 +46,9 @@ concept ComputeBackend = GlBackend<B> && requires(B& b, std::span<const std::byt
     b.bind_storage_buffer(i, buf);
     b.dispatch(prog, u, u, u);
     b.dispatch_indirect(prog, buf, n);  // the three group counts as uint32 at byte offset n of buf
+    // Triangles whose count the GPU wrote: glDrawArraysIndirect's four uint32 (count, instances, first, base
+    // instance) at byte offset n of buf; the vertex shader reads its inputs from storage buffers by gl_VertexID.
+    b.draw_indirect(prog, vao, buf, n, state);
     b.memory_barrier(bar);
     { b.create_timer() } -> std::same_as<QueryId>;
     b.destroy(q);

@@ -6,6 +6,7 @@
 // which resolves them per context.
 
 #include <algorithm>
+#include <cstdint>
 #include <initializer_list>
 #include <memory>
 #include <sstream>
@@ -234,6 +235,13 @@ public:
         glDispatchComputeIndirect(static_cast<GLintptr>(offset));
         glBindBuffer(GL_DISPATCH_INDIRECT_BUFFER, 0);
     }
+    void draw_indirect(ProgramId p, VertexArrayId vao, BufferId args, std::size_t offset, const DrawState& s) {
+        check_range("draw_indirect", args, offset, 16);
+        apply(p, vao, s);
+        glBindBuffer(GL_DRAW_INDIRECT_BUFFER, args.id);
+        glDrawArraysIndirect(GL_TRIANGLES, reinterpret_cast<const void*>(static_cast<std::uintptr_t>(offset)));
+        glBindBuffer(GL_DRAW_INDIRECT_BUFFER, 0);
+    }
     void memory_barrier(Barrier bits) {
         GLbitfield b = 0;
         if (has(bits, Barrier::storage)) b |= GL_SHADER_STORAGE_BARRIER_BIT;
@@ -280,12 +288,7 @@ public:
     }
     void bind_texture(int unit, TextureId t) { glBindTextureUnit(GLuint(unit), t.id); }
     void draw(ProgramId p, VertexArrayId vao, int first, int count, const DrawState& s) {
-        glUseProgram(p.id);
-        glBindVertexArray(vao.id);
-        if (s.depth_test) glEnable(GL_DEPTH_TEST), glDepthFunc(s.depth_equal ? GL_LEQUAL : GL_LESS);
-        else glDisable(GL_DEPTH_TEST);
-        if (s.blend) glEnable(GL_BLEND), glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-        else glDisable(GL_BLEND);
+        apply(p, vao, s);
         glDrawArrays(GL_TRIANGLES, first, count);
     }
     void resolve(FramebufferId from, FramebufferId to, int width, int height) {
@@ -313,6 +316,15 @@ public:
     }
 
 private:
+    /// The program, vertex array and fixed-function state of a draw.
+    static void apply(ProgramId p, VertexArrayId vao, const DrawState& s) {
+        glUseProgram(p.id);
+        glBindVertexArray(vao.id);
+        if (s.depth_test) glEnable(GL_DEPTH_TEST), glDepthFunc(s.depth_equal ? GL_LEQUAL : GL_LESS);
+        else glDisable(GL_DEPTH_TEST);
+        if (s.blend) glEnable(GL_BLEND), glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+        else glDisable(GL_BLEND);
+    }
     void query_capabilities() {
         const auto str = [](GLenum e) {
             const auto* s = reinterpret_cast<const char*>(glGetString(e));

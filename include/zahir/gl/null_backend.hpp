@@ -178,6 +178,15 @@ public:
         calls_.push_back({"draw", p.id, std::to_string(count)});
         ++draws_;
     }
+    void draw_indirect(ProgramId p, VertexArrayId vao, BufferId args, std::size_t offset, const DrawState&) {
+        use(p, "draw_indirect");
+        use(vao, "draw_indirect");
+        use(args, "draw_indirect");
+        if (!bound_) error("draw_indirect: no framebuffer bound (Zahir renders offscreen only)");
+        range("draw_indirect", args, offset, 16);
+        calls_.push_back({"draw_indirect", p.id, std::to_string(offset)});
+        ++draws_;
+    }
     void resolve(FramebufferId from, FramebufferId to, int, int) {
         use(from, "resolve");
         use(to, "resolve");

@@ -154,6 +154,8 @@ public:
     const std::vector<FrameFamily>& families() const { return families_; }
     gl::BufferId signs_buffer() const { return signs_.get(); }
     gl::BufferId points_buffer(std::size_t k) const { return lists_.at(k).points.get(); }
+    /// Family k's scan counter: its crossed-face (and segment) count first (gpu/face_scan.hpp's layout).
+    gl::BufferId counter_buffer(std::size_t k) const { return lists_.at(k).counter.get(); }
 
 private:
     struct Lists {
