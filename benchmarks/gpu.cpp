@@ -1,6 +1,7 @@
 // The GPU frame path (include/zahir/gpu/) timed with GL timer queries: the n.v frame (sign pass, face scan,
-// segments; no strokes yet) at ~100k faces (armadillo_libigl, 86k) and 1.38M faces (armadillo_loop2), LBS
-// skinning of a synthetic 1M-vertex skin and of the Fox, and the GPU's own memory floor (a copy kernel).
+// segments; `ndotv_strokes` also draws the strokes from those buffers) at ~100k faces (armadillo_libigl, 86k)
+// and 1.38M faces (armadillo_loop2), LBS skinning of a synthetic 1M-vertex skin and of the Fox, and the GPU's own
+// memory floor (a copy kernel).
 //
 // On this project's machine kind the context is Mesa's llvmpipe (the CPU rasterising in software): those
 // figures are a correctness run of the benchmark, not a speed claim. Every row's label is the GL_RENDERER it ran
@@ -25,12 +26,15 @@
 #include <memory>
 #include <optional>
 #include <random>
+#include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "zahir/bench/orbit.hpp"
 #include "zahir/gl/egl_backend.hpp"
+#include "zahir/gl/resources.hpp"
 #include "zahir/gpu/frame.hpp"
+#include "zahir/gpu/segment_strokes.hpp"
 #include "zahir/gpu/skinning.hpp"
 #include "zahir/gpu/timer.hpp"
 #include "zahir/io/gltf.hpp"
@@ -125,8 +129,10 @@ void set_floor(benchmark::State& state, double bytes, double seconds_per_frame) 
     state.counters["x_floor"] = seconds_per_frame / floor_s;
 }
 
-/// The n.v frame of one mesh over the 16-view orbit, one view per iteration.
-void frame(benchmark::State& state, const char* file, int fallback_levels) {
+/// The n.v frame of one mesh over the 16-view orbit, one view per iteration; with `strokes`, the segments are
+/// also drawn as 2-pixel strokes into a 1024 x 1024 target from the GPU's buffers (gpu/segment_strokes.hpp): the
+/// issue's whole frame (signs, scan, segments, strokes).
+void frame(benchmark::State& state, const char* file, int fallback_levels, bool strokes) {
     gl::EglBackend* b = context();
     if (!b) return state.SkipWithError("no GL context");
     const std::filesystem::path path = data_dir() / file;
@@ -136,10 +142,25 @@ void frame(benchmark::State& state, const char* file, int fallback_levels) {
     f.set_geometry(s.positions(), s.normals());
     const auto views = bench::orbit_views(bounding_sphere(s.positions()));
     gpu::GpuTimer<gl::EglBackend> timer(*b);
+    gpu::GpuSegmentStrokes<gl::EglBackend> draw(*b);
+    constexpr int side = 1024;
+    auto target = gl::make_texture(*b, {side, side});
+    const gl::TextureId colors[] = {target.get()};
+    auto fb = gl::make_framebuffer(*b, colors, gl::TextureId{});
     std::size_t k = 0;
     double total = 0.0, wall = 0.0;
     for (auto _ : state) {
-        const Times t = timed(*b, timer, f.signs_buffer(), [&] { f.run(views[k++ % views.size()]); });
+        const LineView& view = views[k++ % views.size()];
+        const Times t = timed(*b, timer, f.signs_buffer(), [&] {
+            f.run(view);
+            if (!strokes) return;
+            const BoundingSphere bs = bounding_sphere(s.positions());
+            const gl::Mat4 vp = glm::perspective(glm::radians(40.0f), 1.0f, 0.01f * bs.radius, 10.0f * bs.radius) *
+                                glm::lookAt(glm::vec3(view.eye), glm::vec3(bs.center), glm::vec3(0.0f, 1.0f, 0.0f));
+            b->bind_framebuffer(fb.get(), side, side);
+            b->clear({gl::Vec4(1.0f), 1.0f});
+            draw.draw(f.counter_buffer(0), f.points_buffer(0), vp, side, side);
+        });
         state.SetIterationTime(t.gpu);
         total += t.gpu, wall += t.wall;
     }
@@ -223,10 +244,13 @@ int main(int argc, char** argv) {
                           ? "llvmpipe: software rendering on the CPU; a correctness run, not a speed claim\n"
                           : "");
     benchmark::RegisterBenchmark("gpu/copy_floor", copy_floor)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("gpu/frame/ndotv/100k", frame, "static/armadillo/armadillo_libigl.obj", 6)
-        ->UseManualTime()->Iterations(iterations)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("gpu/frame/ndotv/1.38M", frame, "static/armadillo/armadillo_loop2.ply", 8)
-        ->UseManualTime()->Iterations(iterations)->Unit(benchmark::kMillisecond);
+    for (const bool strokes : {false, true}) {
+        const std::string name = strokes ? "gpu/frame/ndotv_strokes/" : "gpu/frame/ndotv/";
+        benchmark::RegisterBenchmark((name + "100k").c_str(), frame, "static/armadillo/armadillo_libigl.obj", 6, strokes)
+            ->UseManualTime()->Iterations(iterations)->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark((name + "1.38M").c_str(), frame, "static/armadillo/armadillo_loop2.ply", 8, strokes)
+            ->UseManualTime()->Iterations(iterations)->Unit(benchmark::kMillisecond);
+    }
     benchmark::RegisterBenchmark("gpu/skinning/lbs", skinning_synthetic)->Arg(1'000'000)->ArgName("vertices")
         ->UseManualTime()->Iterations(iterations)->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("gpu/skinning/lbs/fox_frame", skinning_fox)->UseManualTime()->Iterations(iterations)
