@@ -222,7 +222,8 @@ const StaticSurface* real_mesh(const std::string& path) {
 /// `segments` that survive it (points - 1 of each polyline, both families). Bytes: what a frame must read (44 B
 /// a vertex from the floats, 12 B a face), for the floor. `skip` 1: the chaining leaves out the faces the suggestive
 /// test drops whole (the default); 0: it chains the whole zero set and trims after (as before), the same lines;
-/// `skipped` counts the faces left out per view.
+/// `skipped` counts the faces left out per view, `rejected` those of them left out by the test at their three
+/// corners, before any crossing is computed.
 void scan_frame(benchmark::State& state, const std::string& path) {
     const StaticSurface* s = real_mesh(path);
     if (!s) {
@@ -237,7 +238,7 @@ void scan_frame(benchmark::State& state, const std::string& path) {
     FrameExtractor<> extractor(families);
     extractor.skip_dropped_faces(state.range(1) != 0);
     std::vector<std::vector<Polyline>> lines;
-    double crossed = 0.0, segments = 0.0, skipped = 0.0;
+    double crossed = 0.0, segments = 0.0, skipped = 0.0, rejected = 0.0;
     {
         const auto sel = detail::frame_selects(families);
         FrameScratch scratch;
@@ -247,6 +248,7 @@ void scan_frame(benchmark::State& state, const std::string& path) {
             for (const auto& c : scratch.crossed) crossed += static_cast<double>(c.size());
             extractor.extract(*s, view, lines);
             for (const std::size_t n : extractor.skipped_faces()) skipped += static_cast<double>(n);
+            for (const std::size_t n : extractor.corner_rejected_faces()) rejected += static_cast<double>(n);
             for (const auto& family : lines)
                 for (const auto& l : family) segments += static_cast<double>(l.points.size() - (l.points.empty() ? 0 : 1));
         }
@@ -260,6 +262,7 @@ void scan_frame(benchmark::State& state, const std::string& path) {
     state.counters["crossed"] = crossed / static_cast<double>(vs.size());
     state.counters["segments"] = segments / static_cast<double>(vs.size());
     state.counters["skipped"] = skipped / static_cast<double>(vs.size());
+    state.counters["rejected"] = rejected / static_cast<double>(vs.size());
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
                             static_cast<std::int64_t>(44 * s->num_vertices() + 12 * s->num_faces()));
     set_default_threads(0);

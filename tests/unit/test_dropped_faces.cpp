@@ -1,6 +1,7 @@
 // The chaining leaves out the crossed faces a family's test drops whole (issue 16: work in proportion to the lines
-// that survive). The lines must be those of the full chaining: the same segments, bit for bit, on every static mesh
-// of ../shared/data and the bundled Spot, over the 16-view orbit, under both test rules.
+// that survive), first those whose test fails at their three corners (before any crossing), then those whose two
+// crossings it drops. The lines must be those of the full chaining: the same segments, bit for bit, on every static
+// mesh of ../shared/data and the bundled Spot, over the 16-view orbit, under both test rules.
 
 #include <algorithm>
 #include <array>
@@ -49,7 +50,7 @@ std::vector<SegmentKey> segments(const std::vector<Polyline>& lines) {
 }
 
 struct Counts {
-    std::size_t crossed = 0, skipped = 0, segments = 0;
+    std::size_t crossed = 0, skipped = 0, rejected = 0, segments = 0;
 };
 
 Counts compare(const StaticSurface& s) {
@@ -71,11 +72,14 @@ Counts compare(const StaticSurface& s) {
             CHECK(sa == sb);
             c.segments += sa.size();
             CHECK(full.skipped_faces()[k] == 0);
+            CHECK(full.corner_rejected_faces()[k] == 0);
         }
         CHECK(fast.skipped_faces()[0] == 0);  // silhouettes have no test
         for (std::size_t k = 1; k < families.size(); ++k) {
             c.crossed += fast.crossed_faces()[k];
             c.skipped += fast.skipped_faces()[k];
+            c.rejected += fast.corner_rejected_faces()[k];
+            CHECK(fast.corner_rejected_faces()[k] <= fast.skipped_faces()[k]);
         }
     }
     return c;
@@ -85,18 +89,22 @@ Counts compare(const StaticSurface& s) {
 
 TEST_CASE("The chaining's skip of faces the test drops gives the full chaining's segments, bit for bit, on real meshes") {
     const std::vector<std::filesystem::path> files = test::static_meshes();
-    std::size_t crossed = 0, skipped = 0;
+    std::size_t crossed = 0, skipped = 0, rejected = 0;
     for (const auto& f : files) {
         CAPTURE(f.string());
         const auto loaded = io::load_surface(f);
         const Counts c = compare(loaded.surface);
         MESSAGE(f.filename().string() << ": " << c.skipped << " of " << c.crossed
-                                      << " crossed faces of the tested families skipped over 16 views; " << c.segments
-                                      << " segments, the same");
+                                      << " crossed faces of the tested families skipped over 16 views (" << c.rejected
+                                      << " at their corners); " << c.segments << " segments, the same");
         crossed += c.crossed;
         skipped += c.skipped;
+        rejected += c.rejected;
     }
-    // The skip does happen (the comparison is not between two identical runs of the same code path).
+    // The skip does happen (the comparison is not between two identical runs of the same code path), and both
+    // ways: at the corners, before any crossing, and from the interpolated crossings.
     CHECK(skipped > 0);
     CHECK(skipped < crossed);
+    CHECK(rejected > 0);
+    CHECK(rejected < skipped);
 }

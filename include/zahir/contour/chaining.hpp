@@ -6,23 +6,21 @@
 #include <array>
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include <glm/geometric.hpp>
 
+#include "zahir/contour/corner_test.hpp"
 #include "zahir/contour/face_scan.hpp"
 #include "zahir/contour/radix_sort.hpp"
 #include "zahir/contour/split_by_test.hpp"
 #include "zahir/contour/zero_set_input.hpp"
+#include "zahir/core/parallel.hpp"
 
 namespace zahir {
 
 namespace detail {
-
-/// A family's value, test and n.v at one vertex, as the chaining reads them.
-struct VertexSample {
-    float value = 0.0f, test = 0.0f, ndotv = 0.0f;
-};
 
 /// A vertex of a crossed face as the walk reads it: gathered once per family and frame, so the walk reads one
 /// compact table instead of scattered per-vertex arrays (position, normal and the curvature terms of vertices
@@ -72,25 +70,18 @@ struct ChainScratch {
     /// Leave out of the pairing and the walk the crossed faces whose two crossings the test drops (the same
     /// trimmed lines, less work); off only to compare against the full chaining (tests, benchmarks).
     bool skip_dropped_faces = true;
-    std::size_t skipped = 0;  // faces left out in the last call
+    std::size_t skipped = 0;          // faces left out in the last call (both ways, step 2b)
+    std::size_t corner_rejected = 0;  // of those, faces rejected by the test at their corners (corners_drop_face)
 };
 
-/// Chains one family's crossed faces (from scan_faces) into polylines, splitting them by the test when there
-/// is one. `sample(v)` gives the value, test and n.v at a vertex of a crossed face (read from arrays by the
-/// generic path, computed on demand by the frame path), called once per such vertex, in increasing vertex
-/// order (and `sample.prefetch(v)` a few vertices ahead when the sampler has it); `in` gives the positions and
-/// normals (the topology comes with the crossed faces' corners). The crossed faces and their vertices are first
-/// gathered into compact records (the vertices by a radix sort of the corners, the neighbours across crossed
-/// edges by a radix sort of those edges: no scattered access; the vertices' data read in increasing order with
-/// prefetching, so the cache misses overlap), then the walk goes from record to record, face to adjacent face
-/// across shared edges. Each crossing is computed from the edge's lower-numbered vertex, so the two faces of an
-/// edge agree on it bit for bit.
-template <ZeroCrossing Z, class Sampler>
-std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& crossing, const Sampler& sample,
-                                          bool has_test, const CrossedFaces& crossed, ChainScratch& cs) {
+/// Whether a crossing rule gives a finite t for finite values of opposite signs (corners_drop_face's RTSC case).
+template <class Z>
+inline constexpr bool finite_crossing = std::is_same_v<Z, LinearCrossing> || std::is_same_v<Z, HermiteCrossing>;
+
+/// Step 1 of chain_crossed_faces: a record per crossed face and each distinct vertex once (a radix sort of the
+/// corners), the vertices' data not read yet.
+inline void chain_records(const ZeroSetInput& in, const CrossedFaces& crossed, ChainScratch& cs) {
     const std::size_t nc = crossed.size();
-    constexpr std::size_t ahead = 32;  // prefetch distance, in records or vertices
-    // 1. Records, and each distinct vertex once (sorted corners).
     auto& verts = cs.vertices;
     auto& faces = cs.faces;
     auto& keys = cs.keys;
@@ -111,9 +102,18 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
         if (verts.empty() || verts.back().id != v) verts.emplace_back().id = v;
         faces[corner / 3].slot[corner % 3] = static_cast<std::uint32_t>(verts.size() - 1);
     }
-    // 2. Positions, normals and samples in increasing vertex order.
-    for (std::size_t i = 0; i < verts.size(); ++i) {
-        if (i + ahead < verts.size()) {
+    cs.visited.assign(nc, 0);
+}
+
+/// Step 2: positions, normals and samples of vertices [begin, end) of the table, in increasing vertex order
+/// (prefetched a few ahead). Each depends on its vertex alone, so blocks may run on any threads.
+template <class Sampler>
+void chain_samples(const ZeroSetInput& in, const Sampler& sample, ChainScratch& cs, std::size_t begin,
+                   std::size_t end) {
+    constexpr std::size_t ahead = 32;  // prefetch distance, in vertices
+    auto& verts = cs.vertices;
+    for (std::size_t i = begin; i < end; ++i) {
+        if (i + ahead < end) {
             const Index w = verts[i + ahead].id;
             prefetch(&in.positions[w]);
             prefetch(&in.normals[w]);
@@ -124,45 +124,70 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
         x.normal = in.normals[x.id];
         x.sample = sample(x.id);
     }
-    // The crossing on edge e of record r, from the edge's lower-numbered vertex, so the two faces of an edge agree
-    // on it bit for bit.
-    const auto crossing_on = [&](std::size_t r, int e) {
-        const auto ue = static_cast<std::size_t>(e);
-        const ChainVertex* va = &verts[faces[r].slot[ue]];
-        const ChainVertex* vb = &verts[faces[r].slot[(ue + 1) % 3]];
-        if (va->id > vb->id) std::swap(va, vb);
-        const float fa = va->sample.value, fb = vb->sample.value;
-        float t = 0.0f;
-        if constexpr (HermiteZeroCrossing<Z>) {
-            const Vec3 edge = vb->position - va->position;
-            t = static_cast<float>(
-                crossing(fa, fb, glm::dot(in.gradients[va->id], edge), glm::dot(in.gradients[vb->id], edge)));
-        } else {
-            t = static_cast<float>(crossing(fa, fb));
-        }
-        return EdgeCrossing{va, vb, std::clamp(t, 0.0f, 1.0f)};
-    };
-    // 2b. Faces the test drops whole: both their crossings dropped, decided from the interpolated test and n.v as
-    // split_by_test decides it. Such a face adds nothing to the trimmed lines (split_by_test keeps runs of kept
-    // points and cuts only between a kept point and a dropped one), so it is marked done before the pairing and
-    // the walk: the work after this step is in proportion to the lines that survive the test.
-    auto& visited = cs.visited;
-    visited.assign(nc, 0);
-    cs.skipped = 0;
-    if (has_test && cs.skip_dropped_faces) {
-        for (std::size_t r = 0; r < nc; ++r) {
-            bool kept = false;
-            for (int e = 0; e < 3; ++e)
-                if (faces[r].mask >> e & 1) {
-                    const EdgeCrossing c = crossing_on(r, e);
-                    const TestSample ts = interpolate_test(c.a->sample, c.b->sample, c.t);
-                    kept = kept || test_keeps(ts.test, ts.ndotv, in.test_rule);
-                }
-            visited[r] = !kept;
-            cs.skipped += !kept;
-        }
-    }
+}
 
+/// The crossing on edge e of record r, from the edge's lower-numbered vertex, so the two faces of an edge agree
+/// on it bit for bit.
+template <ZeroCrossing Z>
+EdgeCrossing crossing_on(const ZeroSetInput& in, const Z& crossing, const ChainScratch& cs, std::size_t r, int e) {
+    const auto ue = static_cast<std::size_t>(e);
+    const ChainVertex* va = &cs.vertices[cs.faces[r].slot[ue]];
+    const ChainVertex* vb = &cs.vertices[cs.faces[r].slot[(ue + 1) % 3]];
+    if (va->id > vb->id) std::swap(va, vb);
+    const float fa = va->sample.value, fb = vb->sample.value;
+    float t = 0.0f;
+    if constexpr (HermiteZeroCrossing<Z>) {
+        const Vec3 edge = vb->position - va->position;
+        t = static_cast<float>(
+            crossing(fa, fb, glm::dot(in.gradients[va->id], edge), glm::dot(in.gradients[vb->id], edge)));
+    } else {
+        t = static_cast<float>(crossing(fa, fb));
+    }
+    return EdgeCrossing{va, vb, std::clamp(t, 0.0f, 1.0f)};
+}
+
+/// Step 2b, records [begin, end): the faces the test drops whole, marked done before the pairing and the walk.
+/// Such a face adds nothing to the trimmed lines (split_by_test keeps runs of kept points and cuts only between a
+/// kept point and a dropped one), so the work after this step is in proportion to the lines that survive the
+/// test. First (mark 2) the faces whose test fails at their three corners (corners_drop_face: no crossing
+/// computed), then (mark 1) those whose two crossings the test drops, decided from the interpolated test and n.v
+/// as split_by_test decides it. Each mark depends on its own record alone, so blocks may run on any threads.
+template <ZeroCrossing Z>
+void chain_marks(const ZeroSetInput& in, const Z& crossing, ChainScratch& cs, std::size_t begin, std::size_t end) {
+    for (std::size_t r = begin; r < end; ++r) {
+        const ChainFace& f = cs.faces[r];
+        const VertexSample* const corner[3] = {&cs.vertices[f.slot[0]].sample, &cs.vertices[f.slot[1]].sample,
+                                               &cs.vertices[f.slot[2]].sample};
+        if (corners_drop_face(corner, f.mask, in.test_rule, finite_crossing<Z>)) {
+            cs.visited[r] = 2;
+            continue;
+        }
+        bool kept = false;
+        for (int e = 0; e < 3; ++e)
+            if (f.mask >> e & 1) {
+                const EdgeCrossing c = crossing_on(in, crossing, cs, r, e);
+                const TestSample ts = interpolate_test(c.a->sample, c.b->sample, c.t);
+                kept = kept || test_keeps(ts.test, ts.ndotv, in.test_rule);
+            }
+        cs.visited[r] = !kept;
+    }
+}
+
+/// Whether chain_marks runs: a test to drop faces by, and the skip on.
+inline bool chain_marks_apply(bool has_test, const ChainScratch& cs) { return has_test && cs.skip_dropped_faces; }
+
+/// Steps 3 and 4 of chain_crossed_faces, after the records, samples and marks: the pairing across crossed edges,
+/// the walk and the split by the test.
+template <ZeroCrossing Z>
+std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool has_test, const CrossedFaces& crossed,
+                                 ChainScratch& cs) {
+    const std::size_t nc = crossed.size();
+    auto& verts = cs.vertices;
+    auto& faces = cs.faces;
+    auto& visited = cs.visited;
+    cs.skipped = 0;
+    cs.corner_rejected = 0;
+    for (const std::uint8_t v : visited) cs.skipped += v != 0, cs.corner_rejected += v == 2;
     // 3. Across each crossed edge: the other record that carries the same edge (the same two vertices), and the
     // edge's number there, by a radix sort of the crossed edges on their vertex pair (no read of the mesh's
     // neighbour table, whose entries for the crossed faces are scattered cache misses). An edge of a manifold
@@ -198,7 +223,7 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
     }
 
     const auto point_on = [&](std::size_t r, int e) {
-        const auto [va, vb, t] = crossing_on(r, e);
+        const auto [va, vb, t] = crossing_on(in, crossing, cs, r, e);
         const Index a = va->id, b = vb->id;
         const VertexSample &sa = va->sample, &sb = vb->sample;
         const float fa = sa.value, fb = sb.value;
@@ -263,6 +288,33 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
         else lines.push_back(std::move(line));
     }
     return lines;
+}
+
+
+/// Chains one family's crossed faces (from scan_faces) into polylines, splitting them by the test when there
+/// is one. `sample(v)` gives the value, test and n.v at a vertex of a crossed face (read from arrays by the
+/// generic path, computed on demand by the frame path), called once per such vertex, in increasing vertex
+/// order within each of `threads` blocks (and `sample.prefetch(v)` a few vertices ahead when the sampler has it),
+/// from several threads at once when threads > 1; `in` gives the positions and normals (the topology comes with
+/// the crossed faces' corners). With a test (and skip_dropped_faces), a face whose test fails at its three corners
+/// (corners_drop_face: then the test drops every point the face could give) is left out before any crossing is
+/// computed. The crossed faces and their vertices are first gathered into compact records (the vertices by a
+/// radix sort of the corners, the neighbours across crossed edges by a radix sort of those edges: no scattered
+/// access; the vertices' data read in increasing order with prefetching, so the cache misses overlap), then the
+/// walk goes from record to record, face to adjacent face across shared edges. Each crossing is computed from the
+/// edge's lower-numbered vertex, so the two faces of an edge agree on it bit for bit. The lines are the same for
+/// any thread count (steps 2 and 2b split over blocks whose results depend on their own items alone).
+template <ZeroCrossing Z, class Sampler>
+std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& crossing, const Sampler& sample,
+                                          bool has_test, const CrossedFaces& crossed, ChainScratch& cs,
+                                          unsigned threads = 1) {
+    chain_records(in, crossed, cs);
+    parallel_for(cs.vertices.size(), threads,
+                 [&](std::size_t begin, std::size_t end) { chain_samples(in, sample, cs, begin, end); }, 8192);
+    if (chain_marks_apply(has_test, cs))
+        parallel_for(crossed.size(), threads,
+                     [&](std::size_t begin, std::size_t end) { chain_marks(in, crossing, cs, begin, end); }, 8192);
+    return chain_walk(in, crossing, has_test, crossed, cs);
 }
 
 }  // namespace detail

@@ -40,9 +40,10 @@ inline constexpr bool is_frame_family<SuggestiveHighlight> = true;
 struct FrameScratch {
     std::vector<std::uint8_t> signs;
     std::vector<detail::CrossedFaces> crossed;
-    std::vector<detail::ChainScratch> chains;  // one per block of families chained together
+    std::vector<detail::ChainScratch> chains;  // one per family
     bool skip_dropped_faces = true;             // see ChainScratch
     std::vector<std::size_t> skipped;           // per family: crossed faces its test dropped whole, last frame
+    std::vector<std::size_t> corner_rejected;   // of those, per family: the faces rejected at their corners
 };
 
 namespace detail {
@@ -135,9 +136,32 @@ struct FrameSampler {
     }
 };
 
-/// Step 3 of the frame path: each family's crossed faces chained (chain_crossed_faces), with its value, test
-/// and n.v computed at the vertices of its crossed faces only. Families are independent: with threads > 1
-/// they are chained on several threads, each list the same as on one.
+/// Calls body(k, begin, end) on pieces [begin, end) of items [0, counts[k]) of every k, split over `threads` in
+/// blocks of about equal cost, an item of k costing weights[k] (0: k left out). Which block runs an item depends on
+/// the counts and weights alone, and each item's result on the item alone: the same results for any thread count.
+template <class Body>
+void weighted_for(std::span<const std::size_t> counts, std::span<const std::size_t> weights, unsigned threads,
+                  std::size_t serial_below, Body&& body) {
+    std::vector<std::size_t> offset(counts.size() + 1, 0);
+    for (std::size_t k = 0; k < counts.size(); ++k) offset[k + 1] = offset[k] + counts[k] * weights[k];
+    parallel_for(offset.back(), threads, [&](std::size_t vb, std::size_t ve) {
+        for (std::size_t k = 0; k < counts.size(); ++k) {
+            if (weights[k] == 0 || ve <= offset[k] || vb >= offset[k + 1]) continue;
+            // Item i of k is at offset[k] + i weights[k]: it belongs to the block that holds that point.
+            const auto first = [&](std::size_t v) {
+                return v <= offset[k] ? 0 : std::min(counts[k], (v - offset[k] + weights[k] - 1) / weights[k]);
+            };
+            const std::size_t begin = first(vb), end = first(ve);
+            if (begin < end) body(k, begin, end);
+        }
+    }, serial_below);
+}
+
+/// Step 3 of the frame path: each family's crossed faces chained (chain_crossed_faces' steps), with its value,
+/// test and n.v computed at the vertices of its crossed faces only. With threads > 1, the records and the walk
+/// run family by family on several threads, and the samples (the costly step: a family with curvature computes
+/// kr and D_w kr there) and the marks of faces the test drops are split over all families' vertices and faces at
+/// once, in blocks of equal cost: the lines are the same for any thread count.
 template <TopologicalSurface S, ZeroCrossing Z>
     requires(!HermiteZeroCrossing<Z>)
 void frame_chain(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing, const SignPassInput& in, FrameScratch& scratch,
@@ -147,19 +171,49 @@ void frame_chain(const S& surface, const LineView& view, std::span<const FrameFa
     const std::span<const Triangle> tri = surface.triangles();
     out.resize(nk);
     scratch.skipped.assign(nk, 0);
+    scratch.corner_rejected.assign(nk, 0);
     if (scratch.chains.size() < nk) scratch.chains.resize(nk);
+    std::vector<ZeroSetInput> zin(nk);
+    std::vector<std::size_t> vertices(nk), faces(nk), sample_cost(nk), mark_cost(nk);
+    for (std::size_t k = 0; k < nk; ++k) {
+        std::visit([&](const auto& g) {
+            using F = std::decay_t<decltype(g)>;
+            zin[k] = ZeroSetInput{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
+                                  view.eye,  F::cull_back_faces, F::family, {}, test_rule_of(g)};
+            sample_cost[k] = needs_curvature<F> ? 4 : 1;  // kr and D_w kr against n.v alone
+            mark_cost[k] = FilteredSignPassFunction<F> ? 1 : 0;
+        }, families[k]);
+        scratch.chains[k].skip_dropped_faces = scratch.skip_dropped_faces;
+        if (!chain_marks_apply(mark_cost[k] != 0, scratch.chains[k])) mark_cost[k] = 0;
+    }
+    // 1. Records and vertex tables, family by family.
     parallel_for(nk, threads, [&](std::size_t begin, std::size_t end) {
-        ChainScratch& cs = scratch.chains[begin];  // one per block: blocks start at distinct families
-        cs.skip_dropped_faces = scratch.skip_dropped_faces;
+        for (std::size_t k = begin; k < end; ++k) {
+            chain_records(zin[k], scratch.crossed[k], scratch.chains[k]);
+            vertices[k] = scratch.chains[k].vertices.size();
+            faces[k] = scratch.crossed[k].size();
+        }
+    }, 2);
+    // 2. Samples, over every family's vertices at once.
+    weighted_for(vertices, sample_cost, threads, 16384, [&](std::size_t k, std::size_t begin, std::size_t end) {
+        std::visit([&](const auto& g) {
+            const FrameSampler<std::decay_t<decltype(g)>> sample{g, in};
+            chain_samples(zin[k], sample, scratch.chains[k], begin, end);
+        }, families[k]);
+    });
+    // 2b. Marks of the faces each test drops, over every tested family's faces at once.
+    weighted_for(faces, mark_cost, threads, 4096, [&](std::size_t k, std::size_t begin, std::size_t end) {
+        chain_marks(zin[k], crossing, scratch.chains[k], begin, end);
+    });
+    // 3. Pairing, walk and split, family by family.
+    parallel_for(nk, threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t k = begin; k < end; ++k) {
             std::visit([&](const auto& g) {
                 using F = std::decay_t<decltype(g)>;
-                const FrameSampler<F> sample{g, in};
-                const ZeroSetInput zin{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
-                                       view.eye,  F::cull_back_faces, F::family, {}, test_rule_of(g)};
-                out[k] = chain_crossed_faces(zin, crossing, sample, FilteredSignPassFunction<F>, scratch.crossed[k], cs);
-                scratch.skipped[k] = cs.skipped;
+                out[k] = chain_walk(zin[k], crossing, FilteredSignPassFunction<F>, scratch.crossed[k], scratch.chains[k]);
             }, families[k]);
+            scratch.skipped[k] = scratch.chains[k].skipped;
+            scratch.corner_rejected[k] = scratch.chains[k].corner_rejected;
         }
     }, 2);
 }
@@ -203,8 +257,9 @@ public:
         with_curvature_ = on;
         return *this;
     }
-    /// Threads for the sign pass, the face scan and the chaining (families on separate threads; 0:
-    /// default_threads()). The lines are the same for any count.
+    /// Threads for the sign pass, the face scan and the chaining (its samples and marks split over all families'
+    /// vertices and faces in blocks of equal cost, its records and walks family by family; 0: default_threads()).
+    /// The lines are the same, bit for bit and in order, for any count.
     FrameExtractor& threads(unsigned n) {
         threads_ = n;
         return *this;
@@ -232,6 +287,8 @@ public:
 
     /// Per family, the crossed faces of the last extract() whose test dropped them whole (0 without a test).
     const std::vector<std::size_t>& skipped_faces() const { return scratch_.skipped; }
+    /// Of skipped_faces(), those rejected by the test at their three corners before any crossing was computed.
+    const std::vector<std::size_t>& corner_rejected_faces() const { return scratch_.corner_rejected; }
     /// Per family, the faces its zero set crossed in the last extract() (before any test).
     std::vector<std::size_t> crossed_faces() const {
         std::vector<std::size_t> n;
