@@ -38,8 +38,9 @@ FILE is a .md2 model, a .gltf/.glb with a skinned mesh, a folder of frame files 
 
 The camera stays fixed over the animation: it frames the smallest sphere found around the bounding spheres of
 all the frames written (so the model stays in the picture as it moves), seen from --azimuth/--elevation, or
---eye/--target/--up. An MD2 (Z-up, facing +X) is turned Y-up for the pictures, so it stands facing +X
-(--azimuth 90 looks at its front); --mesh keeps the file's axes. An MD2 skin beside the model and a glTF base-colour texture (a file or embedded) are
+--eye/--target/--up. An MD2 (Z-up by format, facing +X) is turned Y-up, so it stands facing +X (--azimuth 90
+looks at its front); --up-axis names another file's up. --mesh frames are written turned the same way (a note
+says so), so they load standing as the pictures show them. An MD2 skin beside the model and a glTF base-colour texture (a file or embedded) are
 used by --style textured.
 
 options:
@@ -60,6 +61,7 @@ options:
   --clamp                     hold the last key instead of looping
   --source-fps N              frame rate of a folder of frame files (default 24)
   --force                     replace existing frame files, OUT.png and OUT.gif
+  --print-pipeline            print the pipeline file (zahir run) that writes the same files, and write nothing
 )") + std::string(render_common_help);
 
 /// What `zahir animate` writes, and how it draws.
@@ -129,8 +131,14 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
     const render::View view = make_render_view(out.render, animation_sphere(s, schedule, file));
     auto backend = open_backend();
     check_gl_size(backend, out.render);
-    // Hatching's stroke coordinates are made once, on the first frame, and move with the surface after it.
-    s.set_time(schedule.time(0));
+    // Hatching's stroke coordinates are made once, on the rest pose (a skinned mesh's bind pose, else the first
+    // frame), and move with the surface after it: the strokes stick to the skin (tests/gl/test_gl_hatching_motion).
+    if constexpr (requires { s.set_bind_pose(); }) {
+        if (out.style == Style::hatching) s.set_bind_pose();
+        else s.set_time(schedule.time(0));
+    } else {
+        s.set_time(schedule.time(0));
+    }
     render::GpuMesh<Backend> mesh(backend, s, style_attributes(out.style == Style::hatching, s, out.render));
     // With --lines the pipeline has a line pass whose polylines are extracted again for every frame (the
     // curvature the families need is recomputed at each time: the surface's caches drop when it moves).
@@ -203,6 +211,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     const bool clamp = args.flag("--clamp");
     const double source_fps = args.number<double>("--source-fps").value_or(24.0);
     out.force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const auto files = args.finish();
     if (files.empty()) throw UsageError("animate: missing FILE");
     if (files.size() > 1) throw UsageError("animate: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -226,10 +235,12 @@ inline int run_animate(std::span<const std::string_view> argv) {
     }
     if (out.lines.any() && out.style == Style::edges)
         throw UsageError("animate: --lines does not combine with --style edges (image-space edges); use gooch or lines");
+    refuse_orthographic_lines("animate", out.render, out.lines.any());
     if (!(source_fps > 0.0) || !std::isfinite(source_fps)) throw UsageError("animate: --source-fps must be positive");
     // The schedule's own checks, before loading prints any warning about the file (make_schedule repeats them).
     if (duration && frames) throw UsageError("animate: give --duration or --frames, not both");
     if (fps && (!(*fps > 0.0) || !std::isfinite(*fps))) throw UsageError("animate: --fps must be a positive number");
+    if (print_pipeline || pipeline::options_only()) return pipeline::print_pipeline("animate", args, files[0]);
     const std::string file = files[0];
     std::vector<std::filesystem::path> inputs = input_files(file);
     if (out.render.texture) inputs.emplace_back(*out.render.texture);
@@ -262,7 +273,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
         if (interpolation_given)
             throw UsageError("animate: --interpolation is for keyframe files; a glTF clip uses its own samplers");
         io::GltfFile f = io::load_gltf(file);
-        orient_model(f.model, out.render.orient);
+        apply_input_options(f.model, out.render.input, file);
         const std::size_t clip = find_clip(f.model, animation, "animate", file);
         print_warnings(clip_warnings(f.model.warnings, clip));
         const bool has_clips = !f.model.clips.empty();
@@ -282,9 +293,9 @@ inline int run_animate(std::span<const std::string_view> argv) {
             any);
     } else {
         if (skinning != "lbs") throw UsageError("animate: --skinning is for glTF files");
-        io::Md2Options md2;
-        md2.y_up = !out.mesh;  // pictures show an MD2 (Z-up) standing; meshes keep the file's axes
-        KeyframeModel model = load_keyframe_input(file, source_fps, warnings, md2, out.render.orient);
+        // Pictures and --mesh files alike show the model turned to its up axis (an MD2 Z-up by format), so a
+        // written frame loads standing as the pictures show it.
+        KeyframeModel model = load_keyframe_input(file, source_fps, warnings, out.render.input);
         print_warnings(warnings);
         AnyKeyframes any = make_keyframe_surface(std::move(model), interpolation);
         std::visit(
@@ -304,6 +315,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     if (out.apng) std::cout << (out.dir ? " and " : " to ") << out.apng->string();
     if (out.gif) std::cout << (out.dir || out.apng ? " and " : " to ") << out.gif->string();
     std::cout << " (" << rate << " fps)\n";
+    if (out.mesh) note_up_axis(file, out.render.input);
     return exit_ok;
 }
 

@@ -40,8 +40,9 @@ to stderr when it is a terminal.
   they stick to the surface: the same faces and uvs at every time)
   --uv-out OUT.obj     also write the patches as an OBJ: each patch's faces, with that patch's corner uvs
   --force              replace existing outputs (an input is never replaced)
+  --print-pipeline     print the pipeline file (zahir run) that writes the same files, and write nothing
   -h, --help           this text
-)") + std::string(instant_help) + std::string(view_help) + std::string(image_help) + std::string(egl_help);
+)") + std::string(instant_help) + std::string(orient_help) + std::string(up_axis_help) + std::string(view_help) + std::string(image_help) + std::string(egl_help);
 
 struct LappedCliOptions {
     std::string field = "principal";
@@ -109,7 +110,12 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     const auto out = args.output();
     const auto uv_out = args.value("--uv-out");
     LappedCliOptions lo;
-    if (const auto v = args.value("--field")) lo.field = *v;
+    if (const auto v = args.value("--field")) {
+        lo.field = *v;
+        if (lo.field.starts_with("axis:")) detail::parse_vec3("lapped: --field axis", lo.field.substr(5));
+        else if (lo.field != "principal" && lo.field != "principal-max")
+            throw UsageError("lapped: unknown --field '" + lo.field + "' (principal, principal-max, axis:X,Y,Z)");
+    }
     if (const auto v = args.number<float>("--scale")) {
         if (!(*v > 0.0f) || !std::isfinite(*v)) throw UsageError("lapped: --scale must be positive");
         lo.scale = *v;
@@ -128,6 +134,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     }
     const RenderOptions options = parse_render_options("lapped", args, false);
     const bool force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("lapped: missing FILE");
@@ -135,6 +142,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     if (!out) throw UsageError("lapped: missing -o OUT.png");
     const std::filesystem::path output = *out;
     refuse_stdout("lapped", output, "a PNG");
+    if (print_pipeline || pipeline::options_only()) return pipeline::print_pipeline("lapped", args, files[0]);
     std::vector<std::filesystem::path> inputs{files[0]};
     if (options.texture) inputs.emplace_back(*options.texture);
     check_output(output, inputs, force);
@@ -149,7 +157,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     // Inputs first, so a bad texture is reported before any work.
     const Image texture = lapped_texture(options);
     const npr::Splotch splotch(texture, options.texture ? options.texture->string() : "built-in texture");
-    const StaticSurface s = surface_at(files[0], instant, "lapped", options.orient);
+    const StaticSurface s = surface_at(files[0], instant, "lapped", options.input);
     if (s.num_faces() == 0) throw LoadError(files[0], "no faces to cover");
     check_coordinates(files[0], s.positions());
     // An animated input at --time: the patches and their uvs are made once on the rest pose (time 0 of the same
@@ -157,7 +165,7 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     // same uvs at every time).
     std::optional<StaticSurface> rest_pose;
     if (instant.time && *instant.time != 0.0) {
-        rest_pose.emplace(surface_at(files[0], Instant{instant.animation, 0.0, std::nullopt}, "lapped", options.orient));
+        rest_pose.emplace(surface_at(files[0], Instant{instant.animation, 0.0, std::nullopt}, "lapped", options.input));
         if (rest_pose->triangles().size() != s.triangles().size() ||
             !std::equal(s.triangles().begin(), s.triangles().end(), rest_pose->triangles().begin()))
             throw LoadError(files[0], "the faces at time 0 differ from those at --time: patches cannot be carried");

@@ -45,7 +45,7 @@ inline const std::string render_common_help = std::string(view_help) + std::stri
                        (default: half the bounding radius, at most 800 pixels' worth of the picture)
   --tam DIR            hatching: the tonal art map `zahir tam -o DIR` wrote (default: generated, 8 tones)
 model:
-)" + std::string(orient_help) + std::string(instant_help) + R"(  -h, --help           this text
+)" + std::string(orient_help) + std::string(up_axis_help) + std::string(instant_help) + R"(  -h, --help           this text
 
 lines (extracted for the view and drawn as strokes over the style; with --style lines, alone over the
 background; `zahir lines` writes the same strokes as SVG):
@@ -86,7 +86,7 @@ struct RenderOptions : ViewOptions {
     gl::Vec4 background{1.0f};
     std::optional<std::filesystem::path> texture;
     int bands = 3;
-    Orient orient = Orient::automatic;
+    InputOptions input;  // --orient, --up-axis
     std::optional<Vec3> light;                        // toward the light, model space (unnormalised)
     float stroke_scale = 0.0f;                        // pixels per map tile; 0: the default rule
     std::shared_ptr<const npr::TonalArtMap> tam;      // --tam DIR; null: the default map
@@ -95,7 +95,7 @@ struct RenderOptions : ViewOptions {
 /// The view options, then the image's (`toon`: with --bands, and --texture for the textured style).
 inline RenderOptions parse_render_options(const std::string& command, Args& args, bool styles = true) {
     RenderOptions o;
-    o.orient = parse_orient(args);
+    o.input = parse_input_options(args);
     static_cast<ViewOptions&>(o) = parse_view_options(command, args);
     if (const auto v = args.number<int>("--samples")) {
         if (*v < 1 || *v > 64) throw UsageError(command + ": --samples must be from 1 to 64");
@@ -260,7 +260,9 @@ inline float hatch_tile(const RenderOptions& o, const BoundingSphere& sphere) {
     if (o.stroke_scale > 0.0f) {
         const render::View v = make_view(o, sphere);
         const float distance = glm::length(v.camera.eye - sphere.center);
-        const float per_pixel = 2.0f * distance * std::tan(glm::radians(v.camera.fov_y) / 2.0f) / float(o.height);
+        const float per_pixel = (v.camera.ortho_height > 0.0f ? v.camera.ortho_height
+                                                               : 2.0f * distance * std::tan(glm::radians(v.camera.fov_y) / 2.0f)) /
+                                float(o.height);
         return o.stroke_scale * per_pixel;
     }
     return 0.5f * sphere.radius * std::max(1.0f, 800.0f / float(std::min(o.width, o.height)));
@@ -272,7 +274,8 @@ std::vector<render::CornerAttribute> style_attributes(bool hatching, const S& s,
     if (!hatching) return {};
     npr::HatchFieldOptions field;
     field.tile = hatch_tile(o, s.bounding_sphere());
-    // Large meshes take seconds (the field's and the stripes' sparse factorisations): say so on stderr.
+    // Large meshes take seconds (the field and the stripe phases: multigrid solves beyond 120k vertices): say
+    // so on stderr.
     const bool large = s.num_faces() > 200000;
     const auto start = std::chrono::steady_clock::now();
     if (large) std::cerr << "zahir: hatching: stroke field of " << s.num_faces() << " faces...\n";
@@ -342,15 +345,16 @@ inline int run_render(std::span<const std::string_view> argv) {
     const Style style = Style(it - style_names.begin());
     if (line_options.any() && style == Style::edges)
         throw UsageError("render: --lines does not combine with --style edges (image-space edges); use gooch or lines");
+    refuse_orthographic_lines("render", options, line_options.any());
     if (print_pipeline) {
-        write_stdout(pipeline::pipeline_text("render", args, files[0], output));
+        write_stdout(pipeline::pipeline_text("render", args, files[0]));
         return exit_ok;
     }
     std::vector<std::filesystem::path> inputs{files[0]};
     if (options.texture) inputs.emplace_back(*options.texture);
     check_output(output, inputs, force);
 
-    const StaticSurface surface = surface_at(files[0], instant, "render", options.orient);
+    const StaticSurface surface = surface_at(files[0], instant, "render", options.input);
     check_coordinates(files[0], surface.positions());
     check_not_inputs(std::span(&output, 1), material_files(surface.materials()));
     if (style == Style::textured) check_textures(files[0], surface, options);
@@ -378,6 +382,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     if (files.empty()) throw UsageError("gallery: missing FILE");
     if (files.size() > 1) throw UsageError("gallery: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
     if (!out) throw UsageError("gallery: missing -o DIR");
+    refuse_orthographic_lines("gallery", options, line_options.any());
     const std::filesystem::path dir = *out;
     refuse_stdout("gallery", dir, "a folder of PNGs");
     const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();
@@ -390,7 +395,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     detail::check_output_folder(dir, true);
     for (const auto& path : outputs) check_output(path, inputs, force, true);
 
-    const StaticSurface surface = surface_at(files[0], instant, "gallery", options.orient);
+    const StaticSurface surface = surface_at(files[0], instant, "gallery", options.input);
     check_coordinates(files[0], surface.positions());
     check_not_inputs(outputs, material_files(surface.materials()));
     const auto& materials = surface.materials();

@@ -128,6 +128,17 @@ if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/skinned/fox)
     zahir_animate_test(animate_fox_png ${ZAHIR_SHARED_DATA_DIR}/skinned/fox/Fox.glb 4 --animation Walk --fps 6
         --style textured)
 endif()
+# Hatching on moving surfaces: the stroke coordinates are made once (a skinned mesh's bind pose, an MD2's first
+# frame) and carried by the motion; a small map from cli.tam_small keeps the debug build quick.
+set_tests_properties(cli.tam_small PROPERTIES FIXTURES_SETUP small_tam)
+zahir_animate_test(animate_tetra_hatching ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 3 --animation wave --fps 20
+    --style hatching --tam ${CMAKE_CURRENT_BINARY_DIR}/cli-tam)
+set_tests_properties(cli.animate_tetra_hatching PROPERTIES FIXTURES_REQUIRED small_tam)
+if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/skinned/fox)
+    zahir_animate_test(animate_fox_hatching ${ZAHIR_SHARED_DATA_DIR}/skinned/fox/Fox.glb 3 --animation Walk --fps 6
+        --style hatching --tam ${CMAKE_CURRENT_BINARY_DIR}/cli-tam)
+    set_tests_properties(cli.animate_fox_hatching PROPERTIES FIXTURES_REQUIRED small_tam)
+endif()
 zahir_cli_gl_test(animate_textured_no_uvs ARGS animate ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf -o ${out}/never
     --style textured CODE 2 STDERR "SimpleSkin.gltf: textured style: the mesh has no texture coordinates")
 
@@ -138,6 +149,16 @@ zahir_cli_gl_test(render_gltf_at_time ARGS render ${simpleskin} --time 2.5 -o ${
     --size 64x64 --force CODE 0 OUTPUT ${out}/simpleskin.png)
 zahir_cli_gl_test(render_md2 ARGS render ${tetra_md2} -o ${out}/tetra-md2.png --size 64x64 --force CODE 0
     OUTPUT ${out}/tetra-md2.png)
+# A Z-up MD2 exported and loaded again renders the same picture (issue 17 point 4; tests/cli/run_up_axis.cmake).
+if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/md2/sydney)
+    add_test(NAME cli.up_axis_md2_export COMMAND ${CMAKE_COMMAND} -DMODE=export -DZAHIR=$<TARGET_FILE:zahir_cli>
+        -DMD2=${ZAHIR_SHARED_DATA_DIR}/md2/sydney/sydney.md2 -DOUT=${out}/up-axis-export
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_up_axis.cmake)
+    set_tests_properties(cli.up_axis_md2_export PROPERTIES LABELS "cli;gl" SKIP_REGULAR_EXPRESSION "cannot render: no")
+    if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+        set_tests_properties(cli.up_axis_md2_export PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+endif()
 zahir_cli_gl_test(gallery_gltf ARGS gallery ${simpleskin} --time 1 -o ${out}/gallery-gltf --size 48x48 --force CODE 0
     STDOUT "SimpleSkin-gooch.png")
 zahir_cli_test(render_time_on_static ARGS render ${spot} --time 1 -o x.png CODE 2

@@ -1,11 +1,12 @@
 #pragma once
-// Named checks of the line-family concepts (contour/functions.hpp), as Eigen's named static assertions: where a
+// Named checks of the contour concepts (line families, crossings, visibility policies), as Eigen's named static assertions: where a
 // family type is first used (ContourExtractor::extract), a static_assert per member says which
 // one is missing and of which concept, instead of "no matching function" or a constraint trace that names the
 // member only with -fconcepts-diagnostics-depth=3.
 
 #include <concepts>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "zahir/contour/functions.hpp"
@@ -14,6 +15,15 @@
 
 namespace zahir::detail {
 
+/// A family's name is an SVG id and a JSON string the CLI reads back: letters, digits, '_' and '-', not empty.
+constexpr bool valid_family_name(std::string_view name) {
+    if (name.empty()) return false;
+    for (const char c : name)
+        if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' || c == '-'))
+            return false;
+    return true;
+}
+
 /// Checks F against ContourFunction<F, S> (or SegmentFamily<F, S> when F has a `lines` member, which is how a
 /// segment family is told apart), one static_assert per member. Always true: the assertions are the check.
 template <class F, class S>
@@ -21,6 +31,10 @@ consteval bool check_line_family() {
     static_assert(requires { { F::family } -> std::convertible_to<LineFamily>; },
                   "zahir::ContourFunction / SegmentFamily: the family type has no `static constexpr LineFamily "
                   "family` (which lines it draws, and their default style)");
+    if constexpr (requires { { F::family } -> std::convertible_to<LineFamily>; })
+        static_assert(valid_family_name(LineFamily(F::family).name),
+                      "zahir::LineFamily: a family's name must be letters, digits, '_' or '-' (it is an SVG id and a "
+                      "JSON string)");
     if constexpr (requires(const F& f, const S& s, const ViewTerms& t) { f.lines(s, t); }) {
         static_assert(requires(const F& f, const S& s, const ViewTerms& t) {
                           { f.lines(s, t) } -> std::same_as<std::vector<Polyline>>;
@@ -44,6 +58,27 @@ consteval bool check_line_family() {
                           "zahir::FilteredContourFunction: a test is named `tests(const S&, const ViewTerms&, "
                           "std::span<float>) const` (one value per vertex, the line kept where >= 0)");
     }
+    return true;
+}
+
+/// Checks Z against ZeroCrossing: a call giving t in [0, 1] from the two end values (or with their derivatives).
+template <class Z>
+consteval bool check_zero_crossing() {
+    static_assert(ZeroCrossing<Z>,
+                  "zahir::ZeroCrossing: the crossing type has no `float operator()(float fa, float fb) const` (where "
+                  "on an edge the zero lies, t in [0, 1] from a to b), nor the Hermite form `float operator()(float "
+                  "fa, float fb, float da, float db) const`");
+    return true;
+}
+
+/// Checks V against VisibilityPolicy for surfaces of type S.
+template <class V, class S>
+consteval bool check_visibility_policy() {
+    static_assert(requires(const V& v, const S& s, const LineView& view, std::vector<Polyline>& lines) {
+                      v.apply(s, view, lines);
+                  },
+                  "zahir::VisibilityPolicy: the visibility type has no member `void apply(const S& surface, const "
+                  "LineView& view, std::vector<Polyline>& lines) const` (it sets each point's `visible`)");
     return true;
 }
 
