@@ -64,8 +64,8 @@ std::size_t compare_threads(const StaticSurface& s, const std::vector<LineView>&
 
 TEST_CASE("Frame path: the same lines, bit for bit and in order, on 1, 2 and 3 threads") {
     // bunny_pmp (69,666 faces; several thousand crossed faces a view, so the samples' and marks' blocks split)
-    // over the 16-view orbit; armadillo_loop2 (1.38M faces) over 4 of them in optimised builds; Spot without
-    // ../shared/data.
+    // over the 16-view orbit (4 of them in Debug and ASan); armadillo_loop2 (1.38M faces) over 4 of them in
+    // optimised builds; Spot without ../shared/data.
     std::vector<std::filesystem::path> files;
     if (test::has_shared_data()) {
         files.push_back(test::shared_data("static/bunny/bunny_pmp.off"));
@@ -79,7 +79,11 @@ TEST_CASE("Frame path: the same lines, bit for bit and in order, on 1, 2 and 3 t
         CAPTURE(f.string());
         const auto loaded = io::load_surface(f);
         std::vector<LineView> views = bench::orbit_views(loaded.surface.bounding_sphere());
-        if (loaded.surface.num_faces() > 1000000) views = {views[0], views[4], views[9], views[13]};
+        bool few_views = loaded.surface.num_faces() > 1000000;
+#if !defined(__OPTIMIZE__) || defined(__SANITIZE_ADDRESS__)
+        few_views = true;  // Debug and ASan: 4 of the 16 views (the test's cost there)
+#endif
+        if (few_views) views = {views[0], views[4], views[9], views[13]};
         const std::size_t points = compare_threads(loaded.surface, views);
         MESSAGE(f.filename().string() << ": " << points << " points, the same on 1, 2 and 3 threads");
         CHECK(points > 1000);

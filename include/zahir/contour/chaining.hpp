@@ -7,6 +7,7 @@
 #include <bit>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -63,7 +64,7 @@ struct TestSample {
 /// Buffers of one family's chaining, reused from frame to frame.
 struct ChainScratch {
     std::vector<std::uint64_t> keys, tmp;  // (vertex << 32 | corner), sorted to give each vertex one entry
-    std::vector<std::uint64_t> edges;      // (vertex pair << 32 | corner), sorted to pair the crossed edges
+    std::vector<std::uint64_t> edges;      // (slot pair, corner), sorted to pair the crossed edges (chain_pair_edges)
     std::vector<ChainVertex> vertices;
     std::vector<ChainFace> faces;
     std::vector<std::uint8_t> visited;
@@ -176,41 +177,50 @@ void chain_marks(const ZeroSetInput& in, const Z& crossing, ChainScratch& cs, st
 /// Whether chain_marks runs: a test to drop faces by, and the skip on.
 inline bool chain_marks_apply(bool has_test, const ChainScratch& cs) { return has_test && cs.skip_dropped_faces; }
 
-/// Steps 3 and 4 of chain_crossed_faces, after the records, samples and marks: the pairing across crossed edges,
-/// the walk and the split by the test.
-template <ZeroCrossing Z>
-std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool has_test, const CrossedFaces& crossed,
-                                 ChainScratch& cs) {
-    const std::size_t nc = crossed.size();
-    auto& verts = cs.vertices;
+/// Step 3 of chain_crossed_faces: across each crossed edge of records [0, nc) not yet visited, the other record
+/// that carries the same edge (the same two vertex slots) and the edge's number there, by a radix sort of the
+/// crossed edges on their slot pair (no read of the mesh's neighbour table, whose entries for the crossed faces are
+/// scattered cache misses). An edge of a manifold mesh has at most two faces, which are then the faces
+/// face_neighbors pairs; an edge found on one crossed face only (a boundary, or a neighbour without a crossing or
+/// culled) or on more than two is left unpaired. The slot pair takes the high 2 x bit_width(slots) bits of each
+/// key and the corner the bits below (at least 32 of them while the pair fits in 32; the earlier key, pair << 32,
+/// lost the pair's top bits above 65,536 slots, and two different edges out of one vertex then met under one key).
+inline void chain_pair_edges(ChainScratch& cs, std::size_t nc) {
     auto& faces = cs.faces;
-    auto& visited = cs.visited;
-    cs.skipped = 0;
-    cs.corner_rejected = 0;
-    for (const std::uint8_t v : visited) cs.skipped += v != 0, cs.corner_rejected += v == 2;
-    // 3. Across each crossed edge: the other record that carries the same edge (the same two vertices), and the
-    // edge's number there, by a radix sort of the crossed edges on their vertex pair (no read of the mesh's
-    // neighbour table, whose entries for the crossed faces are scattered cache misses). An edge of a manifold
-    // mesh has at most two faces, which are then the faces face_neighbors pairs; an edge found on one crossed face
-    // only (a boundary, or a neighbour without a crossing or culled) or on more than two is left unpaired.
     auto& edges = cs.edges;
-    edges.clear();
-    const std::size_t nu = verts.size();
+    const std::size_t nu = cs.vertices.size();
     const int slot_bits = std::max(1, static_cast<int>(std::bit_width(nu)));
+    const int pair_bits = 2 * slot_bits;
+    const int shift = pair_bits <= 32 ? 32 : 64 - pair_bits;
+    const bool fits = shift >= static_cast<int>(std::bit_width(3 * nc));
+    edges.clear();
+    // Without room for the corner below the pair (the slot pair and 3 x records need more than 64 bits: above
+    // about half a million crossed faces), the pair and the corner side by side, sorted together.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> wide;
     for (std::size_t r = 0; r < nc; ++r)
         for (std::size_t e = 0; e < 3; ++e)
-            if (!visited[r] && (faces[r].mask >> e & 1)) {
+            if (!cs.visited[r] && (faces[r].mask >> e & 1)) {
                 const std::uint64_t a = faces[r].slot[e], b = faces[r].slot[(e + 1) % 3];
-                const std::uint64_t key = std::min(a, b) << slot_bits | std::max(a, b);
-                edges.push_back(key << 32 | (3 * r + e));
+                const std::uint64_t pair = std::min(a, b) << slot_bits | std::max(a, b);
+                const auto corner = static_cast<std::uint32_t>(3 * r + e);
+                if (fits) edges.push_back(pair << shift | corner);
+                else wide.emplace_back(pair, corner);
             }
-    if (2 * slot_bits <= 32) radix_sort_high(edges, cs.tmp, 2 * slot_bits);
-    else std::sort(edges.begin(), edges.end());
+    if (!fits) {
+        std::sort(wide.begin(), wide.end());
+        for (const auto& [pair, corner] : wide) edges.push_back(pair);
+    } else {
+        radix_sort_bits(edges, cs.tmp, shift, pair_bits);
+    }
+    const auto pair_of = [&](std::size_t i) { return fits ? edges[i] >> shift : edges[i]; };
+    const auto corner_of = [&](std::size_t i) {
+        return static_cast<std::size_t>(fits ? edges[i] & ((std::uint64_t{1} << shift) - 1) : wide[i].second);
+    };
     for (std::size_t i = 0; i < edges.size();) {
         std::size_t j = i + 1;
-        while (j < edges.size() && edges[j] >> 32 == edges[i] >> 32) ++j;
+        while (j < edges.size() && pair_of(j) == pair_of(i)) ++j;
         if (j == i + 2) {
-            const auto c0 = static_cast<std::size_t>(edges[i] & 0xffffffffu), c1 = static_cast<std::size_t>(edges[i + 1] & 0xffffffffu);
+            const std::size_t c0 = corner_of(i), c1 = corner_of(i + 1);
             const std::size_t r0 = c0 / 3, e0 = c0 % 3, r1 = c1 / 3, e1 = c1 % 3;
             if (r0 != r1) {
                 faces[r0].next[e0] = static_cast<std::uint32_t>(r1);
@@ -221,6 +231,21 @@ std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool
         }
         i = j;
     }
+}
+
+/// Steps 3 and 4 of chain_crossed_faces, after the records, samples and marks: the pairing across crossed edges,
+/// the walk and the split by the test.
+template <ZeroCrossing Z>
+std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool has_test, const CrossedFaces& crossed,
+                                 ChainScratch& cs) {
+    const std::size_t nc = crossed.size();
+    auto& faces = cs.faces;
+    auto& visited = cs.visited;
+    cs.skipped = 0;
+    cs.corner_rejected = 0;
+    for (const std::uint8_t v : visited) cs.skipped += v != 0, cs.corner_rejected += v == 2;
+    // 3. Across each crossed edge: the other record that carries the same edge (chain_pair_edges).
+    chain_pair_edges(cs, nc);
 
     const auto point_on = [&](std::size_t r, int e) {
         const auto [va, vb, t] = crossing_on(in, crossing, cs, r, e);
