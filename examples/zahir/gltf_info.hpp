@@ -35,6 +35,7 @@ inline int run_gltf_info(const std::string& file, UpAxis up) {
     json.field("materials", info.materials).field("textures", info.textures).field("images", info.images);
     json.field("mesh_node", info.mesh_node).field("mesh_nodes", info.mesh_nodes).field("skins_used", info.skins_used);
     json.field("primitives", info.primitives).field("morph_targets", info.morph_targets);
+    json.field("morph_meshes", info.morph_meshes).field("animates_weights", info.animates_weights);
     json.field("vertices", info.vertices).field("faces", info.triangles);
     json.field("welded_vertices", welded.num_vertices()).field("components", report.components);
     write_orientation(json, orientation(welded));
@@ -48,7 +49,8 @@ inline int run_gltf_info(const std::string& file, UpAxis up) {
     for (std::size_t i = 0; i < info.animations.size(); ++i) {
         const auto& a = info.animations[i];
         json.begin_object().field("index", i).field("name", a.name).field("duration", a.duration);
-        json.field("channels", a.channels).field("samplers", a.samplers).field("ignored_channels", a.ignored_channels);
+        json.field("channels", a.channels).field("samplers", a.samplers).field("weight_channels", a.weight_channels);
+        json.field("ignored_channels", a.ignored_channels);
         json.end_object();
     }
     json.end_array();

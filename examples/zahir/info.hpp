@@ -43,11 +43,12 @@ options:
 )"
     "\nFor .gltf and .glb (glTF 2.0) the object holds instead: file, format, nodes, meshes, skins, materials,\n"
     "textures, images, mesh_node (the first), mesh_nodes and skins_used (of the default scene, all loaded),\n"
-    "primitives, morph_targets (not applied), vertices and faces (glTF primitives merged), welded_vertices and\n"
-    "components (vertices with identical position and skin merged), orientation and orientation_components (of the\n"
-    "welded bind pose, as for other formats), up_axis and axis_conversion, has_normals, has_uvs, skinned, joints,\n"
-    "influences, joint_names, animations [{index, name, duration, channels, samplers, ignored_channels}],\n"
-    "warnings.\n";
+    "primitives, morph_targets and morph_meshes (applied: the targets summed over the mesh nodes that have them),\n"
+    "animates_weights (some clip animates morph weights), vertices and faces (glTF primitives merged),\n"
+    "welded_vertices and components (vertices with identical position, skin and morph deltas merged), orientation\n"
+    "and orientation_components (of the welded bind pose, as for other formats), up_axis and axis_conversion,\n"
+    "has_normals, has_uvs, skinned, joints, influences, joint_names, animations [{index, name, duration, channels,\n"
+    "samplers, weight_channels, ignored_channels}], warnings.\n";
 
 inline int run_info(std::span<const std::string_view> argv) {
     Args args("info", argv);

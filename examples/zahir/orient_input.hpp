@@ -106,6 +106,10 @@ inline void orient_model(SkinnedModel& model, Orient orient) {
     const std::string w = detail::orient_triangles(model.mesh.positions, model.mesh.triangles, orient, flipped);
     if (w.empty()) return;
     detail::negate_flipped(model.mesh.normals, flipped);
+    for (MorphTargets& m : model.mesh.morphs)  // a normal's deltas follow the normal
+        for (std::size_t t = 0; t < m.targets && !m.normals.empty(); ++t)
+            for (std::size_t v = 0; v < m.vertices; ++v)
+                if (flipped[m.first + v]) m.normals[t * m.vertices + v] = -m.normals[t * m.vertices + v];
     model.warnings.push_back(w);
 }
 

@@ -181,13 +181,7 @@ TEST_CASE("gltf scene: RobotExpressive loads its 19 meshes and 4 skins and plays
     CHECK(f.info.skins_used == 4);
     CHECK(f.info.joints == 4 * 43 + 15);  // four skins, and one joint for each of the 15 rigid mesh nodes
     CHECK(f.model.clips.size() == 14);
-    CHECK(f.info.morph_targets == 9);
-    bool warned = false;
-    // Its 14 clips animate the heads' weights (42 channels), all keys 0: nothing is lost, and the warning says so.
-    for (const auto& w : f.model.warnings)
-        warned |= w.find("9 morph targets of 3 meshes not applied") != std::string::npos &&
-                  w.find("every weight the file gives them (defaults and animation keys) is 0") != std::string::npos;
-    CHECK(warned);
+    CHECK(f.info.morph_targets == 9);  // applied: test_gltf_morph.cpp
 
     SkinnedSurface<LinearBlend> s(f.model, Welding::exact);
     s.set_time(0.0);
@@ -218,30 +212,6 @@ TEST_CASE("gltf scene: RobotExpressive loads its 19 meshes and 4 skins and plays
         CHECK(farthest < 4.0f * rest.radius);
         MESSAGE(s.clips()[c].name << ": moved " << moved / rest.radius << " r, farthest " << farthest / rest.radius << " r");
     }
-}
-
-TEST_CASE("gltf scene: morph targets with a weight that is not 0 are reported as changing the shape") {
-    // One triangle with one POSITION target; its mesh's default weight is 0.5 (the one-weight-zero case is
-    // RobotExpressive's, above).
-    std::string b;
-    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});  // 0: positions
-    append<float>(b, {0, 0, 1, 0, 0, 1, 0, 0, 1});  // 36: the target's deltas
-    const std::string gltf = R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
- "nodes": [{"mesh": 0}],
- "meshes": [{"weights": [0.5], "primitives": [{"attributes": {"POSITION": 0}, "targets": [{"POSITION": 1}]}]}],
- "accessors": [
-  {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
-  {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 1], "max": [0, 0, 1]}],
- "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}, {"buffer": 0, "byteOffset": 36, "byteLength": 36}],
- "buffers": [{"byteLength": 72, "uri": "data:application/octet-stream;base64,)" + test::base64(b) + R"("}]})";
-    test::TempDir dir;
-    const auto f = io::load_gltf(dir.write("morph.gltf", gltf));
-    CHECK(f.info.morph_targets == 1);
-    bool warned = false;
-    for (const auto& w : f.model.warnings)
-        warned |= w.find("1 morph targets of 1 meshes not applied") != std::string::npos &&
-                  w.find("the meshes keep their base shape") != std::string::npos;
-    CHECK(warned);
 }
 
 TEST_CASE("gltf scene: Fox and CesiumMan in one scene pose both at once, each as it poses alone") {

@@ -44,7 +44,8 @@ uniform int flags;
 
 }  // namespace detail
 
-/// The bind pose and influences of `in` uploaded once; skin() blends the joints of one frame (M::prepare of the
+/// The bind pose and influences of `in` uploaded once (so arrays with morph targets, whose bind pose changes from
+/// frame to frame, are refused: std::invalid_argument); skin() blends the joints of one frame (M::prepare of the
 /// joint matrices) on the GPU. positions() and normals() are the outputs, 3 floats per vertex.
 template <gl::ComputeBackend B, class M>
 class GpuSkinning {
@@ -54,6 +55,11 @@ public:
     GpuSkinning(B& b, const SkinningArrays& in, std::size_t num_joints)
         : b_(&b), vertices_(in.num_vertices()), influences_(in.influences), joints_count_(num_joints) {
         in.validate(num_joints);
+        if (in.morph_targets)
+            throw std::invalid_argument(std::string(GpuSkinningMethod<M>::name) + ": the mesh has " +
+                                        std::to_string(in.morph_targets) +
+                                        " morph targets, which the GPU skinner does not apply (it uploads the bind "
+                                        "pose once); skin it on the CPU (SkinnedSurface)");
         if (vertices_ > 0x7fffffffu / 6 || influences_ > 64)
             throw std::invalid_argument(std::string(GpuSkinningMethod<M>::name) + ": " + std::to_string(vertices_) + " vertices with " +
                                         std::to_string(influences_) + " influences is more than the GPU pass indexes");

@@ -11,8 +11,9 @@
 // buffers, the node tree, sampler shapes) is checked here before any byte is read, and reported as LoadError.
 //
 // Steps, one file each under io/gltf/: parse.hpp (file, container, tinygltf), scene.hpp (node tree, mesh nodes),
-// skeleton.hpp (joints), mesh.hpp (primitives, materials, weights), clips.hpp (animations); reader.hpp checks every
-// accessor. Link zahir::gltf (tinygltf) to use it; zahir/zahir.hpp does not include it.
+// skeleton.hpp (joints), mesh.hpp (primitives, materials, weights; morph.hpp its morph targets), clips.hpp
+// (animations); reader.hpp checks every accessor. Link zahir::gltf (tinygltf) to use it; zahir/zahir.hpp does not
+// include it.
 
 #include <filesystem>
 
@@ -33,7 +34,9 @@ namespace zahir::io {
 /// lists, strips and fans, indexed or not) merged in scene order with their materials; one skeleton for the
 /// scene: the joints of every skin used, and one joint per unskinned mesh node, which moves rigidly with that
 /// node (so a clip that animates the node's TRS moves it), with all their ancestors; and every animation.
-/// Primitives of other modes and morph targets are left out with a warning that says so. A file whose scene
+/// Morph targets are applied (POSITION and NORMAL deltas; their weights by default and as clips animate them).
+/// Primitives of other modes are left out with a warning that says so, as is what morph targets give beyond those
+/// deltas. A file whose scene
 /// has no mesh node loads mesh 0 as stored. Throws LoadError naming the file.
 inline GltfFile load_gltf(const std::filesystem::path& path) {
     detail::ParsedGltf parsed;
@@ -48,8 +51,8 @@ inline GltfFile load_gltf(const std::filesystem::path& path) {
     info.materials = m.materials.size(), info.textures = m.textures.size(), info.images = m.images.size();
     const detail::GltfSceneNodes scene = detail::gltf_scene_nodes(m, rd, out);
     const detail::GltfJoints joints = detail::gltf_skeleton(m, rd, scene, out);
-    detail::gltf_mesh(parsed, path, rd, scene, joints, out);
-    detail::gltf_clips(m, rd, joints, out);
+    const std::vector<Index> morph_of_node = detail::gltf_mesh(parsed, path, rd, scene, joints, out);
+    detail::gltf_clips(m, rd, joints, morph_of_node, out);
     detail::check_pose_range(out.model, parsed.file);
     return out;
 }

@@ -18,7 +18,8 @@ enum class ChannelPath { translation, rotation, scale };
 /// What a clip does past its end: repeat from its start, or hold the end values.
 enum class Playback { loop, clamp };
 
-/// Key times (seconds, non-decreasing) and values, `width` floats per value (3, or 4 for XYZW rotations).
+/// Key times (seconds, non-decreasing) and values, `width` floats per value (3, 4 for XYZW rotations, or one per
+/// morph target for weights).
 /// A cubic-spline sampler stores three values per key: in-tangent a_k, value v_k, out-tangent b_k.
 struct Sampler {
     SamplerInterpolation interpolation = SamplerInterpolation::linear;
@@ -125,11 +126,19 @@ struct Channel {
     Index sampler = 0;
 };
 
+/// The morph weights of one morphing mesh node (an index into SkinnedMesh::morphs), driven by `sampler`, whose
+/// width is that node's number of targets.
+struct WeightChannel {
+    Index morph = 0;
+    Index sampler = 0;
+};
+
 /// A named clip (glTF "animation"). Its time range is the union of its samplers' key ranges.
 struct Clip {
     std::string name;
     std::vector<Sampler> samplers;
     std::vector<Channel> channels;
+    std::vector<WeightChannel> weight_channels;
 
     float start() const {
         float t = samplers.empty() ? 0.0f : samplers.front().start();
@@ -172,6 +181,19 @@ struct Clip {
                     break;
                 case ChannelPath::scale: trs.scale = Vec3(v[0], v[1], v[2]); break;
             }
+        }
+    }
+
+    /// Overwrites the weights of the morphing nodes the clip animates (one vector per node, indexed as
+    /// WeightChannel::morph) with their values at `t`; a channel whose width is not its vector's size is skipped
+    /// (the loader refuses such files). The weights the clip does not animate keep what they held.
+    void apply_weights(double t, std::span<std::vector<float>* const> weights, Playback playback = Playback::clamp) const {
+        const double lt = local_time(t, playback);
+        for (const WeightChannel& c : weight_channels) {
+            if (c.morph >= weights.size() || c.sampler >= samplers.size()) continue;
+            std::vector<float>& w = *weights[c.morph];
+            if (static_cast<std::size_t>(samplers[c.sampler].width) != w.size()) continue;
+            sample(samplers[c.sampler], lt, false, w.data());
         }
     }
 };

@@ -15,6 +15,7 @@
 #include "zahir/core/concepts.hpp"
 #include "zahir/mesh/openmesh_adapter.hpp"
 #include "zahir/surface/animation_clip.hpp"
+#include "zahir/surface/morph_targets.hpp"
 #include "zahir/surface/normals.hpp"
 #include "zahir/surface/skeleton.hpp"
 #include "zahir/surface/skinning.hpp"
@@ -34,6 +35,7 @@ struct SkinnedMesh {
     std::size_t influences = 0;
     std::vector<std::uint32_t> joints;  // vertices x influences, indices into the skeleton's joints
     std::vector<float> weights;         // vertices x influences
+    std::vector<MorphTargets> morphs;   // one per morphing mesh node; clips' weight channels index it
 };
 
 /// A mesh, the skeleton that drives it and its clips: what a loader returns.
@@ -105,6 +107,12 @@ enum class Welding {
 /// Normals: with Welding::exact a surface vertex's bind normal is the normalised sum of the file normals of the
 /// vertices merged into it (so a flat-shaded file gets smooth normals on its welded mesh), or, when the file has
 /// no normals, computed from the bind-pose mesh (surface/normals.hpp). Those bind normals are then skinned.
+///
+/// Morph targets (SkinnedMesh::morphs): each frame, before skinning, the bind pose becomes p0 + sum_i w_i d_i for
+/// the current weights (a node's defaults, overwritten by the weights the selected clip animates, or those given to
+/// set_morph_weights), normals likewise and renormalised (recomputed from the morphed mesh when the file has no
+/// normals). Vertices weld only where their position deltas are bit-identical too. Where every weight is 0 the
+/// bind pose is the file's own, bit for bit.
 template <SkinningMethod Method = LinearBlend>
 class SkinnedSurface : public SurfaceBase<SkinnedSurface<Method>> {
 public:
@@ -118,6 +126,16 @@ public:
             throw std::invalid_argument("SkinnedSurface: the skeleton has " + std::to_string(skeleton_.num_joints()) +
                                         " joints (1 to 65536 supported)");
 
+        std::vector<Index> morph_of_file(nf, invalid_index);  // vertices of different sets never weld
+        for (std::size_t i = 0; i < m.morphs.size(); ++i) {
+            m.morphs[i].validate(nf);
+            for (std::size_t v = m.morphs[i].first; v < m.morphs[i].first + m.morphs[i].vertices; ++v) {
+                if (morph_of_file[v] != invalid_index)
+                    throw std::invalid_argument("SkinnedSurface: file vertex " + std::to_string(v) +
+                                                " belongs to two morph target sets");
+                morph_of_file[v] = static_cast<Index>(i);
+            }
+        }
         // Welding: surface vertex of each file vertex.
         vertex_of_file_.resize(nf);
         if (welding == Welding::none) {
@@ -133,6 +151,16 @@ public:
                 key.assign(reinterpret_cast<const char*>(&p), sizeof p);
                 key.append(reinterpret_cast<const char*>(m.joints.data() + v * K), K * sizeof(std::uint32_t));
                 key.append(reinterpret_cast<const char*>(m.weights.data() + v * K), K * sizeof(float));
+                if (const Index set = morph_of_file[v]; set != invalid_index) {
+                    const MorphTargets& mt = m.morphs[set];
+                    key.append(reinterpret_cast<const char*>(&set), sizeof set);
+                    for (std::size_t t = 0; t < mt.targets; ++t) {
+                        Vec3 d = mt.positions[t * mt.vertices + v - mt.first];
+                        for (int c = 0; c < 3; ++c)
+                            if (d[c] == 0.0f) d[c] = 0.0f;
+                        key.append(reinterpret_cast<const char*>(&d), sizeof d);
+                    }
+                }
                 const auto [it, inserted] = first.try_emplace(key, static_cast<Index>(file_of_vertex_.size()));
                 if (inserted) file_of_vertex_.push_back(static_cast<Index>(v));
                 vertex_of_file_[v] = it->second;
@@ -184,6 +212,9 @@ public:
             }
         }
         arrays_.validate(skeleton_.num_joints());
+        morph_ = MorphedBind(m.morphs, vertex_of_file_, m.normals.size() == nf ? std::span<const Vec3>(m.normals)
+                                                                               : std::span<const Vec3>(), arrays_);
+        arrays_.morph_targets = morph_.num_targets();
         for (std::size_t i = 0; i < m.joints.size(); ++i)
             if (m.joints[i] >= skeleton_.num_joints())
                 throw std::invalid_argument("SkinnedSurface: joint index " + std::to_string(m.joints[i]) +
@@ -212,7 +243,12 @@ public:
     void set_time(double t) {
         time_ = t;
         pose_.assign(skeleton_.rest_pose().begin(), skeleton_.rest_pose().end());
-        if (clip_ < clips_.size()) clips_[clip_].apply(t, pose_, playback_);
+        morph_.reset_weights();
+        if (clip_ < clips_.size()) {
+            clips_[clip_].apply(t, pose_, playback_);
+            clips_[clip_].apply_weights(t, morph_.weight_slots(), playback_);
+        }
+        morph_.apply(arrays_, built_.triangles);
         skin_pose();
     }
     double time() const { return time_; }
@@ -248,7 +284,17 @@ public:
         joint_matrices_.assign(mats.begin(), mats.end());
         skin_joint_matrices();
     }
-    /// The bind-pose mesh exactly as the file gives it (no arithmetic on the positions).
+    /// Morph targets: one set per morphing mesh node (SkinnedMesh::morphs, in order), each with its current weights.
+    std::size_t num_morph_sets() const { return morph_.num_sets(); }
+    std::span<const float> morph_weights(std::size_t set) const { return morph_.weights(set); }
+    /// Sets one node's weights (one per target, finite) and deforms the mesh again with the current joint
+    /// matrices; the next set_time() starts again from the defaults and the clip's weights.
+    void set_morph_weights(std::size_t set, std::span<const float> weights) {
+        morph_.set_weights(set, weights);
+        morph_.apply(arrays_, built_.triangles);
+        skin_joint_matrices();
+    }
+    /// The bind-pose mesh exactly as the file gives it (no arithmetic on the positions, no morph targets).
     void set_bind_pose() {
         positions_ = bind_positions_;
         normals_ = bind_normals_;
@@ -257,7 +303,9 @@ public:
 
     const Skeleton& skeleton() const { return skeleton_; }
     std::span<const glm::mat4> joint_matrices() const { return joint_matrices_; }
-    /// The bind pose and influences the skinning loop reads (for a skinner of one's own, e.g. the GPU's).
+    /// The bind pose and influences the skinning loop reads (for a skinner of one's own, e.g. the GPU's): with
+    /// morph targets, the morphed bind pose of the current weights, which changes from frame to frame
+    /// (SkinningArrays::morph_targets says so).
     const SkinningArrays& skinning_arrays() const { return arrays_; }
     /// For each surface vertex, the first file vertex merged into it; for each file vertex, its surface vertex.
     std::span<const Index> file_of_vertex() const { return file_of_vertex_; }
@@ -290,7 +338,8 @@ private:
     std::vector<Material> materials_;
     std::vector<FaceNeighbors> neighbors_;
     std::vector<Index> vertex_of_file_, file_of_vertex_;
-    SkinningArrays arrays_;
+    SkinningArrays arrays_;  // with morph targets, the bind pose of the current weights
+    MorphedBind morph_;
     std::vector<Vec3> bind_positions_, bind_normals_;
     std::vector<Vec3> positions_, normals_;
     std::vector<Trs> pose_;

@@ -11,7 +11,7 @@
 
 namespace zahir {
 
-/// A skinned model turned as a whole: the bind mesh is rotated (R p), each inverse bind matrix becomes IB R^-1,
+/// A skinned model turned as a whole: the bind mesh and its morph targets' deltas are rotated (R p, R d), each inverse bind matrix becomes IB R^-1,
 /// and a new root node holding R is put above the skeleton's roots, so every global transform becomes R G and
 /// every joint matrix R G IB R^-1: the posed mesh is the original's turned by R, at any time of any clip. The
 /// new root is not animated; clip channels are moved to the nodes' new indices. The skeleton's source_node()
@@ -20,6 +20,7 @@ inline void to_y_up(UpAxis up, SkinnedModel& model) {
     if (up == UpAxis::y) return;
     to_y_up(up, model.mesh.positions);
     to_y_up(up, model.mesh.normals);
+    for (MorphTargets& m : model.mesh.morphs) to_y_up(up, m.positions), to_y_up(up, m.normals);
     const Skeleton& old = model.skeleton;
     const std::size_t n = old.num_nodes();
     const auto column = [&](int c) { return to_y_up(up, Vec3(c == 0, c == 1, c == 2)); };

@@ -62,6 +62,33 @@ inline void check_pose_range(const SkinnedModel& model, const std::string& file)
     }
     double radius = 0.0;
     for (const Vec3& p : model.mesh.positions) radius = std::max(radius, std::sqrt(glm::dot(DVec3(p), DVec3(p))));
+    // Morph targets move a bind vertex by at most sum_t |w_t| max_v |d_tv|, |w_t| bounded by the defaults and by
+    // every weight sampler of that node.
+    const auto& morphs = model.mesh.morphs;
+    std::vector<double> weight_bound(morphs.size(), 0.0);
+    for (std::size_t i = 0; i < morphs.size(); ++i)
+        for (const float w : morphs[i].weights) weight_bound[i] = std::max(weight_bound[i], std::abs(double(w)));
+    for (const Clip& clip : model.clips)
+        for (const WeightChannel& c : clip.weight_channels)
+            if (c.morph < morphs.size() && c.sampler < clip.samplers.size())
+                weight_bound[c.morph] = std::max(weight_bound[c.morph], sampler_bound(clip.samplers[c.sampler]));
+    double morph_reach = 0.0;
+    for (std::size_t i = 0; i < morphs.size(); ++i) {
+        double reach = 0.0;
+        for (std::size_t t = 0; t < morphs[i].targets; ++t) {
+            double longest = 0.0;
+            for (std::size_t v = 0; v < morphs[i].vertices; ++v) {
+                const DVec3 d(morphs[i].positions[t * morphs[i].vertices + v]);
+                longest = std::max(longest, std::sqrt(glm::dot(d, d)));
+            }
+            reach += weight_bound[i] * longest;
+        }
+        morph_reach = std::max(morph_reach, reach);
+    }
+    radius += morph_reach;
+    if (!(radius <= FLT_MAX))
+        throw LoadError(file, "morph targets can carry a vertex " + fmt(radius) +
+                                  " from the origin, beyond float range (their deltas or weights are too large)");
     for (std::size_t j = 0; j < sk.num_joints(); ++j) {
         const glm::mat4& ibm = sk.inverse_bind()[j];
         double frobenius = 0.0;

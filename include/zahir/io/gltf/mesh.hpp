@@ -1,6 +1,6 @@
 #pragma once
 // Step 4 of load_gltf: every primitive of every mesh node (triangle lists, strips, fans; indexed or not) merged
-// in scene order with its material, attributes and skin weights.
+// in scene order with its material, attributes, skin weights and morph targets (io/gltf/morph.hpp).
 
 #include <algorithm>
 #include <cstddef>
@@ -16,6 +16,7 @@
 
 #include "zahir/io/gltf/images.hpp"
 #include "zahir/io/gltf/info.hpp"
+#include "zahir/io/gltf/morph.hpp"
 #include "zahir/io/gltf/parse.hpp"
 #include "zahir/io/gltf/reader.hpp"
 #include "zahir/io/gltf/scene.hpp"
@@ -26,7 +27,9 @@ namespace zahir::io {
 
 namespace detail {
 
-inline void gltf_mesh(const ParsedGltf& parsed, const std::filesystem::path& path, const GltfReader& rd,
+/// Returns, per glTF node, the index of its morph targets in the model's SkinnedMesh::morphs (invalid_index
+/// where it has none).
+inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesystem::path& path, const GltfReader& rd,
                       const GltfSceneNodes& scene, const GltfJoints& joints, GltfFile& out) {
     const tinygltf::Model& m = parsed.model;
     const std::string& file = parsed.file;
@@ -96,16 +99,14 @@ inline void gltf_mesh(const ParsedGltf& parsed, const std::filesystem::path& pat
         return material_slot[key];
     };
     std::map<std::string, std::size_t> skipped;  // primitive mode -> count
-    std::size_t morph_meshes = 0, morph_targets = 0;
+    std::vector<Index> morph_of_node(m.nodes.size(), invalid_index);
     for (const Part& part : parts) {
         const auto& mesh = m.meshes[part.mesh];
         const int skin_index = part.node == invalid_index ? -1 : m.nodes[part.node].skin;
         const std::size_t skin_joints = skin_index >= 0 ? m.skins[static_cast<std::size_t>(skin_index)].joints.size() : 0;
         const Index joint_base = skin_index >= 0 ? skin_base[static_cast<std::size_t>(skin_index)] : 0;
         const Index rigid = part.node == invalid_index ? 0 : rigid_joint[part.node];
-        std::size_t targets = 0;
-        for (const auto& p : mesh.primitives) targets = std::max(targets, p.targets.size());
-        if (targets) ++morph_meshes, morph_targets += targets;
+        GltfMorphBuilder morph(m, rd, part.node, part.mesh, sm.positions.size());
         for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
             const auto& p = mesh.primitives[pi];
             const std::string where = (part.node == invalid_index ? std::string() : "node " + std::to_string(part.node) + " ") +
@@ -135,6 +136,7 @@ inline void gltf_mesh(const ParsedGltf& parsed, const std::filesystem::path& pat
                 same_count(n, 3, "NORMAL");
                 for (std::size_t v = 0; v < nv; ++v) sm.normals.emplace_back(n[3 * v], n[3 * v + 1], n[3 * v + 2]);
             }
+            morph.add(m, p, where, nv, all_normals);
             if (any_uvs) {
                 if (attr("TEXCOORD_0") >= 0) {
                     const auto uv = rd.floats(attr("TEXCOORD_0"), where + " TEXCOORD_0", 2);
@@ -202,47 +204,22 @@ inline void gltf_mesh(const ParsedGltf& parsed, const std::filesystem::path& pat
             }
             ++info.primitives;
         }
+        MorphTargets targets = morph.finish(warnings);
+        if (targets.targets) {
+            if (part.node != invalid_index) morph_of_node[part.node] = static_cast<Index>(sm.morphs.size());
+            info.morph_targets += targets.targets;
+            ++info.morph_meshes;
+            sm.morphs.push_back(std::move(targets));
+        }
     }
     if (sm.triangles.empty()) rd.fail(parts.size() == 1 ? "mesh " + std::to_string(parts[0].mesh) + " has no triangles"
                                                         : "the scene's meshes have no triangles");
     if (!all_normals) sm.normals.clear();
     info.vertices = sm.positions.size(), info.triangles = sm.triangles.size();
     info.influences = K, info.has_normals = !sm.normals.empty(), info.has_uvs = !sm.uvs.empty();
-    info.morph_targets = morph_targets;
     warnings.insert(warnings.end(), image_warnings.begin(), image_warnings.end());
     for (const auto& [what, count] : skipped)
         warnings.push_back(std::to_string(count) + " primitives skipped: " + what + " (not triangles)");
-    if (morph_targets) {
-        // Whether leaving the targets out changes a shape: only if a weight the file gives is not 0 (a mesh's or
-        // its node's default weights, or a key of an animation channel on a morphed node).
-        bool any_weight = false;
-        std::vector<char> morphed(m.nodes.size(), 0);
-        for (const Part& part : parts) {
-            bool has_targets = false;
-            for (const auto& p : m.meshes[part.mesh].primitives) has_targets = has_targets || !p.targets.empty();
-            if (!has_targets) continue;
-            for (const double w : m.meshes[part.mesh].weights) any_weight = any_weight || w != 0.0;
-            if (part.node == invalid_index) continue;
-            morphed[part.node] = 1;
-            for (const double w : m.nodes[part.node].weights) any_weight = any_weight || w != 0.0;
-        }
-        for (std::size_t a = 0; a < m.animations.size(); ++a)
-            for (const auto& c : m.animations[a].channels) {
-                const auto& samplers = m.animations[a].samplers;
-                if (c.target_path != "weights" || c.target_node < 0 || static_cast<std::size_t>(c.target_node) >= morphed.size() ||
-                    !morphed[static_cast<std::size_t>(c.target_node)] || c.sampler < 0 ||
-                    static_cast<std::size_t>(c.sampler) >= samplers.size())
-                    continue;
-                for (const float w : rd.floats(samplers[static_cast<std::size_t>(c.sampler)].output,
-                                               "animation " + std::to_string(a) + " weights output", 1))
-                    any_weight = any_weight || w != 0.0f;
-            }
-        warnings.push_back(std::to_string(morph_targets) + " morph targets of " + std::to_string(morph_meshes) +
-                           " meshes not applied (morph targets are not implemented): " +
-                           (any_weight ? std::string("the meshes keep their base shape")
-                                       : std::string("every weight the file gives them (defaults and animation keys) is "
-                                                     "0, so their base shape is the shape the file means")));
-    }
     if (info.skinned) {
         const WeightReport wr = normalize_weights(K, sm.joints, sm.weights);
         if (wr.renormalised)
@@ -253,6 +230,7 @@ inline void gltf_mesh(const ParsedGltf& parsed, const std::filesystem::path& pat
             warnings.push_back(std::to_string(wr.unweighted) + " vertices had no weight: bound to joint " +
                                "of their first slot");
     }
+    return morph_of_node;
 }
 
 }  // namespace detail

@@ -33,6 +33,9 @@ struct SkinningArrays {
     std::size_t influences = 0;
     std::vector<std::uint16_t> joints;
     std::vector<float> weights;
+    /// Morph targets that move the bind arrays between frames (SkinnedSurface rewrites them before each skinning):
+    /// 0 for a fixed bind pose. A skinner that uploads the bind pose once must refuse arrays where this is not 0.
+    std::size_t morph_targets = 0;
 
     std::size_t num_vertices() const { return px.size(); }
 
