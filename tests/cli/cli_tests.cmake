@@ -201,6 +201,9 @@ zahir_cli_test(info_md2_orientation ARGS info ${ZAHIR_TEST_DATA_DIR}/md2/tetra.m
     JSON "orientation=outward;orientation_components.outward=1;orientation_components.inward=0")
 zahir_cli_test(info_gltf_orientation ARGS info ${ZAHIR_TEST_DATA_DIR}/gltf/SimpleSkin.gltf CODE 0
     JSON "orientation=open;orientation_components.outward=0")
+# Morph targets (issue 17): MorphTriangle.gltf is test_gltf_morph.cpp's triangle, two targets, a LINEAR weights clip.
+zahir_cli_test(info_gltf_morph ARGS info ${ZAHIR_TEST_DATA_DIR}/gltf/MorphTriangle.gltf CODE 0
+    JSON "morph_targets=2;morph_meshes=1;animates_weights=ON;animations.0.weight_channels=1;animations.0.ignored_channels=0")
 zahir_cli_test(info_md2_tetra ARGS info ${ZAHIR_TEST_DATA_DIR}/md2/tetra.md2 CODE 0
     JSON "format=md2;vertices=4;file_vertices=4;duplicated_vertices=0;faces=4;frames=3;frame_names.2=run1;animations.0.name=wave;animations.0.frames=2;animations.1.name=run;animations.1.first_frame=2;skins.0=models/test/skin.pcx;skin_decoded=OFF;gl_commands.strips=1;gl_commands.fans=1")
 zahir_cli_test(info_md2_truncated ARGS info ${ZAHIR_TEST_DATA_DIR}/bad/truncated.md2 CODE 2

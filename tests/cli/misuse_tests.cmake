@@ -93,6 +93,11 @@ zahir_cli_test(eye_with_azimuth ARGS render ${spot} -o ${m}/never.png --eye 1,2,
     STDERR "--eye places the camera; it does not go with --azimuth")
 zahir_cli_test(eye_with_elevation_lines ARGS lines ${spot} -o - --eye 1,2,3 --elevation 10 CODE 2
     STDERR "it does not go with --elevation")
+# Morph targets of the wrong size (issue 17): one line naming the file, exit 2.
+zahir_cli_test(gltf_morph_weights_length ARGS info ${hostile}/morph_weights_length.gltf CODE 2
+    STDERR "morph_weights_length.gltf: .*5 weights for 3 keys of the 2 morph targets of node 0 \\(6 expected\\)")
+zahir_cli_test(gltf_morph_target_count ARGS lines ${hostile}/morph_target_count.gltf -o - CODE 2
+    STDERR "morph_target_count.gltf: .*morph target 1 POSITION: 2 elements for 3 vertices")
 zahir_cli_test(clip_warnings_selected_only ARGS lines ${hostile}/two_clips_ignored_channels.gltf --animation Bend
     -o - CODE 0 STDERR "animation 0 'Bend': 1 channels ignored" NOT_STDERR "animation 1")
 zahir_cli_test(lapped_help_once ARGS lapped --help CODE 0 STDOUT "--texture PNG"

@@ -53,6 +53,25 @@ struct MorphFile {
         return static_cast<int>(accessors.size() - 1);
     }
 
+    /// A buffer view over `values` alone (for sparse indices and values); returns its index.
+    template <class T>
+    int view(std::vector<T> values) {
+        while (bin.size() % 4) bin.push_back('\0');
+        const std::size_t offset = bin.size();
+        for (T v : values) bin.append(reinterpret_cast<const char*>(&v), sizeof v);
+        views.push_back(R"({"buffer": 0, "byteOffset": )" + std::to_string(offset) + R"(, "byteLength": )" +
+                        std::to_string(values.size() * sizeof(T)) + "}");
+        return static_cast<int>(views.size() - 1);
+    }
+    /// A VEC3 float accessor of `count` zeros but for the sparse elements `indices` (unsigned short) and `values`.
+    int sparse(std::size_t count, std::vector<std::uint16_t> indices, std::vector<float> values) {
+        const int iv = view(indices), vv = view(values);
+        accessors.push_back(R"({"componentType": 5126, "count": )" + std::to_string(count) + R"(, "type": "VEC3",
+            "sparse": {"count": )" + std::to_string(indices.size()) + R"(, "indices": {"bufferView": )" + std::to_string(iv) +
+                            R"(, "componentType": 5123}, "values": {"bufferView": )" + std::to_string(vv) + "}}}");
+        return static_cast<int>(accessors.size() - 1);
+    }
+
     /// The whole file: `body` holds scenes, nodes, meshes and the rest, each followed by a comma.
     std::string json(const std::string& body) const {
         const auto join = [](const std::vector<std::string>& v) {
@@ -154,7 +173,7 @@ TEST_CASE("gltf morph: LINEAR weights, applied before a rigid node's transform, 
     check_near(s.positions(), placed(morphed(0.0f, 1.0f)), 1e-6f);
 }
 
-TEST_CASE("gltf morph: STEP weights hold each key; zero weights give the unmorphed mesh bit for bit") {
+TEST_CASE("gltf morph: STEP weights hold each key, zero weights give the unmorphed mesh bit for bit") {
     Triangle2 t;
     test::TempDir dir;
     auto s = unwelded(dir.write("step.gltf", animated(t, "STEP", {0, 1, 2}, {0, 0, 1, 0.5f, 0, 1})));
@@ -187,7 +206,7 @@ TEST_CASE("gltf morph: CUBICSPLINE weights from in-tangents, values and out-tang
     check_near(s.positions(), morphed(0.0f, 0.0f), 0.0f);
 }
 
-TEST_CASE("gltf morph: default weights without animation, the node's over the mesh's; set_morph_weights") {
+TEST_CASE("gltf morph: default weights without animation, the node's over the mesh's, set_morph_weights") {
     test::TempDir dir;
     {
         Triangle2 t;
@@ -211,6 +230,25 @@ TEST_CASE("gltf morph: default weights without animation, the node's over the me
         s.set_time(0.0);
         check_near(s.positions(), morphed(1.0f, 0.0f), 1e-6f);
     }
+}
+
+TEST_CASE("gltf morph: a sparse target over zeros moves only its listed vertices") {
+    Triangle2 t;
+    const int sparse = t.f.sparse(3, {2}, {0, 0, 4});  // target 1 moves vertex 2 by (0, 0, 4) only
+    std::string mesh = t.mesh(R"("weights": [0, 0.5], )");
+    const std::string d1 = R"("POSITION": )" + std::to_string(t.target1);
+    mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(sparse));
+    test::TempDir dir;
+    auto s = unwelded(dir.write("sparse.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh)));
+    s.set_time(0.0);
+    check_near(s.positions(), {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 2)}, 1e-6f);
+    // A sparse index beyond the accessor is a LoadError.
+    Triangle2 u;
+    const int bad = u.f.sparse(3, {3}, {0, 0, 4});
+    mesh = u.mesh();
+    mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(bad));
+    const auto path = dir.write("sparse_bad.gltf", u.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh));
+    CHECK_THROWS_WITH_AS((void)io::load_gltf(path), doctest::Contains("sparse index 3 at position 0 is out of range"), LoadError);
 }
 
 TEST_CASE("gltf morph: without file normals, normals are recomputed from the morphed mesh") {

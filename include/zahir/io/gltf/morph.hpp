@@ -3,6 +3,7 @@
 // primitive as the node's primitives are merged: POSITION and NORMAL deltas, and the default weights.
 // TANGENT deltas are not read (Zahir reads no tangents); other target attributes are left out with a warning.
 
+#include <cmath>
 #include <cstddef>
 #include <map>
 #include <string>
@@ -46,19 +47,12 @@ public:
             if (!std::isfinite(set_.weights[t])) rd.fail(where_ + ": morph weight " + std::to_string(t) + " is not a finite float");
         }
         dp_.resize(targets), dn_.resize(targets);
-        for (const auto& p : me.primitives)
-            for (const auto& target : p.targets)
-                for (const auto& [name, accessor] : target)
-                    if ((name == "POSITION" || name == "NORMAL") && accessor >= 0 &&
-                        static_cast<std::size_t>(accessor) < m.accessors.size() &&
-                        m.accessors[static_cast<std::size_t>(accessor)].sparse.isSparse)
-                        sparse_ = true;
     }
 
     /// Appends the deltas of one merged primitive of `nv` vertices (zeros where a target gives none); normal
     /// deltas only when the file's normals are kept (`normals`: else they are computed from the morphed mesh).
     void add(const tinygltf::Model& m, const tinygltf::Primitive& p, const std::string& where, std::size_t nv, bool normals) {
-        if (!set_.targets || sparse_) return;
+        if (!set_.targets) return;
         for (std::size_t t = 0; t < set_.targets; ++t) {
             const auto& target = p.targets[t];
             read(m, target, "POSITION", where, t, nv, dp_[t]);
@@ -72,11 +66,6 @@ public:
 
     /// The node's targets (none when it has none, or when they were left out), and the warnings for what was.
     MorphTargets finish(std::vector<std::string>& warnings) {
-        if (sparse_) {
-            warnings.push_back(where_ + ": " + std::to_string(set_.targets) +
-                               " morph targets left out: their deltas are sparse accessors, which are not supported");
-            return {};
-        }
         if (!set_.targets || !set_.vertices) return {};
         for (const auto& [name, count] : dropped_)
             warnings.push_back(where_ + ": " + std::to_string(count) + " morph target " + name +
@@ -99,15 +88,19 @@ private:
               std::size_t t, std::size_t nv, std::vector<Vec3>& out) const {
         const auto it = target.find(name);
         const std::string what = where + " morph target " + std::to_string(t) + " " + name;
-        // An accessor without a buffer view holds zeros (glTF 2.0 sec. 3.6.2.1).
-        if (it == target.end() || (it->second >= 0 && static_cast<std::size_t>(it->second) < m.accessors.size() &&
-                                   m.accessors[static_cast<std::size_t>(it->second)].bufferView < 0)) {
+        // An accessor without a buffer view holds zeros (glTF 2.0 sec. 3.6.2.1), unless it is sparse; exporters
+        // often write targets as sparse accessors over such a base.
+        const bool in_range = it != target.end() && it->second >= 0 && static_cast<std::size_t>(it->second) < m.accessors.size();
+        if (it == target.end() || (in_range && m.accessors[static_cast<std::size_t>(it->second)].bufferView < 0 &&
+                                   !m.accessors[static_cast<std::size_t>(it->second)].sparse.isSparse)) {
             const std::size_t n = it == target.end() ? nv : rd_.count(it->second);
             if (n != nv) rd_.fail(what + ": " + std::to_string(n) + " elements for " + std::to_string(nv) + " vertices");
             out.resize(out.size() + nv, Vec3(0.0f));
             return;
         }
-        const std::vector<float> d = rd_.floats(it->second, what, 3);
+        if (in_range && rd_.count(it->second) != nv)
+            rd_.fail(what + ": " + std::to_string(rd_.count(it->second)) + " elements for " + std::to_string(nv) + " vertices");
+        const std::vector<float> d = rd_.floats(it->second, what, 3, nv);
         if (d.size() != 3 * nv)
             rd_.fail(what + ": " + std::to_string(d.size() / 3) + " elements for " + std::to_string(nv) + " vertices");
         for (std::size_t v = 0; v < nv; ++v) out.emplace_back(d[3 * v], d[3 * v + 1], d[3 * v + 2]);
@@ -118,7 +111,7 @@ private:
     MorphTargets set_;
     std::vector<std::vector<Vec3>> dp_, dn_;
     std::map<std::string, std::size_t> dropped_;
-    bool sparse_ = false, any_normals_ = false;
+    bool any_normals_ = false;
 };
 
 }  // namespace detail
