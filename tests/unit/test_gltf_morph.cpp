@@ -14,10 +14,11 @@
 #include <doctest/doctest.h>
 
 #include "support.hpp"
-#include "zahir/gpu/skinning.hpp"
 #include "zahir/gl/null_backend.hpp"
+#include "zahir/gpu/skinning.hpp"
 #include "zahir/io/gltf.hpp"
 #include "zahir/surface/skinned_surface.hpp"
+#include "zahir/surface/skinned_up_axis.hpp"
 
 using namespace zahir;
 
@@ -48,8 +49,8 @@ struct MorphFile {
         }
         accessors.push_back(R"({"bufferView": )" + std::to_string(views.size() - 1) + R"(, "componentType": )" +
                             std::to_string(component_type) + R"(, "count": )" +
-                            std::to_string(values.size() / static_cast<std::size_t>(components)) + R"(, "type": ")" + type +
-                            "\"" + bounds + "}");
+                            std::to_string(values.size() / static_cast<std::size_t>(components)) + R"(, "type": ")" +
+                            type + "\"" + bounds + "}");
         return static_cast<int>(accessors.size() - 1);
     }
 
@@ -67,7 +68,8 @@ struct MorphFile {
     int sparse(std::size_t count, std::vector<std::uint16_t> indices, std::vector<float> values) {
         const int iv = view(indices), vv = view(values);
         accessors.push_back(R"({"componentType": 5126, "count": )" + std::to_string(count) + R"(, "type": "VEC3",
-            "sparse": {"count": )" + std::to_string(indices.size()) + R"(, "indices": {"bufferView": )" + std::to_string(iv) +
+            "sparse": {"count": )" +
+                            std::to_string(indices.size()) + R"(, "indices": {"bufferView": )" + std::to_string(iv) +
                             R"(, "componentType": 5123}, "values": {"bufferView": )" + std::to_string(vv) + "}}}");
         return static_cast<int>(accessors.size() - 1);
     }
@@ -80,8 +82,9 @@ struct MorphFile {
             return s;
         };
         return R"({"asset": {"version": "2.0"}, )" + body + R"( "accessors": [)" + join(accessors) +
-               R"(], "bufferViews": [)" + join(views) + R"(], "buffers": [{"byteLength": )" + std::to_string(bin.size()) +
-               R"(, "uri": "data:application/octet-stream;base64,)" + test::base64(bin) + R"("}]})";
+               R"(], "bufferViews": [)" + join(views) + R"(], "buffers": [{"byteLength": )" +
+               std::to_string(bin.size()) + R"(, "uri": "data:application/octet-stream;base64,)" + test::base64(bin) +
+               R"("}]})";
     }
 };
 
@@ -102,8 +105,8 @@ struct Triangle2 {
     std::string mesh(const std::string& extra = "") const {
         const std::string n = normals_ ? R"(, "NORMAL": )" + std::to_string(normal) : "";
         const std::string n0 = normals_ ? R"(, "NORMAL": )" + std::to_string(normal0) : "";
-        return R"("meshes": [{)" + extra + R"("primitives": [{"attributes": {"POSITION": )" + std::to_string(position) + n +
-               R"(}, "targets": [{"POSITION": )" + std::to_string(target0) + n0 + R"(}, {"POSITION": )" +
+        return R"("meshes": [{)" + extra + R"("primitives": [{"attributes": {"POSITION": )" + std::to_string(position) +
+               n + R"(}, "targets": [{"POSITION": )" + std::to_string(target0) + n0 + R"(}, {"POSITION": )" +
                std::to_string(target1) + "}]}]}], ";
     }
     bool normals_ = true;
@@ -126,13 +129,15 @@ void check_near(std::span<const Vec3> got, const std::vector<Vec3>& want, float 
 }
 
 /// One node (mesh 0, `node` extra such as weights or a transform) whose weights one sampler animates.
-std::string animated(Triangle2& t, const std::string& interpolation, std::vector<float> times, std::vector<float> weights,
-                     const std::string& node = "") {
+std::string animated(Triangle2& t, const std::string& interpolation, std::vector<float> times,
+                     std::vector<float> weights, const std::string& node = "") {
     const int in = t.f.add<float>(times, "SCALAR", 1), out = t.f.add<float>(weights, "SCALAR", 1);
-    return t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{)" + node + R"("mesh": 0}], )" + t.mesh() +
-                    R"("animations": [{"name": "w", "channels": [{"sampler": 0, "target": {"node": 0, "path": "weights"}}],
-                       "samplers": [{"input": )" + std::to_string(in) + R"(, "output": )" + std::to_string(out) +
-                    R"(, "interpolation": ")" + interpolation + R"("}]}], )");
+    return t.f.json(
+        R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{)" + node + R"("mesh": 0}], )" + t.mesh() +
+        R"("animations": [{"name": "w", "channels": [{"sampler": 0, "target": {"node": 0, "path": "weights"}}],
+                       "samplers": [{"input": )" +
+        std::to_string(in) + R"(, "output": )" + std::to_string(out) + R"(, "interpolation": ")" + interpolation +
+        R"("}]}], )");
 }
 
 SkinnedSurface<LinearBlend> unwelded(const std::filesystem::path& p) {
@@ -144,7 +149,8 @@ SkinnedSurface<LinearBlend> unwelded(const std::filesystem::path& p) {
 TEST_CASE("gltf morph: LINEAR weights, applied before a rigid node's transform, normals renormalised") {
     Triangle2 t;
     // Keys (0, 0) at 0 s, (1, 0.5) at 1 s, (0, 1) at 2 s; the node scales by 2 and moves by (10, 0, 0).
-    const std::string g = animated(t, "LINEAR", {0, 1, 2}, {0, 0, 1, 0.5f, 0, 1}, R"("scale": [2, 2, 2], "translation": [10, 0, 0], )");
+    const std::string g =
+        animated(t, "LINEAR", {0, 1, 2}, {0, 0, 1, 0.5f, 0, 1}, R"("scale": [2, 2, 2], "translation": [10, 0, 0], )");
     test::TempDir dir;
     const io::GltfFile file = io::load_gltf(dir.write("linear.gltf", g));
     CHECK(file.info.morph_targets == 2);
@@ -169,7 +175,7 @@ TEST_CASE("gltf morph: LINEAR weights, applied before a rigid node's transform, 
     s.set_time(1.5);  // (0.5, 0.75)
     check_near(s.positions(), placed(morphed(0.5f, 0.75f)), 1e-6f);
     s.set_playback(Playback::clamp);  // looping would take 2 s back to 0 s
-    s.set_time(2.0);  // the last key itself: (0, 1)
+    s.set_time(2.0);                  // the last key itself: (0, 1)
     check_near(s.positions(), placed(morphed(0.0f, 1.0f)), 1e-6f);
 }
 
@@ -196,7 +202,8 @@ TEST_CASE("gltf morph: CUBICSPLINE weights from in-tangents, values and out-tang
     // = (0 + 1/4 + 1/2 - 0, 0 + 0 + 1/2 - 1/4) = (3/4, 1/4). The 9s are tangents outside the keys: never read.
     Triangle2 t;
     test::TempDir dir;
-    auto s = unwelded(dir.write("cubic.gltf", animated(t, "CUBICSPLINE", {0, 2}, {9, 9, 0, 0, 1, 0, 0, 1, 1, 1, 9, 9})));
+    auto s =
+        unwelded(dir.write("cubic.gltf", animated(t, "CUBICSPLINE", {0, 2}, {9, 9, 0, 0, 1, 0, 0, 1, 1, 1, 9, 9})));
     s.set_time(1.0);
     check_near(s.positions(), morphed(0.75f, 0.25f), 1e-6f);
     s.set_playback(Playback::clamp);
@@ -210,8 +217,9 @@ TEST_CASE("gltf morph: default weights without animation, the node's over the me
     test::TempDir dir;
     {
         Triangle2 t;
-        auto s = unwelded(dir.write("mesh_weights.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
-                                                                 t.mesh(R"("weights": [0.5, 0.25], )"))));
+        auto s = unwelded(dir.write("mesh_weights.gltf",
+                                    t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
+                                             t.mesh(R"("weights": [0.5, 0.25], )"))));
         s.set_time(0.0);
         check_near(s.positions(), morphed(0.5f, 0.25f), 1e-6f);
         const float w[2] = {0.0f, -1.0f};  // any real weight: negative ones too
@@ -225,8 +233,18 @@ TEST_CASE("gltf morph: default weights without animation, the node's over the me
     }
     {
         Triangle2 t;
-        auto s = unwelded(dir.write("node_weights.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "weights": [1, 0]}], )" +
-                                                                 t.mesh(R"("weights": [0.5, 0.25], )"))));
+        // Target 1 also gives TEXCOORD_0 deltas, which are not applied: a warning says so.
+        std::string mesh = t.mesh(R"("weights": [0.5, 0.25], )");
+        const std::string d1 = R"("POSITION": )" + std::to_string(t.target1);
+        mesh.replace(mesh.find(d1), d1.size(), d1 + R"(, "TEXCOORD_0": )" + std::to_string(t.target0));
+        const io::GltfFile file = io::load_gltf(dir.write(
+            "node_weights.gltf",
+            t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "weights": [1, 0]}], )" + mesh)));
+        REQUIRE(file.model.warnings.size() == 1);
+        CHECK(file.model.warnings[0] ==
+              "node 0 mesh 0: 1 morph target TEXCOORD_0 deltas left out (only POSITION and "
+              "NORMAL deltas are applied)");
+        SkinnedSurface<LinearBlend> s(file.model, Welding::none);
         s.set_time(0.0);
         check_near(s.positions(), morphed(1.0f, 0.0f), 1e-6f);
     }
@@ -239,7 +257,8 @@ TEST_CASE("gltf morph: a sparse target over zeros moves only its listed vertices
     const std::string d1 = R"("POSITION": )" + std::to_string(t.target1);
     mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(sparse));
     test::TempDir dir;
-    auto s = unwelded(dir.write("sparse.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh)));
+    auto s = unwelded(dir.write(
+        "sparse.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh)));
     s.set_time(0.0);
     check_near(s.positions(), {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 2)}, 1e-6f);
     // A sparse index beyond the accessor is a LoadError.
@@ -247,15 +266,34 @@ TEST_CASE("gltf morph: a sparse target over zeros moves only its listed vertices
     const int bad = u.f.sparse(3, {3}, {0, 0, 4});
     mesh = u.mesh();
     mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(bad));
-    const auto path = dir.write("sparse_bad.gltf", u.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh));
-    CHECK_THROWS_WITH_AS((void)io::load_gltf(path), doctest::Contains("sparse index 3 at position 0 is out of range"), LoadError);
+    const auto path = dir.write("sparse_bad.gltf",
+                                u.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh));
+    CHECK_THROWS_WITH_AS((void)io::load_gltf(path), doctest::Contains("sparse index 3 at position 0 is out of range"),
+                         LoadError);
+}
+
+TEST_CASE("gltf morph: a model turned Y-up turns its deltas too") {
+    Triangle2 t;
+    test::TempDir dir;
+    io::GltfFile file = io::load_gltf(
+        dir.write("turned.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
+                                          t.mesh(R"("weights": [0.5, 0.25], )"))));
+    to_y_up(UpAxis::z, file.model);
+    SkinnedSurface<LinearBlend> s(file.model, Welding::none);
+    s.set_time(0.0);
+    std::vector<Vec3> want = morphed(0.5f, 0.25f);
+    for (Vec3& p : want) p = to_y_up(UpAxis::z, p);  // a signed swap of coordinates: exact
+    check_near(s.positions(), want, 1e-6f);
+    for (const Vec3& n : s.normals())
+        CHECK(glm::distance(n, to_y_up(UpAxis::z, glm::normalize(Vec3(0, 0.5f, 1)))) <= 1e-6f);
 }
 
 TEST_CASE("gltf morph: without file normals, normals are recomputed from the morphed mesh") {
     Triangle2 t(false);
     test::TempDir dir;
-    auto s = unwelded(dir.write("no_normals.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
-                                                           t.mesh(R"("weights": [0.5, 0.25], )"))));
+    auto s = unwelded(
+        dir.write("no_normals.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
+                                              t.mesh(R"("weights": [0.5, 0.25], )"))));
     s.set_time(0.0);
     const std::vector<Vec3> p = morphed(0.5f, 0.25f);
     // One triangle: every vertex normal is its face's, (0.375, -0.5625, 0.875) normalised (worked from p by hand).
@@ -272,11 +310,12 @@ TEST_CASE("gltf morph: welding keeps vertices with different deltas apart and me
     const int d = f.add<float>({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0}, "VEC3", 3);
     // The same quad with the delta on a shared corner in one triangle only: that corner splits (5 vertices).
     const int d2 = f.add<float>({0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, "VEC3", 3);
-    const std::string g = f.json(R"("scene": 0, "scenes": [{"nodes": [0, 1]}], "nodes": [{"mesh": 0}, {"mesh": 1}],
-        "meshes": [{"weights": [1], "primitives": [{"attributes": {"POSITION": )" + std::to_string(p) +
-                                 R"(}, "targets": [{"POSITION": )" + std::to_string(d) + R"(}]}]},
-                   {"weights": [1], "primitives": [{"attributes": {"POSITION": )" + std::to_string(p) +
-                                 R"(}, "targets": [{"POSITION": )" + std::to_string(d2) + R"(}]}]}], )");
+    const std::string g =
+        f.json(R"("scene": 0, "scenes": [{"nodes": [0, 1]}], "nodes": [{"mesh": 0}, {"mesh": 1}],
+        "meshes": [{"weights": [1], "primitives": [{"attributes": {"POSITION": )" +
+               std::to_string(p) + R"(}, "targets": [{"POSITION": )" + std::to_string(d) + R"(}]}]},
+                   {"weights": [1], "primitives": [{"attributes": {"POSITION": )" +
+               std::to_string(p) + R"(}, "targets": [{"POSITION": )" + std::to_string(d2) + R"(}]}]}], )");
     test::TempDir dir;
     const io::GltfFile file = io::load_gltf(dir.write("weld.gltf", g));
     SkinnedSurface<LinearBlend> s(file.model, Welding::exact);
@@ -299,7 +338,8 @@ TEST_CASE("gltf morph: morph and skin together, the morph before the joint's rot
     mesh.replace(mesh.find(attrs), attrs.size(),
                  attrs + R"(, "JOINTS_0": )" + std::to_string(joints) + R"(, "WEIGHTS_0": )" + std::to_string(weights));
     const std::string g = t.f.json(R"("scene": 0, "scenes": [{"nodes": [0, 1]}],
-        "nodes": [{"mesh": 0, "skin": 0}, {"rotation": [0, 0, 0.70710678, 0.70710678]}], "skins": [{"joints": [1]}], )" + mesh);
+        "nodes": [{"mesh": 0, "skin": 0}, {"rotation": [0, 0, 0.70710678, 0.70710678]}], "skins": [{"joints": [1]}], )" +
+                                   mesh);
     test::TempDir dir;
     auto s = unwelded(dir.write("skinned.gltf", g));
     s.set_time(0.0);
@@ -310,7 +350,8 @@ TEST_CASE("gltf morph: morph and skin together, the morph before the joint's rot
     CHECK(s.skinning_arrays().morph_targets == 2);
     gl::NullBackend b;
     CHECK_THROWS_WITH_AS(gpu::GpuLinearBlend<gl::NullBackend>(b, s.skinning_arrays(), s.skeleton().num_joints()),
-                         doctest::Contains("2 morph targets, which the GPU skinner does not apply"), std::invalid_argument);
+                         doctest::Contains("2 morph targets, which the GPU skinner does not apply"),
+                         std::invalid_argument);
 }
 
 TEST_CASE("gltf morph: RobotExpressive's zero weights leave every clip's shapes exactly unmorphed") {
@@ -361,7 +402,8 @@ TEST_CASE("gltf morph: hostile files are one LoadError naming the file") {
         std::string mesh = t.mesh();
         const std::string d1 = R"("POSITION": )" + std::to_string(t.target1);
         mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(shortd));
-        refused("short_target.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh),
+        refused("short_target.gltf",
+                t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh),
                 "morph target 1 POSITION: 2 elements for 3 vertices");
     }
     {  // a weights channel with 5 values for 3 keys of 2 targets
@@ -376,17 +418,20 @@ TEST_CASE("gltf morph: hostile files are one LoadError naming the file") {
     }
     {  // default weights of the wrong length
         Triangle2 t;
-        refused("mesh_weights.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
-                                             t.mesh(R"("weights": [0.5], )")),
+        refused("mesh_weights.gltf",
+                t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
+                         t.mesh(R"("weights": [0.5], )")),
                 "mesh 0: 1 weights for 2 morph targets");
-        refused("node_weights.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "weights": [1, 2, 3]}], )" +
-                                             t.mesh()),
+        refused("node_weights.gltf",
+                t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "weights": [1, 2, 3]}], )" +
+                         t.mesh()),
                 "node 0: 3 weights for 2 morph targets");
     }
     {  // deltas that carry a vertex beyond float range
         Triangle2 t;
-        refused("huge.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
-                                     t.mesh(R"("weights": [3e38, 3e38], )")),
+        refused("huge.gltf",
+                t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
+                         t.mesh(R"("weights": [3e38, 3e38], )")),
                 "beyond float range");
     }
 }

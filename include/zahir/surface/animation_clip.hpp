@@ -187,7 +187,8 @@ struct Clip {
     /// Overwrites the weights of the morphing nodes the clip animates (one vector per node, indexed as
     /// WeightChannel::morph) with their values at `t`; a channel whose width is not its vector's size is skipped
     /// (the loader refuses such files). The weights the clip does not animate keep what they held.
-    void apply_weights(double t, std::span<std::vector<float>* const> weights, Playback playback = Playback::clamp) const {
+    void apply_weights(double t, std::span<std::vector<float>* const> weights,
+                       Playback playback = Playback::clamp) const {
         const double lt = local_time(t, playback);
         for (const WeightChannel& c : weight_channels) {
             if (c.morph >= weights.size() || c.sampler >= samplers.size()) continue;

@@ -67,11 +67,13 @@ public:
             s.weights = m.weights;
             for (std::size_t f = m.first; f < m.first + m.vertices; ++f) {
                 const Index v = vertex_of_file[f];
-                if (local[v] == invalid_index) local[v] = static_cast<Index>(s.vertices.size()), s.vertices.push_back(v);
+                if (local[v] == invalid_index)
+                    local[v] = static_cast<Index>(s.vertices.size()), s.vertices.push_back(v);
             }
             const std::size_t n = s.vertices.size();
             s.dp.assign(3 * n * s.targets, 0.0f);
-            if (!m.normals.empty() && !computed_normals_) s.dn.assign(3 * n * s.targets, 0.0f), s.normal_sum.assign(3 * n, 0.0f);
+            if (!m.normals.empty() && !computed_normals_)
+                s.dn.assign(3 * n * s.targets, 0.0f), s.normal_sum.assign(3 * n, 0.0f);
             std::vector<char> seen(n, 0);
             for (std::size_t f = m.first; f < m.first + m.vertices; ++f) {
                 const std::size_t i = local[vertex_of_file[f]], df = f - m.first;
@@ -134,7 +136,8 @@ public:
             scratch_p_.resize(nv), scratch_n_.resize(nv);
             for (std::size_t v = 0; v < nv; ++v) scratch_p_[v] = Vec3(a.px[v], a.py[v], a.pz[v]);
             compute_vertex_normals(scratch_p_, triangles, scratch_n_);
-            for (std::size_t v = 0; v < nv; ++v) a.nx[v] = scratch_n_[v].x, a.ny[v] = scratch_n_[v].y, a.nz[v] = scratch_n_[v].z;
+            for (std::size_t v = 0; v < nv; ++v)
+                a.nx[v] = scratch_n_[v].x, a.ny[v] = scratch_n_[v].y, a.nz[v] = scratch_n_[v].z;
         } else {
             a.nx = rest_[3], a.ny = rest_[4], a.nz = rest_[5];
         }
@@ -144,8 +147,8 @@ public:
 private:
     struct Set {
         std::size_t targets = 0;
-        std::vector<Index> vertices;   // surface vertices
-        std::vector<float> dp, dn;     // targets x vertices x 3; dn empty when no normal moves
+        std::vector<Index> vertices;    // surface vertices
+        std::vector<float> dp, dn;      // targets x vertices x 3; dn empty when no normal moves
         std::vector<float> normal_sum;  // per vertex, the unnormalised sum of its file normals (with dn)
         std::vector<float> defaults, weights;
         bool morphed = false;  // the arrays hold a morphed shape of this set

@@ -11,11 +11,12 @@
 
 namespace zahir {
 
-/// A skinned model turned as a whole: the bind mesh and its morph targets' deltas are rotated (R p, R d), each inverse bind matrix becomes IB R^-1,
-/// and a new root node holding R is put above the skeleton's roots, so every global transform becomes R G and
-/// every joint matrix R G IB R^-1: the posed mesh is the original's turned by R, at any time of any clip. The
-/// new root is not animated; clip channels are moved to the nodes' new indices. The skeleton's source_node()
-/// then maps to the previous skeleton's node indices (the new root has index num_nodes() of that one).
+/// A skinned model turned as a whole: the bind mesh and its morph targets' deltas are rotated (R p, R d), each
+/// inverse bind matrix becomes IB R^-1, and a new root node holding R is put above the skeleton's roots, so every
+/// global transform becomes R G and every joint matrix R G IB R^-1: the posed mesh is the original's turned by R,
+/// at any time of any clip. The new root is not animated; clip channels are moved to the nodes' new indices. The
+/// skeleton's source_node() then maps to the previous skeleton's node indices (the new root has index num_nodes()
+/// of that one).
 inline void to_y_up(UpAxis up, SkinnedModel& model) {
     if (up == UpAxis::y) return;
     to_y_up(up, model.mesh.positions);

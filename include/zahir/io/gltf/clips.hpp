@@ -82,8 +82,8 @@ inline void gltf_clips(const tinygltf::Model& m, const GltfReader& rd, const Glt
                         rd.fail(sw + " input: key time " + std::to_string(k) + " is not finite and non-decreasing");
                 const std::size_t expect = (cubic ? 3 : 1) * n * static_cast<std::size_t>(width);
                 if (out_s.values.size() != expect && weights)
-                    rd.fail(sw + " output: " + std::to_string(out_s.values.size()) + " weights for " + std::to_string(n) +
-                            " keys of the " + std::to_string(width) + " morph targets of node " +
+                    rd.fail(sw + " output: " + std::to_string(out_s.values.size()) + " weights for " +
+                            std::to_string(n) + " keys of the " + std::to_string(width) + " morph targets of node " +
                             std::to_string(c.target_node) + " (" + std::to_string(expect) + " expected" +
                             (cubic ? ": the cubic spline needs 3 per key and target)" : ")"));
                 if (out_s.values.size() != expect)
@@ -106,7 +106,8 @@ inline void gltf_clips(const tinygltf::Model& m, const GltfReader& rd, const Glt
         ia.duration = clip.duration();
         if (ia.ignored_channels)
             warnings.push_back(where + ": " + std::to_string(ia.ignored_channels) +
-                               " channels ignored (nodes that move no mesh, or weights of nodes without morph targets)");
+                               " channels ignored (nodes that move no mesh, or weights of nodes without morph "
+                               "targets)");
         info.animations.push_back(ia);
         out.model.clips.push_back(std::move(clip));
     }

@@ -30,7 +30,7 @@ namespace detail {
 /// Returns, per glTF node, the index of its morph targets in the model's SkinnedMesh::morphs (invalid_index
 /// where it has none).
 inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesystem::path& path, const GltfReader& rd,
-                      const GltfSceneNodes& scene, const GltfJoints& joints, GltfFile& out) {
+                                    const GltfSceneNodes& scene, const GltfJoints& joints, GltfFile& out) {
     const tinygltf::Model& m = parsed.model;
     const std::string& file = parsed.file;
     const auto& data_uri_images = parsed.data_uri_images;

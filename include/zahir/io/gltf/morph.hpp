@@ -25,15 +25,17 @@ public:
     GltfMorphBuilder(const tinygltf::Model& m, const GltfReader& rd, Index node, std::size_t mesh, std::size_t first)
         : rd_(rd) {
         const auto& me = m.meshes[mesh];
-        where_ = (node == invalid_index ? std::string() : "node " + std::to_string(node) + " ") + "mesh " + std::to_string(mesh);
+        where_ = (node == invalid_index ? std::string() : "node " + std::to_string(node) + " ") + "mesh " +
+                 std::to_string(mesh);
         const std::size_t targets = me.primitives.empty() ? 0 : me.primitives[0].targets.size();
         for (std::size_t p = 1; p < me.primitives.size(); ++p)
             if (me.primitives[p].targets.size() != targets)
-                rd.fail(where_ + " primitive " + std::to_string(p) + ": " + std::to_string(me.primitives[p].targets.size()) +
-                        " morph targets, primitive 0 has " + std::to_string(targets) +
-                        " (every primitive of a mesh has the same targets)");
-        set_.name = node == invalid_index ? "mesh " + std::to_string(mesh)
-                    : m.nodes[node].name.empty() ? "node " + std::to_string(node) : m.nodes[node].name;
+                rd.fail(where_ + " primitive " + std::to_string(p) + ": " +
+                        std::to_string(me.primitives[p].targets.size()) + " morph targets, primitive 0 has " +
+                        std::to_string(targets) + " (every primitive of a mesh has the same targets)");
+        set_.name = node == invalid_index        ? "mesh " + std::to_string(mesh)
+                    : m.nodes[node].name.empty() ? "node " + std::to_string(node)
+                                                 : m.nodes[node].name;
         set_.first = first, set_.targets = targets;
         if (!targets) return;
         const std::vector<double>& nw = node == invalid_index ? me.weights : m.nodes[node].weights;
@@ -44,14 +46,16 @@ public:
         set_.weights.assign(targets, 0.0f);
         for (std::size_t t = 0; t < w.size(); ++t) {
             set_.weights[t] = static_cast<float>(w[t]);
-            if (!std::isfinite(set_.weights[t])) rd.fail(where_ + ": morph weight " + std::to_string(t) + " is not a finite float");
+            if (!std::isfinite(set_.weights[t]))
+                rd.fail(where_ + ": morph weight " + std::to_string(t) + " is not a finite float");
         }
         dp_.resize(targets), dn_.resize(targets);
     }
 
     /// Appends the deltas of one merged primitive of `nv` vertices (zeros where a target gives none); normal
     /// deltas only when the file's normals are kept (`normals`: else they are computed from the morphed mesh).
-    void add(const tinygltf::Model& m, const tinygltf::Primitive& p, const std::string& where, std::size_t nv, bool normals) {
+    void add(const tinygltf::Model& m, const tinygltf::Primitive& p, const std::string& where, std::size_t nv,
+             bool normals) {
         if (!set_.targets) return;
         for (std::size_t t = 0; t < set_.targets; ++t) {
             const auto& target = p.targets[t];
@@ -84,22 +88,25 @@ private:
         return false;
     }
 
-    void read(const tinygltf::Model& m, const std::map<std::string, int>& target, const char* name, const std::string& where,
-              std::size_t t, std::size_t nv, std::vector<Vec3>& out) const {
+    void read(const tinygltf::Model& m, const std::map<std::string, int>& target, const char* name,
+              const std::string& where, std::size_t t, std::size_t nv, std::vector<Vec3>& out) const {
         const auto it = target.find(name);
         const std::string what = where + " morph target " + std::to_string(t) + " " + name;
         // An accessor without a buffer view holds zeros (glTF 2.0 sec. 3.6.2.1), unless it is sparse; exporters
         // often write targets as sparse accessors over such a base.
-        const bool in_range = it != target.end() && it->second >= 0 && static_cast<std::size_t>(it->second) < m.accessors.size();
+        const bool in_range =
+            it != target.end() && it->second >= 0 && static_cast<std::size_t>(it->second) < m.accessors.size();
         if (it == target.end() || (in_range && m.accessors[static_cast<std::size_t>(it->second)].bufferView < 0 &&
                                    !m.accessors[static_cast<std::size_t>(it->second)].sparse.isSparse)) {
             const std::size_t n = it == target.end() ? nv : rd_.count(it->second);
-            if (n != nv) rd_.fail(what + ": " + std::to_string(n) + " elements for " + std::to_string(nv) + " vertices");
+            if (n != nv)
+                rd_.fail(what + ": " + std::to_string(n) + " elements for " + std::to_string(nv) + " vertices");
             out.resize(out.size() + nv, Vec3(0.0f));
             return;
         }
         if (in_range && rd_.count(it->second) != nv)
-            rd_.fail(what + ": " + std::to_string(rd_.count(it->second)) + " elements for " + std::to_string(nv) + " vertices");
+            rd_.fail(what + ": " + std::to_string(rd_.count(it->second)) + " elements for " + std::to_string(nv) +
+                     " vertices");
         const std::vector<float> d = rd_.floats(it->second, what, 3, nv);
         if (d.size() != 3 * nv)
             rd_.fail(what + ": " + std::to_string(d.size() / 3) + " elements for " + std::to_string(nv) + " vertices");

@@ -60,7 +60,8 @@ public:
         if (csize == 0) fail(name + ": unknown componentType " + std::to_string(a.componentType));
         if (a.bufferView < 0 && sparse) {
             AccessorView out;
-            out.count = a.count, out.components = comps, out.component_type = a.componentType, out.normalized = a.normalized;
+            out.count = a.count, out.components = comps;
+            out.component_type = a.componentType, out.normalized = a.normalized;
             return out;
         }
         if (a.bufferView < 0 || static_cast<std::size_t>(a.bufferView) >= m_.bufferViews.size())
@@ -111,7 +112,8 @@ public:
         if (a.data)
             for (std::size_t i = 0; i < a.count; ++i) {
                 const unsigned char* p = a.data + i * a.stride;
-                for (std::size_t c = 0; c < components; ++c) out[i * components + c] = component(p, c, a.component_type);
+                for (std::size_t c = 0; c < components; ++c)
+                    out[i * components + c] = component(p, c, a.component_type);
             }
         if (sparse) {
             const auto& sp = m_.accessors[static_cast<std::size_t>(index)].sparse;
@@ -123,9 +125,11 @@ public:
             if (it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE && it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
                 it != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
                 fail(name + ": sparse indices must be unsigned integers");
-            const unsigned char* idx = view_bytes(sp.indices.bufferView, sp.indices.byteOffset, n * isize, name + " sparse indices");
+            const unsigned char* idx =
+                view_bytes(sp.indices.bufferView, sp.indices.byteOffset, n * isize, name + " sparse indices");
             const std::size_t elem = components * component_size(a.component_type);
-            const unsigned char* val = view_bytes(sp.values.bufferView, sp.values.byteOffset, n * elem, name + " sparse values");
+            const unsigned char* val =
+                view_bytes(sp.values.bufferView, sp.values.byteOffset, n * elem, name + " sparse values");
             std::size_t previous = 0;
             for (std::size_t k = 0; k < n; ++k) {
                 std::uint32_t i = 0;
@@ -136,7 +140,8 @@ public:
                     fail(name + ": sparse index " + std::to_string(i) + " at position " + std::to_string(k) +
                          " is out of range or not increasing (" + std::to_string(a.count) + " elements)");
                 previous = i;
-                for (std::size_t c = 0; c < components; ++c) out[i * components + c] = component(val + k * elem, c, a.component_type);
+                for (std::size_t c = 0; c < components; ++c)
+                    out[i * components + c] = component(val + k * elem, c, a.component_type);
             }
         }
         check_finite(out, components, file_, name);
@@ -172,15 +177,16 @@ private:
     /// `bytes` bytes from `offset` in buffer view `view`, checked to lie inside it and its buffer.
     const unsigned char* view_bytes(int view, int offset, std::size_t bytes, const std::string& name) const {
         if (view < 0 || static_cast<std::size_t>(view) >= m_.bufferViews.size())
-            fail(name + ": bufferView " + std::to_string(view) + " does not exist (" + std::to_string(m_.bufferViews.size()) +
-                 " buffer views)");
+            fail(name + ": bufferView " + std::to_string(view) + " does not exist (" +
+                 std::to_string(m_.bufferViews.size()) + " buffer views)");
         const auto& v = m_.bufferViews[static_cast<std::size_t>(view)];
-        if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= m_.buffers.size()) fail(name + ": buffer " + std::to_string(v.buffer) + " does not exist");
+        if (v.buffer < 0 || static_cast<std::size_t>(v.buffer) >= m_.buffers.size())
+            fail(name + ": buffer " + std::to_string(v.buffer) + " does not exist");
         const auto& b = m_.buffers[static_cast<std::size_t>(v.buffer)];
         if (v.byteOffset > b.data.size() || v.byteLength > b.data.size() - v.byteOffset || offset < 0 ||
             static_cast<std::size_t>(offset) > v.byteLength || bytes > v.byteLength - static_cast<std::size_t>(offset))
-            fail(name + ": " + std::to_string(bytes) + " bytes from byte " + std::to_string(offset) + " lie beyond bufferView " +
-                 std::to_string(view) + " or its buffer");
+            fail(name + ": " + std::to_string(bytes) + " bytes from byte " + std::to_string(offset) +
+                 " lie beyond bufferView " + std::to_string(view) + " or its buffer");
         return b.data.data() + v.byteOffset + static_cast<std::size_t>(offset);
     }
 
