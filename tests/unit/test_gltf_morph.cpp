@@ -146,184 +146,191 @@ SkinnedSurface<LinearBlend> unwelded(const std::filesystem::path& p) {
 
 }  // namespace
 
-TEST_CASE("gltf morph: LINEAR weights, applied before a rigid node's transform, normals renormalised") {
-    Triangle2 t;
-    // Keys (0, 0) at 0 s, (1, 0.5) at 1 s, (0, 1) at 2 s; the node scales by 2 and moves by (10, 0, 0).
-    const std::string g =
-        animated(t, "LINEAR", {0, 1, 2}, {0, 0, 1, 0.5f, 0, 1}, R"("scale": [2, 2, 2], "translation": [10, 0, 0], )");
-    test::TempDir dir;
-    const io::GltfFile file = io::load_gltf(dir.write("linear.gltf", g));
-    CHECK(file.info.morph_targets == 2);
-    CHECK(file.info.morph_meshes == 1);
-    CHECK(file.info.animates_weights);
-    REQUIRE(file.info.animations.size() == 1);
-    CHECK(file.info.animations[0].weight_channels == 1);
-    CHECK(file.info.animations[0].ignored_channels == 0);
-    for (const auto& w : file.model.warnings) CHECK_MESSAGE(w.find("morph") == std::string::npos, w);
-    SkinnedSurface<LinearBlend> s(file.model, Welding::none);
-    const auto placed = [](std::vector<Vec3> p) {  // the node's transform after the morph: 2 p + (10, 0, 0)
-        for (Vec3& x : p) x = 2.0f * x + Vec3(10, 0, 0);
-        return p;
-    };
-    s.set_time(0.5);  // halfway to key 1: weights (0.5, 0.25)
-    check_near(s.positions(), placed(morphed(0.5f, 0.25f)), 1e-6f);
-    REQUIRE(s.num_morph_sets() == 1);
-    CHECK(s.morph_weights(0)[0] == 0.5f);
-    CHECK(s.morph_weights(0)[1] == 0.25f);
-    // Normals: (0, 0, 1) + 0.5 (0, 1, 0), normalised (target 1 moves no normal).
-    for (const Vec3& n : s.normals()) CHECK(glm::distance(n, glm::normalize(Vec3(0, 0.5f, 1))) <= 1e-6f);
-    s.set_time(1.5);  // (0.5, 0.75)
-    check_near(s.positions(), placed(morphed(0.5f, 0.75f)), 1e-6f);
-    s.set_playback(Playback::clamp);  // looping would take 2 s back to 0 s
-    s.set_time(2.0);                  // the last key itself: (0, 1)
-    check_near(s.positions(), placed(morphed(0.0f, 1.0f)), 1e-6f);
-}
+TEST_CASE("gltf morph: weights channels, LINEAR, STEP and CUBICSPLINE as glTF 2.0 defines them") {
+    SUBCASE("LINEAR weights, applied before a rigid node's transform, normals renormalised") {
+        Triangle2 t;
+        // Keys (0, 0) at 0 s, (1, 0.5) at 1 s, (0, 1) at 2 s; the node scales by 2 and moves by (10, 0, 0).
+        const std::string g = animated(t, "LINEAR", {0, 1, 2}, {0, 0, 1, 0.5f, 0, 1},
+                                       R"("scale": [2, 2, 2], "translation": [10, 0, 0], )");
+        test::TempDir dir;
+        const io::GltfFile file = io::load_gltf(dir.write("linear.gltf", g));
+        CHECK(file.info.morph_targets == 2);
+        CHECK(file.info.morph_meshes == 1);
+        CHECK(file.info.animates_weights);
+        REQUIRE(file.info.animations.size() == 1);
+        CHECK(file.info.animations[0].weight_channels == 1);
+        CHECK(file.info.animations[0].ignored_channels == 0);
+        for (const auto& w : file.model.warnings) CHECK_MESSAGE(w.find("morph") == std::string::npos, w);
+        SkinnedSurface<LinearBlend> s(file.model, Welding::none);
+        const auto placed = [](std::vector<Vec3> p) {  // the node's transform after the morph: 2 p + (10, 0, 0)
+            for (Vec3& x : p) x = 2.0f * x + Vec3(10, 0, 0);
+            return p;
+        };
+        s.set_time(0.5);  // halfway to key 1: weights (0.5, 0.25)
+        check_near(s.positions(), placed(morphed(0.5f, 0.25f)), 1e-6f);
+        REQUIRE(s.num_morph_sets() == 1);
+        CHECK(s.morph_weights(0)[0] == 0.5f);
+        CHECK(s.morph_weights(0)[1] == 0.25f);
+        // Normals: (0, 0, 1) + 0.5 (0, 1, 0), normalised (target 1 moves no normal).
+        for (const Vec3& n : s.normals()) CHECK(glm::distance(n, glm::normalize(Vec3(0, 0.5f, 1))) <= 1e-6f);
+        s.set_time(1.5);  // (0.5, 0.75)
+        check_near(s.positions(), placed(morphed(0.5f, 0.75f)), 1e-6f);
+        s.set_playback(Playback::clamp);  // looping would take 2 s back to 0 s
+        s.set_time(2.0);                  // the last key itself: (0, 1)
+        check_near(s.positions(), placed(morphed(0.0f, 1.0f)), 1e-6f);
+    }
 
-TEST_CASE("gltf morph: STEP weights hold each key, zero weights give the unmorphed mesh bit for bit") {
-    Triangle2 t;
-    test::TempDir dir;
-    auto s = unwelded(dir.write("step.gltf", animated(t, "STEP", {0, 1, 2}, {0, 0, 1, 0.5f, 0, 1})));
-    s.set_time(0.0);
-    const std::vector<Vec3> rest_p(s.positions().begin(), s.positions().end());
-    const std::vector<Vec3> rest_n(s.normals().begin(), s.normals().end());
-    check_near(rest_p, morphed(0, 0), 0.0f);
-    s.set_time(1.5);  // key 1 holds until 2 s
-    check_near(s.positions(), morphed(1.0f, 0.5f), 1e-6f);
-    s.set_time(0.999);  // key 0 (0, 0): exactly the rest mesh again, normals too
-    for (std::size_t v = 0; v < 3; ++v) {
-        CHECK(s.positions()[v] == rest_p[v]);
-        CHECK(s.normals()[v] == rest_n[v]);
+    SUBCASE("STEP weights hold each key, zero weights give the unmorphed mesh bit for bit") {
+        Triangle2 t;
+        test::TempDir dir;
+        auto s = unwelded(dir.write("step.gltf", animated(t, "STEP", {0, 1, 2}, {0, 0, 1, 0.5f, 0, 1})));
+        s.set_time(0.0);
+        const std::vector<Vec3> rest_p(s.positions().begin(), s.positions().end());
+        const std::vector<Vec3> rest_n(s.normals().begin(), s.normals().end());
+        check_near(rest_p, morphed(0, 0), 0.0f);
+        s.set_time(1.5);  // key 1 holds until 2 s
+        check_near(s.positions(), morphed(1.0f, 0.5f), 1e-6f);
+        s.set_time(0.999);  // key 0 (0, 0): exactly the rest mesh again, normals too
+        for (std::size_t v = 0; v < 3; ++v) {
+            CHECK(s.positions()[v] == rest_p[v]);
+            CHECK(s.normals()[v] == rest_n[v]);
+        }
+    }
+
+    SUBCASE("CUBICSPLINE weights from in-tangents, values and out-tangents") {
+        // Two keys at 0 s and 2 s, each (in-tangents, values, out-tangents), one per target. At 1 s (u = 1/2, t_d = 2)
+        // the Hermite weights are h00 = h01 = 1/2, t_d h10 = 1/4, t_d h11 = -1/4: w = 1/2 v0 + 1/4 b0 + 1/2 v1 - 1/4 a1
+        // = (0 + 1/4 + 1/2 - 0, 0 + 0 + 1/2 - 1/4) = (3/4, 1/4). The 9s are tangents outside the keys: never read.
+        Triangle2 t;
+        test::TempDir dir;
+        auto s =
+            unwelded(dir.write("cubic.gltf", animated(t, "CUBICSPLINE", {0, 2}, {9, 9, 0, 0, 1, 0, 0, 1, 1, 1, 9, 9})));
+        s.set_time(1.0);
+        check_near(s.positions(), morphed(0.75f, 0.25f), 1e-6f);
+        s.set_playback(Playback::clamp);
+        s.set_time(2.0);  // the value of key 1, not a tangent
+        check_near(s.positions(), morphed(1.0f, 1.0f), 1e-6f);
+        s.set_time(0.0);
+        check_near(s.positions(), morphed(0.0f, 0.0f), 0.0f);
     }
 }
 
-TEST_CASE("gltf morph: CUBICSPLINE weights from in-tangents, values and out-tangents") {
-    // Two keys at 0 s and 2 s, each (in-tangents, values, out-tangents), one per target. At 1 s (u = 1/2, t_d = 2)
-    // the Hermite weights are h00 = h01 = 1/2, t_d h10 = 1/4, t_d h11 = -1/4: w = 1/2 v0 + 1/4 b0 + 1/2 v1 - 1/4 a1
-    // = (0 + 1/4 + 1/2 - 0, 0 + 0 + 1/2 - 1/4) = (3/4, 1/4). The 9s are tangents outside the keys: never read.
-    Triangle2 t;
-    test::TempDir dir;
-    auto s =
-        unwelded(dir.write("cubic.gltf", animated(t, "CUBICSPLINE", {0, 2}, {9, 9, 0, 0, 1, 0, 0, 1, 1, 1, 9, 9})));
-    s.set_time(1.0);
-    check_near(s.positions(), morphed(0.75f, 0.25f), 1e-6f);
-    s.set_playback(Playback::clamp);
-    s.set_time(2.0);  // the value of key 1, not a tangent
-    check_near(s.positions(), morphed(1.0f, 1.0f), 1e-6f);
-    s.set_time(0.0);
-    check_near(s.positions(), morphed(0.0f, 0.0f), 0.0f);
+TEST_CASE("gltf morph: default and node weights, set_morph_weights, sparse targets") {
+    SUBCASE("default weights without animation, the node's over the mesh's, set_morph_weights") {
+        test::TempDir dir;
+        {
+            Triangle2 t;
+            auto s = unwelded(dir.write("mesh_weights.gltf",
+                                        t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
+                                                 t.mesh(R"("weights": [0.5, 0.25], )"))));
+            s.set_time(0.0);
+            check_near(s.positions(), morphed(0.5f, 0.25f), 1e-6f);
+            const float w[2] = {0.0f, -1.0f};  // any real weight: negative ones too
+            s.set_morph_weights(0, w);
+            check_near(s.positions(), morphed(0.0f, -1.0f), 1e-6f);
+            const float nan[2] = {0.0f, std::nanf("")};
+            CHECK_THROWS_AS(s.set_morph_weights(0, nan), std::invalid_argument);
+            CHECK_THROWS_AS(s.set_morph_weights(0, std::span<const float>(w, 1)), std::invalid_argument);
+            s.set_time(0.0);  // back to the defaults
+            check_near(s.positions(), morphed(0.5f, 0.25f), 1e-6f);
+        }
+        {
+            Triangle2 t;
+            // Target 1 also gives TEXCOORD_0 deltas, which are not applied: a warning says so.
+            std::string mesh = t.mesh(R"("weights": [0.5, 0.25], )");
+            const std::string d1 = R"("POSITION": )" + std::to_string(t.target1);
+            mesh.replace(mesh.find(d1), d1.size(), d1 + R"(, "TEXCOORD_0": )" + std::to_string(t.target0));
+            const io::GltfFile file = io::load_gltf(dir.write(
+                "node_weights.gltf",
+                t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "weights": [1, 0]}], )" +
+                         mesh)));
+            REQUIRE(file.model.warnings.size() == 1);
+            CHECK(file.model.warnings[0] ==
+                  "node 0 mesh 0: 1 morph target TEXCOORD_0 deltas left out (only POSITION and "
+                  "NORMAL deltas are applied)");
+            SkinnedSurface<LinearBlend> s(file.model, Welding::none);
+            s.set_time(0.0);
+            check_near(s.positions(), morphed(1.0f, 0.0f), 1e-6f);
+        }
+    }
+
+    SUBCASE("a sparse target over zeros moves only its listed vertices") {
+        Triangle2 t;
+        const int sparse = t.f.sparse(3, {2}, {0, 0, 4});  // target 1 moves vertex 2 by (0, 0, 4) only
+        std::string mesh = t.mesh(R"("weights": [0, 0.5], )");
+        const std::string d1 = R"("POSITION": )" + std::to_string(t.target1);
+        mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(sparse));
+        test::TempDir dir;
+        auto s = unwelded(dir.write(
+            "sparse.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh)));
+        s.set_time(0.0);
+        check_near(s.positions(), {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 2)}, 1e-6f);
+        // A sparse index beyond the accessor is a LoadError.
+        Triangle2 u;
+        const int bad = u.f.sparse(3, {3}, {0, 0, 4});
+        mesh = u.mesh();
+        mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(bad));
+        const auto path = dir.write(
+            "sparse_bad.gltf", u.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh));
+        CHECK_THROWS_WITH_AS((void)io::load_gltf(path),
+                             doctest::Contains("sparse index 3 at position 0 is out of range"), LoadError);
+    }
 }
 
-TEST_CASE("gltf morph: default weights without animation, the node's over the mesh's, set_morph_weights") {
-    test::TempDir dir;
-    {
+TEST_CASE("gltf morph: recomputed normals, deltas turned Y-up, welding by deltas") {
+    SUBCASE("a model turned Y-up turns its deltas too") {
         Triangle2 t;
-        auto s = unwelded(dir.write("mesh_weights.gltf",
+        test::TempDir dir;
+        io::GltfFile file = io::load_gltf(
+            dir.write("turned.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
+                                              t.mesh(R"("weights": [0.5, 0.25], )"))));
+        to_y_up(UpAxis::z, file.model);
+        SkinnedSurface<LinearBlend> s(file.model, Welding::none);
+        s.set_time(0.0);
+        std::vector<Vec3> want = morphed(0.5f, 0.25f);
+        for (Vec3& p : want) p = to_y_up(UpAxis::z, p);  // a signed swap of coordinates: exact
+        check_near(s.positions(), want, 1e-6f);
+        for (const Vec3& n : s.normals())
+            CHECK(glm::distance(n, to_y_up(UpAxis::z, glm::normalize(Vec3(0, 0.5f, 1)))) <= 1e-6f);
+    }
+
+    SUBCASE("without file normals, normals are recomputed from the morphed mesh") {
+        Triangle2 t(false);
+        test::TempDir dir;
+        auto s = unwelded(dir.write("no_normals.gltf",
                                     t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
                                              t.mesh(R"("weights": [0.5, 0.25], )"))));
         s.set_time(0.0);
-        check_near(s.positions(), morphed(0.5f, 0.25f), 1e-6f);
-        const float w[2] = {0.0f, -1.0f};  // any real weight: negative ones too
-        s.set_morph_weights(0, w);
-        check_near(s.positions(), morphed(0.0f, -1.0f), 1e-6f);
-        const float nan[2] = {0.0f, std::nanf("")};
-        CHECK_THROWS_AS(s.set_morph_weights(0, nan), std::invalid_argument);
-        CHECK_THROWS_AS(s.set_morph_weights(0, std::span<const float>(w, 1)), std::invalid_argument);
-        s.set_time(0.0);  // back to the defaults
-        check_near(s.positions(), morphed(0.5f, 0.25f), 1e-6f);
+        const std::vector<Vec3> p = morphed(0.5f, 0.25f);
+        // One triangle: every vertex normal is its face's, (0.375, -0.5625, 0.875) normalised (worked from p by hand).
+        const Vec3 face = glm::normalize(Vec3(0.375f, -0.5625f, 0.875f));
+        CHECK(glm::distance(glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0])), face) <= 1e-6f);
+        for (const Vec3& n : s.normals()) CHECK(glm::distance(n, face) <= 1e-6f);
     }
-    {
-        Triangle2 t;
-        // Target 1 also gives TEXCOORD_0 deltas, which are not applied: a warning says so.
-        std::string mesh = t.mesh(R"("weights": [0.5, 0.25], )");
-        const std::string d1 = R"("POSITION": )" + std::to_string(t.target1);
-        mesh.replace(mesh.find(d1), d1.size(), d1 + R"(, "TEXCOORD_0": )" + std::to_string(t.target0));
-        const io::GltfFile file = io::load_gltf(dir.write(
-            "node_weights.gltf",
-            t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0, "weights": [1, 0]}], )" + mesh)));
-        REQUIRE(file.model.warnings.size() == 1);
-        CHECK(file.model.warnings[0] ==
-              "node 0 mesh 0: 1 morph target TEXCOORD_0 deltas left out (only POSITION and "
-              "NORMAL deltas are applied)");
-        SkinnedSurface<LinearBlend> s(file.model, Welding::none);
+
+    SUBCASE("welding keeps vertices with different deltas apart and merges the rest") {
+        // Two triangles sharing an edge, unindexed (6 file vertices at 4 positions). Node 0's target moves only the
+        // corner (1,1,0) that no other triangle has: the shared corners keep equal (zero) deltas and weld, 4 vertices.
+        MorphFile f;
+        const int p = f.add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, "VEC3", 3);
+        const int d = f.add<float>({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0}, "VEC3", 3);
+        // The same quad with the delta on a shared corner in one triangle only: that corner splits (5 vertices).
+        const int d2 = f.add<float>({0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, "VEC3", 3);
+        const std::string g =
+            f.json(R"("scene": 0, "scenes": [{"nodes": [0, 1]}], "nodes": [{"mesh": 0}, {"mesh": 1}],
+            "meshes": [{"weights": [1], "primitives": [{"attributes": {"POSITION": )" +
+                   std::to_string(p) + R"(}, "targets": [{"POSITION": )" + std::to_string(d) + R"(}]}]},
+                       {"weights": [1], "primitives": [{"attributes": {"POSITION": )" +
+                   std::to_string(p) + R"(}, "targets": [{"POSITION": )" + std::to_string(d2) + R"(}]}]}], )");
+        test::TempDir dir;
+        const io::GltfFile file = io::load_gltf(dir.write("weld.gltf", g));
+        SkinnedSurface<LinearBlend> s(file.model, Welding::exact);
+        CHECK(s.num_vertices() == 4 + 5);  // two nodes: rigid joints differ, so they never weld with each other
         s.set_time(0.0);
-        check_near(s.positions(), morphed(1.0f, 0.0f), 1e-6f);
+        CHECK(s.positions()[s.vertex_of_file()[4]] == Vec3(1, 1, 1));
+        CHECK(s.positions()[s.vertex_of_file()[6 + 1]] == Vec3(2, 0, 0));
+        CHECK(s.positions()[s.vertex_of_file()[6 + 3]] == Vec3(1, 0, 0));
     }
-}
-
-TEST_CASE("gltf morph: a sparse target over zeros moves only its listed vertices") {
-    Triangle2 t;
-    const int sparse = t.f.sparse(3, {2}, {0, 0, 4});  // target 1 moves vertex 2 by (0, 0, 4) only
-    std::string mesh = t.mesh(R"("weights": [0, 0.5], )");
-    const std::string d1 = R"("POSITION": )" + std::to_string(t.target1);
-    mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(sparse));
-    test::TempDir dir;
-    auto s = unwelded(dir.write(
-        "sparse.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh)));
-    s.set_time(0.0);
-    check_near(s.positions(), {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 2)}, 1e-6f);
-    // A sparse index beyond the accessor is a LoadError.
-    Triangle2 u;
-    const int bad = u.f.sparse(3, {3}, {0, 0, 4});
-    mesh = u.mesh();
-    mesh.replace(mesh.find(d1), d1.size(), R"("POSITION": )" + std::to_string(bad));
-    const auto path = dir.write("sparse_bad.gltf",
-                                u.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" + mesh));
-    CHECK_THROWS_WITH_AS((void)io::load_gltf(path), doctest::Contains("sparse index 3 at position 0 is out of range"),
-                         LoadError);
-}
-
-TEST_CASE("gltf morph: a model turned Y-up turns its deltas too") {
-    Triangle2 t;
-    test::TempDir dir;
-    io::GltfFile file = io::load_gltf(
-        dir.write("turned.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
-                                          t.mesh(R"("weights": [0.5, 0.25], )"))));
-    to_y_up(UpAxis::z, file.model);
-    SkinnedSurface<LinearBlend> s(file.model, Welding::none);
-    s.set_time(0.0);
-    std::vector<Vec3> want = morphed(0.5f, 0.25f);
-    for (Vec3& p : want) p = to_y_up(UpAxis::z, p);  // a signed swap of coordinates: exact
-    check_near(s.positions(), want, 1e-6f);
-    for (const Vec3& n : s.normals())
-        CHECK(glm::distance(n, to_y_up(UpAxis::z, glm::normalize(Vec3(0, 0.5f, 1)))) <= 1e-6f);
-}
-
-TEST_CASE("gltf morph: without file normals, normals are recomputed from the morphed mesh") {
-    Triangle2 t(false);
-    test::TempDir dir;
-    auto s = unwelded(
-        dir.write("no_normals.gltf", t.f.json(R"("scene": 0, "scenes": [{"nodes": [0]}], "nodes": [{"mesh": 0}], )" +
-                                              t.mesh(R"("weights": [0.5, 0.25], )"))));
-    s.set_time(0.0);
-    const std::vector<Vec3> p = morphed(0.5f, 0.25f);
-    // One triangle: every vertex normal is its face's, (0.375, -0.5625, 0.875) normalised (worked from p by hand).
-    const Vec3 face = glm::normalize(Vec3(0.375f, -0.5625f, 0.875f));
-    CHECK(glm::distance(glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0])), face) <= 1e-6f);
-    for (const Vec3& n : s.normals()) CHECK(glm::distance(n, face) <= 1e-6f);
-}
-
-TEST_CASE("gltf morph: welding keeps vertices with different deltas apart and merges the rest") {
-    // Two triangles sharing an edge, unindexed (6 file vertices at 4 positions). Node 0's target moves only the
-    // corner (1,1,0) that no other triangle has: the shared corners keep equal (zero) deltas and weld, 4 vertices.
-    MorphFile f;
-    const int p = f.add<float>({0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0}, "VEC3", 3);
-    const int d = f.add<float>({0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0}, "VEC3", 3);
-    // The same quad with the delta on a shared corner in one triangle only: that corner splits (5 vertices).
-    const int d2 = f.add<float>({0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, "VEC3", 3);
-    const std::string g =
-        f.json(R"("scene": 0, "scenes": [{"nodes": [0, 1]}], "nodes": [{"mesh": 0}, {"mesh": 1}],
-        "meshes": [{"weights": [1], "primitives": [{"attributes": {"POSITION": )" +
-               std::to_string(p) + R"(}, "targets": [{"POSITION": )" + std::to_string(d) + R"(}]}]},
-                   {"weights": [1], "primitives": [{"attributes": {"POSITION": )" +
-               std::to_string(p) + R"(}, "targets": [{"POSITION": )" + std::to_string(d2) + R"(}]}]}], )");
-    test::TempDir dir;
-    const io::GltfFile file = io::load_gltf(dir.write("weld.gltf", g));
-    SkinnedSurface<LinearBlend> s(file.model, Welding::exact);
-    CHECK(s.num_vertices() == 4 + 5);  // two nodes: rigid joints differ, so they never weld with each other
-    s.set_time(0.0);
-    CHECK(s.positions()[s.vertex_of_file()[4]] == Vec3(1, 1, 1));
-    CHECK(s.positions()[s.vertex_of_file()[6 + 1]] == Vec3(2, 0, 0));
-    CHECK(s.positions()[s.vertex_of_file()[6 + 3]] == Vec3(1, 0, 0));
 }
 
 TEST_CASE("gltf morph: morph and skin together, the morph before the joint's rotation") {
