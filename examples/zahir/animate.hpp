@@ -129,7 +129,8 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
     }
     if (out.style == Style::textured) check_textures(file, s, out.render);
     const render::View view = make_render_view(out.render, animation_sphere(s, schedule, file));
-    auto backend = open_backend();
+    std::unique_ptr<Backend> own;
+    Backend& backend = command_backend(own);
     check_gl_size(backend, out.render);
     // Hatching's stroke coordinates are made once, on the rest pose (a skinned mesh's bind pose, else the first
     // frame), and move with the surface after it: the strokes stick to the skin (tests/gl/test_gl_hatching_motion).
@@ -272,7 +273,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     if (is_gltf_path(file)) {
         if (interpolation_given)
             throw UsageError("animate: --interpolation is for keyframe files; a glTF clip uses its own samplers");
-        io::GltfFile f = io::load_gltf(file);
+        io::GltfFile f = cached_gltf(file);
         apply_input_options(f.model, out.render.input, file);
         const std::size_t clip = find_clip(f.model, animation, "animate", file);
         print_warnings(clip_warnings(f.model.warnings, clip));

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "model_cache.hpp"
 #include "orient_input.hpp"
 #include "print_pipeline.hpp"
 #include "zahir/io/detail/output.hpp"
@@ -77,7 +78,7 @@ inline int run_curvature(std::span<const std::string_view> argv) {
         throw UsageError("curvature: " + *out + ": unknown output format (use .csv or .ply)");
 
     load_options.up_axis = up_axis_of(input, input_options);
-    const auto loaded = io::load_surface(input, load_options);
+    const auto loaded = cached_surface(input, load_options);
     const auto& s = loaded.surface;
     check_coordinates(input.string(), s.positions());
     check_not_inputs(std::span(&out_path, 1), material_files(s.materials()));

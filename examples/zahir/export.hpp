@@ -45,7 +45,7 @@ inline int export_gltf(const std::filesystem::path& input, const std::filesystem
                        const std::optional<std::string>& animation, std::optional<double> time,
                        std::optional<long long> frame, bool clamp, const InputOptions& options) {
     if (frame) throw UsageError("export: --frame is for keyframe files; give a glTF clip --time");
-    io::GltfFile f = io::load_gltf(input);
+    io::GltfFile f = cached_gltf(input);
     apply_input_options(f.model, options, input);
     const std::size_t clip = find_clip(f.model, animation, "export", input.string());
     for (const auto& w : clip_warnings(f.model.warnings, clip)) print_warning(input.string() + ": warning: " + w);

@@ -61,7 +61,7 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
     std::error_code ec;
     if (is_gltf_path(file)) {
         if (at.frame) throw UsageError(command + ": --frame is for keyframe files; give a glTF clip --time");
-        io::GltfFile g = io::load_gltf(file);
+        io::GltfFile g = cached_gltf(file);
         const std::size_t clip = find_clip(g.model, at.animation, command, file.string());
         apply_input_options(g.model, input, file);
         warn(clip_warnings(g.model.warnings, clip));  // after the usage checks: a refused command prints one line

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "model_cache.hpp"
 #include "orient_input.hpp"
 #include "zahir/io/keyframe_sequence.hpp"
 #include "zahir/io/load.hpp"
@@ -30,7 +31,7 @@ inline KeyframeModel load_keyframe_input(const std::filesystem::path& file, doub
     if (is_md2_path(file)) {
         io::Md2Options md2;
         md2.up_axis = up_axis_of(file, input);
-        auto loaded = io::load_md2(file, md2);
+        auto loaded = cached_md2(file, md2);
         warnings = std::move(loaded.warnings);
         const std::size_t before = loaded.model.warnings.size();
         orient_model(loaded.model, input.orient);  // its line joins the model's warnings, which the loader's repeat
@@ -42,12 +43,12 @@ inline KeyframeModel load_keyframe_input(const std::filesystem::path& file, doub
     if (std::filesystem::is_directory(file, ec)) {
         const auto files = io::keyframe_files(file, "");
         if (files.empty()) throw LoadError(file.string(), "folder holds no .obj, .off, .ply or .stl frames");
-        auto model = io::load_keyframe_sequence(files, sequence_fps);
+        auto model = io::load_keyframe_sequence(files, sequence_fps, cached_polygons);
         apply_input_options(model, input, file);
         warnings = std::move(model.warnings);
         return model;
     }
-    auto model = io::load_keyframe_sequence(std::span(&file, 1), sequence_fps);
+    auto model = io::load_keyframe_sequence(std::span(&file, 1), sequence_fps, cached_polygons);
     apply_input_options(model, input, file);
     warnings = std::move(model.warnings);
     return model;

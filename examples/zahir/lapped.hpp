@@ -188,7 +188,8 @@ inline int run_lapped(std::span<const std::string_view> argv) {
     progress.finish();
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-    auto backend = open_backend();
+    std::unique_ptr<Backend> own;
+    Backend& backend = command_backend(own);
     check_gl_size(backend, options);
     render::LappedRenderer<Backend> renderer(backend, s, lapped, texture);
     const render::View view = make_view(options, s.bounding_sphere());

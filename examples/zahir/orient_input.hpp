@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "model_cache.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/surface/keyframes.hpp"
 #include "zahir/surface/orientation.hpp"
@@ -66,7 +67,7 @@ inline io::LoadedSurface load_oriented(const std::filesystem::path& file, const 
                                        io::LoadOptions options = {}) {
     options.orient = input.orient;
     options.up_axis = up_axis_of(file, input);
-    auto loaded = io::load_surface(file, options);
+    auto loaded = cached_surface(file, options);
     if (loaded.reversed_faces)
         for (const auto& w : loaded.warnings)
             if (w.starts_with("orientation: ")) std::cerr << "zahir: " << file.string() << ": warning: " << w << "\n";

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <variant>
 
@@ -286,12 +287,34 @@ std::vector<render::CornerAttribute> style_attributes(bool hatching, const S& s,
     return attributes;
 }
 
+/// GL contexts this process has made (zahir run's summary says how many: one, however many jobs draw).
+inline std::size_t& contexts_made() {
+    static std::size_t n = 0;
+    return n;
+}
+
 inline Backend open_backend() {
     try {
+        ++contexts_made();
         return Backend();
     } catch (const gl::ContextError& e) {
+        --contexts_made();
         throw UsageError(std::string("cannot render: ") + e.what());
     }
+}
+
+/// While zahir run runs its jobs, the place of its one GL context (null otherwise): the commands it calls for
+/// [[animate]] and [[lapped]] draw with it, and the first that draws makes it when no [[render]] did.
+inline std::unique_ptr<Backend>*& run_context() {
+    static std::unique_ptr<Backend>* slot = nullptr;
+    return slot;
+}
+
+/// The GL context a command draws with: the run's when a run called the command, else `own`, made here.
+inline Backend& command_backend(std::unique_ptr<Backend>& own) {
+    std::unique_ptr<Backend>& slot = run_context() ? *run_context() : own;
+    if (!slot) slot.reset(new Backend(open_backend()));
+    return *slot;
 }
 
 /// Refuses, before anything is drawn, pictures of o.width x o.height larger than the GL makes textures

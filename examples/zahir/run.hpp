@@ -21,6 +21,7 @@
 #include <unistd.h>
 
 #include "manifest.hpp"
+#include "model_cache.hpp"
 #include "pipeline_jobs.hpp"
 #include "shader_pass.hpp"
 
@@ -189,12 +190,18 @@ public:
     /// Runs the jobs not kept; the number that failed.
     std::size_t run(detail::ManifestWriter& manifest) {
         for (const auto& [j, e] : kept_) manifest.write(e);
+        // The commands the jobs call draw with the run's context (and make it, if no [[render]] did).
+        struct Shared {
+            explicit Shared(std::unique_ptr<Backend>& b) { run_context() = &b; }
+            ~Shared() { run_context() = nullptr; }
+        } const shared(backend_);
         Backend* backend = backend_.get();
         stop_after_ = std::getenv("ZAHIR_TEST_STOP_AFTER_JOBS") ? std::atoi(std::getenv("ZAHIR_TEST_STOP_AFTER_JOBS")) : -1;
         for (std::size_t i = 0; i < p_.inputs.size(); ++i) run_input(i, backend, manifest);
         if (progress == "text" && ::isatty(STDERR_FILENO)) std::cerr << "\n";
         std::cerr << "run: " << mine_.size() << " jobs" << (shards_ > 1 ? " (shard " + shard_text() + ")" : "") << ": "
-                  << done_ - failed_ << " done, " << kept_.size() << " kept from the manifest, " << failed_ << " failed\n";
+                  << done_ - failed_ << " done, " << kept_.size() << " kept from the manifest, " << failed_ << " failed; "
+                  << "model files read: " << ModelCache::files_read() << ", GL contexts made: " << contexts_made() << "\n";
         return failed_;
     }
 
@@ -255,7 +262,14 @@ private:
             return s;
         };
         const std::string file = p_.inputs[i].string();
-        // Only [[animate]] and [[lapped]] outputs: each command loads the model itself.
+        // The commands of [[animate]], [[lapped]], [[curvature]] and [[export]] take the model from the run's
+        // load of this input (ModelCache), which holds it until the input's jobs are done.
+        const bool commands = std::any_of(plans_.begin(), plans_.end(), [](const auto& o) {
+            return std::holds_alternative<pipeline::CommandPlan>(o.what);
+        });
+        std::optional<ModelCache::Scope> shared;
+        if (commands) shared.emplace();
+        // Only command outputs: the commands load the model (once, through the cache).
         if (std::all_of(plans_.begin(), plans_.end(),
                         [](const auto& o) { return std::holds_alternative<pipeline::CommandPlan>(o.what); })) {
             for (; next < todo.size(); ++next) {
@@ -264,7 +278,7 @@ private:
                 try {
                     make_folders(job);
                     for (std::size_t k = 0; k < plans_.size(); ++k)
-                        run_command(std::get<pipeline::CommandPlan>(plans_[k].what), job, k, backend);
+                        run_command(std::get<pipeline::CommandPlan>(plans_[k].what), job, k);
                 } catch (const std::bad_alloc&) {
                     throw;
                 } catch (const std::exception& e) {
@@ -334,7 +348,7 @@ private:
         for (std::size_t k = 0; k < plans_.size(); ++k) {
             const auto& path = job.output(k);
             if (const auto* c = std::get_if<pipeline::CommandPlan>(&plans_[k].what)) {
-                run_command(*c, job, k, backend);
+                run_command(*c, job, k);
                 continue;
             }
             if (const auto* r = std::get_if<pipeline::RenderPlan>(&plans_[k].what)) {
@@ -365,9 +379,9 @@ private:
         }
     }
 
-    /// An [[animate]] or [[lapped]] output of a job: the command on its command line, its summary on stdout
-    /// dropped; then the run's GL context current again.
-    void run_command(const pipeline::CommandPlan& c, const pipeline::Job& job, std::size_t k, Backend* backend) {
+    /// An [[animate]], [[lapped]], [[curvature]] or [[export]] output of a job: the command on its command line,
+    /// its summary on stdout dropped. It draws with the run's GL context and loads through the run's ModelCache.
+    void run_command(const pipeline::CommandPlan& c, const pipeline::Job& job, std::size_t k) {
         if (job.first[k] == job.first[k + 1]) return;  // written by another view's job
         std::vector<std::string> words = c.words;
         words.push_back(p_.inputs[job.input].string());
@@ -386,16 +400,8 @@ private:
             std::streambuf* was = std::cout.rdbuf(sink.rdbuf());
             ~Quiet() { std::cout.rdbuf(was); }
         };
-        // The command's own context, made and destroyed in it, leaves none current: the run's is made current
-        // again whether the command succeeded or threw.
-        try {
-            const Quiet quiet;
-            c.run(views);
-        } catch (...) {
-            if (backend) backend->make_current();
-            throw;
-        }
-        if (backend) backend->make_current();
+        const Quiet quiet;
+        c.run(views);
     }
 
     pipeline::Pipeline p_;

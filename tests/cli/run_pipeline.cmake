@@ -8,7 +8,8 @@
 #   resume     -DPIPELINE=template.toml: a run killed after 2 jobs, resumed, redoes only the others and writes
 #              what one run writes
 #   frames     -DPIPELINE=template.toml: frame 2 of an MD2 at 10 fps is what render and lines write at --time 0.2
-#   mixed      -DPIPELINE=template.toml: [[render]] after [[lapped]] in one process draws what render draws
+#   mixed      -DPIPELINE=template.toml: every output kind, one model read and one GL context in the process;
+#              [[render]] after [[lapped]] draws what render draws
 #   ortho      -DARGS="render|FILE|...": with --projection orthographic the picture differs
 #   curvature  -DPIPELINE=template.toml: its curvature CSV and PLY are what zahir curvature writes
 #   posed      -DPIPELINE=template.toml: its posed meshes are what zahir export --time writes
@@ -139,6 +140,10 @@ elseif(MODE STREQUAL "curvature" OR MODE STREQUAL "posed")
 elseif(MODE STREQUAL "mixed")
     pipeline_in(${DIR}/out ${DIR}/pipeline.toml)
     zahir_ok("the run" run ${DIR}/pipeline.toml --progress none)
+    # Every output kind in both jobs, and still one read of the model file and one GL context in the process.
+    if(NOT err MATCHES "2 jobs: 2 done.*model files read: 1, GL contexts made: 1\n")
+        message(FATAL_ERROR "the run read the model again or made another GL context for a command's output")
+    endif()
     zahir_ok("render" render ${DATA}/tetrahedron.off --style toon --size 32x32 --samples 1 --azimuth 180
         -o ${DIR}/back.png)
     same_pairs("the picture drawn after lapped's context" back.png|out/tetrahedron-back.png)

@@ -15,13 +15,15 @@ namespace zahir::io {
 /// Loads each file with load_polygons (no triangulation, no welding) and checks that every one has the first
 /// file's vertex count and the same polygons, corner for corner; the first file also gives UVs and materials.
 /// Keyframes are named after the file stems; all of them form one animation ("frames") at `fps`.
-/// Throws LoadError naming the first file that differs and how.
-inline KeyframeModel load_keyframe_sequence(std::span<const std::filesystem::path> files, double fps = 24.0) {
+/// Throws LoadError naming the first file that differs and how. `load` reads a file's polygons (a caller that
+/// has read them already passes its cache).
+template <class Load>
+KeyframeModel load_keyframe_sequence(std::span<const std::filesystem::path> files, double fps, Load&& load) {
     if (files.empty()) throw LoadError("(no files)", "a keyframe sequence needs at least one file");
     KeyframeModel model;
     model.fps = fps;
     for (const auto& path : files) {
-        mesh::PolygonSoup soup = load_polygons(path);
+        mesh::PolygonSoup soup = load(path);
         for (auto& w : soup.warnings) model.warnings.push_back(path.filename().string() + ": " + w);
         if (model.frames.empty()) {
             model.connectivity = std::move(soup);
@@ -45,6 +47,10 @@ inline KeyframeModel load_keyframe_sequence(std::span<const std::filesystem::pat
     }
     model.animations.push_back({"frames", 0, static_cast<Index>(model.frames.size()), fps});
     return model;
+}
+
+inline KeyframeModel load_keyframe_sequence(std::span<const std::filesystem::path> files, double fps = 24.0) {
+    return load_keyframe_sequence(files, fps, [](const std::filesystem::path& p) { return load_polygons(p); });
 }
 
 /// The files of a folder whose names start with `prefix` and have a mesh extension, in name order
