@@ -159,7 +159,7 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
                     std::visit(
                         [&](auto& p) {
                             p.template pass<render::LinePass<Backend>>().set_lines(
-                                extract_lines(s, out.lines, view.camera.eye));
+                                extract_lines(s, out.lines, view.camera));
                         },
                         any);
                 return render_frame(backend, any, mesh, out.render, view);
@@ -236,7 +236,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     }
     if (out.lines.any() && out.style == Style::edges)
         throw UsageError("animate: --lines does not combine with --style edges (image-space edges); use gooch or lines");
-    refuse_orthographic_lines("animate", out.render, out.lines.any());
+    refuse_orthographic_lines("animate", out.render, out.lines.families);
     if (!(source_fps > 0.0) || !std::isfinite(source_fps)) throw UsageError("animate: --source-fps must be positive");
     // The schedule's own checks, before loading prints any warning about the file (make_schedule repeats them).
     if (duration && frames) throw UsageError("animate: give --duration or --frames, not both");

@@ -226,12 +226,17 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
     return o;
 }
 
-/// The families of `o` for an eye at `eye`, with the visibility it asks for when that is raycast. `s` is any
-/// surface with curvature (static, or an animated one at its current time).
+/// The families of `o` seen by `camera`, with the visibility it asks for when that is raycast. `s` is any
+/// surface with curvature (static, or an animated one at its current time). An orthographic camera's lines use
+/// its direction towards the viewer as v at every point (n.v, kr, Dw kr), the families go through
+/// append_family (the frame extractor takes an eye point), depth is measured along that direction from the
+/// camera's plane, and the rays of raycast visibility run parallel to it.
 template <class S>
-std::vector<Polyline> extract_lines(const S& s, const LineOptions& o, Vec3 eye) {
+std::vector<Polyline> extract_lines(const S& s, const LineOptions& o, const render::Camera& camera) {
     LineView view;
-    view.eye = eye;
+    view.eye = camera.eye;
+    const bool ortho = camera.ortho_height > 0.0f;
+    const Vec3 towards_viewer = glm::normalize(camera.eye - camera.target);
     const Vec3 light = o.light ? *o.light : glm::normalize(view.eye - s.bounding_sphere().center);
     // Curvature-based view terms when a family needs curvature (so every family sees the same n.v), else n.v
     // alone.
@@ -252,7 +257,7 @@ std::vector<Polyline> extract_lines(const S& s, const LineOptions& o, Vec3 eye) 
     const float fs = curvature ? s.feature_size() : 1.0f;
     std::vector<FrameFamily> frame_families;
     std::vector<std::size_t> frame_slot(o.families.size(), o.families.size());
-    for (std::size_t i = 0; i < o.families.size(); ++i)
+    for (std::size_t i = 0; i < o.families.size() && !ortho; ++i)
         if (auto f = frame_family(o.families[i], fs, fo)) {
             frame_slot[i] = frame_families.size();
             frame_families.push_back(*f);
@@ -268,10 +273,25 @@ std::vector<Polyline> extract_lines(const S& s, const LineOptions& o, Vec3 eye) 
             lines.insert(lines.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
             continue;
         }
+        if (!terms && ortho) {
+            terms.emplace();
+            if (curvature)
+                compute_view_terms_along(s.normals(), s.curvature(), s.curvature_derivatives(), towards_viewer,
+                                         camera.eye, *terms);
+            else
+                compute_view_terms_along(s, towards_viewer, camera.eye, *terms);
+        }
         if (!terms) terms = curvature ? s.view_terms(view.eye) : compute_view_terms(s, view);
         append_family(o.families[i], s, view, *terms, fo, lines);
     }
-    if (o.visibility == "raycast") RayCastVisibility(s).apply(s, view, lines);
+    if (ortho)
+        for (auto& line : lines)
+            for (auto& p : line.points) p.depth = glm::dot(camera.eye - p.position, towards_viewer);
+    if (o.visibility == "raycast") {
+        // Out of the bounding sphere from any point of the model, with room for the rays' start off the surface.
+        if (ortho) RayCastVisibility(s).apply_parallel(s, towards_viewer, 3.0f * s.bounding_sphere().radius, lines);
+        else RayCastVisibility(s).apply(s, view, lines);
+    }
     return lines;
 }
 

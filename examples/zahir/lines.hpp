@@ -69,7 +69,7 @@ template <class S>
 LinesText lines_text(const S& s, const LineOptions& line_options, const ViewOptions& view_options,
                      const std::string& ext) {
     const render::View view = make_view(view_options, s.bounding_sphere());
-    auto lines = extract_lines(s, line_options, view.camera.eye);
+    auto lines = extract_lines(s, line_options, view.camera);
     // JSON lists points: with --visibility depth they are marked against the rendered depth here (strokes get
     // their own per-sample depth test below).
     std::ostringstream text;
@@ -104,7 +104,7 @@ inline int run_lines(std::span<const std::string_view> argv) {
     const Instant instant = Instant::parse(args);
     const InputOptions input_options = parse_input_options(args);
     const auto files = args.finish();
-    refuse_orthographic_lines("lines", view_options, true);
+    refuse_orthographic_lines("lines", view_options, line_options.families);
     if (files.size() != 1) throw UsageError("lines: expected one FILE");
     if (!out) throw UsageError("lines: missing -o OUT.json");
     if (format && *format != "json" && *format != "svg")

@@ -201,7 +201,7 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
                     l.ext = "." + *f;
                 }
                 parse_input_options(args);
-                refuse_orthographic_lines("lines", l.view, true);
+                refuse_orthographic_lines("lines", l.view, l.lines.families);
                 return l;
             });
             const std::string ext = io::detail::lowercase(std::filesystem::path(o.name).extension().string());
@@ -228,7 +228,7 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
                 RenderPlan r;
                 r.options = parse_render_options("render", args);
                 r.lines = parse_line_options("render", args, "");
-                refuse_orthographic_lines("render", r.options, r.lines.any());
+                refuse_orthographic_lines("render", r.options, r.lines.families);
                 return r;
             });
             plan.style = Style(it - style_names.begin());

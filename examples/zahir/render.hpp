@@ -226,7 +226,7 @@ struct LineDrawing {
 
 template <class S>
 LineDrawing line_drawing(const S& s, const LineOptions& o, const render::View& view) {
-    return {stroke_builder(o, s), extract_lines(s, o, view.camera.eye)};
+    return {stroke_builder(o, s), extract_lines(s, o, view.camera)};
 }
 
 inline AnyLinePipeline make_line_pipeline(Backend& b, Style style, const RenderOptions& o, const LineDrawing& d) {
@@ -368,7 +368,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     const Style style = Style(it - style_names.begin());
     if (line_options.any() && style == Style::edges)
         throw UsageError("render: --lines does not combine with --style edges (image-space edges); use gooch or lines");
-    refuse_orthographic_lines("render", options, line_options.any());
+    refuse_orthographic_lines("render", options, line_options.families);
     if (print_pipeline) {
         write_stdout(pipeline::pipeline_text("render", args, files[0]));
         return exit_ok;
@@ -405,7 +405,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     if (files.empty()) throw UsageError("gallery: missing FILE");
     if (files.size() > 1) throw UsageError("gallery: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
     if (!out) throw UsageError("gallery: missing -o DIR");
-    refuse_orthographic_lines("gallery", options, line_options.any());
+    refuse_orthographic_lines("gallery", options, line_options.families);
     const std::filesystem::path dir = *out;
     refuse_stdout("gallery", dir, "a folder of PNGs");
     const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();

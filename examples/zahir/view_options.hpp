@@ -23,8 +23,8 @@ view:
   --target X,Y,Z       point looked at (default: the bounding sphere's centre)
   --up X,Y,Z           up direction (default 0,1,0)
   --fov DEG            vertical field of view in degrees (default 30)
-  --projection P       perspective (default) or orthographic (not with line families, whose extraction needs
-                       an eye point)
+  --projection P       perspective (default) or orthographic (line families then use the view direction,
+                       the same at every point; not principal_highlight or apparent_ridge yet)
   --ortho-height H     orthographic: model units the picture spans vertically (default: the bounding sphere
                        with a 5% margin on the narrower side)
   By default the camera frames the model's bounding sphere.
@@ -45,11 +45,15 @@ struct ViewOptions {
     std::optional<float> ortho_height;
 };
 
-/// Refuses line families with an orthographic camera (extract_lines takes an eye point).
-inline void refuse_orthographic_lines(const std::string& command, const ViewOptions& o, bool lines) {
-    if (o.orthographic && lines)
-        throw UsageError(command + ": --lines does not go with --projection orthographic (line extraction needs "
-                                   "the eye point of a perspective camera)");
+/// Refuses, with an orthographic camera, the line families whose extraction still takes an eye point
+/// (the others use the view direction: extract_lines).
+inline void refuse_orthographic_lines(const std::string& command, const ViewOptions& o,
+                                      const std::vector<std::string>& families) {
+    if (!o.orthographic) return;
+    for (const auto& f : families)
+        if (f == "principal_highlight" || f == "apparent_ridge")
+            throw UsageError(command + ": --lines " + f + " does not go with --projection orthographic yet (its "
+                                       "extraction needs the eye point of a perspective camera)");
 }
 
 inline ViewOptions parse_view_options(const std::string& command, Args& args) {

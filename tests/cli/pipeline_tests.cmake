@@ -59,7 +59,7 @@ zahir_pipeline_test(bad_uv_out hostile PIPELINE ${hostile}/bad_uv_out.toml
 zahir_pipeline_test(curvature_of_animated hostile PIPELINE ${hostile}/curvature_of_animated.toml
     EXPECT "pipeline.toml:5: key 'output': .*faerie.md2 is animated")
 zahir_pipeline_test(ortho_lines hostile PIPELINE ${hostile}/ortho_lines.toml
-    EXPECT "pipeline.toml:5: key 'projection': --lines does not go with --projection orthographic")
+    EXPECT "pipeline.toml:6: key 'projection': --lines apparent_ridge does not go with --projection orthographic")
 
 # --print-pipeline: zahir run on what it prints writes the bytes the command writes.
 set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
@@ -72,6 +72,10 @@ zahir_pipeline_test(roundtrip_lines_svg roundtrip EXT svg ARGS lines ${spot} --l
     --hidden dashed --size 200x100 --spline catmull-rom --line-spacing 3 --width-by depth)
 zahir_pipeline_test(roundtrip_lines_json roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive
     --sug-thresh 0.02 --visibility none --azimuth 75)
+# Lines of an orthographic camera (the view direction at every point; tests/unit/test_ortho_lines.cpp checks
+# the answers).
+zahir_pipeline_test(roundtrip_lines_ortho roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive,ridge
+    --visibility raycast --projection orthographic --elevation 20)
 zahir_pipeline_test(roundtrip_animate roundtrip EXT frames SIDE --apng png --gif gif ARGS animate
     ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2 --animation run --style toon --size 32x32 --samples 1 --frames 2
     --fps 10 --lines silhouette --azimuth 60 --clamp --interpolation catmull-rom --background 0,0,0,0)

@@ -45,6 +45,18 @@ void compute_view_terms(const S& surface, const LineView& view, ViewTerms& terms
     }, 16384);
 }
 
+/// n.v alone for an orthographic view, v = `towards_viewer` (unit) at every vertex; `eye` (the camera's
+/// position) is kept in `terms` for what measures depth from it.
+template <Surface S>
+void compute_view_terms_along(const S& surface, const Vec3& towards_viewer, const Vec3& eye, ViewTerms& terms) {
+    const std::span<const Vec3> n = surface.normals();
+    terms.eye = eye;
+    terms.kr.clear();
+    terms.dwkr.clear();
+    terms.ndotv.resize(n.size());
+    for (std::size_t v = 0; v < n.size(); ++v) terms.ndotv[v] = glm::dot(n[v], towards_viewer);
+}
+
 template <Surface S>
 ViewTerms compute_view_terms(const S& surface, const LineView& view) {
     ViewTerms terms;

@@ -117,12 +117,21 @@ public:
         detail::mark_and_refine(lines, [&](LinePoint& p) { mark(p, view.eye); });
     }
 
+    /// The same for an orthographic view: each ray leaves its point along `towards_viewer` (unit) for `reach`
+    /// model units, which must take it out of the model (every face it could cross lies within that reach).
+    template <class S>
+    void apply_parallel(const S&, Vec3 towards_viewer, float reach, std::vector<Polyline>& lines) const {
+        const Vec3 ray = reach * towards_viewer;
+        detail::mark_and_refine(lines, [&](LinePoint& p) { mark(p, Vec3(0.0f), &ray); });
+    }
+
 private:
-    void mark(LinePoint& p, Vec3 eye) const {
+    /// `along`: the ray itself (orthographic), instead of the way to `eye`.
+    void mark(LinePoint& p, Vec3 eye, const Vec3* along = nullptr) const {
         const Index corner = p.edge[0] != invalid_index ? p.edge[0] : p.edge[1];
         const float side = corner < vertex_sign_.size() ? vertex_sign_[corner] : 1.0f;
         const Vec3 origin = p.position + (side * normal_offset_) * p.normal;
-        const Vec3 to_eye = eye - origin;
+        const Vec3 to_eye = along ? *along : eye - origin;
         const float dist = glm::length(to_eye);
         unsigned hits = 0;
         if (dist > offset_) {

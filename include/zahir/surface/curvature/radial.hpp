@@ -39,8 +39,15 @@ inline Vec3 unit_view(const Vec3& p, const Vec3& n, const Vec3& eye) {
 /// the same bits.
 inline VertexViewTerms vertex_view_terms(std::size_t i, std::span<const Vec3> positions, std::span<const Vec3> normals,
                                          const PrincipalCurvatures& curv, const CurvatureDerivatives& deriv,
-                                         const Vec3& eye) {
-    const Vec3 view = unit_view(positions[i], normals[i], eye);
+                                         const Vec3& eye);
+
+/// The same terms at vertex i for the unit view vector `view` there: vertex_view_terms for an eye point, and
+/// for an orthographic view the camera's direction towards the viewer, the same at every vertex. The formula
+/// is one for both: along w the view vector of an eye point changes only along w itself (its tangential part
+/// is (w - sin(theta) v) / distance projected, parallel to w), so only the turning normal turns w and Dw kr
+/// has no term of the eye's distance (DeCarlo et al. 2004, Dw kr = C(w,w,w) + 2 K cot(theta) where kr = 0).
+inline VertexViewTerms vertex_view_terms_for(std::size_t i, const Vec3& view, std::span<const Vec3> normals,
+                                             const PrincipalCurvatures& curv, const CurvatureDerivatives& deriv) {
     VertexViewTerms out;
     out.ndotv = glm::dot(normals[i], view);
     // In (d1, d2): w = (a, b) / sin(theta).
@@ -62,6 +69,12 @@ inline VertexViewTerms vertex_view_terms(std::size_t i, std::span<const Vec3> po
     return out;
 }
 
+inline VertexViewTerms vertex_view_terms(std::size_t i, std::span<const Vec3> positions, std::span<const Vec3> normals,
+                                         const PrincipalCurvatures& curv, const CurvatureDerivatives& deriv,
+                                         const Vec3& eye) {
+    return vertex_view_terms_for(i, unit_view(positions[i], normals[i], eye), normals, curv, deriv);
+}
+
 /// kr, Dw kr and n.v for an eye point, per vertex (see ViewTerms). Cheap enough to run every frame, but a
 /// frame of lines needs them at few vertices: contour/frame.hpp's FrameExtractor computes them only there.
 inline void compute_view_terms(std::span<const Vec3> positions, std::span<const Vec3> normals,
@@ -73,6 +86,24 @@ inline void compute_view_terms(std::span<const Vec3> positions, std::span<const 
     parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
             const VertexViewTerms t = vertex_view_terms(i, positions, normals, curv, deriv, eye);
+            out.ndotv[i] = t.ndotv;
+            out.kr[i] = t.kr;
+            out.dwkr[i] = t.dwkr;
+        }
+    });
+}
+
+/// kr, Dw kr and n.v per vertex for an orthographic view: `towards_viewer` (unit) is v at every vertex. `eye`
+/// (the camera's position) is kept in `out` for what measures depth from it.
+inline void compute_view_terms_along(std::span<const Vec3> normals, const PrincipalCurvatures& curv,
+                                     const CurvatureDerivatives& deriv, const Vec3& towards_viewer, const Vec3& eye,
+                                     ViewTerms& out, unsigned threads = 0) {
+    const std::size_t nv = normals.size();
+    out.eye = eye;
+    out.ndotv.resize(nv), out.kr.resize(nv), out.dwkr.resize(nv);
+    parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const VertexViewTerms t = vertex_view_terms_for(i, towards_viewer, normals, curv, deriv);
             out.ndotv[i] = t.ndotv;
             out.kr[i] = t.kr;
             out.dwkr[i] = t.dwkr;
