@@ -75,6 +75,7 @@ every style but edges has the strokes drawn over it (lines: the strokes alone).
   -o, --output DIR     the folder to write (created if missing)
   --name NAME          the files' prefix (default: FILE's stem)
   --force              replace existing DIR/NAME-STYLE.png files (without it, nothing is drawn if one exists)
+  --print-pipeline     print the pipeline file (zahir run) that writes the same files, and write nothing
 )") + std::string(render_common_help);
 
 enum class Style { phong, gooch, toon, textured, normals, depth, edges, lines, hatching };
@@ -400,6 +401,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     const RenderOptions options = parse_render_options("gallery", args);
     const LineOptions line_options = parse_line_options("gallery", args, "");
     const bool force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("gallery: missing FILE");
@@ -410,6 +412,21 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     refuse_stdout("gallery", dir, "a folder of PNGs");
     const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();
     if (stem.empty() || stem.find('/') != std::string::npos) throw UsageError("gallery: --name must be a plain file name");
+    // The textured style is drawn when the model has UVs and a texture for every material (or --texture).
+    const auto can_texture = [&](const StaticSurface& surface) {
+        const auto& materials = surface.materials();
+        return surface.has_uvs() && (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
+                                         return !m.diffuse_texture.empty();
+                                     }));
+    };
+    if (print_pipeline) {  // the styles it would draw: the model is loaded to see whether textured is one
+        const bool textured = can_texture(surface_at(files[0], instant, "gallery", options.input));
+        std::vector<std::string> styles;
+        for (const auto style : style_names)
+            if (style != "textured" || textured) styles.emplace_back(style);
+        write_stdout(pipeline::gallery_pipeline_text(args, files[0], dir / (stem + "-{style}.png"), styles));
+        return exit_ok;
+    }
     // Every output is checked before anything is loaded or drawn, so a refusal leaves the folder as it was.
     std::vector<std::filesystem::path> inputs{files[0]};
     if (options.texture) inputs.emplace_back(*options.texture);
@@ -421,11 +438,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     const StaticSurface surface = surface_at(files[0], instant, "gallery", options.input);
     check_coordinates(files[0], surface.positions());
     check_not_inputs(outputs, material_files(surface.materials()));
-    const auto& materials = surface.materials();
-    bool textured = surface.has_uvs() &&
-                    (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
-                         return !m.diffuse_texture.empty();
-                     }));
+    const bool textured = can_texture(surface);
     if (textured) check_textures(files[0], surface, options);
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);

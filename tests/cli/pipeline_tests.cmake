@@ -91,6 +91,11 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
         --samples 1 --projection orthographic --ortho-height 60 --elevation 40)
     zahir_pipeline_test(ortho_differs ortho ARGS render ${spot} --style toon --size 32x32 --samples 1)
 endif()
+# gallery: every style it draws (textured skipped: no UVs), the strokes over all but edges (a table of its own).
+# The small map of cli.tam_small keeps hatching quick in the debug build.
+zahir_pipeline_test(roundtrip_gallery roundtrip EXT frames ARGS gallery ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
+    --size 24x24 --samples 1 --lines silhouette,crease --name tet --azimuth 20 --tam ${CMAKE_CURRENT_BINARY_DIR}/cli-tam)
+set_tests_properties(cli.pipeline_roundtrip_gallery PROPERTIES FIXTURES_REQUIRED small_tam)
 # Every option of render, lines, animate, lapped, curvature and export has a key (the parsers list what they ask for).
 add_test(NAME cli.pipeline_every_option_keyed COMMAND zahir_cli run --check-keys)
 set_tests_properties(cli.pipeline_every_option_keyed PROPERTIES LABELS cli)
