@@ -42,6 +42,7 @@ options:
   --up-axis AXIS         the model's up axis, turned to +Y before anything is computed (default y)
   --ascii                write ASCII PLY instead of binary
   --force                replace OUT if it exists
+  --print-pipeline       print the pipeline file (zahir run) that writes the same bytes, and write nothing
   -h, --help             this text
 )";
 
@@ -61,6 +62,7 @@ inline int run_curvature(std::span<const std::string_view> argv) {
     load_options.orient = input_options.orient;
     const bool ascii = args.flag("--ascii");
     const bool force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const auto files = args.finish();
     if (files.empty()) throw UsageError("curvature: missing FILE");
     if (files.size() > 1) throw UsageError("curvature: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -69,7 +71,9 @@ inline int run_curvature(std::span<const std::string_view> argv) {
     for (const auto& s : {smooth, smooth_edges})
         if (s && !(*s >= 0.0f && std::isfinite(*s)))
             throw UsageError("curvature: the smoothing width must be a finite number >= 0");
-    if (pipeline::options_only()) return exit_ok;  // zahir run checks a [[curvature]] table's options
+    if (print_pipeline) refuse_stdout("curvature --print-pipeline", *out, "the pipeline's output");
+    // zahir run checks a [[curvature]] table's options with options_only (prints nothing).
+    if (print_pipeline || pipeline::options_only()) return pipeline::print_pipeline("curvature", args, files[0]);
     const std::filesystem::path out_path(*out);
     const std::filesystem::path input(files[0]);
     check_output(out_path, std::span(&input, 1), force);

@@ -33,6 +33,7 @@ options:
   --clamp                     hold the first and last keys instead of looping
   --fps N                     frame rate of a folder of frames (default 24; MD2 animates at 10)
   --force                     replace OUT if it exists
+  --print-pipeline            print the pipeline file (zahir run) that writes the same bytes, and write nothing
   --orient MODE               auto (default): reverse closed components wound inward; keep; flip
   --up-axis AXIS              the model's up axis, turned to +Y (default: z for .md2, y otherwise); OUT is
                               written Y-up, so it loads standing as the pictures of FILE show it
@@ -81,6 +82,7 @@ inline int run_export(std::span<const std::string_view> argv) {
     const double fps = args.number<double>("--fps").value_or(24.0);
     const bool force = args.flag("--force");
     const InputOptions options = parse_input_options(args);
+    const bool print_pipeline = args.flag("--print-pipeline");
     const auto files = args.finish();
     if (files.empty()) throw UsageError("export: missing FILE");
     if (files.size() > 1) throw UsageError("export: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
@@ -89,7 +91,8 @@ inline int run_export(std::span<const std::string_view> argv) {
     if (time && !std::isfinite(*time)) throw UsageError("export: --time must be finite");
     if (frame && *frame < 0) throw UsageError("export: --frame must be 0 or more");
     if (!(fps > 0.0) || !std::isfinite(fps)) throw UsageError("export: --fps must be positive");
-    if (pipeline::options_only()) return exit_ok;  // zahir run checks an [[export]] table's options
+    // zahir run checks an [[export]] table's options with options_only (prints nothing).
+    if (print_pipeline || pipeline::options_only()) return pipeline::print_pipeline("export", args, files[0]);
     const std::filesystem::path input = files[0], output = *out;
     check_output(output, input_files(input), force);
     check_mesh_output("export", output);

@@ -91,6 +91,10 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
         --samples 1 --projection orthographic --ortho-height 60 --elevation 40)
     zahir_pipeline_test(ortho_differs ortho ARGS render ${spot} --style toon --size 32x32 --samples 1)
 endif()
+zahir_pipeline_test(roundtrip_curvature roundtrip EXT ply ARGS curvature ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
+    --smooth-edges 0.5 --ascii --up-axis z)
+zahir_pipeline_test(roundtrip_export roundtrip EXT ply ARGS export ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
+    --animation run --time 0.15 --interpolation catmull-rom --clamp)
 # gallery: every style it draws (textured skipped: no UVs), the strokes over all but edges (a table of its own).
 # The small map of cli.tam_small keeps hatching quick in the debug build.
 zahir_pipeline_test(roundtrip_gallery roundtrip EXT frames ARGS gallery ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
