@@ -1,6 +1,7 @@
 #pragma once
 // Test support: temporary files, data folders, and generated meshes whose geometry is known exactly.
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -169,6 +170,17 @@ inline mesh::PolygonSoup gaussian_bump(int n, float h, float sigma) {
             soup.add_polygon(t2);
         }
     return soup;
+}
+
+/// `from`'s vertices moved by `shift` and its triangles, appended to `to` (two bodies in one mesh).
+inline void append_shifted(mesh::PolygonSoup& to, const mesh::PolygonSoup& from, Vec3 shift) {
+    const auto offset = static_cast<Index>(to.positions.size());
+    for (const auto& p : from.positions) to.positions.push_back(p + shift);
+    for (std::size_t k = 0; k < from.num_polygons(); ++k) {
+        std::array<Index, 3> t;
+        for (int c = 0; c < 3; ++c) t[c] = from.corner_vertex[from.offsets[k] + c] + offset;
+        to.add_polygon(t);
+    }
 }
 
 /// An icosphere scaled by (a, b, c) into an ellipsoid.

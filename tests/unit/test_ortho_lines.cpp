@@ -62,14 +62,8 @@ TEST_CASE("Orthographic ray-cast visibility: parallel rays see a larger sphere b
     // Front sphere radius 1 at the origin; back sphere radius 1.2 at z = -4; the view along -z. Parallel rays
     // from the back silhouette (radius 1.2) pass outside the front sphere: all visible. Rays to an eye point at
     // z = 3 would all cross the front sphere (it spans 19.5 degrees from there, the back circle 9.7).
-    mesh::PolygonSoup both = test::icosphere(3), back = test::icosphere(3, 1.2f);
-    const auto offset = static_cast<Index>(both.positions.size());
-    for (const auto& p : back.positions) both.positions.push_back(p + Vec3(0, 0, -4));
-    for (std::size_t k = 0; k < back.num_polygons(); ++k) {
-        std::array<Index, 3> t;
-        for (int c = 0; c < 3; ++c) t[c] = back.corner_vertex[back.offsets[k] + c] + offset;
-        both.add_polygon(t);
-    }
+    mesh::PolygonSoup both = test::icosphere(3);
+    test::append_shifted(both, test::icosphere(3, 1.2f), Vec3(0, 0, -4));
     const StaticSurface s(both);
     const Vec3 towards_viewer(0.0f, 0.0f, 1.0f), eye(0.0f, 0.0f, 3.0f);
     ViewTerms terms;

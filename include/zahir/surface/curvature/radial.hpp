@@ -75,17 +75,15 @@ inline VertexViewTerms vertex_view_terms(std::size_t i, std::span<const Vec3> po
     return vertex_view_terms_for(i, unit_view(positions[i], normals[i], eye), normals, curv, deriv);
 }
 
-/// kr, Dw kr and n.v for an eye point, per vertex (see ViewTerms). Cheap enough to run every frame, but a
-/// frame of lines needs them at few vertices: contour/frame.hpp's FrameExtractor computes them only there.
-inline void compute_view_terms(std::span<const Vec3> positions, std::span<const Vec3> normals,
-                               const PrincipalCurvatures& curv, const CurvatureDerivatives& deriv, const Vec3& eye,
-                               ViewTerms& out, unsigned threads = 0) {
-    const std::size_t nv = positions.size();
-    out.eye = eye;
+namespace detail {
+
+/// out's three terms for vertices 0..nv-1, `at(i)` each, split over `threads`.
+template <class At>
+void fill_view_terms(std::size_t nv, unsigned threads, ViewTerms& out, At&& at) {
     out.ndotv.resize(nv), out.kr.resize(nv), out.dwkr.resize(nv);
     parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i < end; ++i) {
-            const VertexViewTerms t = vertex_view_terms(i, positions, normals, curv, deriv, eye);
+            const VertexViewTerms t = at(i);
             out.ndotv[i] = t.ndotv;
             out.kr[i] = t.kr;
             out.dwkr[i] = t.dwkr;
@@ -93,22 +91,26 @@ inline void compute_view_terms(std::span<const Vec3> positions, std::span<const 
     });
 }
 
+}  // namespace detail
+
+/// kr, Dw kr and n.v for an eye point, per vertex (see ViewTerms). Cheap enough to run every frame, but a
+/// frame of lines needs them at few vertices: contour/frame.hpp's FrameExtractor computes them only there.
+inline void compute_view_terms(std::span<const Vec3> positions, std::span<const Vec3> normals,
+                               const PrincipalCurvatures& curv, const CurvatureDerivatives& deriv, const Vec3& eye,
+                               ViewTerms& out, unsigned threads = 0) {
+    out.eye = eye;
+    detail::fill_view_terms(positions.size(), threads, out,
+                            [&](std::size_t i) { return vertex_view_terms(i, positions, normals, curv, deriv, eye); });
+}
+
 /// kr, Dw kr and n.v per vertex for an orthographic view: `towards_viewer` (unit) is v at every vertex. `eye`
 /// (the camera's position) is kept in `out` for what measures depth from it.
 inline void compute_view_terms_along(std::span<const Vec3> normals, const PrincipalCurvatures& curv,
                                      const CurvatureDerivatives& deriv, const Vec3& towards_viewer, const Vec3& eye,
                                      ViewTerms& out, unsigned threads = 0) {
-    const std::size_t nv = normals.size();
     out.eye = eye;
-    out.ndotv.resize(nv), out.kr.resize(nv), out.dwkr.resize(nv);
-    parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            const VertexViewTerms t = vertex_view_terms_for(i, towards_viewer, normals, curv, deriv);
-            out.ndotv[i] = t.ndotv;
-            out.kr[i] = t.kr;
-            out.dwkr[i] = t.dwkr;
-        }
-    });
+    detail::fill_view_terms(normals.size(), threads, out,
+                            [&](std::size_t i) { return vertex_view_terms_for(i, towards_viewer, normals, curv, deriv); });
 }
 
 }  // namespace zahir
