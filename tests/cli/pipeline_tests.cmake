@@ -96,10 +96,13 @@ zahir_pipeline_test(roundtrip_curvature roundtrip EXT ply ARGS curvature ${ZAHIR
 zahir_pipeline_test(roundtrip_export roundtrip EXT ply ARGS export ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
     --animation run --time 0.15 --interpolation catmull-rom --clamp)
 # gallery: every style it draws (textured skipped: no UVs), the strokes over all but edges (a table of its own).
-# The small map of cli.tam_small keeps hatching quick in the debug build.
-zahir_pipeline_test(roundtrip_gallery roundtrip EXT frames ARGS gallery ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
-    --size 24x24 --samples 1 --lines silhouette,crease --name tet --azimuth 20 --tam ${CMAKE_CURRENT_BINARY_DIR}/cli-tam)
-set_tests_properties(cli.pipeline_roundtrip_gallery PROPERTIES FIXTURES_REQUIRED small_tam)
+# The small map of cli.tam_small keeps hatching quick in the debug build; eight styles drawn twice are costly
+# under ASan (13 s), whose build leaves it out as it does the lapped round trip.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    zahir_pipeline_test(roundtrip_gallery roundtrip EXT frames ARGS gallery ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
+        --size 24x24 --samples 1 --lines silhouette,crease --name tet --azimuth 20 --tam ${CMAKE_CURRENT_BINARY_DIR}/cli-tam)
+    set_tests_properties(cli.pipeline_roundtrip_gallery PROPERTIES FIXTURES_REQUIRED small_tam)
+endif()
 # Every option of render, lines, animate, lapped, curvature and export has a key (the parsers list what they ask for).
 add_test(NAME cli.pipeline_every_option_keyed COMMAND zahir_cli run --check-keys)
 set_tests_properties(cli.pipeline_every_option_keyed PROPERTIES LABELS cli)
