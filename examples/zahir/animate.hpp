@@ -129,7 +129,8 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
     }
     if (out.style == Style::textured) check_textures(file, s, out.render);
     const render::View view = make_render_view(out.render, animation_sphere(s, schedule, file));
-    auto backend = open_backend();
+    std::unique_ptr<Backend> own;
+    Backend& backend = command_backend(own);
     check_gl_size(backend, out.render);
     // Hatching's stroke coordinates are made once, on the rest pose (a skinned mesh's bind pose, else the first
     // frame), and move with the surface after it: the strokes stick to the skin (tests/gl/test_gl_hatching_motion).
@@ -158,7 +159,7 @@ void animate_surface(S& s, const FrameSchedule& schedule, const AnimateOutputs& 
                     std::visit(
                         [&](auto& p) {
                             p.template pass<render::LinePass<Backend>>().set_lines(
-                                extract_lines(s, out.lines, view.camera.eye));
+                                extract_lines(s, out.lines, view.camera));
                         },
                         any);
                 return render_frame(backend, any, mesh, out.render, view);
@@ -235,7 +236,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     }
     if (out.lines.any() && out.style == Style::edges)
         throw UsageError("animate: --lines does not combine with --style edges (image-space edges); use gooch or lines");
-    refuse_orthographic_lines("animate", out.render, out.lines.any());
+    refuse_orthographic_lines("animate", out.render, out.lines.families);
     if (!(source_fps > 0.0) || !std::isfinite(source_fps)) throw UsageError("animate: --source-fps must be positive");
     // The schedule's own checks, before loading prints any warning about the file (make_schedule repeats them).
     if (duration && frames) throw UsageError("animate: give --duration or --frames, not both");
@@ -272,7 +273,7 @@ inline int run_animate(std::span<const std::string_view> argv) {
     if (is_gltf_path(file)) {
         if (interpolation_given)
             throw UsageError("animate: --interpolation is for keyframe files; a glTF clip uses its own samplers");
-        io::GltfFile f = io::load_gltf(file);
+        io::GltfFile f = cached_gltf(file);
         apply_input_options(f.model, out.render.input, file);
         const std::size_t clip = find_clip(f.model, animation, "animate", file);
         print_warnings(clip_warnings(f.model.warnings, clip));

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <variant>
 
@@ -74,6 +75,7 @@ every style but edges has the strokes drawn over it (lines: the strokes alone).
   -o, --output DIR     the folder to write (created if missing)
   --name NAME          the files' prefix (default: FILE's stem)
   --force              replace existing DIR/NAME-STYLE.png files (without it, nothing is drawn if one exists)
+  --print-pipeline     print the pipeline file (zahir run) that writes the same files, and write nothing
 )") + std::string(render_common_help);
 
 enum class Style { phong, gooch, toon, textured, normals, depth, edges, lines, hatching };
@@ -225,7 +227,7 @@ struct LineDrawing {
 
 template <class S>
 LineDrawing line_drawing(const S& s, const LineOptions& o, const render::View& view) {
-    return {stroke_builder(o, s), extract_lines(s, o, view.camera.eye)};
+    return {stroke_builder(o, s), extract_lines(s, o, view.camera)};
 }
 
 inline AnyLinePipeline make_line_pipeline(Backend& b, Style style, const RenderOptions& o, const LineDrawing& d) {
@@ -286,12 +288,34 @@ std::vector<render::CornerAttribute> style_attributes(bool hatching, const S& s,
     return attributes;
 }
 
+/// GL contexts this process has made (zahir run's summary says how many: one, however many jobs draw).
+inline std::size_t& contexts_made() {
+    static std::size_t n = 0;
+    return n;
+}
+
 inline Backend open_backend() {
     try {
+        ++contexts_made();
         return Backend();
     } catch (const gl::ContextError& e) {
+        --contexts_made();
         throw UsageError(std::string("cannot render: ") + e.what());
     }
+}
+
+/// While zahir run runs its jobs, the place of its one GL context (null otherwise): the commands it calls for
+/// [[animate]] and [[lapped]] draw with it, and the first that draws makes it when no [[render]] did.
+inline std::unique_ptr<Backend>*& run_context() {
+    static std::unique_ptr<Backend>* slot = nullptr;
+    return slot;
+}
+
+/// The GL context a command draws with: the run's when a run called the command, else `own`, made here.
+inline Backend& command_backend(std::unique_ptr<Backend>& own) {
+    std::unique_ptr<Backend>& slot = run_context() ? *run_context() : own;
+    if (!slot) slot.reset(new Backend(open_backend()));
+    return *slot;
 }
 
 /// Refuses, before anything is drawn, pictures of o.width x o.height larger than the GL makes textures
@@ -345,7 +369,7 @@ inline int run_render(std::span<const std::string_view> argv) {
     const Style style = Style(it - style_names.begin());
     if (line_options.any() && style == Style::edges)
         throw UsageError("render: --lines does not combine with --style edges (image-space edges); use gooch or lines");
-    refuse_orthographic_lines("render", options, line_options.any());
+    refuse_orthographic_lines("render", options, line_options.families);
     if (print_pipeline) {
         write_stdout(pipeline::pipeline_text("render", args, files[0]));
         return exit_ok;
@@ -377,16 +401,32 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     const RenderOptions options = parse_render_options("gallery", args);
     const LineOptions line_options = parse_line_options("gallery", args, "");
     const bool force = args.flag("--force");
+    const bool print_pipeline = args.flag("--print-pipeline");
     const Instant instant = Instant::parse(args);
     const auto files = args.finish();
     if (files.empty()) throw UsageError("gallery: missing FILE");
     if (files.size() > 1) throw UsageError("gallery: one FILE only (got '" + files[0] + "' and '" + files[1] + "')");
     if (!out) throw UsageError("gallery: missing -o DIR");
-    refuse_orthographic_lines("gallery", options, line_options.any());
+    refuse_orthographic_lines("gallery", options, line_options.families);
     const std::filesystem::path dir = *out;
     refuse_stdout("gallery", dir, "a folder of PNGs");
     const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();
     if (stem.empty() || stem.find('/') != std::string::npos) throw UsageError("gallery: --name must be a plain file name");
+    // The textured style is drawn when the model has UVs and a texture for every material (or --texture).
+    const auto can_texture = [&](const StaticSurface& surface) {
+        const auto& materials = surface.materials();
+        return surface.has_uvs() && (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
+                                         return !m.diffuse_texture.empty();
+                                     }));
+    };
+    if (print_pipeline) {  // the styles it would draw: the model is loaded to see whether textured is one
+        const bool textured = can_texture(surface_at(files[0], instant, "gallery", options.input));
+        std::vector<std::string> styles;
+        for (const auto style : style_names)
+            if (style != "textured" || textured) styles.emplace_back(style);
+        write_stdout(pipeline::gallery_pipeline_text(args, files[0], dir / (stem + "-{style}.png"), styles));
+        return exit_ok;
+    }
     // Every output is checked before anything is loaded or drawn, so a refusal leaves the folder as it was.
     std::vector<std::filesystem::path> inputs{files[0]};
     if (options.texture) inputs.emplace_back(*options.texture);
@@ -398,11 +438,7 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     const StaticSurface surface = surface_at(files[0], instant, "gallery", options.input);
     check_coordinates(files[0], surface.positions());
     check_not_inputs(outputs, material_files(surface.materials()));
-    const auto& materials = surface.materials();
-    bool textured = surface.has_uvs() &&
-                    (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
-                         return !m.diffuse_texture.empty();
-                     }));
+    const bool textured = can_texture(surface);
     if (textured) check_textures(files[0], surface, options);
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);

@@ -59,7 +59,7 @@ zahir_pipeline_test(bad_uv_out hostile PIPELINE ${hostile}/bad_uv_out.toml
 zahir_pipeline_test(curvature_of_animated hostile PIPELINE ${hostile}/curvature_of_animated.toml
     EXPECT "pipeline.toml:5: key 'output': .*faerie.md2 is animated")
 zahir_pipeline_test(ortho_lines hostile PIPELINE ${hostile}/ortho_lines.toml
-    EXPECT "pipeline.toml:5: key 'projection': --lines does not go with --projection orthographic")
+    EXPECT "pipeline.toml:6: key 'projection': --lines apparent_ridge does not go with --projection orthographic")
 
 # --print-pipeline: zahir run on what it prints writes the bytes the command writes.
 set(spot ${ZAHIR_BUNDLED_DATA_DIR}/spot/spot_triangulated.obj)
@@ -72,6 +72,10 @@ zahir_pipeline_test(roundtrip_lines_svg roundtrip EXT svg ARGS lines ${spot} --l
     --hidden dashed --size 200x100 --spline catmull-rom --line-spacing 3 --width-by depth)
 zahir_pipeline_test(roundtrip_lines_json roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive
     --sug-thresh 0.02 --visibility none --azimuth 75)
+# Lines of an orthographic camera (the view direction at every point; tests/unit/test_ortho_lines.cpp checks
+# the answers).
+zahir_pipeline_test(roundtrip_lines_ortho roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive,ridge
+    --visibility raycast --projection orthographic --elevation 20)
 zahir_pipeline_test(roundtrip_animate roundtrip EXT frames SIDE --apng png --gif gif ARGS animate
     ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2 --animation run --style toon --size 32x32 --samples 1 --frames 2
     --fps 10 --lines silhouette --azimuth 60 --clamp --interpolation catmull-rom --background 0,0,0,0)
@@ -86,6 +90,18 @@ if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
         ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2 --frame 3 --style toon --bands 5 --light 1,1,0 --size 48x32
         --samples 1 --projection orthographic --ortho-height 60 --elevation 40)
     zahir_pipeline_test(ortho_differs ortho ARGS render ${spot} --style toon --size 32x32 --samples 1)
+endif()
+zahir_pipeline_test(roundtrip_curvature roundtrip EXT ply ARGS curvature ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
+    --smooth-edges 0.5 --ascii --up-axis z)
+zahir_pipeline_test(roundtrip_export roundtrip EXT ply ARGS export ${ZAHIR_SHARED_DATA_DIR}/md2/faerie/faerie.md2
+    --animation run --time 0.15 --interpolation catmull-rom --clamp)
+# gallery: every style it draws (textured skipped: no UVs), the strokes over all but edges (a table of its own).
+# The small map of cli.tam_small keeps hatching quick in the debug build; eight styles drawn twice are costly
+# under ASan (13 s), whose build leaves it out as it does the lapped round trip.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    zahir_pipeline_test(roundtrip_gallery roundtrip EXT frames ARGS gallery ${ZAHIR_TEST_DATA_DIR}/tetrahedron.off
+        --size 24x24 --samples 1 --lines silhouette,crease --name tet --azimuth 20 --tam ${CMAKE_CURRENT_BINARY_DIR}/cli-tam)
+    set_tests_properties(cli.pipeline_roundtrip_gallery PROPERTIES FIXTURES_REQUIRED small_tam)
 endif()
 # Every option of render, lines, animate, lapped, curvature and export has a key (the parsers list what they ask for).
 add_test(NAME cli.pipeline_every_option_keyed COMMAND zahir_cli run --check-keys)
