@@ -80,7 +80,10 @@ ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, co
         warnings.push_back(std::to_string(b.dropped_non_manifold) +
                            " triangles dropped: OpenMesh refused them (complex edge or non-manifold vertex)");
     if (welded) warnings.push_back(std::to_string(welded) + " duplicate vertices welded");
-    for (auto& w : describe_problems(analyze(surface))) warnings.push_back(std::move(w));
+    // The orientation's components are the report's (the same union of faces across neighbours) unless faces
+    // were reversed: the surface was then built again, and OpenMesh may have kept other faces of a dirty one.
+    const auto components = reversed ? std::nullopt : std::optional<std::size_t>(orient.components.size());
+    for (auto& w : describe_problems(analyze(surface, components))) warnings.push_back(std::move(w));
     return {std::move(surface), std::move(warnings), welded, std::move(orient), reversed};
 }
 

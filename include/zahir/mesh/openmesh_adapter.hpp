@@ -2,6 +2,7 @@
 // The OpenMesh adapter: the only header that includes OpenMesh. It turns a PolygonSoup into an OpenMesh
 // triangle mesh plus the flat arrays (triangles, corner UVs, face materials, face neighbours) that algorithms use.
 
+#include <algorithm>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -116,13 +117,16 @@ struct CornerTable {
     std::vector<Index> first;
     std::vector<Entry> entry;
 
-    CornerTable(std::span<const Triangle> triangles, std::size_t num_vertices) : first(num_vertices + 1, 0) {
+    CornerTable(std::span<const Triangle> triangles, std::size_t num_vertices)
+        : first(huge_vector<Index>(num_vertices + 1, 0)) {
         for (const Triangle& t : triangles)
             for (int i = 0; i < 3; ++i) ++first[t[i] + 1];
         for (std::size_t v = 0; v < num_vertices; ++v) first[v + 1] += first[v];
         reserve_huge(entry, 3 * triangles.size());
         entry.resize(3 * triangles.size());
-        std::vector<Index> fill(first.begin(), first.end() - 1);
+        std::vector<Index> fill;
+        reserve_huge(fill, num_vertices);
+        fill.assign(first.begin(), first.end() - 1);
         for (std::size_t f = 0; f < triangles.size(); ++f) {
             const Triangle& t = triangles[f];
             entry[fill[t[0]]++] = {t[1], t[2], static_cast<Index>(3 * f)};
@@ -172,22 +176,23 @@ inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> t
         if (table.first[v + 1] - table.first[v] > max_valence) return {};
     std::vector<FaceNeighbors> nb;
     reserve_huge(nb, triangles.size());
-    nb.assign(triangles.size(), FaceNeighbors{invalid_index, invalid_index, invalid_index});
+    nb.resize(triangles.size());  // every corner is one vertex's entry: each of nb's entries is set below
     for (std::size_t v = 0; v < num_vertices; ++v) {
         const auto around = table.of(v);
         for (std::size_t k = 0; k < around.size(); ++k)
             for (std::size_t j = 0; j < k; ++j)
                 if (around[j].next == around[k].next) return {};  // the directed edge v -> next twice
         if (!one_fan(around)) return {};
-        // The face across v -> next is the one whose edge runs next -> v: a corner of `next` whose next is v.
+        // The face across v -> next is the one whose edge runs next -> v: the corner of v whose prev is next
+        // (only one, since no directed edge is used twice; found among v's own corners, not next's).
         for (const auto& e : around) {
-            if (e.next < v) continue;  // set from the other side
-            for (const auto& o : table.of(e.next))
-                if (o.next == v) {
-                    nb[e.corner / 3][e.corner % 3] = o.corner / 3;
-                    nb[o.corner / 3][o.corner % 3] = e.corner / 3;
+            Index across = invalid_index;
+            for (const auto& o : around)
+                if (o.prev == e.next) {
+                    across = o.corner / 3;
                     break;
                 }
+            nb[e.corner / 3][e.corner % 3] = across;
         }
     }
     return nb;
@@ -215,7 +220,21 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup) {
     reserve_huge(polygon_of, most / 3 + 1);
     if (has_uv) reserve_huge(corner_of, most / 3 + 1);
     std::vector<std::array<Index, 3>> local;
-    for (std::size_t k = 0; k < soup.num_polygons(); ++k) {
+    const bool all_triangles = !has_uv && soup.corner_vertex.size() == 3 * soup.num_polygons() &&
+                               std::adjacent_find(soup.offsets.begin(), soup.offsets.end(), [](Index a, Index b) {
+                                   return b - a != 3;
+                               }) == soup.offsets.end();
+    for (std::size_t k = 0; all_triangles && k < soup.num_polygons(); ++k) {
+        // The loop below, for a soup of triangles only (most files): the same triangles, without the ring.
+        const Triangle tri{soup.corner_vertex[3 * k], soup.corner_vertex[3 * k + 1], soup.corner_vertex[3 * k + 2]};
+        if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+            ++out.report.dropped_repeated_vertex;
+            continue;
+        }
+        candidates.push_back(tri);
+        polygon_of.push_back(static_cast<Index>(k));
+    }
+    for (std::size_t k = 0; !all_triangles && k < soup.num_polygons(); ++k) {
         const std::span<const Index> corners(soup.corner_vertex.data() + soup.offsets[k], soup.polygon_size(k));
         local.clear();
         if (corners.size() == 3) {
@@ -264,6 +283,10 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup) {
     } else {
         reserve_huge(out.triangles, n);
         reserve_huge(out.face_polygon, n);
+    }
+    if (!has_material && !has_uv && kept.empty()) {
+        out.face_material.assign(total, 0);
+        return out;  // no OpenMesh copy either: nothing else to set per face
     }
     for (std::size_t c = 0; c < total; ++c) {
         if (!kept.empty()) {

@@ -2,6 +2,7 @@
 // MeshReport: what is dirty about a mesh that loaded (degenerate faces, duplicates, boundaries, components).
 
 #include <numeric>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -9,6 +10,7 @@
 #include <glm/geometric.hpp>
 
 #include "zahir/core/concepts.hpp"
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/mesh/weld.hpp"
 
 namespace zahir {
@@ -33,8 +35,10 @@ inline Index find_root(std::vector<Index>& parent, Index x) {
 
 }  // namespace detail
 
+/// The report of `surface`; `known_components`, when given, is its number of edge-connected components (the
+/// size of orientation(surface).components, which finds the same ones), and is then not counted again.
 template <TopologicalSurface S>
-MeshReport analyze(const S& surface) {
+MeshReport analyze(const S& surface, std::optional<std::size_t> known_components = std::nullopt) {
     const std::span<const Vec3> p = surface.positions();
     const std::span<const Triangle> t = surface.triangles();
     const std::span<const FaceNeighbors> nb = surface.face_neighbors();
@@ -45,15 +49,19 @@ MeshReport analyze(const S& surface) {
         r.bbox_min = r.bbox_max = p[0];
         for (const Vec3& q : p) r.bbox_min = glm::min(r.bbox_min, q), r.bbox_max = glm::max(r.bbox_max, q);
     }
-    std::vector<char> used(p.size(), 0);
-    std::vector<Index> parent(t.size());
-    std::iota(parent.begin(), parent.end(), Index{0});
+    std::vector<char> used = huge_vector<char>(p.size(), 0);
+    std::vector<Index> parent;
+    if (!known_components) {
+        reserve_huge(parent, t.size());
+        parent.resize(t.size());
+        std::iota(parent.begin(), parent.end(), Index{0});
+    }
     for (std::size_t f = 0; f < t.size(); ++f) {
         for (int i = 0; i < 3; ++i) {
             used[t[f][i]] = 1;
             if (nb[f][i] == invalid_index) {
                 ++r.boundary_edges;
-            } else {
+            } else if (!known_components) {
                 const Index a = detail::find_root(parent, static_cast<Index>(f));
                 const Index b = detail::find_root(parent, nb[f][i]);
                 if (a != b) parent[std::max(a, b)] = std::min(a, b);
@@ -62,7 +70,10 @@ MeshReport analyze(const S& surface) {
         const Vec3 n = glm::cross(p[t[f][1]] - p[t[f][0]], p[t[f][2]] - p[t[f][0]]);
         if (glm::dot(n, n) == 0.0f) ++r.degenerate_faces;
     }
-    for (std::size_t f = 0; f < t.size(); ++f) r.components += detail::find_root(parent, static_cast<Index>(f)) == f;
+    if (known_components)
+        r.components = *known_components;
+    else
+        for (std::size_t f = 0; f < t.size(); ++f) r.components += detail::find_root(parent, static_cast<Index>(f)) == f;
     for (char u : used) r.isolated_vertices += !u;
     r.duplicate_vertices = mesh::count_duplicate_vertices(p);
     return r;

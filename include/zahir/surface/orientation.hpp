@@ -13,6 +13,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/core/types.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 #include "zahir/mesh/weld.hpp"
@@ -61,13 +62,15 @@ inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Tr
                                      std::span<const FaceNeighbors> neighbors) {
     OrientationReport r;
     const std::size_t nf = t.size();
-    std::vector<Index> parent(nf);
+    std::vector<Index> parent;
+    reserve_huge(parent, nf);
+    parent.resize(nf);
     std::iota(parent.begin(), parent.end(), Index{0});
     const auto root = [&](Index x) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
-    std::vector<char> open_face(nf, 0);
+    std::vector<char> open_face = huge_vector<char>(nf, 0);
     for (std::size_t f = 0; f < nf; ++f)
         for (int i = 0; i < 3; ++i) {
             const Index g = neighbors[f][i];
@@ -83,17 +86,18 @@ inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Tr
             const Index ra = root(static_cast<Index>(f)), rb = root(g);
             if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
         }
+    reserve_huge(r.face_component, nf);
     r.face_component.assign(nf, invalid_index);
-    std::vector<Index> slot(nf, invalid_index);
     std::vector<std::array<Vec3, 2>> box;
     for (std::size_t f = 0; f < nf; ++f) {
+        // A root is its component's smallest face (unions keep the smaller): met first, before its other faces.
         const Index c = root(static_cast<Index>(f));
-        if (slot[c] == invalid_index) {
-            slot[c] = static_cast<Index>(r.components.size());
+        if (c == f) {
+            r.face_component[f] = static_cast<Index>(r.components.size());
             r.components.push_back({0, true, 0.0});
             box.push_back({p[t[f][0]], p[t[f][0]]});
         }
-        const Index k = slot[c];
+        const Index k = r.face_component[c];
         r.face_component[f] = k;
         ++r.components[k].faces;
         r.components[k].closed = r.components[k].closed && !open_face[f];
