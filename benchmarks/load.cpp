@@ -120,6 +120,7 @@ struct TempDir {
 }  // namespace
 
 int main(int argc, char** argv) {
+    zahir::map_large_blocks();  // as the CLI does (core/huge_pages.hpp)
     const fs::path shared = ZAHIR_SHARED_DATA_DIR;
     const fs::path bundled = ZAHIR_BUNDLED_DATA_DIR;
     TempDir temp;

@@ -11,6 +11,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 namespace zahir {
 
@@ -74,6 +77,17 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
     if (n * sizeof(T) >= huge_page_bytes && sizeof(T) <= 64) n = detail::huge_request_bytes(n * sizeof(T)) / sizeof(T);
     v.reserve(n);
     detail::advise_huge_block(v.data(), v.capacity() * sizeof(T));
+}
+
+/// Has malloc map every block of 2 MiB or more by itself, for the life of the process (glibc's
+/// M_MMAP_THRESHOLD; elsewhere nothing). glibc otherwise raises that threshold to the size of each mapped block
+/// freed (up to 32 MiB), and serves later blocks below it from its heap, whose fresh pages are small pages at each
+/// block's ends: a 1M-face load then spends a fifth of its time in page faults on a hypervisor guest. Process-wide,
+/// so the library never calls it: programs that load large meshes do, once at start (the CLI, the benchmarks).
+inline void map_large_blocks() noexcept {
+#if defined(__GLIBC__)
+    ::mallopt(M_MMAP_THRESHOLD, static_cast<int>(huge_page_bytes));
+#endif
 }
 
 /// A vector of `n` copies of `value` on huge pages (reserve_huge, then filled).

@@ -56,7 +56,8 @@ ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, co
     if (options.weld) welded = mesh::weld_duplicate_vertices(soup);
     std::vector<std::string> warnings = std::move(soup.warnings);
     StaticSurface surface(soup, options.normals);
-    OrientationReport orient = orientation(surface);
+    // build_mesh's neighbours are symmetric and wound oppositely (orientation need not check them again).
+    OrientationReport orient = orientation(surface.positions(), surface.triangles(), surface.face_neighbors(), true);
     const std::vector<char> flip = faces_to_flip(orient, options.orient);
     const auto reversed = static_cast<std::size_t>(std::count(flip.begin(), flip.end(), char{1}));
     if (reversed) {

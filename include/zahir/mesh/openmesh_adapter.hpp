@@ -3,6 +3,7 @@
 // triangle mesh plus the flat arrays (triangles, corner UVs, face materials, face neighbours) that algorithms use.
 
 #include <algorithm>
+#include <atomic>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -13,7 +14,9 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include "zahir/core/huge_pages.hpp"
+#include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
+#include "zahir/mesh/corner_normals.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 #include "zahir/mesh/triangulate.hpp"
 
@@ -50,6 +53,7 @@ struct BuiltMesh {
     std::vector<Index> face_material;    // one per triangle
     std::vector<Index> face_polygon;     // the polygon of the file each triangle came from
     std::vector<FaceNeighbors> neighbors;
+    std::vector<Vec3> normals;  // Max 1999 vertex normals when build_mesh was asked for them and made them, else empty
     BuildReport report;
 };
 
@@ -167,7 +171,12 @@ inline bool one_fan(std::span<const CornerTable::Entry> around) {
 /// The neighbour table of `triangles` when OpenMesh would accept every one of them in any order: every directed
 /// edge is used once (so an edge has at most two faces, wound oppositely) and the faces around each vertex form
 /// one fan (open or closed). Empty when that does not hold; then build_mesh lets OpenMesh decide.
-inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> triangles, std::size_t num_vertices) {
+/// With `normals`, also the Max 1999 vertex normals of `positions` (as compute_vertex_normals makes them, bit for
+/// bit: each vertex's corners are in face order here), while each vertex's corners are at hand; left empty
+/// when the table is.
+inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> triangles, std::size_t num_vertices,
+                                                     std::span<const Vec3> positions = {},
+                                                     std::vector<Vec3>* normals = nullptr) {
     const CornerTable table(triangles, num_vertices);
     // The tests below are quadratic in a vertex's valence; past this (no real mesh, but hostile files) OpenMesh
     // decides, as it did before this test existed.
@@ -177,23 +186,53 @@ inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> t
     std::vector<FaceNeighbors> nb;
     reserve_huge(nb, triangles.size());
     nb.resize(triangles.size());  // every corner is one vertex's entry: each of nb's entries is set below
-    for (std::size_t v = 0; v < num_vertices; ++v) {
-        const auto around = table.of(v);
-        for (std::size_t k = 0; k < around.size(); ++k)
-            for (std::size_t j = 0; j < k; ++j)
-                if (around[j].next == around[k].next) return {};  // the directed edge v -> next twice
-        if (!one_fan(around)) return {};
-        // The face across v -> next is the one whose edge runs next -> v: the corner of v whose prev is next
-        // (only one, since no directed edge is used twice; found among v's own corners, not next's).
-        for (const auto& e : around) {
-            Index across = invalid_index;
-            for (const auto& o : around)
-                if (o.prev == e.next) {
-                    across = o.corner / 3;
-                    break;
-                }
-            nb[e.corner / 3][e.corner % 3] = across;
+    if (normals) {
+        reserve_huge(*normals, num_vertices);
+        normals->resize(num_vertices);
+    }
+    // Vertices in blocks, one per thread: each writes only its own vertices' corners' entries and normals, so
+    // the result is the same for any thread count.
+    std::atomic<bool> manifold{true};
+    parallel_for(num_vertices, 0, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+            if (!manifold.load(std::memory_order_relaxed)) return;
+            const auto around = table.of(v);
+            bool ok = true;
+            for (std::size_t k = 0; k < around.size(); ++k)
+                for (std::size_t j = 0; j < k; ++j) ok &= around[j].next != around[k].next;  // v -> next twice
+            if (!ok || !one_fan(around)) {
+                manifold.store(false, std::memory_order_relaxed);
+                return;
+            }
+            // The face across v -> next is the one whose edge runs next -> v: the corner of v whose prev is
+            // next (only one, since no directed edge is used twice; found among v's own corners, not next's).
+            for (const auto& e : around) {
+                Index across = invalid_index;
+                for (const auto& o : around)
+                    if (o.prev == e.next) {
+                        across = o.corner / 3;
+                        break;
+                    }
+                nb[e.corner / 3][e.corner % 3] = across;
+            }
         }
+        for (std::size_t v = begin; normals && v < end; ++v) {
+            // Corner i of a face holds v; next and prev are corners i + 1 and i + 2.
+            const DVec3 here(positions[v]);
+            DVec3 sum(0.0);
+            for (const auto& e : table.of(v)) {
+                const DVec3 a(positions[e.next]), b(positions[e.prev]);
+                const Index i = e.corner % 3;
+                if (i == 0) add_max1999_corner(here, a, b, 0, sum);
+                else if (i == 1) add_max1999_corner(b, here, a, 1, sum);
+                else add_max1999_corner(a, b, here, 2, sum);
+            }
+            (*normals)[v] = finish_max1999(sum);
+        }
+    });
+    if (!manifold) {
+        if (normals) normals->clear();
+        return {};
     }
     return nb;
 }
@@ -204,7 +243,8 @@ inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> t
 /// that name a vertex twice. When the rest is manifold (detail::manifold_neighbors), that is the mesh and no
 /// OpenMesh copy is made; otherwise the triangles are inserted into OpenMesh in order and those it refuses
 /// (complex edge or vertex) are dropped and counted, as OpenMesh's half-edge mesh cannot hold them.
-inline BuiltMesh build_mesh(const PolygonSoup& soup) {
+/// With `max1999_normals`, a manifold mesh's vertex normals come too (BuiltMesh::normals, detail::manifold_neighbors).
+inline BuiltMesh build_mesh(const PolygonSoup& soup, bool max1999_normals = false) {
     BuiltMesh out;
     reserve_huge(out.positions, soup.positions.size());
     out.positions.assign(soup.positions.begin(), soup.positions.end());
@@ -256,7 +296,8 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup) {
     }
 
     std::vector<char> kept;  // empty: all kept
-    out.neighbors = detail::manifold_neighbors(candidates, soup.positions.size());
+    out.neighbors = detail::manifold_neighbors(candidates, soup.positions.size(), out.positions,
+                                               max1999_normals ? &out.normals : nullptr);
     if (out.neighbors.empty() && !candidates.empty()) {
         // Not manifold: OpenMesh decides which triangles stay, in file order.
         out.mesh = std::make_shared<TriMesh>();

@@ -58,8 +58,10 @@ struct OrientationReport {
 /// Components by face adjacency (`neighbors[f][i]` across edge (v_i, v_{i+1})), each one's closedness and
 /// signed volume (divergence theorem: sum of det(p0 - c, p1 - c, p2 - c) / 6, in double). A mesh and its copy
 /// with every face reversed get volumes of opposite sign, bit for bit when the reversal keeps the first corner.
+/// `opposite_wound`: the caller knows that the table is symmetric and that every neighbour runs the shared edge
+/// the other way (build_mesh's tables, so a loaded surface's), which is then not checked again.
 inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Triangle> t,
-                                     std::span<const FaceNeighbors> neighbors) {
+                                     std::span<const FaceNeighbors> neighbors, bool opposite_wound = false) {
     OrientationReport r;
     const std::size_t nf = t.size();
     std::vector<Index> parent;
@@ -76,6 +78,12 @@ inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Tr
             const Index g = neighbors[f][i];
             if (g == invalid_index || g >= nf) {
                 open_face[f] = 1;
+                continue;
+            }
+            if (opposite_wound) {
+                if (g < f) continue;  // joined from g's side
+                const Index ra = root(static_cast<Index>(f)), rb = root(g);
+                if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
                 continue;
             }
             // A consistent neighbour runs the shared edge the other way: it holds (v_{i+1}, v_i) in order.

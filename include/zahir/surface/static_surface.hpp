@@ -21,11 +21,16 @@ public:
     /// Builds from a loader's polygons: triangulates, inserts into OpenMesh (counting refused faces), computes
     /// normals. The soup's materials become the table; a soup without materials gets one default material.
     explicit StaticSurface(const mesh::PolygonSoup& soup, NormalWeighting weighting = NormalWeighting::max1999)
-        : built_(mesh::build_mesh(soup)), materials_(soup.materials), weighting_(weighting) {
+        : built_(mesh::build_mesh(soup, weighting == NormalWeighting::max1999)), materials_(soup.materials),
+          weighting_(weighting) {
         if (materials_.empty()) materials_.emplace_back();
-        reserve_huge(normals_, built_.positions.size());
-        normals_.resize(built_.positions.size());
-        update_normals();
+        if (built_.normals.size() == built_.positions.size()) {
+            normals_ = std::move(built_.normals);  // made with the neighbours, as update_normals makes them
+        } else {
+            reserve_huge(normals_, built_.positions.size());
+            normals_.resize(built_.positions.size());
+            update_normals();
+        }
         if (built_.mesh) {
             lazy_ = std::make_shared<Lazy>();
             std::call_once(lazy_->once, [] {});

@@ -2,7 +2,9 @@
 // Text scanning for the loaders: whole-file reads (io/detail/read_file.hpp), lines with numbers, tokens,
 // strict number parsing.
 
+#include <algorithm>
 #include <charconv>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -27,7 +29,20 @@ public:
         if (pos_ >= data_.size()) return false;
         const std::size_t start = pos_;
         std::size_t end = start;
-        while (end < data_.size() && data_[end] != '\n' && data_[end] != '\r') ++end;
+        // The first '\n' or '\r', looked for with memchr in windows (a window, not the rest of the file, so that a
+        // file without '\n' stays linear): a fifth of the time of a byte loop over a 1M-face OFF.
+        while (end < data_.size()) {
+            const std::size_t n = std::min<std::size_t>(256, data_.size() - end);
+            const char* const at = data_.data() + end;
+            const void* const lf = std::memchr(at, '\n', n);
+            const std::size_t upto = lf ? static_cast<std::size_t>(static_cast<const char*>(lf) - at) : n;
+            if (const void* const cr = std::memchr(at, '\r', upto)) {
+                end += static_cast<std::size_t>(static_cast<const char*>(cr) - at);
+                break;
+            }
+            end += upto;
+            if (lf) break;
+        }
         line = data_.substr(start, end - start);
         pos_ = end;
         if (pos_ < data_.size() && data_[pos_] == '\r') {
