@@ -2,6 +2,7 @@
 //   parse/...  the reader alone: file bytes to polygons (load_polygons)
 //   load/...   what a command pays: read, parse, triangulate, face-neighbour table, normals, orientation and the
 //              dirty-mesh report (load_surface; the OpenMesh half-edge copy is built only when asked for)
+// CPU time is the process's (all threads), as the neighbour table and normals run in parallel_for.
 // Bytes/s is the file's size over the time; the floor (floor/triad) is the memory bandwidth of the same run.
 // The torus files are written once into a temporary directory that is removed at the end.
 
@@ -159,8 +160,13 @@ int main(int argc, char** argv) {
         meshes.emplace_back("obj/armadillo_loop2", d / "armadillo_loop2.obj");
     }
     for (const auto& [name, path] : meshes) {
-        benchmark::RegisterBenchmark(("parse/" + name).c_str(), load_mesh<false>, path)->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark(("load/" + name).c_str(), load_mesh<true>, path)->Unit(benchmark::kMillisecond);
+        // CPU time of the whole process: the neighbour table and normals run on every thread (parallel_for).
+        benchmark::RegisterBenchmark(("parse/" + name).c_str(), load_mesh<false>, path)
+            ->Unit(benchmark::kMillisecond)
+            ->MeasureProcessCPUTime();
+        benchmark::RegisterBenchmark(("load/" + name).c_str(), load_mesh<true>, path)
+            ->Unit(benchmark::kMillisecond)
+            ->MeasureProcessCPUTime();
     }
     return zahir::bench::run_with_floor(argc, argv);
 }

@@ -54,7 +54,7 @@ std::vector<std::pair<std::string, mesh::PolygonSoup>> soups() {
 
 }  // namespace
 
-TEST_CASE("build_mesh: the normals made with the neighbour table are compute_vertex_normals', any thread count") {
+TEST_CASE("build_mesh: the normals made with the neighbour table are compute_vertex_normals' for any thread count") {
     for (const auto& [name, soup] : soups()) {
         CAPTURE(name);
         set_default_threads(1);
@@ -81,7 +81,7 @@ TEST_CASE("build_mesh: the normals made with the neighbour table are compute_ver
     }
 }
 
-TEST_CASE("orientation and the report, given what the load knows, are what they find by themselves") {
+TEST_CASE("orientation and the report given what the load knows are what they find by themselves") {
     for (const auto& [name, soup] : soups()) {
         CAPTURE(name);
         for (bool flip : {false, true}) {
@@ -109,7 +109,7 @@ TEST_CASE("orientation and the report, given what the load knows, are what they 
     }
 }
 
-TEST_CASE("LineReader: lines end at \\n, \\r\\n or \\r, also past its 256-byte search window") {
+TEST_CASE("LineReader: lines end at \\n or \\r\\n or \\r also past its 256-byte search window") {
     const auto lines = [](const std::string& text) {
         io::detail::LineReader r(text);
         std::string_view line;
