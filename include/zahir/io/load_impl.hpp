@@ -83,7 +83,7 @@ ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, co
     if (welded) warnings.push_back(std::to_string(welded) + " duplicate vertices welded");
     // The orientation's components are the report's (the same union of faces across neighbours) unless faces
     // were reversed: the surface was then built again, and OpenMesh may have kept other faces of a dirty one.
-    const auto components = reversed ? std::nullopt : std::optional<std::size_t>(orient.components.size());
+    const std::size_t components = reversed ? unknown_components : orient.components.size();
     for (auto& w : describe_problems(analyze(surface, components))) warnings.push_back(std::move(w));
     return {std::move(surface), std::move(warnings), welded, std::move(orient), reversed};
 }

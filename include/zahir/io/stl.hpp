@@ -50,6 +50,12 @@ inline mesh::PolygonSoup parse_stl_ascii(std::string_view data, const std::strin
     LineReader lines(data);
     std::string_view line;
     mesh::PolygonSoup soup;
+    // A facet takes at least 7 lines and 3 "vertex x y z" lines of 14 bytes: reserved for that many (pages
+    // never written cost nothing), so that the arrays do not grow by copies.
+    const std::size_t most_facets = data.size() / 98 + 1;
+    reserve_huge(soup.positions, 3 * most_facets);
+    reserve_huge(soup.corner_vertex, 3 * most_facets);
+    reserve_huge(soup.offsets, most_facets + 1);
     std::vector<Index> facet;
     bool in_facet = false, ended = false;
     std::size_t facet_line = 0;

@@ -62,9 +62,9 @@ inline std::size_t count_duplicate_vertices(std::span<const Vec3> positions) {
 /// Returns how many vertices were removed.
 inline std::size_t weld_duplicate_vertices(PolygonSoup& soup) {
     const auto first = first_at_same_position(soup.positions);
-    std::vector<Index> new_index(first.size(), invalid_index);
+    std::vector<Index> new_index = huge_vector<Index>(first.size(), invalid_index);
     std::vector<Vec3> kept;
-    kept.reserve(soup.positions.size());
+    reserve_huge(kept, soup.positions.size());
     for (std::size_t v = 0; v < first.size(); ++v) {
         if (first[v] == v) {
             new_index[v] = static_cast<Index>(kept.size());

@@ -2,7 +2,6 @@
 // MeshReport: what is dirty about a mesh that loaded (degenerate faces, duplicates, boundaries, components).
 
 #include <numeric>
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -35,10 +34,13 @@ inline Index find_root(std::vector<Index>& parent, Index x) {
 
 }  // namespace detail
 
+/// analyze's `known_components` when the caller does not know them.
+inline constexpr std::size_t unknown_components = static_cast<std::size_t>(-1);
+
 /// The report of `surface`; `known_components`, when given, is its number of edge-connected components (the
 /// size of orientation(surface).components, which finds the same ones), and is then not counted again.
 template <TopologicalSurface S>
-MeshReport analyze(const S& surface, std::optional<std::size_t> known_components = std::nullopt) {
+MeshReport analyze(const S& surface, std::size_t known_components = unknown_components) {
     const std::span<const Vec3> p = surface.positions();
     const std::span<const Triangle> t = surface.triangles();
     const std::span<const FaceNeighbors> nb = surface.face_neighbors();
@@ -51,7 +53,8 @@ MeshReport analyze(const S& surface, std::optional<std::size_t> known_components
     }
     std::vector<char> used = huge_vector<char>(p.size(), 0);
     std::vector<Index> parent;
-    if (!known_components) {
+    const bool count_components = known_components == unknown_components;
+    if (count_components) {
         reserve_huge(parent, t.size());
         parent.resize(t.size());
         std::iota(parent.begin(), parent.end(), Index{0});
@@ -61,7 +64,7 @@ MeshReport analyze(const S& surface, std::optional<std::size_t> known_components
             used[t[f][i]] = 1;
             if (nb[f][i] == invalid_index) {
                 ++r.boundary_edges;
-            } else if (!known_components) {
+            } else if (count_components) {
                 const Index a = detail::find_root(parent, static_cast<Index>(f));
                 const Index b = detail::find_root(parent, nb[f][i]);
                 if (a != b) parent[std::max(a, b)] = std::min(a, b);
@@ -70,8 +73,8 @@ MeshReport analyze(const S& surface, std::optional<std::size_t> known_components
         const Vec3 n = glm::cross(p[t[f][1]] - p[t[f][0]], p[t[f][2]] - p[t[f][0]]);
         if (glm::dot(n, n) == 0.0f) ++r.degenerate_faces;
     }
-    if (known_components)
-        r.components = *known_components;
+    if (!count_components)
+        r.components = known_components;
     else
         for (std::size_t f = 0; f < t.size(); ++f) r.components += detail::find_root(parent, static_cast<Index>(f)) == f;
     for (char u : used) r.isolated_vertices += !u;
