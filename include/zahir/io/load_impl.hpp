@@ -56,7 +56,8 @@ ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, co
     if (options.weld) welded = mesh::weld_duplicate_vertices(soup);
     std::vector<std::string> warnings = std::move(soup.warnings);
     StaticSurface surface(soup, options.normals);
-    OrientationReport orient = orientation(surface);
+    // build_mesh's neighbours are symmetric and wound oppositely (orientation need not check them again).
+    OrientationReport orient = orientation(surface.positions(), surface.triangles(), surface.face_neighbors(), true);
     const std::vector<char> flip = faces_to_flip(orient, options.orient);
     const auto reversed = static_cast<std::size_t>(std::count(flip.begin(), flip.end(), char{1}));
     if (reversed) {
@@ -80,7 +81,10 @@ ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, co
         warnings.push_back(std::to_string(b.dropped_non_manifold) +
                            " triangles dropped: OpenMesh refused them (complex edge or non-manifold vertex)");
     if (welded) warnings.push_back(std::to_string(welded) + " duplicate vertices welded");
-    for (auto& w : describe_problems(analyze(surface))) warnings.push_back(std::move(w));
+    // The orientation's components are the report's (the same union of faces across neighbours) unless faces
+    // were reversed: the surface was then built again, and OpenMesh may have kept other faces of a dirty one.
+    const std::size_t components = reversed ? unknown_components : orient.components.size();
+    for (auto& w : describe_problems(analyze(surface, components))) warnings.push_back(std::move(w));
     return {std::move(surface), std::move(warnings), welded, std::move(orient), reversed};
 }
 

@@ -2,6 +2,8 @@
 // The OpenMesh adapter: the only header that includes OpenMesh. It turns a PolygonSoup into an OpenMesh
 // triangle mesh plus the flat arrays (triangles, corner UVs, face materials, face neighbours) that algorithms use.
 
+#include <algorithm>
+#include <atomic>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -12,7 +14,9 @@
 #include <OpenMesh/Core/System/omstream.hh>
 
 #include "zahir/core/huge_pages.hpp"
+#include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
+#include "zahir/mesh/corner_normals.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 #include "zahir/mesh/triangulate.hpp"
 
@@ -49,6 +53,7 @@ struct BuiltMesh {
     std::vector<Index> face_material;    // one per triangle
     std::vector<Index> face_polygon;     // the polygon of the file each triangle came from
     std::vector<FaceNeighbors> neighbors;
+    std::vector<Vec3> normals;  // Max 1999 vertex normals when build_mesh was asked for them and made them, else empty
     BuildReport report;
 };
 
@@ -116,13 +121,16 @@ struct CornerTable {
     std::vector<Index> first;
     std::vector<Entry> entry;
 
-    CornerTable(std::span<const Triangle> triangles, std::size_t num_vertices) : first(num_vertices + 1, 0) {
+    CornerTable(std::span<const Triangle> triangles, std::size_t num_vertices)
+        : first(huge_vector<Index>(num_vertices + 1, 0)) {
         for (const Triangle& t : triangles)
             for (int i = 0; i < 3; ++i) ++first[t[i] + 1];
         for (std::size_t v = 0; v < num_vertices; ++v) first[v + 1] += first[v];
         reserve_huge(entry, 3 * triangles.size());
         entry.resize(3 * triangles.size());
-        std::vector<Index> fill(first.begin(), first.end() - 1);
+        std::vector<Index> fill;
+        reserve_huge(fill, num_vertices);
+        fill.assign(first.begin(), first.end() - 1);
         for (std::size_t f = 0; f < triangles.size(); ++f) {
             const Triangle& t = triangles[f];
             entry[fill[t[0]]++] = {t[1], t[2], static_cast<Index>(3 * f)};
@@ -163,7 +171,12 @@ inline bool one_fan(std::span<const CornerTable::Entry> around) {
 /// The neighbour table of `triangles` when OpenMesh would accept every one of them in any order: every directed
 /// edge is used once (so an edge has at most two faces, wound oppositely) and the faces around each vertex form
 /// one fan (open or closed). Empty when that does not hold; then build_mesh lets OpenMesh decide.
-inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> triangles, std::size_t num_vertices) {
+/// With `normals`, also the Max 1999 vertex normals of `positions` (as compute_vertex_normals makes them, bit for
+/// bit: each vertex's corners are in face order here), while each vertex's corners are at hand; left empty
+/// when the table is.
+inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> triangles, std::size_t num_vertices,
+                                                     std::span<const Vec3> positions = {},
+                                                     std::vector<Vec3>* normals = nullptr) {
     const CornerTable table(triangles, num_vertices);
     // The tests below are quadratic in a vertex's valence; past this (no real mesh, but hostile files) OpenMesh
     // decides, as it did before this test existed.
@@ -172,23 +185,54 @@ inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> t
         if (table.first[v + 1] - table.first[v] > max_valence) return {};
     std::vector<FaceNeighbors> nb;
     reserve_huge(nb, triangles.size());
-    nb.assign(triangles.size(), FaceNeighbors{invalid_index, invalid_index, invalid_index});
-    for (std::size_t v = 0; v < num_vertices; ++v) {
-        const auto around = table.of(v);
-        for (std::size_t k = 0; k < around.size(); ++k)
-            for (std::size_t j = 0; j < k; ++j)
-                if (around[j].next == around[k].next) return {};  // the directed edge v -> next twice
-        if (!one_fan(around)) return {};
-        // The face across v -> next is the one whose edge runs next -> v: a corner of `next` whose next is v.
-        for (const auto& e : around) {
-            if (e.next < v) continue;  // set from the other side
-            for (const auto& o : table.of(e.next))
-                if (o.next == v) {
-                    nb[e.corner / 3][e.corner % 3] = o.corner / 3;
-                    nb[o.corner / 3][o.corner % 3] = e.corner / 3;
-                    break;
-                }
+    nb.resize(triangles.size());  // every corner is one vertex's entry: each of nb's entries is set below
+    if (normals) {
+        reserve_huge(*normals, num_vertices);
+        normals->resize(num_vertices);
+    }
+    // Vertices in blocks, one per thread: each writes only its own vertices' corners' entries and normals, so
+    // the result is the same for any thread count.
+    std::atomic<bool> manifold{true};
+    parallel_for(num_vertices, 0, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v < end; ++v) {
+            if (!manifold.load(std::memory_order_relaxed)) return;
+            const auto around = table.of(v);
+            bool ok = true;
+            for (std::size_t k = 0; k < around.size(); ++k)
+                for (std::size_t j = 0; j < k; ++j) ok &= around[j].next != around[k].next;  // v -> next twice
+            if (!ok || !one_fan(around)) {
+                manifold.store(false, std::memory_order_relaxed);
+                return;
+            }
+            // The face across v -> next is the one whose edge runs next -> v: the corner of v whose prev is
+            // next (only one, since no directed edge is used twice; found among v's own corners, not next's).
+            for (const auto& e : around) {
+                Index across = invalid_index;
+                for (const auto& o : around)
+                    if (o.prev == e.next) {
+                        across = o.corner / 3;
+                        break;
+                    }
+                nb[e.corner / 3][e.corner % 3] = across;
+            }
         }
+        for (std::size_t v = begin; normals && v < end; ++v) {
+            // Corner i of a face holds v; next and prev are corners i + 1 and i + 2.
+            const DVec3 here(positions[v]);
+            DVec3 sum(0.0);
+            for (const auto& e : table.of(v)) {
+                const DVec3 a(positions[e.next]), b(positions[e.prev]);
+                const Index i = e.corner % 3;
+                if (i == 0) add_max1999_corner(here, a, b, 0, sum);
+                else if (i == 1) add_max1999_corner(b, here, a, 1, sum);
+                else add_max1999_corner(a, b, here, 2, sum);
+            }
+            (*normals)[v] = finish_max1999(sum);
+        }
+    });
+    if (!manifold) {
+        if (normals) normals->clear();
+        return {};
     }
     return nb;
 }
@@ -199,7 +243,8 @@ inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> t
 /// that name a vertex twice. When the rest is manifold (detail::manifold_neighbors), that is the mesh and no
 /// OpenMesh copy is made; otherwise the triangles are inserted into OpenMesh in order and those it refuses
 /// (complex edge or vertex) are dropped and counted, as OpenMesh's half-edge mesh cannot hold them.
-inline BuiltMesh build_mesh(const PolygonSoup& soup) {
+/// With `max1999_normals`, a manifold mesh's vertex normals come too (BuiltMesh::normals, detail::manifold_neighbors).
+inline BuiltMesh build_mesh(const PolygonSoup& soup, bool max1999_normals = false) {
     BuiltMesh out;
     reserve_huge(out.positions, soup.positions.size());
     out.positions.assign(soup.positions.begin(), soup.positions.end());
@@ -215,7 +260,21 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup) {
     reserve_huge(polygon_of, most / 3 + 1);
     if (has_uv) reserve_huge(corner_of, most / 3 + 1);
     std::vector<std::array<Index, 3>> local;
-    for (std::size_t k = 0; k < soup.num_polygons(); ++k) {
+    const bool all_triangles = !has_uv && soup.corner_vertex.size() == 3 * soup.num_polygons() &&
+                               std::adjacent_find(soup.offsets.begin(), soup.offsets.end(), [](Index a, Index b) {
+                                   return b - a != 3;
+                               }) == soup.offsets.end();
+    for (std::size_t k = 0; all_triangles && k < soup.num_polygons(); ++k) {
+        // The loop below, for a soup of triangles only (most files): the same triangles, without the ring.
+        const Triangle tri{soup.corner_vertex[3 * k], soup.corner_vertex[3 * k + 1], soup.corner_vertex[3 * k + 2]};
+        if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2]) {
+            ++out.report.dropped_repeated_vertex;
+            continue;
+        }
+        candidates.push_back(tri);
+        polygon_of.push_back(static_cast<Index>(k));
+    }
+    for (std::size_t k = 0; !all_triangles && k < soup.num_polygons(); ++k) {
         const std::span<const Index> corners(soup.corner_vertex.data() + soup.offsets[k], soup.polygon_size(k));
         local.clear();
         if (corners.size() == 3) {
@@ -237,7 +296,8 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup) {
     }
 
     std::vector<char> kept;  // empty: all kept
-    out.neighbors = detail::manifold_neighbors(candidates, soup.positions.size());
+    out.neighbors = detail::manifold_neighbors(candidates, soup.positions.size(), out.positions,
+                                               max1999_normals ? &out.normals : nullptr);
     if (out.neighbors.empty() && !candidates.empty()) {
         // Not manifold: OpenMesh decides which triangles stay, in file order.
         out.mesh = std::make_shared<TriMesh>();
@@ -264,6 +324,10 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup) {
     } else {
         reserve_huge(out.triangles, n);
         reserve_huge(out.face_polygon, n);
+    }
+    if (!has_material && !has_uv && kept.empty()) {
+        out.face_material.assign(total, 0);
+        return out;  // no OpenMesh copy either: nothing else to set per face
     }
     for (std::size_t c = 0; c < total; ++c) {
         if (!kept.empty()) {

@@ -13,6 +13,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "zahir/core/huge_pages.hpp"
 #include "zahir/core/types.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
 #include "zahir/mesh/weld.hpp"
@@ -57,22 +58,32 @@ struct OrientationReport {
 /// Components by face adjacency (`neighbors[f][i]` across edge (v_i, v_{i+1})), each one's closedness and
 /// signed volume (divergence theorem: sum of det(p0 - c, p1 - c, p2 - c) / 6, in double). A mesh and its copy
 /// with every face reversed get volumes of opposite sign, bit for bit when the reversal keeps the first corner.
+/// `opposite_wound`: the caller knows that the table is symmetric and that every neighbour runs the shared edge
+/// the other way (build_mesh's tables, so a loaded surface's), which is then not checked again.
 inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Triangle> t,
-                                     std::span<const FaceNeighbors> neighbors) {
+                                     std::span<const FaceNeighbors> neighbors, bool opposite_wound = false) {
     OrientationReport r;
     const std::size_t nf = t.size();
-    std::vector<Index> parent(nf);
+    std::vector<Index> parent;
+    reserve_huge(parent, nf);
+    parent.resize(nf);
     std::iota(parent.begin(), parent.end(), Index{0});
     const auto root = [&](Index x) {
         while (parent[x] != x) x = parent[x] = parent[parent[x]];
         return x;
     };
-    std::vector<char> open_face(nf, 0);
+    std::vector<char> open_face = huge_vector<char>(nf, 0);
     for (std::size_t f = 0; f < nf; ++f)
         for (int i = 0; i < 3; ++i) {
             const Index g = neighbors[f][i];
             if (g == invalid_index || g >= nf) {
                 open_face[f] = 1;
+                continue;
+            }
+            if (opposite_wound) {
+                if (g < f) continue;  // joined from g's side
+                const Index ra = root(static_cast<Index>(f)), rb = root(g);
+                if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
                 continue;
             }
             // A consistent neighbour runs the shared edge the other way: it holds (v_{i+1}, v_i) in order.
@@ -83,17 +94,18 @@ inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Tr
             const Index ra = root(static_cast<Index>(f)), rb = root(g);
             if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
         }
+    reserve_huge(r.face_component, nf);
     r.face_component.assign(nf, invalid_index);
-    std::vector<Index> slot(nf, invalid_index);
     std::vector<std::array<Vec3, 2>> box;
     for (std::size_t f = 0; f < nf; ++f) {
+        // A root is its component's smallest face (unions keep the smaller): met first, before its other faces.
         const Index c = root(static_cast<Index>(f));
-        if (slot[c] == invalid_index) {
-            slot[c] = static_cast<Index>(r.components.size());
+        if (c == f) {
+            r.face_component[f] = static_cast<Index>(r.components.size());
             r.components.push_back({0, true, 0.0});
             box.push_back({p[t[f][0]], p[t[f][0]]});
         }
-        const Index k = slot[c];
+        const Index k = r.face_component[c];
         r.face_component[f] = k;
         ++r.components[k].faces;
         r.components[k].closed = r.components[k].closed && !open_face[f];
