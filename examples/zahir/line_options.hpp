@@ -85,7 +85,7 @@ strokes (the same in PNG and SVG):
                           the centripetal or the uniform Catmull-Rom spline through its points, or the
                           uniform cubic B-spline of them (default none)
   --line-spacing PX       resample strokes every PX pixels along the curve (default 2)
-  --line-width PX         stroke width in pixels (default 2)
+  --line-width PX         stroke width in pixels (default 2), or FAMILY:PX[/FAMILY:PX...] for some families
   --line-color COLOR      R,G,B (0-255) for every family, or FAMILY:R,G,B[/FAMILY:R,G,B...] for some;
                           the defaults:
 )") + default_colors_help(26) + R"(  --fade                  fade suggestive contours in by their strength (DeCarlo 2004)
@@ -108,6 +108,7 @@ struct LineOptions {
     std::string spline = "none";
     float spacing = 2.0f;
     float width = 2.0f;
+    std::array<float, line_family_names.size()> widths{};  // per family from --line-width FAMILY:PX (0: width)
     std::array<Vec3, line_family_names.size()> colors = render::default_family_colors();
     bool fade = false;
     float taper = 0.0f;
@@ -196,7 +197,20 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
         }
     };
     positive("--line-spacing", o.spacing, 0.25f, 100.0f);
-    positive("--line-width", o.width, 0.1f, 100.0f);
+    if (const auto v = args.value("--line-width"); v && v->find(':') != std::string::npos) {
+        for (const auto& item : split_list(*v, '/')) {
+            const auto colon = item.find(':');
+            const auto family = detail::family_named(item.substr(0, colon));
+            if (colon == std::string::npos || !family)
+                throw UsageError(command + ": --line-width expects PX or FAMILY:PX[/FAMILY:PX...], got '" + item + "'");
+            const float w = detail::parse_numbers(command + ": --line-width", item.substr(colon + 1), 1, ',')[0];
+            if (!(w >= 0.1f && w <= 100.0f))
+                throw UsageError(command + ": --line-width " + item + ": a width must be from 0.1 to 100");
+            o.widths[std::size_t(family->builtin)] = w;
+        }
+    } else {
+        positive("--line-width", o.width, 0.1f, 100.0f);
+    }
     positive("--taper", o.taper, 0.0f, 10000.0f);
     if (const auto v = args.value("--line-color")) {
         if (v->find(':') == std::string::npos) {
@@ -306,6 +320,7 @@ render::StrokeBuilder<> stroke_builder(const LineOptions& o, const S& s) {
     b.stroke.cap = o.cap;
     b.spacing = o.spacing;
     b.style.width = o.width;
+    b.style.family_widths = o.widths;
     b.style.colors = o.colors;
     b.style.fade = o.fade;
     b.style.feature_size = s.feature_size();

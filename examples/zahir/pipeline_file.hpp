@@ -257,6 +257,18 @@ private:
                     return out;
                 }
                 return numbers(n, 3, ",");
+            case Kind::line_width:
+                if (const toml::table* t = n.as_table()) {
+                    std::string out;
+                    for (auto&& [family, w] : *t) {
+                        if (!w.is_number()) throw wrong_type(name + "." + std::string(family.str()), w, "a number");
+                        out += (out.empty() ? "" : "/") + std::string(family.str()) + ":" +
+                               number_text(number_value(name, w));
+                    }
+                    return out;
+                }
+                if (n.is_number()) return number_text(number_value(name, n));
+                break;
             default: break;
         }
         throw wrong_type(name, n, kind_expects(k.kind));

@@ -34,6 +34,7 @@ enum class Kind {
     vec3,        // [0, 1, 0] -> 0,1,0
     color4,      // [255, 255, 255, 0] -> 255,255,255,0
     line_color,  // [0, 0, 0], or { silhouette = [0, 0, 0], crease = [255, 0, 0] } -> silhouette:0,0,0/crease:255,0,0
+    line_width,  // 2, or { silhouette = 3, crease = 1 } -> silhouette:3/crease:1
 };
 
 /// The commands an option belongs to, one bit each (a camera key reaches the outputs whose command takes it).
@@ -124,7 +125,7 @@ inline constexpr Key keys[] = {
     {"isophote_levels", "--isophote-levels", Section::output, Kind::numbers,    for_strokes},
     {"spline",          "--spline",          Section::output, Kind::text,       for_strokes},
     {"line_spacing",    "--line-spacing",    Section::output, Kind::number,     for_strokes},
-    {"line_width",      "--line-width",      Section::output, Kind::number,     for_strokes},
+    {"line_width",      "--line-width",      Section::output, Kind::line_width, for_strokes},
     {"line_color",      "--line-color",      Section::output, Kind::line_color, for_strokes},
     {"fade",            "--fade",            Section::output, Kind::flag,       for_strokes},
     {"taper",           "--taper",           Section::output, Kind::number,     for_strokes},
@@ -181,6 +182,7 @@ inline std::string_view kind_expects(Kind kind) {
         case Kind::vec3: return "[X, Y, Z] (three numbers)";
         case Kind::color4: return "[R, G, B, A] (four integers 0-255)";
         case Kind::line_color: return "[R, G, B], or a table of FAMILY = [R, G, B]";
+        case Kind::line_width: return "a number, or a table of FAMILY = number";
     }
     return "a value";
 }
@@ -268,6 +270,9 @@ inline std::string toml_value(const Key& k, const std::optional<std::string>& te
         case Kind::numbers: typed = toml_number_array(t, ','); break;
         case Kind::line_color:
             if (t.find(':') == std::string::npos) typed = toml_number_array(t, ',', 3);
+            break;
+        case Kind::line_width:
+            if (t.find(':') == std::string::npos && is_toml_number(t)) typed = t;
             break;
         case Kind::list: {
             std::string out = "[";

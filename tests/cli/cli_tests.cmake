@@ -159,6 +159,8 @@ zahir_cli_test(lines_svg_strokes ARGS lines ${spot} -o ${lines_out}/spot-strokes
     OUTPUT ${lines_out}/spot-strokes.svg EXPECT_OUTPUT "<g id=\"suggestive\".*<g id=\"silhouette\"[^<]*<path d=\"M[0-9][^\"]*\" fill=\"#ff0000\"")
 zahir_cli_test(lines_bad_hidden ARGS lines ${spot} -o ${lines_out}/x.svg --hidden dotted CODE 2
     STDERR "--hidden must be none, dashed or faint, got 'dotted'")
+zahir_cli_test(lines_bad_line_width ARGS lines ${spot} -o ${lines_out}/x.svg --line-width bogus:3 CODE 2
+    STDERR "--line-width expects PX or FAMILY:PX")
 
 # Every model in ../shared/data/static, with the counts its README gives.
 if(EXISTS ${ZAHIR_SHARED_DATA_DIR}/static)

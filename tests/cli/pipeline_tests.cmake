@@ -72,6 +72,9 @@ zahir_pipeline_test(roundtrip_lines_svg roundtrip EXT svg ARGS lines ${spot} --l
     --hidden dashed --size 200x100 --spline catmull-rom --line-spacing 3 --width-by depth)
 zahir_pipeline_test(roundtrip_lines_json roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive
     --sug-thresh 0.02 --visibility none --azimuth 75)
+# Per-family widths: line_width as a table of FAMILY = PX.
+zahir_pipeline_test(roundtrip_line_widths roundtrip EXT svg ARGS lines ${spot} --lines silhouette,crease
+    --line-width silhouette:4/crease:1 --size 160x120)
 # Lines of an orthographic camera (the view direction at every point; tests/unit/test_ortho_lines.cpp checks
 # the answers).
 zahir_pipeline_test(roundtrip_lines_ortho roundtrip EXT json ARGS lines ${spot} --lines silhouette,suggestive,ridge

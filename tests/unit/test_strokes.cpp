@@ -375,3 +375,15 @@ TEST_CASE("line pass on the null backend: calls, depth read-back, nothing leaked
     }
     CHECK(b.live_resources() == 0);
 }
+
+TEST_CASE("strokes: a family's own width overrides the common one, other families keep it") {
+    AttributeStyle style;
+    style.width = 2.0f;
+    style.family_widths[std::size_t(LineFamily::silhouette.builtin)] = 4.5f;
+    Polyline sil, sug;
+    sil.family = LineFamily::silhouette;
+    sug.family = LineFamily::suggestive;
+    const LinePoint p{};
+    CHECK(style.control(sil, p, 1.0f).width == 4.5f);
+    CHECK(style.control(sug, p, 1.0f).width == 2.0f);
+}

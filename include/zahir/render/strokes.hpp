@@ -75,6 +75,7 @@ struct DepthTest {
 /// The style policy Zahir ships: width, opacity and colour per point from the line's attributes.
 struct AttributeStyle {
     float width = 2.0f;  // pixels
+    std::array<float, line_family_names.size()> family_widths{};  // pixels per built-in family (0: `width`)
     std::array<Vec3, line_family_names.size()> colors = default_family_colors();  // the built-ins', by index
     /// DeCarlo et al. 2004: suggestive contours fade in as tan(theta) D_w kr grows past the threshold
     /// (SuggestiveContour::fade), so they do not pop on and off as the view changes.
@@ -90,7 +91,10 @@ struct AttributeStyle {
     StrokePoint control(const Polyline& line, const LinePoint& p, float depth) const {
         StrokePoint q;
         q.depth = depth;
-        q.width = width;
+        const bool builtin = line.family.builtin >= 0 && std::size_t(line.family.builtin) < colors.size();
+        q.width = builtin && family_widths[std::size_t(line.family.builtin)] > 0.0f
+                      ? family_widths[std::size_t(line.family.builtin)]
+                      : width;
         q.color = line.family.builtin >= 0 && std::size_t(line.family.builtin) < colors.size()
                       ? colors[std::size_t(line.family.builtin)]
                       : line.family.color();
