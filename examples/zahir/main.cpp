@@ -22,7 +22,6 @@
 #include "run.hpp"
 #include "tam.hpp"
 #include "zahir/core/error.hpp"
-#include "zahir/core/huge_pages.hpp"
 
 namespace {
 
@@ -95,7 +94,6 @@ int run(std::span<const std::string_view> args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    zahir::map_large_blocks();  // large meshes' arrays on whole huge pages (core/huge_pages.hpp)
     const std::vector<std::string_view> args(argv + 1, argv + argc);
     try {
         const int code = run(args);

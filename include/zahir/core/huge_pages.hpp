@@ -83,7 +83,9 @@ void reserve_huge(std::vector<T>& v, std::size_t n) {
 /// M_MMAP_THRESHOLD; elsewhere nothing). glibc otherwise raises that threshold to the size of each mapped block
 /// freed (up to 32 MiB), and serves later blocks below it from its heap, whose fresh pages are small pages at each
 /// block's ends: a 1M-face load then spends a fifth of its time in page faults on a hypervisor guest. Process-wide,
-/// so the library never calls it: programs that load large meshes do, once at start (the CLI, the benchmarks).
+/// so the library never calls it; a program that only loads may (bench_load does). Not for one that also
+/// allocates and frees many large blocks afterwards: each then pays its page faults again (the CLI's lapped
+/// textures took twice as long with it, benchmarks/README.md).
 inline void map_large_blocks() noexcept {
 #if defined(__GLIBC__)
     ::mallopt(M_MMAP_THRESHOLD, static_cast<int>(huge_page_bytes));
