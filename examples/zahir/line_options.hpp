@@ -8,6 +8,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -197,17 +198,25 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
         }
     };
     positive("--line-spacing", o.spacing, 0.25f, 100.0f);
-    if (const auto v = args.value("--line-width"); v && v->find(':') != std::string::npos) {
-        for (const auto& item : split_list(*v, '/')) {
+    // FAMILY:VALUE[/FAMILY:VALUE...]: `set` gets each built-in family's index, its value text and the item.
+    const auto per_family = [&](const char* option, const std::string& text, std::string_view expects,
+                                const auto& set) {
+        for (const auto& item : split_list(text, '/')) {
             const auto colon = item.find(':');
             const auto family = detail::family_named(item.substr(0, colon));
             if (colon == std::string::npos || !family)
-                throw UsageError(command + ": --line-width expects PX or FAMILY:PX[/FAMILY:PX...], got '" + item + "'");
-            const float w = detail::parse_numbers(command + ": --line-width", item.substr(colon + 1), 1, ',')[0];
-            if (!(w >= 0.1f && w <= 100.0f))
-                throw UsageError(command + ": --line-width " + item + ": a width must be from 0.1 to 100");
-            o.widths[std::size_t(family->builtin)] = w;
+                throw UsageError(command + ": " + option + " expects " + std::string(expects) + ", got '" + item + "'");
+            set(std::size_t(family->builtin), item.substr(colon + 1), item);
         }
+    };
+    if (const auto v = args.value("--line-width"); v && v->find(':') != std::string::npos) {
+        per_family("--line-width", *v, "PX or FAMILY:PX[/FAMILY:PX...]",
+                   [&](std::size_t k, const std::string& value, const std::string& item) {
+                       const float w = detail::parse_numbers(command + ": --line-width", value, 1, ',')[0];
+                       if (!(w >= 0.1f && w <= 100.0f))
+                           throw UsageError(command + ": --line-width " + item + ": a width must be from 0.1 to 100");
+                       o.widths[k] = w;
+                   });
     } else {
         positive("--line-width", o.width, 0.1f, 100.0f);
     }
@@ -216,13 +225,9 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
         if (v->find(':') == std::string::npos) {
             o.colors.fill(detail::parse_color(command + ": --line-color", *v));
         } else {
-            for (const auto& item : split_list(*v, '/')) {
-                const auto colon = item.find(':');
-                const auto family = detail::family_named(item.substr(0, colon));
-                if (colon == std::string::npos || !family)
-                    throw UsageError(command + ": --line-color expects FAMILY:R,G,B, got '" + item + "'");
-                o.colors[std::size_t(family->builtin)] = detail::parse_color(command + ": --line-color", item.substr(colon + 1));
-            }
+            per_family("--line-color", *v, "FAMILY:R,G,B", [&](std::size_t k, const std::string& value, const std::string&) {
+                o.colors[k] = detail::parse_color(command + ": --line-color", value);
+            });
         }
     }
     o.fade = args.flag("--fade");

@@ -95,9 +95,7 @@ struct AttributeStyle {
         q.width = builtin && family_widths[std::size_t(line.family.builtin)] > 0.0f
                       ? family_widths[std::size_t(line.family.builtin)]
                       : width;
-        q.color = line.family.builtin >= 0 && std::size_t(line.family.builtin) < colors.size()
-                      ? colors[std::size_t(line.family.builtin)]
-                      : line.family.color();
+        q.color = builtin ? colors[std::size_t(line.family.builtin)] : line.family.color();
         q.visible = p.visible;
         if (fade && line.family == LineFamily::suggestive) q.alpha = SuggestiveContour{feature_size}.fade(p);
         if (width_by == WidthBy::depth && reference_depth > 0.0f && depth > 0.0f)
