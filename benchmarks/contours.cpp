@@ -17,8 +17,8 @@
 #include "zahir/bench/orbit.hpp"
 #include "zahir/bench/shared_meshes.hpp"
 #include "zahir/contour/extractor.hpp"
-#include "zahir/io/load.hpp"
 #include "zahir/core/parallel.hpp"
+#include "zahir/io/load.hpp"
 #include "zahir/mesh/primitives.hpp"
 #include "zahir/surface/static_surface.hpp"
 
@@ -130,7 +130,9 @@ struct PhaseInputs {
     std::vector<FrameScratch> per_view;
 
     PhaseInputs(const StaticSurface& s, unsigned threads)
-        : vs(views()), families{Silhouette{}, SuggestiveContour{s.feature_size()}}, sel(detail::frame_selects(families)),
+        : vs(views()),
+          families{Silhouette{}, SuggestiveContour{s.feature_size()}},
+          sel(detail::frame_selects(families)),
           per_view(vs.size()) {
         (void)s.curvature_derivatives();
         (void)s.still_view_geometry(true);
@@ -201,7 +203,8 @@ void face_scan(benchmark::State& state) {
     }
     state.counters["faces"] = static_cast<double>(s.num_faces());
     state.counters["crossed"] = static_cast<double>(c0.size() + c1.size());
-    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(12 * s.num_faces()));
+    state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(12 * s.num_faces()));
 }
 
 /// A mesh of ../shared/data (loaded once), or the torus (R = 1, r = 0.4, 750 x 675 x 2 = 1,012,500 faces)
@@ -246,7 +249,8 @@ void scan_frame(benchmark::State& state, const std::string& path) {
             for (const std::size_t n : extractor.skipped_faces()) skipped += static_cast<double>(n);
             for (const std::size_t n : extractor.corner_rejected_faces()) rejected += static_cast<double>(n);
             for (const auto& family : lines)
-                for (const auto& l : family) segments += static_cast<double>(l.points.size() - (l.points.empty() ? 0 : 1));
+                for (const auto& l : family)
+                    segments += static_cast<double>(l.points.size() - (l.points.empty() ? 0 : 1));
         }
     }
     std::size_t k = 0;

@@ -160,9 +160,12 @@ int main(int argc, char** argv) {
     std::printf("torus_100k (%zu faces): k1 RMS relative error %.3g\n", all["torus_100k"]->triangles.size(),
                 torus_k1_rms(*all["torus_100k"], 0.4));
 
-    const std::pair<const char*, Stage> stages[] = {
-        {"topology", Stage::topology}, {"normals_areas", Stage::normals_areas}, {"curvature", Stage::curvature},
-        {"derivatives", Stage::derivatives}, {"all", Stage::all}, {"view_terms", Stage::view_terms}};
+    const std::pair<const char*, Stage> stages[] = {{"topology", Stage::topology},
+                                                    {"normals_areas", Stage::normals_areas},
+                                                    {"curvature", Stage::curvature},
+                                                    {"derivatives", Stage::derivatives},
+                                                    {"all", Stage::all},
+                                                    {"view_terms", Stage::view_terms}};
     for (const auto& [name, m] : all)
         for (const auto& [sname, stage] : stages) {
             auto* b = benchmark::RegisterBenchmark(("curvature/" + name + "/" + sname).c_str(), run, m.get(), stage);

@@ -243,17 +243,32 @@ int main(int argc, char** argv) {
                   << (b->capabilities().renderer.find("llvmpipe") != std::string::npos
                           ? "llvmpipe: software rendering on the CPU; a correctness run, not a speed claim\n"
                           : "");
-    benchmark::RegisterBenchmark("gpu/copy_floor", copy_floor)->UseManualTime()->Iterations(1)->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("gpu/copy_floor", copy_floor)
+        ->UseManualTime()
+        ->Iterations(1)
+        ->Unit(benchmark::kMillisecond);
     for (const bool strokes : {false, true}) {
         const std::string name = strokes ? "gpu/frame/ndotv_strokes/" : "gpu/frame/ndotv/";
-        benchmark::RegisterBenchmark((name + "100k").c_str(), frame, "static/armadillo/armadillo_libigl.obj", 6, strokes)
-            ->UseManualTime()->Iterations(iterations)->Unit(benchmark::kMillisecond);
-        benchmark::RegisterBenchmark((name + "1.38M").c_str(), frame, "static/armadillo/armadillo_loop2.ply", 8, strokes)
-            ->UseManualTime()->Iterations(iterations)->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark((name + "100k").c_str(), frame, "static/armadillo/armadillo_libigl.obj", 6,
+                                     strokes)
+            ->UseManualTime()
+            ->Iterations(iterations)
+            ->Unit(benchmark::kMillisecond);
+        benchmark::RegisterBenchmark((name + "1.38M").c_str(), frame, "static/armadillo/armadillo_loop2.ply", 8,
+                                     strokes)
+            ->UseManualTime()
+            ->Iterations(iterations)
+            ->Unit(benchmark::kMillisecond);
     }
-    benchmark::RegisterBenchmark("gpu/skinning/lbs", skinning_synthetic)->Arg(1'000'000)->ArgName("vertices")
-        ->UseManualTime()->Iterations(iterations)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("gpu/skinning/lbs/fox_frame", skinning_fox)->UseManualTime()->Iterations(iterations)
+    benchmark::RegisterBenchmark("gpu/skinning/lbs", skinning_synthetic)
+        ->Arg(1'000'000)
+        ->ArgName("vertices")
+        ->UseManualTime()
+        ->Iterations(iterations)
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("gpu/skinning/lbs/fox_frame", skinning_fox)
+        ->UseManualTime()
+        ->Iterations(iterations)
         ->Unit(benchmark::kMicrosecond);
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

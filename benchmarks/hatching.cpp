@@ -2,8 +2,9 @@
 // 1000 to 100 candidates per stroke; Praun 2001, sec. 4), and the stroke field with its coordinates
 // (npr/hatch_field.hpp: the globally optimal line field of npr/direction_field.hpp, orientation, the two stripe
 // eigenproblems) on Spot (5,856 faces), max-planck (19,996), bunny_pmp (69,666), the armadillo (86,482) and
-// its twice Loop-subdivided version (1,383,712 faces, the size issue 19 asks for in 10 s). Curvature is computed before the timed loop (it is
-// cached by the surface and timed in bench_curvature). The frame time of the hatching shader is in bench_render.
+// its twice Loop-subdivided version (1,383,712 faces, the size issue 19 asks for in 10 s). Curvature is computed before
+// the timed loop (it is cached by the surface and timed in bench_curvature). The frame time of the hatching shader is
+// in bench_render.
 
 #include <cmath>
 #include <filesystem>
@@ -52,14 +53,23 @@ void field(benchmark::State& state, const std::filesystem::path& path) {
 }  // namespace
 
 int main(int argc, char** argv) {
-    benchmark::RegisterBenchmark("tam/default", tam)->Arg(1)->Arg(2)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+    benchmark::RegisterBenchmark("tam/default", tam)
+        ->Arg(1)
+        ->Arg(2)
+        ->Unit(benchmark::kSecond)
+        ->Iterations(1)
+        ->UseRealTime();
     const std::filesystem::path shared = ZAHIR_SHARED_DATA_DIR, bundled = ZAHIR_BUNDLED_DATA_DIR;
-    benchmark::RegisterBenchmark("field/spot", field, bundled / "spot/spot_triangulated.obj")->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("field/max_planck", field, shared / "static/maxplanck/max-planck.obj")->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("field/bunny_pmp", field, shared / "static/bunny/bunny_pmp.off")->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("field/spot", field, bundled / "spot/spot_triangulated.obj")
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("field/max_planck", field, shared / "static/maxplanck/max-planck.obj")
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("field/bunny_pmp", field, shared / "static/bunny/bunny_pmp.off")
+        ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("field/armadillo", field, shared / "static/armadillo/armadillo_libigl.obj")
         ->Unit(benchmark::kMillisecond);
     benchmark::RegisterBenchmark("field/armadillo_loop2", field, shared / "static/armadillo/armadillo_loop2.ply")
-        ->Unit(benchmark::kSecond)->Iterations(1);
+        ->Unit(benchmark::kSecond)
+        ->Iterations(1);
     return zahir::bench::run_with_floor(argc, argv);
 }

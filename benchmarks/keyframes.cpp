@@ -7,9 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <string>
 #include <filesystem>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "bandwidth.hpp"
@@ -25,8 +25,7 @@ using namespace zahir;
 std::vector<std::vector<Vec3>> keys(std::size_t n) {
     std::vector<std::vector<Vec3>> k(4, std::vector<Vec3>(n));
     for (std::size_t f = 0; f < 4; ++f)
-        for (std::size_t v = 0; v < n; ++v)
-            k[f][v] = Vec3(float(v), std::sin(float(v + f)), float(f));
+        for (std::size_t v = 0; v < n; ++v) k[f][v] = Vec3(float(v), std::sin(float(v + f)), float(f));
     return k;
 }
 
@@ -65,7 +64,8 @@ KeyframeModel torus_keys(int nu, int nv, int frames) {
     soup.positions = m.frames[0].positions;
     for (int i = 0; i < nu; ++i)
         for (int j = 0; j < nv; ++j) {
-            const Index t1[3] = {id(i, j), id(i + 1, j), id(i + 1, j + 1)}, t2[3] = {id(i, j), id(i + 1, j + 1), id(i, j + 1)};
+            const Index t1[3] = {id(i, j), id(i + 1, j), id(i + 1, j + 1)},
+                        t2[3] = {id(i, j), id(i + 1, j + 1), id(i, j + 1)};
             soup.add_polygon(t1);
             soup.add_polygon(t2);
         }
@@ -81,7 +81,8 @@ void per_frame(benchmark::State& state, Surface& s) {
         s.set_time(t);
         benchmark::DoNotOptimize(s.positions().data());
     }
-    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(s.num_vertices()));
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(s.num_vertices()));
     state.counters["vertices"] = static_cast<double>(s.num_vertices());
 }
 
@@ -140,13 +141,17 @@ void full_frame(benchmark::State& state, Surface& s) {
     const auto filled = s.cache_counts().curvature - filled_before;
     if (filled != static_cast<std::uint64_t>(state.iterations())) {
         state.SkipWithError(("curvature filled " + std::to_string(filled) + " times in " +
-                             std::to_string(state.iterations()) + " frames: a frame reused a cache").c_str());
+                             std::to_string(state.iterations()) + " frames: a frame reused a cache")
+                                .c_str());
         return;
     }
-    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(s.num_vertices()));
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                            static_cast<std::int64_t>(s.num_vertices()));
     state.counters["vertices"] = static_cast<double>(s.num_vertices());
     state.counters["polylines"] = static_cast<double>(lines);
-    const auto per_frame_ms = [](double total) { return benchmark::Counter(total, benchmark::Counter::kAvgIterations); };
+    const auto per_frame_ms = [](double total) {
+        return benchmark::Counter(total, benchmark::Counter::kAvgIterations);
+    };
     state.counters["set_time_ms"] = per_frame_ms(set_time_ms);
     state.counters["curvature_ms"] = per_frame_ms(curvature_ms);
     state.counters["derivatives_ms"] = per_frame_ms(derivatives_ms);
@@ -247,12 +252,12 @@ BENCHMARK(md2_stage<LinearInterpolation, InterpolatedNormals, false>);
 BENCHMARK(md2_stage<LinearInterpolation, InterpolatedNormals, true>);
 BENCHMARK(md2_stage<LinearInterpolation, RecomputedNormals, true>);
 // A frame is about half a second: a minimum of 2 s per run averages several frames in each repetition.
-BENCHMARK(large_full_frame<KeyframeSurface<LinearInterpolation, InterpolatedNormals>>)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(large_full_frame<KeyframeSurface<LinearInterpolation, InterpolatedNormals>>)
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 BENCHMARK(large_interpolate<LinearInterpolation>)->Unit(benchmark::kMillisecond);
 BENCHMARK(large_interpolate<CatmullRomInterpolation>)->Unit(benchmark::kMillisecond);
 BENCHMARK(large_normals<InterpolatedNormals>)->Unit(benchmark::kMillisecond);
 BENCHMARK(large_normals<RecomputedNormals>)->Unit(benchmark::kMillisecond);
 
-int main(int argc, char** argv) {
-    return zahir::bench::run_with_floor(argc, argv);
-}
+int main(int argc, char** argv) { return zahir::bench::run_with_floor(argc, argv); }

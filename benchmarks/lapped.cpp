@@ -76,9 +76,11 @@ int main(int argc, char** argv) {
     cases.emplace_back("torus_100k", Case{std::make_unique<StaticSurface>(mesh::torus(316, 158)), 0.3f});
     for (auto& [name, c] : cases) {
         benchmark::RegisterBenchmark(("lapped/" + name + "/patches").c_str(), bench_lapped, &c)
-            ->UseRealTime()->Unit(benchmark::kMillisecond);
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
         benchmark::RegisterBenchmark(("lapped/" + name + "/principal_field").c_str(), bench_principal_field, &c)
-            ->UseRealTime()->Unit(benchmark::kMillisecond);
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
     }
     const std::filesystem::path shared = ZAHIR_SHARED_DATA_DIR;
     for (const auto& [name, file] : {std::pair{"bunny_libigl", "static/bunny/bunny_libigl.off"},
@@ -87,6 +89,7 @@ int main(int argc, char** argv) {
                                      std::pair{"armadillo_loop2", "static/armadillo/armadillo_loop2.ply"}})
         benchmark::RegisterBenchmark((std::string("lapped/") + name + "/patches").c_str(), bench_lapped_file,
                                      shared / file)
-            ->UseRealTime()->Unit(benchmark::kMillisecond);
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
     return zahir::bench::run_with_floor(argc, argv);
 }

@@ -102,7 +102,8 @@ void write_stl(const fs::path& path, const zahir::StaticSurface& s, bool binary)
         out += "endsolid torus\n";
     }
     std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f || std::fwrite(out.data(), 1, out.size(), f) != out.size()) throw std::runtime_error("cannot write " + path.string());
+    if (!f || std::fwrite(out.data(), 1, out.size(), f) != out.size())
+        throw std::runtime_error("cannot write " + path.string());
     std::fclose(f);
 }
 
@@ -142,8 +143,8 @@ int main(int argc, char** argv) {
         zahir::io::write_ply(d / "torus_binary.ply", t, {}, {.binary = true, .normals = false});
         write_stl(d / "torus_binary.stl", t, true);
         write_stl(d / "torus_ascii.stl", t, false);
-        for (const char* f : {"torus.obj", "torus.off", "torus_ascii.ply", "torus_binary.ply", "torus_binary.stl",
-                              "torus_ascii.stl"}) {
+        for (const char* f :
+             {"torus.obj", "torus.off", "torus_ascii.ply", "torus_binary.ply", "torus_binary.stl", "torus_ascii.stl"}) {
             const std::string name = f;
             const std::string ext = name.substr(name.find('.') + 1);
             const std::string stem = name.substr(0, name.find('.'));

@@ -28,7 +28,8 @@ struct AnalyticSphere {
         for (int i = 0; i <= rings; ++i)
             for (int j = 0; j <= segments; ++j) {
                 const double th = std::numbers::pi * i / rings, ph = 2 * std::numbers::pi * j / segments;
-                const Vec3 p(float(std::sin(th) * std::cos(ph)), float(std::cos(th)), float(std::sin(th) * std::sin(ph)));
+                const Vec3 p(float(std::sin(th) * std::cos(ph)), float(std::cos(th)),
+                             float(std::sin(th) * std::sin(ph)));
                 positions_.push_back(p);
                 normals_.push_back(p);
             }
@@ -55,7 +56,8 @@ struct Scene {
     AnalyticSphere sphere{500, 1000};  // 1,000,000 triangles
     render::GpuMesh<B> mesh{backend, sphere};
     // The same sphere with stroke coordinates from its UVs (8 tiles round, 4 pole to pole) for hatching.
-    render::GpuMesh<B> hatched{backend, sphere, render::hatch_attributes(npr::hatch_coordinates_from_uvs(scaled_uvs()))};
+    render::GpuMesh<B> hatched{backend, sphere,
+                               render::hatch_attributes(npr::hatch_coordinates_from_uvs(scaled_uvs()))};
     render::View view;
     std::vector<Vec2> scaled_uvs() const {
         std::vector<Vec2> uv(sphere.uvs_);
@@ -84,8 +86,8 @@ void frame(benchmark::State& state, Make make, bool hatched = false) {
         benchmark::DoNotOptimize(image.rgba.data());
     }
     state.counters["triangles"] = double(scene->sphere.triangles_.size());
-    state.counters["Mtri/s"] = benchmark::Counter(double(scene->sphere.triangles_.size()) * double(state.iterations()) / 1e6,
-                                                  benchmark::Counter::kIsRate);
+    state.counters["Mtri/s"] = benchmark::Counter(
+        double(scene->sphere.triangles_.size()) * double(state.iterations()) / 1e6, benchmark::Counter::kIsRate);
 }
 
 template <class S>
@@ -115,7 +117,8 @@ int main(int argc, char** argv) {
     reg("frame1024/phong", shaded<PhongShading>());
     reg("frame1024/gooch", shaded<GoochShading>());
     reg("frame1024/toon", shaded<ToonShading>());
-    reg("frame1024/textured", shaded<TexturedShading>({std::filesystem::path(ZAHIR_BUNDLED_DATA_DIR) / "spot/spot_texture.png"}));
+    reg("frame1024/textured",
+        shaded<TexturedShading>({std::filesystem::path(ZAHIR_BUNDLED_DATA_DIR) / "spot/spot_texture.png"}));
     reg("frame1024/normals", shaded<NormalShading>());
     reg("frame1024/depth", shaded<DepthShading>());
     // The default tonal art map (generated once, before the timed frames).

@@ -58,8 +58,9 @@ const Synthetic& synthetic() {
                 a.joints[v * K + k] = std::uint16_t(pick(rng)), a.weights[v * K + k] = w[k];
         }
         for (std::size_t j = 0; j < joints; ++j)
-            out.joints.push_back(glm::translate(glm::mat4(1.0f), Vec3(u(rng), u(rng), u(rng))) *
-                                 glm::rotate(glm::mat4(1.0f), 3.0f * u(rng), glm::normalize(Vec3(u(rng), u(rng), 1.0f))));
+            out.joints.push_back(
+                glm::translate(glm::mat4(1.0f), Vec3(u(rng), u(rng), u(rng))) *
+                glm::rotate(glm::mat4(1.0f), 3.0f * u(rng), glm::normalize(Vec3(u(rng), u(rng), 1.0f))));
         return out;
     }();
     return s;
@@ -68,7 +69,8 @@ const Synthetic& synthetic() {
 /// Seconds per byte of a STREAM triad (a = b + s c, 3 x 64 MiB of doubles, bytes counted as STREAM does) on
 /// `threads` threads through parallel_for, the median of 5 passes after one warm-up.
 double triad_seconds_per_byte(unsigned threads) {
-    static std::vector<double> a(bench::triad_elements, 0.0), b(bench::triad_elements, 1.0), c(bench::triad_elements, 2.0);
+    static std::vector<double> a(bench::triad_elements, 0.0), b(bench::triad_elements, 1.0),
+        c(bench::triad_elements, 2.0);
     std::vector<double> t;
     for (int pass = 0; pass < 6; ++pass) {
         const auto start = std::chrono::steady_clock::now();
@@ -156,10 +158,16 @@ int main(int argc, char** argv) {
     const auto rows = [](const std::string& method, auto automatic, auto v2_plain, auto v2_stream, auto avx2_plain,
                          auto avx2_stream) {
         for (const auto& [suffix, fn] : {std::pair<std::string, void (*)(benchmark::State&)>{"", automatic},
-                                         {"/v2_plain", v2_plain}, {"/v2_stream", v2_stream}, {"/avx2_plain", avx2_plain},
+                                         {"/v2_plain", v2_plain},
+                                         {"/v2_stream", v2_stream},
+                                         {"/avx2_plain", avx2_plain},
                                          {"/avx2_stream", avx2_stream}})
             benchmark::RegisterBenchmark(("skinning/" + method + "/1M" + suffix).c_str(), fn)
-                ->Arg(1)->Arg(2)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
+                ->Arg(1)
+                ->Arg(2)
+                ->ArgName("threads")
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
     };
     rows("lbs", synthetic_1m<LinearBlend, Choice::automatic>, synthetic_1m<LinearBlend, Choice::v2_plain>,
          synthetic_1m<LinearBlend, Choice::v2_stream>, synthetic_1m<LinearBlend, Choice::avx2_plain>,
@@ -167,9 +175,17 @@ int main(int argc, char** argv) {
     rows("dqs", synthetic_1m<DualQuaternion, Choice::automatic>, synthetic_1m<DualQuaternion, Choice::v2_plain>,
          synthetic_1m<DualQuaternion, Choice::v2_stream>, synthetic_1m<DualQuaternion, Choice::avx2_plain>,
          synthetic_1m<DualQuaternion, Choice::avx2_stream>);
-    benchmark::RegisterBenchmark("skinning/lbs/fox_frame", fox_frame<LinearBlend>)->Arg(1)->Arg(2)->ArgName("threads")
-        ->UseRealTime()->Unit(benchmark::kMicrosecond);
-    benchmark::RegisterBenchmark("skinning/dqs/fox_frame", fox_frame<DualQuaternion>)->Arg(1)->Arg(2)->ArgName("threads")
-        ->UseRealTime()->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark("skinning/lbs/fox_frame", fox_frame<LinearBlend>)
+        ->Arg(1)
+        ->Arg(2)
+        ->ArgName("threads")
+        ->UseRealTime()
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark("skinning/dqs/fox_frame", fox_frame<DualQuaternion>)
+        ->Arg(1)
+        ->Arg(2)
+        ->ArgName("threads")
+        ->UseRealTime()
+        ->Unit(benchmark::kMicrosecond);
     return zahir::bench::run_with_floor(argc, argv);
 }

@@ -17,8 +17,8 @@
 #include <zahir/contour/visibility.hpp>
 #include <zahir/io/gltf.hpp>
 #include <zahir/io/md2.hpp>
-#include <zahir/render/svg.hpp>
 #include <zahir/render/camera.hpp>
+#include <zahir/render/svg.hpp>
 #include <zahir/surface/keyframe_surface.hpp>
 
 template <class S>

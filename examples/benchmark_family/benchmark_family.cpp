@@ -12,8 +12,8 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <filesystem>
 #include <exception>
+#include <filesystem>
 #include <span>
 #include <string>
 #include <vector>
@@ -70,7 +70,8 @@ void yours(benchmark::State& state, const StaticSurface* s) {
     double points = 0.0;
     for (const LineView& view : views) {
         compute_view_terms(*s, view, terms);
-        points += static_cast<double>(count_points(extractor.extract(*s, view, terms))) / static_cast<double>(views.size());
+        points +=
+            static_cast<double>(count_points(extractor.extract(*s, view, terms))) / static_cast<double>(views.size());
     }
     std::size_t k = 0;
     for (auto _ : state) {
@@ -113,8 +114,9 @@ int main(int argc, char** argv) {
                 ++registered;
             }
     if (registered == 0) {
-        std::fprintf(stderr, "benchmark_family: the shared meshes were not found (set ZAHIR_SHARED_DATA to the "
-                             "folder, or name mesh files)\n");
+        std::fprintf(stderr,
+                     "benchmark_family: the shared meshes were not found (set ZAHIR_SHARED_DATA to the "
+                     "folder, or name mesh files)\n");
         return 2;
     }
     bench::register_bandwidth_floor();

@@ -20,8 +20,8 @@
 #include <zahir/contour/ridges.hpp>  // CurvedSurface: a surface with cached curvature
 #include <zahir/contour/visibility.hpp>
 #include <zahir/io/load.hpp>
-#include <zahir/render/svg.hpp>
 #include <zahir/render/camera.hpp>
+#include <zahir/render/svg.hpp>
 
 struct AngleContour {
     static constexpr zahir::LineFamily family{"angle_contour", 0x2060c0};  // its name and default colour
@@ -64,12 +64,14 @@ int main(int argc, char** argv) {
         const auto add = [&](std::vector<zahir::Polyline> more) {
             for (auto& l : more) lines.push_back(std::move(l));
         };
-        add(zahir::ContourExtractor<zahir::Silhouette, zahir::LinearCrossing, zahir::RayCastVisibility>(
-                {}, {}, visibility).extract(s, view, terms));
-        add(zahir::ContourExtractor<AngleContour, zahir::LinearCrossing, zahir::RayCastVisibility>(
-                AngleContour{0.3f}, {}, visibility).extract(s, view, terms));
-        add(zahir::ContourExtractor<ParabolicLines, zahir::LinearCrossing, zahir::RayCastVisibility>(
-                {}, {}, visibility).extract(s, view, terms));
+        add(zahir::ContourExtractor<zahir::Silhouette, zahir::LinearCrossing, zahir::RayCastVisibility>({}, {},
+                                                                                                        visibility)
+                .extract(s, view, terms));
+        add(zahir::ContourExtractor<AngleContour, zahir::LinearCrossing, zahir::RayCastVisibility>(AngleContour{0.3f},
+                                                                                                   {}, visibility)
+                .extract(s, view, terms));
+        add(zahir::ContourExtractor<ParabolicLines, zahir::LinearCrossing, zahir::RayCastVisibility>({}, {}, visibility)
+                .extract(s, view, terms));
 
         std::size_t points = 0;
         for (const auto& l : lines) points += l.points.size();

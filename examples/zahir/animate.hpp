@@ -27,7 +27,8 @@
 
 namespace zahir::cli {
 
-inline const std::string animate_help = std::string(R"(usage: zahir animate FILE (-o DIR | --apng OUT.png | --gif OUT.gif) [options]
+inline const std::string animate_help =
+    std::string(R"(usage: zahir animate FILE (-o DIR | --apng OUT.png | --gif OUT.gif) [options]
        zahir animate FILE -o DIR --mesh ply|obj|off [options]
 
 Steps FILE through time and renders each frame offscreen (EGL) in one style: DIR/frame_0000.png,
@@ -62,7 +63,8 @@ options:
   --source-fps N              frame rate of a folder of frame files (default 24)
   --force                     replace existing frame files, OUT.png and OUT.gif
   --print-pipeline            print the pipeline file (zahir run) that writes the same files, and write nothing
-)") + std::string(render_common_help);
+)") +
+    std::string(render_common_help);
 
 /// What `zahir animate` writes, and how it draws.
 struct AnimateOutputs {
@@ -103,8 +105,8 @@ BoundingSphere animation_sphere(S& s, const FrameSchedule& schedule, const std::
 
 /// One frame's picture: the style's pipeline over the mesh as it is now. (The pipeline is built once per run.)
 template <class Any>
-Image render_frame(Backend& b, Any& pipeline, const render::GpuMesh<Backend>& mesh,
-                          const RenderOptions& o, const render::View& view) {
+Image render_frame(Backend& b, Any& pipeline, const render::GpuMesh<Backend>& mesh, const RenderOptions& o,
+                   const render::View& view) {
     return std::visit([&](auto& p) { return p.run(b, mesh, view, o.samples, o.background); }, pipeline);
 }
 
@@ -235,7 +237,8 @@ inline int run_animate(std::span<const std::string_view> argv) {
         out.style = Style(it - style_names.begin());
     }
     if (out.lines.any() && out.style == Style::edges)
-        throw UsageError("animate: --lines does not combine with --style edges (image-space edges); use gooch or lines");
+        throw UsageError(
+            "animate: --lines does not combine with --style edges (image-space edges); use gooch or lines");
     refuse_orthographic_lines("animate", out.render, out.lines.families);
     if (!(source_fps > 0.0) || !std::isfinite(source_fps)) throw UsageError("animate: --source-fps must be positive");
     // The schedule's own checks, before loading prints any warning about the file (make_schedule repeats them).
@@ -253,12 +256,16 @@ inline int run_animate(std::span<const std::string_view> argv) {
     // An output whose folder is DIR or above it: that folder exists once DIR is made.
     const auto in_dir = [&](const std::filesystem::path& p) {
         if (!out.dir) return false;
-        const auto folder = [](const std::filesystem::path& f) { return std::filesystem::absolute(f).lexically_normal(); };
+        const auto folder = [](const std::filesystem::path& f) {
+            return std::filesystem::absolute(f).lexically_normal();
+        };
         const auto mine = folder(p).parent_path(), made = folder(*out.dir / "x").parent_path();
         return std::mismatch(mine.begin(), mine.end(), made.begin(), made.end()).first == mine.end();
     };
-    if (out.apng) refuse_stdout("animate", *out.apng, "an APNG"), check_output(*out.apng, inputs, out.force, in_dir(*out.apng));
-    if (out.gif) refuse_stdout("animate", *out.gif, "a GIF"), check_output(*out.gif, inputs, out.force, in_dir(*out.gif));
+    if (out.apng)
+        refuse_stdout("animate", *out.apng, "an APNG"), check_output(*out.apng, inputs, out.force, in_dir(*out.apng));
+    if (out.gif)
+        refuse_stdout("animate", *out.gif, "a GIF"), check_output(*out.gif, inputs, out.force, in_dir(*out.gif));
     if (out.apng && out.gif && std::filesystem::absolute(*out.apng) == std::filesystem::absolute(*out.gif))
         throw UsageError("animate: --apng and --gif name the same file");
 
@@ -286,9 +293,9 @@ inline int run_animate(std::span<const std::string_view> argv) {
                 const double length = has_clips ? double(s.clips()[clip].duration()) : 0.0;
                 const FrameSchedule schedule = make_schedule(length, clamp, 30.0, fps, duration, frames);
                 animate_surface(s, schedule, out, file, inputs);
-                written = has_clips ? (s.clips()[clip].name.empty() ? "clip " + std::to_string(clip)
-                                                                     : s.clips()[clip].name)
-                                    : "the bind pose";
+                written = has_clips
+                              ? (s.clips()[clip].name.empty() ? "clip " + std::to_string(clip) : s.clips()[clip].name)
+                              : "the bind pose";
                 count = schedule.count, rate = schedule.fps;
             },
             any);

@@ -1,8 +1,8 @@
 #pragma once
 // Shared pieces of the zahir tool: exit codes, usage errors, and a small option parser.
 
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,8 +21,8 @@
 #include "zahir/core/error.hpp"
 #include "zahir/core/material.hpp"
 #include "zahir/core/types.hpp"
-#include "zahir/surface/orientation.hpp"
 #include "zahir/io/detail/output.hpp"
+#include "zahir/surface/orientation.hpp"
 
 namespace zahir::cli {
 
@@ -113,7 +113,8 @@ public:
     /// One option under either of two names ("-o" and "--output"); both given is an error.
     std::optional<std::string> value(std::string_view name, std::string_view alias) {
         auto a = value(name), b = value(alias);
-        if (a && b) throw UsageError(command_ + ": give " + std::string(name) + " or " + std::string(alias) + ", not both");
+        if (a && b)
+            throw UsageError(command_ + ": give " + std::string(name) + " or " + std::string(alias) + ", not both");
         return a ? a : b;
     }
 
@@ -140,7 +141,10 @@ public:
     std::vector<std::pair<std::string, std::optional<std::string>>> given() const {
         std::vector<std::pair<std::string, std::optional<std::string>>> out;
         for (const auto& o : options_)
-            if (o.used) out.emplace_back(o.name, o.value ? o.value : o.next && is_consumed(*o.next_index) ? o.next : std::nullopt);
+            if (o.used)
+                out.emplace_back(o.name, o.value                                ? o.value
+                                         : o.next && is_consumed(*o.next_index) ? o.next
+                                                                                : std::nullopt);
         return out;
     }
 
@@ -161,8 +165,8 @@ public:
 private:
     struct Item {
         std::string name;
-        std::optional<std::string> value;       // --name=value
-        std::optional<std::string> next;        // the argument after --name, when it is not an option
+        std::optional<std::string> value;  // --name=value
+        std::optional<std::string> next;   // the argument after --name, when it is not an option
         std::optional<std::size_t> next_index;
         bool used = false;
     };
@@ -344,7 +348,8 @@ inline void check_output(const std::filesystem::path& out, std::span<const std::
 
 /// Refuses every output that is an input: for inputs known only once the file is loaded (an MTL, its textures,
 /// an MD2 skin, a glTF buffer), checked before the work starts.
-inline void check_not_inputs(std::span<const std::filesystem::path> outputs, std::span<const std::filesystem::path> inputs) {
+inline void check_not_inputs(std::span<const std::filesystem::path> outputs,
+                             std::span<const std::filesystem::path> inputs) {
     std::error_code ec;
     for (const auto& out : outputs)
         for (const auto& in : inputs)
@@ -359,7 +364,8 @@ inline void check_mesh_output(const std::string& command, const std::filesystem:
     std::string ext = out.extension().string();
     for (auto& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (ext != ".ply" && ext != ".obj" && ext != ".off")
-        throw UsageError(command + ": " + out.string() + ": unknown mesh format '" + ext + "' (write .ply, .obj or .off)");
+        throw UsageError(command + ": " + out.string() + ": unknown mesh format '" + ext +
+                         "' (write .ply, .obj or .off)");
 }
 
 /// FILE and, when it is a folder of frames, every frame file in it: what the command reads.

@@ -120,7 +120,8 @@ inline int run_curvature(std::span<const std::string_view> argv) {
         for (std::size_t v = 0; v < nv; ++v) {
             for (int i = 0; i < 3; ++i) cols[static_cast<std::size_t>(i)][v] = k.d1[v][i];
             for (int i = 0; i < 3; ++i) cols[static_cast<std::size_t>(3 + i)][v] = k.d2[v][i];
-            for (int i = 0; i < 4; ++i) cols[static_cast<std::size_t>(6 + i)][v] = c.derivatives.c[v][static_cast<std::size_t>(i)];
+            for (int i = 0; i < 4; ++i)
+                cols[static_cast<std::size_t>(6 + i)][v] = c.derivatives.c[v][static_cast<std::size_t>(i)];
         }
         const char* names[] = {"d1x", "d1y", "d1z", "d2x", "d2y", "d2z", "c0", "c1", "c2", "c3"};
         std::vector<io::VertexProperty> props = {{"k1", k.k1}, {"k2", k.k2}};

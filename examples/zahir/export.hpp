@@ -7,15 +7,16 @@
 #include <variant>
 
 #include "cli.hpp"
-#include "print_pipeline.hpp"
 #include "gltf_info.hpp"
 #include "keyframe_input.hpp"
+#include "print_pipeline.hpp"
 #include "skinned_input.hpp"
 #include "zahir/io/write_mesh.hpp"
 
 namespace zahir::cli {
 
-inline constexpr std::string_view export_help = R"(usage: zahir export FILE [--animation NAME] [--time S | --frame N] -o OUT
+inline constexpr std::string_view export_help =
+    R"(usage: zahir export FILE [--animation NAME] [--time S | --frame N] -o OUT
 
 Writes FILE's surface as it is at one instant: positions and normals after interpolation (.ply carries
 nx ny nz, .obj writes vn and, when FILE has texture coordinates, vt per corner; .off has positions only).
@@ -58,7 +59,7 @@ inline int export_gltf(const std::filesystem::path& input, const std::filesystem
     check_coordinates(input.string(), s.positions());
     check_not_inputs(std::span(&output, 1), material_files(s.materials()));
     io::write_mesh(output, s);
-    const std::string name = !has_clips ? std::string("the bind pose")
+    const std::string name = !has_clips                     ? std::string("the bind pose")
                              : s.clips()[clip].name.empty() ? "clip " + std::to_string(clip)
                                                             : s.clips()[clip].name;
     std::cout << "wrote " << output.string() << ": " << s.num_vertices() << " vertices, " << s.num_faces()
@@ -107,7 +108,8 @@ inline int run_export(std::span<const std::string_view> argv) {
             if (frame) {
                 if (static_cast<unsigned long long>(*frame) >= s.animation().frame_count)
                     throw UsageError("export: --frame " + std::to_string(*frame) + " is beyond the " +
-                                     std::to_string(s.animation().frame_count) + " frames of '" + s.animation().name + "'");
+                                     std::to_string(s.animation().frame_count) + " frames of '" + s.animation().name +
+                                     "'");
                 s.set_frame(static_cast<Index>(*frame));
             } else {
                 s.set_time(time.value_or(0.0));

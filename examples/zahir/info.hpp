@@ -5,16 +5,17 @@
 #include <iostream>
 
 #include "cli.hpp"
-#include "summary.hpp"
+#include "gltf_info.hpp"
 #include "md2_info.hpp"
 #include "orient_input.hpp"
-#include "gltf_info.hpp"
+#include "summary.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/io/load.hpp"
 
 namespace zahir::cli {
 
-inline const std::string info_help = std::string(R"(usage: zahir info [options] FILE
+inline const std::string info_help =
+    std::string(R"(usage: zahir info [options] FILE
 
 Loads FILE (.obj with .mtl, .off, .ply ASCII or binary, .stl ASCII or binary, .md2, .gltf, .glb) and prints
 one JSON object:
@@ -39,7 +40,9 @@ turned Y-up on load (axis_conversion: (x, y, z) -> (x, z, -y)), so it stands as 
 
 options:
   --weld     merge vertices at identical positions before building the mesh
-)") + std::string(orient_help) + std::string(up_axis_help) + R"(  -h, --help this text
+)") +
+    std::string(orient_help) + std::string(up_axis_help) +
+    R"(  -h, --help this text
 )"
     "\nFor .gltf and .glb (glTF 2.0) the object holds instead: file, format, nodes, meshes, skins, materials,\n"
     "textures, images, mesh_node (the first), mesh_nodes and skins_used (of the default scene, all loaded),\n"

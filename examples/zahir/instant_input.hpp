@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <iostream>
 #include <optional>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <variant>
 
 #include "cli.hpp"
@@ -83,8 +83,10 @@ void visit_instant(const std::filesystem::path& file, const Instant& at, const s
         f(s);
     } else {
         if (at.given())
-            throw UsageError(command + ": --animation and --time are for animated inputs (.md2, .gltf, .glb, a "
-                             "folder of frames; --frame for the keyframe ones); " + file.string() + " is one mesh");
+            throw UsageError(command +
+                             ": --animation and --time are for animated inputs (.md2, .gltf, .glb, a "
+                             "folder of frames; --frame for the keyframe ones); " +
+                             file.string() + " is one mesh");
         const auto loaded = load_oriented(file, input);
         f(loaded.surface);
     }

@@ -42,7 +42,9 @@ to stderr when it is a terminal.
   --force              replace existing outputs (an input is never replaced)
   --print-pipeline     print the pipeline file (zahir run) that writes the same files, and write nothing
   -h, --help           this text
-)") + std::string(instant_help) + std::string(orient_help) + std::string(up_axis_help) + std::string(view_help) + std::string(image_help) + std::string(egl_help);
+)") + std::string(instant_help) + std::string(orient_help) +
+                                       std::string(up_axis_help) + std::string(view_help) + std::string(image_help) +
+                                       std::string(egl_help);
 
 struct LappedCliOptions {
     std::string field = "principal";
@@ -63,8 +65,8 @@ public:
         if (now - start_ < std::chrono::seconds(1) || now - last_ < std::chrono::milliseconds(500)) return;
         last_ = now;
         shown_ = true;
-        out_ << "\rzahir lapped: " << covered << "/" << faces << " faces covered (" << covered * 100 / std::max<std::size_t>(faces, 1)
-             << "%)" << std::flush;
+        out_ << "\rzahir lapped: " << covered << "/" << faces << " faces covered ("
+             << covered * 100 / std::max<std::size_t>(faces, 1) << "%)" << std::flush;
     }
     void finish() {
         if (shown_) out_ << "\n" << std::flush;

@@ -19,12 +19,12 @@ namespace zahir::cli {
 
 /// Thresholds and parameters of the families, in RTSC's units (feature size fs).
 struct LineFamilyOptions {
-    float sug_thresh = 0.01f;   // suggestive contours, / fs^2
+    float sug_thresh = 0.01f;                  // suggestive contours, / fs^2
     TestRule sc_rule = TestRule::nonnegative;  // --sc-test: Zahir's test >= 0, or RTSC's test / n.v >= 0
-    float sh_thresh = 0.02f;    // suggestive highlights, / fs^2
-    float ph_thresh = 0.04f;    // principal highlights, / fs^2
-    float ridge_thresh = 0.1f;  // ridges and valleys, / fs
-    float ar_thresh = 0.1f;     // apparent ridges, / fs^2
+    float sh_thresh = 0.02f;                   // suggestive highlights, / fs^2
+    float ph_thresh = 0.04f;                   // principal highlights, / fs^2
+    float ridge_thresh = 0.1f;                 // ridges and valleys, / fs
+    float ar_thresh = 0.1f;                    // apparent ridges, / fs^2
     float crease_angle = 30.0f;
     Vec3 light{0.0f, 0.0f, 1.0f};
     std::vector<float> isophote_levels;
@@ -44,7 +44,8 @@ inline bool family_needs_curvature(const std::string& family) {
 
 /// The library's frame path (FrameExtractor: one sign pass, one face scan, view terms only where the lines are)
 /// draws these families; the others go through append_family with the frame's view terms.
-inline std::optional<FrameFamily> frame_family(const std::string& family, float feature_size, const LineFamilyOptions& o) {
+inline std::optional<FrameFamily> frame_family(const std::string& family, float feature_size,
+                                               const LineFamilyOptions& o) {
     if (family == "silhouette") return Silhouette{};
     if (family == "suggestive") return SuggestiveContour{feature_size, o.sug_thresh, o.sc_rule};
     if (family == "suggestive_highlight") return SuggestiveHighlight{feature_size, o.sh_thresh, o.sc_rule};
@@ -54,8 +55,8 @@ inline std::optional<FrameFamily> frame_family(const std::string& family, float 
 /// Appends the polylines of one family (by its CLI and JSON name) for this view; UsageError for a name it
 /// does not know.
 template <class S>
-void append_family(const std::string& family, const S& s, const LineView& view,
-                          const ViewTerms& terms, const LineFamilyOptions& o, std::vector<Polyline>& lines) {
+void append_family(const std::string& family, const S& s, const LineView& view, const ViewTerms& terms,
+                   const LineFamilyOptions& o, std::vector<Polyline>& lines) {
     const auto append = [&](std::vector<Polyline>&& more) {
         lines.insert(lines.end(), std::make_move_iterator(more.begin()), std::make_move_iterator(more.end()));
     };
@@ -63,9 +64,11 @@ void append_family(const std::string& family, const S& s, const LineView& view,
     if (family == "silhouette") {
         append(ContourExtractor<Silhouette>().extract(s, view, terms));
     } else if (family == "suggestive") {
-        append(ContourExtractor<SuggestiveContour>(SuggestiveContour{fs, o.sug_thresh, o.sc_rule}).extract(s, view, terms));
+        append(ContourExtractor<SuggestiveContour>(SuggestiveContour{fs, o.sug_thresh, o.sc_rule})
+                   .extract(s, view, terms));
     } else if (family == "suggestive_highlight") {
-        append(ContourExtractor<SuggestiveHighlight>(SuggestiveHighlight{fs, o.sh_thresh, o.sc_rule}).extract(s, view, terms));
+        append(ContourExtractor<SuggestiveHighlight>(SuggestiveHighlight{fs, o.sh_thresh, o.sc_rule})
+                   .extract(s, view, terms));
     } else if (family == "ridge") {
         append(ContourExtractor<Ridge>(Ridge{fs, o.ridge_thresh}).extract(s, view, terms));
     } else if (family == "valley") {
@@ -84,8 +87,8 @@ void append_family(const std::string& family, const S& s, const LineView& view,
     } else {
         bool known = false;
         for (const auto& [f, text] : line_family_names) known |= text == family;
-        throw UsageError("lines: " + (known ? "'" + family + "' is not available yet"
-                                            : "unknown line family '" + family + "'"));
+        throw UsageError("lines: " +
+                         (known ? "'" + family + "' is not available yet" : "unknown line family '" + family + "'"));
     }
 }
 

@@ -50,7 +50,8 @@ inline std::string default_colors_help(std::size_t indent, std::size_t width = 1
     return out + std::string(indent, ' ') + line + "\n";
 }
 
-inline const std::string line_families_help = std::string(R"(  --lines LIST            comma-separated families:
+inline const std::string line_families_help =
+    std::string(R"(  --lines LIST            comma-separated families:
                             silhouette  all occluding contours, n.v = 0
                             suggestive  suggestive contours (DeCarlo 2003): kr = 0 where
                                         tan(theta) Dw kr > T / feature_size^2 (needs curvature)
@@ -89,7 +90,8 @@ strokes (the same in PNG and SVG):
   --line-width PX         stroke width in pixels (default 2), or FAMILY:PX[/FAMILY:PX...] for some families
   --line-color COLOR      R,G,B (0-255) for every family, or FAMILY:R,G,B[/FAMILY:R,G,B...] for some;
                           the defaults:
-)") + default_colors_help(26) + R"(  --fade                  fade suggestive contours in by their strength (DeCarlo 2004)
+)") +
+    default_colors_help(26) + R"(  --fade                  fade suggestive contours in by their strength (DeCarlo 2004)
   --taper PX              narrow open ends to a point over PX pixels (default 0: none)
   --width-by MODE         constant | depth | curvature: wider when nearer, or thinner round tight bends
                           (default constant)
@@ -151,8 +153,9 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
     o.families = split_list(args.value("--lines").value_or(default_families));
     for (const auto& f : o.families)
         if (!family_available(f))
-            throw UsageError(command + ": " + (detail::family_named(f) ? "'" + f + "' is not available yet"
-                                                                       : "unknown line family '" + f + "'"));
+            throw UsageError(
+                command + ": " +
+                (detail::family_named(f) ? "'" + f + "' is not available yet" : "unknown line family '" + f + "'"));
     if (const auto v = args.value("--visibility")) {
         if (*v != "none" && *v != "raycast" && *v != "depth")
             throw UsageError(command + ": --visibility must be none, raycast or depth, got '" + *v + "'");
@@ -192,8 +195,8 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
     const auto positive = [&](const char* name, float& field, float lo, float hi) {
         if (const auto v = args.number<float>(name)) {
             if (!(*v >= lo && *v <= hi))
-                throw UsageError(command + ": " + name + " must be from " + std::to_string(lo).substr(0, 4) +
-                                 " to " + std::to_string(int(hi)));
+                throw UsageError(command + ": " + name + " must be from " + std::to_string(lo).substr(0, 4) + " to " +
+                                 std::to_string(int(hi)));
             field = *v;
         }
     };
@@ -225,9 +228,10 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
         if (v->find(':') == std::string::npos) {
             o.colors.fill(detail::parse_color(command + ": --line-color", *v));
         } else {
-            per_family("--line-color", *v, "FAMILY:R,G,B", [&](std::size_t k, const std::string& value, const std::string&) {
-                o.colors[k] = detail::parse_color(command + ": --line-color", value);
-            });
+            per_family("--line-color", *v, "FAMILY:R,G,B",
+                       [&](std::size_t k, const std::string& value, const std::string&) {
+                           o.colors[k] = detail::parse_color(command + ": --line-color", value);
+                       });
         }
     }
     o.fade = args.flag("--fade");
@@ -297,8 +301,7 @@ std::vector<Polyline> extract_lines(const S& s, const LineOptions& o, const rend
             if (curvature)
                 compute_view_terms_along(s.normals(), s.curvature(), s.curvature_derivatives(), towards_viewer,
                                          camera.eye, *terms);
-            else
-                compute_view_terms_along(s, towards_viewer, camera.eye, *terms);
+            else compute_view_terms_along(s, towards_viewer, camera.eye, *terms);
         }
         if (!terms) terms = curvature ? s.view_terms(view.eye) : compute_view_terms(s, view);
         append_family(o.families[i], s, view, *terms, fo, lines);

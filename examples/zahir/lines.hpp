@@ -32,8 +32,9 @@ options:
   -o, --output PATH       where to write (.json or .svg; - for standard output, JSON unless --format svg)
   --format json|svg       the output's format (default: PATH's extension)
   (--lines defaults to silhouette,boundary)
-)") + std::string(line_families_help) + std::string(instant_help) + std::string(orient_help) +
-                                std::string(up_axis_help) + R"(
+)") + std::string(line_families_help) +
+                                      std::string(instant_help) + std::string(orient_help) + std::string(up_axis_help) +
+                                      R"(
   The camera is zahir render's (the same options and defaults give the same view); --size is the SVG's.
 )" + std::string(view_help) + R"(
   --force                 replace OUT if it exists

@@ -36,7 +36,8 @@ struct Command {
 
 const Command commands[] = {
     {"info", "print what a mesh file holds, as one JSON object", info_help, run_info},
-    {"lines", "extract line drawings (silhouettes, suggestive contours, creases...) as JSON or SVG", lines_help, run_lines},
+    {"lines", "extract line drawings (silhouettes, suggestive contours, creases...) as JSON or SVG", lines_help,
+     run_lines},
     {"curvature", "per-vertex principal curvatures, directions and derivatives to CSV or PLY", curvature_help,
      run_curvature},
     {"export", "write an animated surface at one time as PLY, OBJ or OFF", export_help, run_export},
@@ -45,10 +46,8 @@ const Command commands[] = {
     {"render", "draw a mesh offscreen in one NPR style into a PNG", render_help, run_render},
     {"gallery", "draw a mesh in every style into a folder of PNGs", gallery_help, run_gallery},
     {"lapped", "cover a mesh with lapped-texture patches and draw them into a PNG", lapped_help, run_lapped},
-    {"run", "run a pipeline file (TOML): inputs x views x frames to PNG, SVG, JSON; shards, resume", run_help,
-     run_run},
-    {"manifest", "merge the manifests of a run's shards; report missing and failed jobs", manifest_help,
-     run_manifest},
+    {"run", "run a pipeline file (TOML): inputs x views x frames to PNG, SVG, JSON; shards, resume", run_help, run_run},
+    {"manifest", "merge the manifests of a run's shards; report missing and failed jobs", manifest_help, run_manifest},
     {"tam", "generate a tonal art map (hatching textures) as PNG files", tam_help, run_tam},
 };
 

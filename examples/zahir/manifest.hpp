@@ -76,12 +76,12 @@ inline std::vector<ManifestEntry> read_manifest(const std::filesystem::path& fil
             e.seconds = j.at("seconds").get<double>();
             e.status = j.at("status").get<std::string>();
             e.message = j.at("message").get<std::string>();
-            if (e.of == 0 || e.job >= e.of) throw std::out_of_range("job " + std::to_string(e.job) + " of " +
-                                                                    std::to_string(e.of));
+            if (e.of == 0 || e.job >= e.of)
+                throw std::out_of_range("job " + std::to_string(e.job) + " of " + std::to_string(e.of));
             out.push_back(std::move(e));
         } catch (const std::exception& e) {
-            throw UsageError(file.string() + ":" + std::to_string(number) + ": not a manifest entry (" +
-                             e.what() + ")");
+            throw UsageError(file.string() + ":" + std::to_string(number) + ": not a manifest entry (" + e.what() +
+                             ")");
         }
     }
     return out;
@@ -115,7 +115,8 @@ inline int run_manifest(std::span<const std::string_view> argv) {
     }
     const auto out = args.output();
     const auto words = args.finish();
-    if (words.empty() || words[0] != "merge") throw UsageError("manifest: expected 'merge' (see zahir manifest --help)");
+    if (words.empty() || words[0] != "merge")
+        throw UsageError("manifest: expected 'merge' (see zahir manifest --help)");
     if (words.size() < 2) throw UsageError("manifest merge: give the shard manifests");
     std::map<std::size_t, ManifestEntry> jobs;
     std::optional<ManifestEntry> first;
@@ -150,7 +151,8 @@ inline int run_manifest(std::span<const std::string_view> argv) {
     }
     std::cerr << "manifest: " << of << " jobs: " << (jobs.size() - failed.size()) << " ok, " << failed.size()
               << " failed, " << missing.size() << " missing\n";
-    for (const auto j : failed) std::cerr << "manifest: failed: job " << j << " " << jobs[j].id << ": " << jobs[j].message << "\n";
+    for (const auto j : failed)
+        std::cerr << "manifest: failed: job " << j << " " << jobs[j].id << ": " << jobs[j].message << "\n";
     if (!missing.empty()) std::cerr << "manifest: missing: jobs " << ranges(missing) << "\n";
     return failed.empty() && missing.empty() ? exit_ok : exit_jobs_failed;
 }

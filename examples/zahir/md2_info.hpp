@@ -6,8 +6,8 @@
 #include <string>
 
 #include "cli.hpp"
-#include "summary.hpp"
 #include "keyframe_input.hpp"
+#include "summary.hpp"
 #include "zahir/io/json.hpp"
 #include "zahir/io/md2.hpp"
 #include "zahir/surface/mesh_report.hpp"
@@ -38,8 +38,9 @@ inline int run_info_md2(const std::string& file, UpAxis up) {
     json.field("vertices", report.vertices).field("faces", report.faces);
     // Vertices beyond the file's are copies made so that no triangle is dropped (their count is in warnings).
     json.field("file_vertices", std::size_t(f.header.num_xyz));
-    json.field("duplicated_vertices", loaded.model.source_vertex.empty() ? std::size_t{0}
-                                                                          : loaded.model.source_vertex.size() - std::size_t(f.header.num_xyz));
+    json.field("duplicated_vertices", loaded.model.source_vertex.empty()
+                                          ? std::size_t{0}
+                                          : loaded.model.source_vertex.size() - std::size_t(f.header.num_xyz));
     json.field("file_triangles", f.triangles.size());
     json.field("boundary_edges", report.boundary_edges).field("components", report.components);
     write_orientation(json, orientation(s));

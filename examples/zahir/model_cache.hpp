@@ -66,25 +66,29 @@ private:
 
 /// FILE's polygons (io::load_polygons), read once per run scope.
 inline mesh::PolygonSoup cached_polygons(const std::filesystem::path& file) {
-    return ModelCache::get("polygons|" + file.string(), [&] { return io::load_polygons(file); }, true);
+    return ModelCache::get(
+        "polygons|" + file.string(), [&] { return io::load_polygons(file); }, true);
 }
 
 /// FILE as a surface (io::load_surface), built once per run scope and set of options from its polygons.
 inline io::LoadedSurface cached_surface(const std::filesystem::path& file, const io::LoadOptions& o) {
     const std::string key = "surface|" + std::to_string(o.weld) + std::to_string(int(o.normals)) +
                             std::to_string(int(o.orient)) + std::to_string(int(o.up_axis)) + "|" + file.string();
-    return ModelCache::get(key, [&] { return io::surface_from_polygons(cached_polygons(file), file.string(), o); }, false);
+    return ModelCache::get(
+        key, [&] { return io::surface_from_polygons(cached_polygons(file), file.string(), o); }, false);
 }
 
 /// An MD2 file (io::load_md2), read once per run scope and set of options.
 inline io::LoadedMd2 cached_md2(const std::filesystem::path& file, const io::Md2Options& o) {
     const std::string key = "md2|" + std::to_string(o.fps) + "|" + std::to_string(int(o.up_axis)) + "|" + file.string();
-    return ModelCache::get(key, [&] { return io::load_md2(file, o); }, true);
+    return ModelCache::get(
+        key, [&] { return io::load_md2(file, o); }, true);
 }
 
 /// A glTF file (io::load_gltf), read once per run scope.
 inline io::GltfFile cached_gltf(const std::filesystem::path& file) {
-    return ModelCache::get("gltf|" + file.string(), [&] { return io::load_gltf(file); }, true);
+    return ModelCache::get(
+        "gltf|" + file.string(), [&] { return io::load_gltf(file); }, true);
 }
 
 }  // namespace zahir::cli

@@ -121,9 +121,10 @@ public:
         for (auto&& [k, v] : root) {
             const std::string name(k.str());
             if (name != "input" && name != "camera" && name != "manifest" && !command_mask(name))
-                throw error_at(file_, line(k), name, "unknown key (a pipeline has [input], [camera], [[render]], "
-                                                     "[[lines]], [[animate]], [[lapped]], [[curvature]], [[export]] "
-                                                     "and manifest)");
+                throw error_at(file_, line(k), name,
+                               "unknown key (a pipeline has [input], [camera], [[render]], "
+                               "[[lines]], [[animate]], [[lapped]], [[curvature]], [[export]] "
+                               "and manifest)");
         }
         if (const auto* m = root.get("manifest")) p.manifest = path_value("manifest", *m);
         const toml::table* input = table_at(root, "input", true);
@@ -149,13 +150,15 @@ public:
             if (command == "animate")
                 for (const char* k : {"time", "times", "frames", "frame"})
                     if (const auto* n = input->get(k))
-                        throw error_at(file_, line(*n), k, "does not go with [[animate]] (which writes every frame "
-                                                           "of its fps, duration or frames)");
+                        throw error_at(file_, line(*n), k,
+                                       "does not go with [[animate]] (which writes every frame "
+                                       "of its fps, duration or frames)");
         }
         if (p.outputs.empty())
-            throw error_at(file_, 1, "", "no outputs: give a [[render]] (PNG), [[lines]] (JSON, SVG), [[animate]] "
-                                         "(frames), [[lapped]] (PNG), [[curvature]] (CSV, PLY) or [[export]] "
-                                         "(a posed mesh) table");
+            throw error_at(file_, 1, "",
+                           "no outputs: give a [[render]] (PNG), [[lines]] (JSON, SVG), [[animate]] "
+                           "(frames), [[lapped]] (PNG), [[curvature]] (CSV, PLY) or [[export]] "
+                           "(a posed mesh) table");
         return p;
     }
 
@@ -175,8 +178,9 @@ private:
     }
 
     UsageError wrong_type(const std::string& key, const toml::node& n, std::string_view expects) const {
-        return error_at(file_, line(n), key, "expects " + std::string(expects) + ", got " +
-                                                 std::string(toml::impl::node_type_friendly_names[int(n.type())]));
+        return error_at(file_, line(n), key,
+                        "expects " + std::string(expects) + ", got " +
+                            std::string(toml::impl::node_type_friendly_names[int(n.type())]));
     }
 
     std::string string_value(const std::string& key, const toml::node& n) const {
@@ -227,8 +231,8 @@ private:
             for (std::size_t i = 0; i < a->size(); ++i) {
                 const toml::node& x = *a->get(i);
                 if (!x.is_number()) throw wrong_type(name, x, "a number");
-                out += (i ? sep : "") + (x.is_integer() ? std::to_string(*x.value<std::int64_t>())
-                                                        : number_text(*x.value<double>()));
+                out += (i ? sep : "") +
+                       (x.is_integer() ? std::to_string(*x.value<std::int64_t>()) : number_text(*x.value<double>()));
             }
             return out;
         };
@@ -374,8 +378,7 @@ private:
         const char* given = nullptr;
         for (const char* k : {"time", "times", "frames", "frame"})
             if (t.get(k)) {
-                if (given)
-                    throw error_at(file_, line(*t.get(k)), k, std::string("does not go with '") + given + "'");
+                if (given) throw error_at(file_, line(*t.get(k)), k, std::string("does not go with '") + given + "'");
                 given = k;
             }
         if (const auto* n = t.get("fps"); n && std::string_view(given ? given : "") != "frames")
@@ -385,9 +388,10 @@ private:
             std::error_code ec;
             for (const auto& in : p.inputs)
                 if (!is_gltf_path(in) && !is_md2_path(in) && !std::filesystem::is_directory(in, ec))
-                    throw error_at(file_, line(*t.get(key)), key, in.string() + " is one mesh; '" + key +
-                                                                      "' is for animated inputs (.md2, .gltf, "
-                                                                      ".glb, a folder of frames)");
+                    throw error_at(file_, line(*t.get(key)), key,
+                                   in.string() + " is one mesh; '" + key +
+                                       "' is for animated inputs (.md2, .gltf, "
+                                       ".glb, a folder of frames)");
         }
         if (given && std::string_view(given) == "frame") {
             const auto n = integer_value("frame", *t.get("frame"), 0, 1 << 24);
@@ -403,14 +407,16 @@ private:
         } else {
             const toml::node& n = *t.get("frames");
             const toml::array* a = n.as_array();
-            if (!a || a->size() < 2 || a->size() > 3) throw wrong_type("frames", n, "[FIRST, LAST] or [FIRST, LAST, STEP]");
+            if (!a || a->size() < 2 || a->size() > 3)
+                throw wrong_type("frames", n, "[FIRST, LAST] or [FIRST, LAST, STEP]");
             const auto first = integer_value("frames", *a->get(0), 0, 1 << 24);
             const auto last = integer_value("frames", *a->get(1), first, first + 100000);
             const auto step = a->size() == 3 ? integer_value("frames", *a->get(2), 1, 100000) : 1;
             double fps = 24.0;
             if (const auto* f = t.get("fps")) fps = number_value("fps", *f);
             if (!(fps > 0)) throw error_at(file_, line(*t.get("fps")), "fps", "must be positive");
-            for (auto f = first; f <= last; f += step) p.frames.push_back({std::to_string(f), double(f) / fps, std::nullopt});
+            for (auto f = first; f <= last; f += step)
+                p.frames.push_back({std::to_string(f), double(f) / fps, std::nullopt});
         }
     }
 
@@ -439,7 +445,8 @@ private:
                 {"front", {0, NAN}},  {"back", {180, NAN}}, {"right", {90, NAN}},
                 {"left", {-90, NAN}}, {"top", {0, 90}},     {"bottom", {0, -90}}};
             for (const auto& v : strings_value("views", *views)) {
-                const auto* it = std::find_if(std::begin(named), std::end(named), [&](auto& x) { return x.first == v; });
+                const auto* it =
+                    std::find_if(std::begin(named), std::end(named), [&](auto& x) { return x.first == v; });
                 if (it == std::end(named))
                     throw error_at(file_, line(*views), "views",
                                    "unknown view '" + v + "' (front, back, left, right, top, bottom)");
@@ -481,8 +488,8 @@ private:
                            const std::vector<OptionArg>& camera_args) {
         const unsigned mask = command_mask(command);
         OutputSpec o;
-        o.command = Command(std::find(std::begin(command_names), std::end(command_names), command) -
-                            std::begin(command_names));
+        o.command =
+            Command(std::find(std::begin(command_names), std::end(command_names), command) - std::begin(command_names));
         o.line = line(t);
         // The table's own keys: the files it writes (name templates), render's styles and shader.
         std::vector<std::pair<std::string_view, std::string_view>> files{{"output", "-o"}};

@@ -14,9 +14,9 @@ namespace zahir::cli::pipeline {
 
 struct Job {
     std::size_t index = 0, input = 0, frame = 0, view = 0;
-    std::string id;                               // MODEL/FRAME/VIEW
-    std::vector<std::filesystem::path> outputs;   // every file of every OutputPlan, in plan order
-    std::vector<std::size_t> first;               // plan k's files: outputs[first[k]] to outputs[first[k + 1]]
+    std::string id;                              // MODEL/FRAME/VIEW
+    std::vector<std::filesystem::path> outputs;  // every file of every OutputPlan, in plan order
+    std::vector<std::size_t> first;              // plan k's files: outputs[first[k]] to outputs[first[k + 1]]
 
     const std::filesystem::path& output(std::size_t plan) const { return outputs[first[plan]]; }
 };
@@ -46,8 +46,9 @@ inline std::string expand_name(const Pipeline& p, const OutputPlan& o, const std
         else if (field == "time") out += number_text(frame.time.value_or(0.0));
         else if (field == "style") out += style_field(o);
         else
-            throw error_at(p.file, o.line, "output", "unknown field {" + field +
-                                                         "} in '" + name + "' ({model}, {view}, {style}, {frame}, {time})");
+            throw error_at(
+                p.file, o.line, "output",
+                "unknown field {" + field + "} in '" + name + "' ({model}, {view}, {style}, {frame}, {time})");
         i = end;
     }
     return out;
@@ -95,7 +96,8 @@ inline std::pair<std::size_t, std::size_t> parse_shard(const std::string& text) 
     };
     if (slash == std::string::npos || !num(std::string_view(text).substr(0, slash), k) ||
         !num(std::string_view(text).substr(slash + 1), n) || n == 0 || k >= n)
-        throw UsageError("run: --shard expects K/N with 0 <= K < N (a job array's index and count), got '" + text + "'");
+        throw UsageError("run: --shard expects K/N with 0 <= K < N (a job array's index and count), got '" + text +
+                         "'");
     return {k, n};
 }
 

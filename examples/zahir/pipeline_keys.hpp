@@ -42,9 +42,9 @@ inline constexpr unsigned for_render = 1, for_lines = 2, for_animate = 4, for_la
                           for_export = 32;
 inline constexpr unsigned for_all = 63;
 inline constexpr unsigned for_views = for_render | for_lines | for_animate | for_lapped;  // the camera options
-inline constexpr unsigned for_pictures = for_render | for_animate | for_lapped;  // the image options
-inline constexpr unsigned for_strokes = for_render | for_lines | for_animate;    // the line options
-inline constexpr unsigned for_styles = for_render | for_animate;                 // the styles' parameters
+inline constexpr unsigned for_pictures = for_render | for_animate | for_lapped;           // the image options
+inline constexpr unsigned for_strokes = for_render | for_lines | for_animate;             // the line options
+inline constexpr unsigned for_styles = for_render | for_animate;                          // the styles' parameters
 
 /// The output tables, and the command each stands for.
 inline constexpr std::string_view command_names[] = {"render", "lines", "animate", "lapped", "curvature", "export"};
@@ -143,10 +143,18 @@ struct OtherOption {
     unsigned commands;
 };
 inline constexpr OtherOption other_options[] = {
-    {"-o", "output", for_all},          {"--output", "output", for_all},  {"--apng", "apng", for_animate},
-    {"--gif", "gif", for_animate},      {"--uv-out", "uv_out", for_lapped}, {"--style", "style", for_render},
-    {"--animation", "animation", for_all}, {"--time", "time", for_all},   {"--frame", "frame", for_all},
-    {"--force", "", for_all},           {"--print-pipeline", "", for_all}, {"-h", "", for_all},
+    {"-o", "output", for_all},
+    {"--output", "output", for_all},
+    {"--apng", "apng", for_animate},
+    {"--gif", "gif", for_animate},
+    {"--uv-out", "uv_out", for_lapped},
+    {"--style", "style", for_render},
+    {"--animation", "animation", for_all},
+    {"--time", "time", for_all},
+    {"--frame", "frame", for_all},
+    {"--force", "", for_all},
+    {"--print-pipeline", "", for_all},
+    {"-h", "", for_all},
     {"--help", "", for_all},
 };
 

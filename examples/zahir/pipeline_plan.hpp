@@ -1,8 +1,8 @@
 #pragma once
 // A pipeline's outputs as the option structs render and lines parse (their own parsers, fed the options the keys
 // stand for), so that `zahir run` draws with the same code as those commands; animate, lapped, curvature and
-// export outputs as those commands' command lines, checked by their parsers before any work. Which output type a table is, is
-// chosen at run time among the compiled ones (a std::variant, no virtual dispatch).
+// export outputs as those commands' command lines, checked by their parsers before any work. Which output type a table
+// is, is chosen at run time among the compiled ones (a std::variant, no virtual dispatch).
 
 #include <string>
 #include <string_view>
@@ -118,8 +118,10 @@ inline CommandPlan plan_command(const Pipeline& p, const OutputSpec& o) {
     if (o.command == Command::curvature)
         for (const auto& in : p.inputs)
             if (is_gltf_path(in) || is_md2_path(in) || std::filesystem::is_directory(in, ec))
-                throw error_at(p.file, o.line, "output", in.string() + " is animated; [[curvature]] reads one mesh "
-                                                         "(write the pose with [[export]], then run on it)");
+                throw error_at(p.file, o.line, "output",
+                               in.string() +
+                                   " is animated; [[curvature]] reads one mesh "
+                                   "(write the pose with [[export]], then run on it)");
     std::vector<std::string> words = plan.words;
     words.push_back(p.inputs.front().string());
     for (const auto& [option, name] : o.names) words.push_back(option + "=" + name);
@@ -151,9 +153,9 @@ inline CommandPlan plan_command(const Pipeline& p, const OutputSpec& o) {
     return plan;
 }
 
-/// What would fail only once a job draws, found now (after the parsers have checked each value's form): a camera whose eye is its target, or whose up is zero or
-/// along the view direction (for every view of the pipeline whose direction is known before the model is
-/// loaded), and a --texture that cannot be read. Each an error at its key.
+/// What would fail only once a job draws, found now (after the parsers have checked each value's form): a camera whose
+/// eye is its target, or whose up is zero or along the view direction (for every view of the pipeline whose direction
+/// is known before the model is loaded), and a --texture that cannot be read. Each an error at its key.
 inline void check_job_values(const Pipeline& p, const OutputSpec& o) {
     const OptionArg *eye = nullptr, *target = nullptr, *up = nullptr;
     std::optional<float> azimuth, elevation;
@@ -208,8 +210,8 @@ inline std::vector<OutputPlan> plan_outputs(const Pipeline& p) {
             if (ext != ".json" && ext != ".svg")
                 throw error_at(p.file, o.line, "output", o.name + ": write .json or .svg");
             if (!plan.ext.empty() && plan.ext != ext)
-                throw error_at(p.file, o.line, "output", "format " + plan.ext.substr(1) + " but " + o.name + " is " +
-                                                             ext.substr(1));
+                throw error_at(p.file, o.line, "output",
+                               "format " + plan.ext.substr(1) + " but " + o.name + " is " + ext.substr(1));
             plan.ext = ext;
             out.push_back({plan, o.name, o.line, o.names});
             continue;

@@ -32,7 +32,8 @@ struct PipelineSections {
 
 /// The sections of the pipeline of `command` with the options `args` was given and FILE `input`; `skip`: options
 /// the caller writes itself.
-inline PipelineSections pipeline_sections(const std::string& command, const Args& args, const std::filesystem::path& input,
+inline PipelineSections pipeline_sections(const std::string& command, const Args& args,
+                                          const std::filesystem::path& input,
                                           std::initializer_list<std::string_view> skip = {}) {
     const auto absolute = absolute_path;
     const unsigned mask = command_mask(command);
@@ -44,7 +45,8 @@ inline PipelineSections pipeline_sections(const std::string& command, const Args
         if (std::find(skip.begin(), skip.end(), option) != skip.end()) continue;
         if (const OtherOption* o = other_option(option, mask)) {
             if (o->key.empty()) continue;
-            if (o->key == "style" || o->key == "animation") *sections[o->key == "style" ? 2 : 0] += std::string(o->key) + " = " + toml_string(*value) + "\n";
+            if (o->key == "style" || o->key == "animation")
+                *sections[o->key == "style" ? 2 : 0] += std::string(o->key) + " = " + toml_string(*value) + "\n";
             else if (o->key == "time")
                 *sections[0] += "time = " + (is_toml_number(*value) ? *value : number_text(std::stod(*value))) + "\n";
             else if (o->key == "frame") *sections[0] += "frame = " + *value + "\n";
@@ -52,9 +54,9 @@ inline PipelineSections pipeline_sections(const std::string& command, const Args
         } else if (const Key* k = key_for_option(option, mask)) {
             const std::optional<std::string> text = k->kind == Kind::path ? std::optional(absolute(*value)) : value;
             const bool stroke = k->section == Section::output && k->commands == for_strokes;
-            (stroke ? out.strokes : *sections[int(k->section)]) += std::string(k->name) + " = " + toml_value(*k, text) + "\n";
-        } else
-            throw UsageError(command + ": --print-pipeline: the pipeline has no key for " + option + " yet");
+            (stroke ? out.strokes : *sections[int(k->section)]) +=
+                std::string(k->name) + " = " + toml_value(*k, text) + "\n";
+        } else throw UsageError(command + ": --print-pipeline: the pipeline has no key for " + option + " yet");
     }
     return out;
 }

@@ -12,8 +12,8 @@
 
 #include "cli.hpp"
 #include "instant_input.hpp"
-#include "orient_input.hpp"
 #include "line_options.hpp"
+#include "orient_input.hpp"
 #include "print_pipeline.hpp"
 #include "view_options.hpp"
 #include "zahir/gl/egl_backend.hpp"
@@ -46,7 +46,8 @@ inline const std::string render_common_help = std::string(view_help) + std::stri
                        (default: half the bounding radius, at most 800 pixels' worth of the picture)
   --tam DIR            hatching: the tonal art map `zahir tam -o DIR` wrote (default: generated, 8 tones)
 model:
-)" + std::string(orient_help) + std::string(up_axis_help) + std::string(instant_help) + R"(  -h, --help           this text
+)" + std::string(orient_help) + std::string(up_axis_help) +
+                                              std::string(instant_help) + R"(  -h, --help           this text
 
 lines (extracted for the view and drawn as strokes over the style; with --style lines, alone over the
 background; `zahir lines` writes the same strokes as SVG):
@@ -79,8 +80,8 @@ every style but edges has the strokes drawn over it (lines: the strokes alone).
 )") + std::string(render_common_help);
 
 enum class Style { phong, gooch, toon, textured, normals, depth, edges, lines, hatching };
-inline constexpr std::array<std::string_view, 9> style_names = {"phong",   "gooch", "toon",  "textured", "normals",
-                                                                 "depth",   "edges", "lines", "hatching"};
+inline constexpr std::array<std::string_view, 9> style_names = {"phong", "gooch", "toon",  "textured", "normals",
+                                                                "depth", "edges", "lines", "hatching"};
 
 /// Everything `render` and `gallery` share.
 struct RenderOptions : ViewOptions {
@@ -88,10 +89,10 @@ struct RenderOptions : ViewOptions {
     gl::Vec4 background{1.0f};
     std::optional<std::filesystem::path> texture;
     int bands = 3;
-    InputOptions input;  // --orient, --up-axis
-    std::optional<Vec3> light;                        // toward the light, model space (unnormalised)
-    float stroke_scale = 0.0f;                        // pixels per map tile; 0: the default rule
-    std::shared_ptr<const npr::TonalArtMap> tam;      // --tam DIR; null: the default map
+    InputOptions input;                           // --orient, --up-axis
+    std::optional<Vec3> light;                    // toward the light, model space (unnormalised)
+    float stroke_scale = 0.0f;                    // pixels per map tile; 0: the default rule
+    std::shared_ptr<const npr::TonalArtMap> tam;  // --tam DIR; null: the default map
 };
 
 /// The view options, then the image's (`toon`: with --bands, and --texture for the textured style).
@@ -145,16 +146,16 @@ inline render::View make_render_view(const RenderOptions& o, const BoundingSpher
 using Backend = gl::EglBackend;
 template <class S>
 using Shaded = render::Pipeline<Backend, render::ShadePass<Backend, S>>;
-using EdgesPipeline = render::Pipeline<Backend, render::ShadePass<Backend, render::GoochShading>,
-                                       render::GBufferPass<Backend>, render::EdgePass<Backend>,
-                                       render::CompositePass<Backend>>;
-using LinesPipeline = render::Pipeline<Backend, render::GBufferPass<Backend>, render::EdgePass<Backend>,
-                                       render::CompositePass<Backend>>;
+using EdgesPipeline =
+    render::Pipeline<Backend, render::ShadePass<Backend, render::GoochShading>, render::GBufferPass<Backend>,
+                     render::EdgePass<Backend>, render::CompositePass<Backend>>;
+using LinesPipeline =
+    render::Pipeline<Backend, render::GBufferPass<Backend>, render::EdgePass<Backend>, render::CompositePass<Backend>>;
 /// The compiled pipelines the command line chooses among (visited once per frame).
-using AnyPipeline = std::variant<Shaded<render::PhongShading>, Shaded<render::GoochShading>,
-                                 Shaded<render::ToonShading>, Shaded<render::TexturedShading>,
-                                 Shaded<render::NormalShading>, Shaded<render::DepthShading>, EdgesPipeline,
-                                 LinesPipeline, Shaded<render::HatchingShading>>;
+using AnyPipeline =
+    std::variant<Shaded<render::PhongShading>, Shaded<render::GoochShading>, Shaded<render::ToonShading>,
+                 Shaded<render::TexturedShading>, Shaded<render::NormalShading>, Shaded<render::DepthShading>,
+                 EdgesPipeline, LinesPipeline, Shaded<render::HatchingShading>>;
 
 // Lines about 2 pixels wide up to 700 pixels high, wider in proportion above.
 inline render::EdgeFilter edge_filter(const RenderOptions& o) {
@@ -197,9 +198,8 @@ inline AnyPipeline make_pipeline(Backend& b, Style style, const RenderOptions& o
                              EdgePass<Backend>(b, edge_filter(o)), CompositePass<Backend>(b));
     if (style == Style::lines)
         return LinesPipeline(GBufferPass<Backend>(b), EdgePass<Backend>(b, edge_filter(o)), CompositePass<Backend>(b));
-    return with_shade_pass(b, style, o, [](auto pass) -> AnyPipeline {
-        return Pipeline<Backend, decltype(pass)>(std::move(pass));
-    });
+    return with_shade_pass(b, style, o,
+                           [](auto pass) -> AnyPipeline { return Pipeline<Backend, decltype(pass)>(std::move(pass)); });
 }
 
 inline Image render_style(Backend& b, const render::GpuMesh<Backend>& mesh, Style style, const RenderOptions& o,
@@ -211,13 +211,13 @@ inline Image render_style(Backend& b, const render::GpuMesh<Backend>& mesh, Styl
 // --- strokes over a style (--lines) ----------------------------------------------------------------------------
 
 template <class S>
-using ShadedLines = render::Pipeline<Backend, render::ShadePass<Backend, S>, render::LinePass<Backend>,
-                                     render::CompositePass<Backend>>;
+using ShadedLines =
+    render::Pipeline<Backend, render::ShadePass<Backend, S>, render::LinePass<Backend>, render::CompositePass<Backend>>;
 using StrokesPipeline = render::Pipeline<Backend, render::LinePass<Backend>, render::CompositePass<Backend>>;
-using AnyLinePipeline = std::variant<ShadedLines<render::PhongShading>, ShadedLines<render::GoochShading>,
-                                     ShadedLines<render::ToonShading>, ShadedLines<render::TexturedShading>,
-                                     ShadedLines<render::NormalShading>, ShadedLines<render::DepthShading>,
-                                     ShadedLines<render::HatchingShading>, StrokesPipeline>;
+using AnyLinePipeline =
+    std::variant<ShadedLines<render::PhongShading>, ShadedLines<render::GoochShading>, ShadedLines<render::ToonShading>,
+                 ShadedLines<render::TexturedShading>, ShadedLines<render::NormalShading>,
+                 ShadedLines<render::DepthShading>, ShadedLines<render::HatchingShading>, StrokesPipeline>;
 
 /// What --lines draws over a style: the polylines extracted for the view, and how their strokes look.
 struct LineDrawing {
@@ -234,7 +234,8 @@ inline AnyLinePipeline make_line_pipeline(Backend& b, Style style, const RenderO
     using namespace render;
     if (style == Style::edges)
         throw UsageError("--lines does not combine with --style edges (image-space edges); use gooch or lines");
-    if (style == Style::lines) return StrokesPipeline(LinePass<Backend>(b, d.builder, d.lines), CompositePass<Backend>(b));
+    if (style == Style::lines)
+        return StrokesPipeline(LinePass<Backend>(b, d.builder, d.lines), CompositePass<Backend>(b));
     return with_shade_pass(b, style, o, [&](auto pass) -> AnyLinePipeline {
         return Pipeline<Backend, decltype(pass), LinePass<Backend>, CompositePass<Backend>>(
             std::move(pass), LinePass<Backend>(b, d.builder, d.lines), CompositePass<Backend>(b));
@@ -262,9 +263,10 @@ inline float hatch_tile(const RenderOptions& o, const BoundingSphere& sphere) {
     if (o.stroke_scale > 0.0f) {
         const render::View v = make_view(o, sphere);
         const float distance = glm::length(v.camera.eye - sphere.center);
-        const float per_pixel = (v.camera.ortho_height > 0.0f ? v.camera.ortho_height
-                                                               : 2.0f * distance * std::tan(glm::radians(v.camera.fov_y) / 2.0f)) /
-                                float(o.height);
+        const float per_pixel =
+            (v.camera.ortho_height > 0.0f ? v.camera.ortho_height
+                                          : 2.0f * distance * std::tan(glm::radians(v.camera.fov_y) / 2.0f)) /
+            float(o.height);
         return o.stroke_scale * per_pixel;
     }
     return 0.5f * sphere.radius * std::max(1.0f, 800.0f / float(std::min(o.width, o.height)));
@@ -411,13 +413,14 @@ inline int run_gallery(std::span<const std::string_view> argv) {
     const std::filesystem::path dir = *out;
     refuse_stdout("gallery", dir, "a folder of PNGs");
     const std::string stem = name ? *name : std::filesystem::path(files[0]).stem().string();
-    if (stem.empty() || stem.find('/') != std::string::npos) throw UsageError("gallery: --name must be a plain file name");
+    if (stem.empty() || stem.find('/') != std::string::npos)
+        throw UsageError("gallery: --name must be a plain file name");
     // The textured style is drawn when the model has UVs and a texture for every material (or --texture).
     const auto can_texture = [&](const StaticSurface& surface) {
         const auto& materials = surface.materials();
-        return surface.has_uvs() && (options.texture || std::all_of(materials.begin(), materials.end(), [](const Material& m) {
-                                         return !m.diffuse_texture.empty();
-                                     }));
+        return surface.has_uvs() &&
+               (options.texture || std::all_of(materials.begin(), materials.end(),
+                                               [](const Material& m) { return !m.diffuse_texture.empty(); }));
     };
     if (print_pipeline) {  // the styles it would draw: the model is loaded to see whether textured is one
         const bool textured = can_texture(surface_at(files[0], instant, "gallery", options.input));
@@ -457,7 +460,8 @@ inline int run_gallery(std::span<const std::string_view> argv) {
             continue;
         }
         const auto& path = outputs[i];
-        if (drawing && style != Style::edges) io::write_png(path, render_style(backend, mesh, style, options, view, *drawing));
+        if (drawing && style != Style::edges)
+            io::write_png(path, render_style(backend, mesh, style, options, view, *drawing));
         else io::write_png(path, render_style(backend, mesh, style, options, view));
         std::cout << path.string() << "\n";
     }

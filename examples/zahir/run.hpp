@@ -27,7 +27,8 @@
 
 namespace zahir::cli {
 
-inline constexpr std::string_view run_help = R"(usage: zahir run PIPELINE.toml [--shard K/N] [--manifest FILE] [--resume] [--force]
+inline constexpr std::string_view run_help =
+    R"(usage: zahir run PIPELINE.toml [--shard K/N] [--manifest FILE] [--resume] [--force]
                  [--progress text|json|none]
 
 Runs a pipeline file: its inputs ([input]: files, glob, list; animation with time, times or frames and fps),
@@ -106,8 +107,12 @@ private:
 class PipelineRun {
 public:
     PipelineRun(pipeline::Pipeline p, std::size_t shard, std::size_t shards)
-        : p_(std::move(p)), plans_(pipeline::plan_outputs(p_)), orient_(pipeline::plan_orient(p_)),
-          jobs_(pipeline::make_jobs(p_, plans_)), shard_(shard), shards_(shards) {
+        : p_(std::move(p)),
+          plans_(pipeline::plan_outputs(p_)),
+          orient_(pipeline::plan_orient(p_)),
+          jobs_(pipeline::make_jobs(p_, plans_)),
+          shard_(shard),
+          shards_(shards) {
         for (const auto& j : jobs_)
             if (j.index % shards_ == shard_) mine_.push_back(j.index);
     }
@@ -152,13 +157,14 @@ public:
                             std::get<pipeline::CommandPlan>(plans_[o].what).run == run_animate) {
                             detail::check_output_folder(job.outputs[f], true);
                             if (!replace && std::filesystem::exists(job.outputs[f]))
-                                throw UsageError(job.outputs[f].string() + ": exists; pass --force to replace its frames");
+                                throw UsageError(job.outputs[f].string() +
+                                                 ": exists; pass --force to replace its frames");
                         } else {
                             check_output(job.outputs[f], inputs, replace, true);
                         }
                     } catch (const UsageError& e) {
-                        throw pipeline::error_at(p_.file, plans_[o].line, pipeline::other_option(option, pipeline::for_all)->key,
-                                                 e.what());
+                        throw pipeline::error_at(p_.file, plans_[o].line,
+                                                 pipeline::other_option(option, pipeline::for_all)->key, e.what());
                     }
                 }
         }
@@ -196,12 +202,15 @@ public:
             ~Shared() { run_context() = nullptr; }
         } const shared(backend_);
         Backend* backend = backend_.get();
-        stop_after_ = std::getenv("ZAHIR_TEST_STOP_AFTER_JOBS") ? std::atoi(std::getenv("ZAHIR_TEST_STOP_AFTER_JOBS")) : -1;
+        stop_after_ =
+            std::getenv("ZAHIR_TEST_STOP_AFTER_JOBS") ? std::atoi(std::getenv("ZAHIR_TEST_STOP_AFTER_JOBS")) : -1;
         for (std::size_t i = 0; i < p_.inputs.size(); ++i) run_input(i, backend, manifest);
         if (progress == "text" && ::isatty(STDERR_FILENO)) std::cerr << "\n";
         std::cerr << "run: " << mine_.size() << " jobs" << (shards_ > 1 ? " (shard " + shard_text() + ")" : "") << ": "
-                  << done_ - failed_ << " done, " << kept_.size() << " kept from the manifest, " << failed_ << " failed; "
-                  << "model files read: " << ModelCache::files_read() << ", GL contexts made: " << contexts_made() << "\n";
+                  << done_ - failed_ << " done, " << kept_.size() << " kept from the manifest, " << failed_
+                  << " failed; "
+                  << "model files read: " << ModelCache::files_read() << ", GL contexts made: " << contexts_made()
+                  << "\n";
         return failed_;
     }
 
@@ -223,8 +232,7 @@ private:
         return e;
     }
 
-    void finish(const pipeline::Job& j, double seconds, const std::string& failure,
-                detail::ManifestWriter& manifest) {
+    void finish(const pipeline::Job& j, double seconds, const std::string& failure, detail::ManifestWriter& manifest) {
         ManifestEntry e = entry_for(j);
         e.seconds = seconds;
         e.status = failure.empty() ? "ok" : "failed";
@@ -236,8 +244,8 @@ private:
             print_warning("run: job " + j.id + " failed: " + failure);
         }
         if (progress == "json") {
-            std::cerr << nlohmann::ordered_json{{"done", done_}, {"of", todo()}, {"job", j.index}, {"id", j.id},
-                                        {"status", e.status}, {"seconds", e.seconds}}
+            std::cerr << nlohmann::ordered_json{{"done", done_}, {"of", todo()},       {"job", j.index},
+                                                {"id", j.id},    {"status", e.status}, {"seconds", e.seconds}}
                              .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)
                       << "\n";
         } else if (progress == "text" && ::isatty(STDERR_FILENO)) {
@@ -418,13 +426,13 @@ private:
     std::vector<std::optional<FileShaderPass<Backend>>> shaders_;  // by plan
 };
 
-/// zahir run --check-keys: every option the parsers of render, lines, animate, lapped, curvature and export ask for (each run on
-/// no arguments, so that it asks for all of them and stops at "missing FILE") that has no place in a pipeline
-/// file, one "COMMAND OPTION" line each; exit 3 when there is one.
+/// zahir run --check-keys: every option the parsers of render, lines, animate, lapped, curvature and export ask for
+/// (each run on no arguments, so that it asks for all of them and stops at "missing FILE") that has no place in a
+/// pipeline file, one "COMMAND OPTION" line each; exit 3 when there is one.
 inline int check_pipeline_keys() {
     const std::pair<std::string_view, int (*)(std::span<const std::string_view>)> commands[] = {
-        {"render", run_render},       {"lines", run_lines},   {"animate", run_animate},
-        {"lapped", run_lapped},       {"curvature", run_curvature}, {"export", run_export}};
+        {"render", run_render}, {"lines", run_lines},         {"animate", run_animate},
+        {"lapped", run_lapped}, {"curvature", run_curvature}, {"export", run_export}};
     std::size_t missing = 0;
     for (const auto& [name, run] : commands) {
         std::vector<std::string> asked;
@@ -467,7 +475,8 @@ inline int run_run(std::span<const std::string_view> argv) {
     if (files.size() != 1) throw UsageError("run: expected one PIPELINE.toml");
     if (progress != "text" && progress != "json" && progress != "none")
         throw UsageError("run: --progress must be text, json or none, got '" + progress + "'");
-    const auto [shard, shards] = shard_text ? pipeline::parse_shard(*shard_text) : std::pair<std::size_t, std::size_t>{0, 1};
+    const auto [shard, shards] =
+        shard_text ? pipeline::parse_shard(*shard_text) : std::pair<std::size_t, std::size_t>{0, 1};
 
     PipelineRun run{pipeline::PipelineReader(files[0]).read(), shard, shards};
     run.progress = progress;

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "zahir/core/image.hpp"
 #include "zahir/gl/backend.hpp"
 #include "zahir/gl/resources.hpp"
-#include "zahir/core/image.hpp"
 #include "zahir/render/image_renderer.hpp"
 #include "zahir/render/render_target.hpp"
 
@@ -53,8 +53,8 @@ public:
                    std::vector<ShaderUniform> uniforms)
         : backend_(&b), uniforms_(std::move(uniforms)) {
         try {
-            program_ = gl::make_program(b, "shader " + file.filename().string(),
-                                        render::detail::fullscreen_vertex_glsl, source);
+            program_ = gl::make_program(b, "shader " + file.filename().string(), render::detail::fullscreen_vertex_glsl,
+                                        source);
         } catch (const gl::ShaderError& e) {
             throw UsageError(shader_error(file, e.log()));
         }
@@ -62,7 +62,8 @@ public:
         b.set_uniform(program_.get(), "u_input0", 0);
         for (const auto& u : uniforms_) {
             if (u.values.size() == 1) b.set_uniform(program_.get(), u.name, u.values[0]);
-            else if (u.values.size() == 3) b.set_uniform(program_.get(), u.name, Vec3(u.values[0], u.values[1], u.values[2]));
+            else if (u.values.size() == 3)
+                b.set_uniform(program_.get(), u.name, Vec3(u.values[0], u.values[1], u.values[2]));
             else b.set_uniform(program_.get(), u.name, gl::Vec4(u.values[0], u.values[1], u.values[2], u.values[3]));
         }
         b.check_error("shader " + file.string());

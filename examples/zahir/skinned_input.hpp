@@ -6,8 +6,8 @@
 #include <charconv>
 #include <optional>
 #include <string>
-#include <vector>
 #include <variant>
+#include <vector>
 
 #include "cli.hpp"
 #include "zahir/io/gltf.hpp"
@@ -38,8 +38,8 @@ inline std::vector<std::string> clip_warnings(const std::vector<std::string>& wa
     const std::string mine = "animation " + std::to_string(clip);
     std::vector<std::string> out;
     for (const auto& w : warnings) {
-        if (w.starts_with("animation ") && !(w.starts_with(mine) && w.size() > mine.size() &&
-                                             (w[mine.size()] == ' ' || w[mine.size()] == ':')))
+        if (w.starts_with("animation ") &&
+            !(w.starts_with(mine) && w.size() > mine.size() && (w[mine.size()] == ' ' || w[mine.size()] == ':')))
             continue;
         if (std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
     }

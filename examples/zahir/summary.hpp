@@ -17,7 +17,11 @@ template <class S>
 void write_geometry_summary(io::JsonWriter& json, const S& s, const MeshReport& report) {
     json.key("bbox").begin_object().field("min", report.bbox_min).field("max", report.bbox_max).end_object();
     const auto& sphere = s.bounding_sphere();
-    json.key("bounding_sphere").begin_object().field("center", sphere.center).field("radius", sphere.radius).end_object();
+    json.key("bounding_sphere")
+        .begin_object()
+        .field("center", sphere.center)
+        .field("radius", sphere.radius)
+        .end_object();
     json.field("feature_size", s.feature_size());
     json.field("feature_size_definition", feature_size_definition);
 }

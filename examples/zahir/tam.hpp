@@ -59,7 +59,8 @@ inline int run_tam(std::span<const std::string_view> argv) {
     refuse_stdout("tam", dir, "a folder of PNGs");
     std::vector<std::filesystem::path> paths;
     for (std::size_t t = 0; t < o.targets.size(); ++t)
-        for (int l = 0; l < o.levels; ++l) paths.push_back(dir / ("tam-" + std::to_string(t) + "-" + std::to_string(l) + ".png"));
+        for (int l = 0; l < o.levels; ++l)
+            paths.push_back(dir / ("tam-" + std::to_string(t) + "-" + std::to_string(l) + ".png"));
     paths.push_back(dir / "tam-sheet.png");
     detail::check_output_folder(dir, true);
     for (const auto& p : paths) check_output(p, {}, force, true);

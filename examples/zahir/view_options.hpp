@@ -52,8 +52,9 @@ inline void refuse_orthographic_lines(const std::string& command, const ViewOpti
     if (!o.orthographic) return;
     for (const auto& f : families)
         if (f == "principal_highlight" || f == "apparent_ridge")
-            throw UsageError(command + ": --lines " + f + " does not go with --projection orthographic yet (its "
-                                       "extraction needs the eye point of a perspective camera)");
+            throw UsageError(command + ": --lines " + f +
+                             " does not go with --projection orthographic yet (its "
+                             "extraction needs the eye point of a perspective camera)");
 }
 
 inline ViewOptions parse_view_options(const std::string& command, Args& args) {

@@ -17,8 +17,9 @@ struct Typo {
     void value(const zahir::StaticSurface&, const zahir::ViewTerms& t, std::span<float> out) const {
 #endif
         for (std::size_t i = 0; i < out.size(); ++i) out[i] = t.ndotv[i] - 0.5f;
-    }
-};
+}
+}
+;
 
 int main() {
     const zahir::StaticSurface s(zahir::mesh::icosphere(1));

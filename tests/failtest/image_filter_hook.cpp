@@ -20,8 +20,9 @@ struct Tint {
     void set_uniforms(B& b, zahir::gl::ProgramId p, const zahir::render::View&) const {
 #endif
         b.set_uniform(p, "u_amount", amount);
-    }
-};
+}
+}
+;
 
 int main() {
     zahir::gl::NullBackend b;

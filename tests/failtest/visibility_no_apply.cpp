@@ -12,10 +12,12 @@ struct AllHidden {
 #else
     void mark(const TinySurface&, const zahir::LineView&, std::vector<zahir::Polyline>& lines) const {
 #endif
-        for (auto& l : lines)
-            for (auto& p : l.points) p.visible = false;
-    }
-};
+        for (auto& l
+             : lines) for (auto& p
+                           : l.points) p.visible = false;
+}
+}
+;
 
 int main() {
     const TinySurface s;

@@ -1,10 +1,10 @@
 // libFuzzer target: load_gltf (through a file, since buffers and images may be named by URIs relative to it), the
 // skinned surface made from it, posed at t = 0.5 s of its first clip. A loaded model must pose to finite
 // positions: non-finite or overflowing values in the file are the loader's to refuse.
+#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "fuzz_target.hpp"
 #include "zahir/io/gltf.hpp"

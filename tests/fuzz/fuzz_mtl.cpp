@@ -8,6 +8,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return zahir::fuzz::guarded([&] {
         std::vector<zahir::Material> materials;
         std::vector<std::string> warnings;
-        zahir::io::parse_mtl(zahir::fuzz::bytes(data, size), "fuzz.mtl", "/nonexistent/zahir-fuzz", materials, warnings);
+        zahir::io::parse_mtl(zahir::fuzz::bytes(data, size), "fuzz.mtl", "/nonexistent/zahir-fuzz", materials,
+                             warnings);
     });
 }

@@ -3,5 +3,6 @@
 #include "zahir/io/obj.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    return zahir::fuzz::guarded([&] { zahir::fuzz::check_surface(zahir::io::parse_obj(zahir::fuzz::bytes(data, size), "fuzz.obj")); });
+    return zahir::fuzz::guarded(
+        [&] { zahir::fuzz::check_surface(zahir::io::parse_obj(zahir::fuzz::bytes(data, size), "fuzz.obj")); });
 }

@@ -3,5 +3,6 @@
 #include "zahir/io/off.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    return zahir::fuzz::guarded([&] { zahir::fuzz::check_surface(zahir::io::parse_off(zahir::fuzz::bytes(data, size), "fuzz.off")); });
+    return zahir::fuzz::guarded(
+        [&] { zahir::fuzz::check_surface(zahir::io::parse_off(zahir::fuzz::bytes(data, size), "fuzz.off")); });
 }

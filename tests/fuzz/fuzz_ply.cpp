@@ -3,5 +3,6 @@
 #include "zahir/io/ply.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    return zahir::fuzz::guarded([&] { zahir::fuzz::check_surface(zahir::io::parse_ply(zahir::fuzz::bytes(data, size), "fuzz.ply")); });
+    return zahir::fuzz::guarded(
+        [&] { zahir::fuzz::check_surface(zahir::io::parse_ply(zahir::fuzz::bytes(data, size), "fuzz.ply")); });
 }

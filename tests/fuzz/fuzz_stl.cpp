@@ -3,5 +3,6 @@
 #include "zahir/io/stl.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    return zahir::fuzz::guarded([&] { zahir::fuzz::check_surface(zahir::io::parse_stl(zahir::fuzz::bytes(data, size), "fuzz.stl")); });
+    return zahir::fuzz::guarded(
+        [&] { zahir::fuzz::check_surface(zahir::io::parse_stl(zahir::fuzz::bytes(data, size), "fuzz.stl")); });
 }

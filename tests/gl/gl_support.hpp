@@ -35,9 +35,9 @@ struct GlTest {
 inline std::filesystem::path golden_dir() { return std::filesystem::path(ZAHIR_TEST_DATA_DIR) / "golden"; }
 
 struct ImageDifference {
-    int max = 0;             // largest channel difference, 0-255
-    double mean = 0.0;       // mean absolute channel difference over every channel of every pixel
-    double over = 0.0;       // fraction of pixels with a channel differing by more than the per-pixel tolerance
+    int max = 0;        // largest channel difference, 0-255
+    double mean = 0.0;  // mean absolute channel difference over every channel of every pixel
+    double over = 0.0;  // fraction of pixels with a channel differing by more than the per-pixel tolerance
 };
 
 inline ImageDifference compare(const Image& a, const Image& b, int per_pixel) {

@@ -14,8 +14,8 @@ int main(int argc, char** argv) {
     bool listing = false;
     for (int i = 1; i < argc; ++i) {
         const std::string_view a = argv[i];
-        listing = listing || a.starts_with("--list") || a.starts_with("-l") || a.starts_with("--count") ||
-                  a == "-h" || a == "--help" || a == "-v" || a == "--version";
+        listing = listing || a.starts_with("--list") || a.starts_with("-l") || a.starts_with("--count") || a == "-h" ||
+                  a == "--help" || a == "-v" || a == "--version";
     }
     if (!listing) {
         try {

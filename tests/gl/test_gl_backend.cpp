@@ -18,7 +18,7 @@ TEST_CASE_FIXTURE(test::GlTest, "the context is OpenGL 4.5 core and says what it
     CHECK(caps.max_texture_size >= 16384);  // GL 4.5's minimum for GL_MAX_TEXTURE_SIZE and GL_MAX_RENDERBUFFER_SIZE
     CHECK(caps.compute_shaders);
     MESSAGE("renderer: " << caps.renderer << ", platform: " << caps.platform << ", textures up to "
-                          << caps.max_texture_size);
+                         << caps.max_texture_size);
 }
 
 TEST_CASE_FIXTURE(test::GlTest, "a shader that does not compile names the program and stage, with the driver log") {

@@ -120,7 +120,8 @@ TEST_CASE_FIXTURE(test::GlTest, "gl compute: a timer query measures GPU time") {
 
 TEST_CASE_FIXTURE(test::GlTest, "gl compute: a compute shader that does not compile names the program and stage") {
     try {
-        (void)gpu::make_compute_program(b, "broken", "#version 450 core\nlayout(local_size_x = 1) in;\nvoid main() { x; }\n");
+        (void)gpu::make_compute_program(b, "broken",
+                                        "#version 450 core\nlayout(local_size_x = 1) in;\nvoid main() { x; }\n");
         FAIL("no ShaderError");
     } catch (const gl::ShaderError& e) {
         CHECK(e.program() == "broken");

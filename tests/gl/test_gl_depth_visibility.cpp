@@ -103,17 +103,21 @@ TEST_CASE_FIXTURE(test::GlTest, "depth-buffer visibility agrees with ray casting
     std::size_t naive_visible = 0;
     for (const auto& l : naive_marked)
         if (l.points[0].position.z > -2.0f) naive_visible += l.points[0].visible;
-    MESSAGE("front silhouette visible: " << front_visible << " of " << front << "; plain depth test: " << naive_visible);
+    MESSAGE("front silhouette visible: " << front_visible << " of " << front
+                                         << "; plain depth test: " << naive_visible);
     CHECK(naive_visible < front);
     // The lines' eye must be the camera's.
     auto again = lines;
     CHECK_THROWS_AS(depth.apply(s, LineView{Vec3(0, 1, 6), {}}, again), std::invalid_argument);
 }
 
-TEST_CASE_FIXTURE(test::GlTest, "depth-buffer visibility agrees with ray casting on Spot's silhouettes and suggestive contours") {
+TEST_CASE_FIXTURE(test::GlTest,
+                  "depth-buffer visibility agrees with ray casting on Spot's silhouettes and suggestive contours") {
     const auto s = io::load_surface(test::bundled_data("spot/spot_triangulated.obj")).surface;
     for (const Vec3 dir : {Vec3(0.5f, 0.26f, 0.83f), Vec3(-0.9f, 0.3f, -0.3f)}) {
-        const render::View rv = camera_view(s.bounding_sphere(), s.bounding_sphere().center + 4.0f * s.bounding_sphere().radius * glm::normalize(dir), 800);
+        const render::View rv =
+            camera_view(s.bounding_sphere(),
+                        s.bounding_sphere().center + 4.0f * s.bounding_sphere().radius * glm::normalize(dir), 800);
         const LineView view{rv.camera.eye, {}};
         const ViewTerms terms = s.view_terms(view.eye);
         // The contour's kr < 0 parts are hidden by the surface right beside them (the ray caster, which skips

@@ -77,7 +77,8 @@ TEST_CASE_FIXTURE(test::GlTest, "edge filter: a cube's creases are edges, its fl
     const glm::mat4 m = view.camera.projection(view.aspect()) * view.camera.view();
     const auto to_pixel = [&](Vec3 p3) {
         const glm::vec4 c = m * glm::vec4(p3, 1.0f);
-        return glm::ivec2(int((c.x / c.w * 0.5f + 0.5f) * float(view.width)), int((0.5f - c.y / c.w * 0.5f) * float(view.height)));
+        return glm::ivec2(int((c.x / c.w * 0.5f + 0.5f) * float(view.width)),
+                          int((0.5f - c.y / c.w * 0.5f) * float(view.height)));
     };
     for (const Vec3 face : {Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)}) {
         const auto px = to_pixel(face);

@@ -41,18 +41,21 @@ Image draw_style(test::Egl& b, std::string_view style, const Spot& spot) {
     if (style == "gooch") return draw(b, test::Shaded<GoochShading>{ShadePass<E, GoochShading>(b)}, spot);
     if (style == "toon") return draw(b, test::Shaded<ToonShading>{ShadePass<E, ToonShading>(b)}, spot);
     if (style == "textured")
-        return draw(b, test::Shaded<TexturedShading>{ShadePass<E, TexturedShading>(
-                           b, {test::bundled_data("spot/spot_texture.png")})},
+        return draw(b,
+                    test::Shaded<TexturedShading>{
+                        ShadePass<E, TexturedShading>(b, {test::bundled_data("spot/spot_texture.png")})},
                     spot);
     if (style == "normals") return draw(b, test::Shaded<NormalShading>{ShadePass<E, NormalShading>(b)}, spot);
     if (style == "depth") return draw(b, test::Shaded<DepthShading>{ShadePass<E, DepthShading>(b)}, spot);
     if (style == "edges")
-        return draw(b, Pipeline<E, ShadePass<E, GoochShading>, GBufferPass<E>, EdgePass<E>, CompositePass<E>>{
-                           ShadePass<E, GoochShading>(b), GBufferPass<E>(b), EdgePass<E>(b), CompositePass<E>(b)},
+        return draw(b,
+                    Pipeline<E, ShadePass<E, GoochShading>, GBufferPass<E>, EdgePass<E>, CompositePass<E>>{
+                        ShadePass<E, GoochShading>(b), GBufferPass<E>(b), EdgePass<E>(b), CompositePass<E>(b)},
                     spot);
     if (style == "lines")
-        return draw(b, Pipeline<E, GBufferPass<E>, EdgePass<E>, CompositePass<E>>{
-                           GBufferPass<E>(b), EdgePass<E>(b), CompositePass<E>(b)},
+        return draw(b,
+                    Pipeline<E, GBufferPass<E>, EdgePass<E>, CompositePass<E>>{GBufferPass<E>(b), EdgePass<E>(b),
+                                                                               CompositePass<E>(b)},
                     spot);
     FAIL("unknown style " << style);
     return {};

@@ -32,18 +32,19 @@ constexpr int view_step = 6;  // views 0, 6 and 12
 /// The bundled Spot and the shared static meshes: in Debug and under ASan those of a few thousand faces only
 /// (chosen by name: loading the others costs more than the checks).
 std::vector<std::filesystem::path> meshes() {
-    std::vector<std::filesystem::path> out{std::filesystem::path(ZAHIR_BUNDLED_DATA_DIR) / "spot/spot_triangulated.obj"};
+    std::vector<std::filesystem::path> out{std::filesystem::path(ZAHIR_BUNDLED_DATA_DIR) /
+                                           "spot/spot_triangulated.obj"};
     const std::filesystem::path shared(ZAHIR_SHARED_DATA_DIR);
     if (!std::filesystem::is_directory(shared)) return out;
     for (const char* f : {"static/bunny/bunny_libigl.off", "static/sphere/hemisphere_pmp.off",
                           "static/sphere/sphere_low_pmp.off", "static/teapot/teapot.obj"})
         out.push_back(shared / f);
     if (every_mesh)
-        for (const char* f : {"static/bunny/bunny_pmp.off", "static/bunny/bun_zipper.ply",
-                              "static/armadillo/armadillo_libigl.obj", "static/fandisk/fandisk_pmp.off",
-                              "static/maxplanck/max-planck.obj", "static/sphere/sphere_pmp.off",
-                              "static/camelhead/camelhead_libigl.off", "static/bob/bob_tri.obj",
-                              "static/spot/spot_quadrangulated.obj", "static/armadillo/armadillo_loop2.ply"})
+        for (const char* f :
+             {"static/bunny/bunny_pmp.off", "static/bunny/bun_zipper.ply", "static/armadillo/armadillo_libigl.obj",
+              "static/fandisk/fandisk_pmp.off", "static/maxplanck/max-planck.obj", "static/sphere/sphere_pmp.off",
+              "static/camelhead/camelhead_libigl.off", "static/bob/bob_tri.obj", "static/spot/spot_quadrangulated.obj",
+              "static/armadillo/armadillo_loop2.ply"})
             out.push_back(shared / f);
     return out;
 }
@@ -100,8 +101,9 @@ TEST_CASE_FIXTURE(test::GlTest, "gpu frame: signs, crossed faces and segments ma
             const auto seg = frame.read_segments(0);
             std::map<std::uint64_t, int> seen;
             for (std::size_t i = 0; i < seg.faces.size(); ++i) {
-                const std::pair<std::uint64_t, Vec3> ends[2] = {{edge_key(seg.edges[i].a0, seg.edges[i].b0), seg.points[i].p0},
-                                                                {edge_key(seg.edges[i].a1, seg.edges[i].b1), seg.points[i].p1}};
+                const std::pair<std::uint64_t, Vec3> ends[2] = {
+                    {edge_key(seg.edges[i].a0, seg.edges[i].b0), seg.points[i].p0},
+                    {edge_key(seg.edges[i].a1, seg.edges[i].b1), seg.points[i].p1}};
                 for (const auto& [key, p] : ends) {
                     const auto it = cpu_points.find(key);
                     REQUIRE_MESSAGE(it != cpu_points.end(), "a GPU end point on an edge the CPU's lines do not cross");

@@ -75,7 +75,8 @@ std::pair<double, double> compare_skinning(gl::EglBackend& b, const std::string&
 // differently; DQS adds a division by |b0|^2): errors of ~1e-6 R at most; 1e-5 R is ten times that and far below
 // a visible difference. Normals within 1e-4: unit vectors from a cofactor or rotation (products of two blended
 // entries), normalised: a few more roundings; a wrong cofactor, hemisphere or sign is off by O(1).
-TEST_CASE_FIXTURE(test::GlTest, "gpu skinning: LBS and DQS positions and normals match the CPU's on Fox and CesiumMan") {
+TEST_CASE_FIXTURE(test::GlTest,
+                  "gpu skinning: LBS and DQS positions and normals match the CPU's on Fox and CesiumMan") {
     if (!std::filesystem::is_directory(ZAHIR_SHARED_DATA_DIR)) {
         MESSAGE("../shared/data absent: skipped");
         return;

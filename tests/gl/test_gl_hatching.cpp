@@ -49,10 +49,13 @@ struct LatLongSphere {
         for (int i = 0; i <= rings; ++i)
             for (int j = 0; j <= segments; ++j) {  // column `segments` repeats column 0, with u = 8
                 const double th = std::numbers::pi * i / rings, ph = 2 * std::numbers::pi * j / segments;
-                s.positions.emplace_back(float(std::sin(th) * std::cos(ph)), float(std::cos(th)), float(-std::sin(th) * std::sin(ph)));
+                s.positions.emplace_back(float(std::sin(th) * std::cos(ph)), float(std::cos(th)),
+                                         float(-std::sin(th) * std::sin(ph)));
             }
         const auto id = [&](int i, int j) { return Index(i * (segments + 1) + j); };
-        const auto uv = [&](int i, int j) { return Vec2(8.0f * float(j) / float(segments), 4.0f * float(i) / float(rings)); };
+        const auto uv = [&](int i, int j) {
+            return Vec2(8.0f * float(j) / float(segments), 4.0f * float(i) / float(rings));
+        };
         for (int i = 0; i < rings; ++i)
             for (int j = 0; j < segments; ++j) {
                 // Counter-clockwise seen from outside; the triangle that would be degenerate at a pole is left out.
@@ -136,12 +139,15 @@ TEST_CASE_FIXTURE(test::GlTest, "hatching: mean darkness follows the light, regi
     for (int k = 0; k < bins; ++k) {
         if (count[std::size_t(k)] < 400) continue;  // a few strokes only: too few pixels to measure a tone
         ++used;
-        const double mean = ink[std::size_t(k)] / count[std::size_t(k)], expected = want[std::size_t(k)] / count[std::size_t(k)];
-        MESSAGE("N.L bin " << k << " (" << count[std::size_t(k)] << " pixels): darkness " << mean << ", light asks " << expected);
+        const double mean = ink[std::size_t(k)] / count[std::size_t(k)],
+                     expected = want[std::size_t(k)] / count[std::size_t(k)];
+        MESSAGE("N.L bin " << k << " (" << count[std::size_t(k)] << " pixels): darkness " << mean << ", light asks "
+                           << expected);
         // Within 0.06 of the light's darkness: the finest level's tones are within 0.01 of their measured
         // values, the coarser levels the screen mostly samples within 0.03 of their targets, and a region of a
         // few hundred pixels holds a few dozen stroke pieces, whose coverage varies by a few hundredths.
-        CHECK_MESSAGE(std::abs(mean - expected) < 0.06, "N.L bin " << k << ": darkness " << mean << ", light asks " << expected);
+        CHECK_MESSAGE(std::abs(mean - expected) < 0.06,
+                      "N.L bin " << k << ": darkness " << mean << ", light asks " << expected);
         // Darker where N.L is smaller (bins go up in N.L).
         if (previous < 2.0) CHECK_MESSAGE(mean < previous, "bin " << k << " not lighter than the one before");
         previous = mean;

@@ -47,7 +47,8 @@ std::vector<CornerAttribute> corner_colours(std::size_t faces, bool ids) {
                 out[0].values.insert(out[0].values.end(), {float(id & 255) / 255.0f, float((id >> 8) & 255) / 255.0f,
                                                            float((id >> 16) & 255) / 255.0f});
             else
-                out[0].values.insert(out[0].values.end(), {k == 0 ? 1.0f : 0.0f, k == 1 ? 1.0f : 0.0f, k == 2 ? 1.0f : 0.0f});
+                out[0].values.insert(out[0].values.end(),
+                                     {k == 0 ? 1.0f : 0.0f, k == 1 ? 1.0f : 0.0f, k == 2 ? 1.0f : 0.0f});
         }
     return out;
 }
@@ -67,7 +68,9 @@ struct Frame {
     std::vector<Vec3> positions;  // the surface's vertices at this frame
 };
 
-Vec3 at(std::span<const Vec3> p, const Triangle& t, const Vec3& b) { return b.x * p[t[0]] + b.y * p[t[1]] + b.z * p[t[2]]; }
+Vec3 at(std::span<const Vec3> p, const Triangle& t, const Vec3& b) {
+    return b.x * p[t[0]] + b.y * p[t[1]] + b.z * p[t[2]];
+}
 
 std::shared_ptr<const npr::TonalArtMap> motion_tam() {
     static const auto tam = std::make_shared<const npr::TonalArtMap>(

@@ -19,13 +19,14 @@ namespace {
 
 // The default tones (near white to near black) on a smaller map, so the debug build makes it in seconds.
 std::shared_ptr<const npr::TonalArtMap> tone_tam() {
-    static const auto tam = std::make_shared<const npr::TonalArtMap>(npr::generate_tam(
-        {.finest = 128, .levels = 3, .candidates_light = 60, .candidates_dark = 20}));
+    static const auto tam = std::make_shared<const npr::TonalArtMap>(
+        npr::generate_tam({.finest = 128, .levels = 3, .candidates_light = 60, .candidates_dark = 20}));
     return tam;
 }
 
 /// Blurs `v` (w x h) where `mask` is set, normalised by the blurred mask (so the background does not bleed in).
-std::vector<double> masked_blur(const std::vector<double>& v, const std::vector<char>& mask, int w, int h, double sigma) {
+std::vector<double> masked_blur(const std::vector<double>& v, const std::vector<char>& mask, int w, int h,
+                                double sigma) {
     const int r = int(std::ceil(3.0 * sigma));
     std::vector<double> k(std::size_t(2 * r + 1));
     for (int i = -r; i <= r; ++i) k[std::size_t(i + r)] = std::exp(-0.5 * i * i / (sigma * sigma));
@@ -76,7 +77,8 @@ std::vector<CornerAttribute> tone_attributes(const StaticSurface& s) {
     return hatch_attributes(npr::hatch_coordinates(s, field));
 }
 
-ToneScore tone_score(test::Egl& b, const StaticSurface& s, const std::vector<CornerAttribute>& attributes, float azimuth) {
+ToneScore tone_score(test::Egl& b, const StaticSurface& s, const std::vector<CornerAttribute>& attributes,
+                     float azimuth) {
     const View view = tone_view(s, azimuth);
     HatchingShading h;
     h.tam = tone_tam();

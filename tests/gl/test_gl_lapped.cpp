@@ -51,7 +51,8 @@ TEST_CASE_FIXTURE(test::GlTest, "lapped sphere: golden image within the stated t
     const auto path = test::golden_dir() / "lapped-sphere.png";
     // The comparison can fail: another seed places other patches.
     LappedRenderer<test::Egl> other(b, scene.surface, scene.lapped(2), scene.texture);
-    const auto e = test::compare(other.render(scene.view(), 4, gl::Vec4(1.0f)), io::read_png(path), lapped_tolerance.per_pixel);
+    const auto e =
+        test::compare(other.render(scene.view(), 4, gl::Vec4(1.0f)), io::read_png(path), lapped_tolerance.per_pixel);
     CHECK(e.over > lapped_tolerance.outliers);
     CHECK(e.mean > lapped_tolerance.mean);
 }

@@ -32,8 +32,10 @@ TEST_CASE_FIXTURE(test::GlTest, "unit sphere under Blinn-Phong matches the formu
                 const std::uint8_t* px = image.pixel(x, y);
                 if (!hit) {
                     // Off the sphere (and clear of its outline by a pixel): the background.
-                    if (!scene.hit(test::SphereScene::ray(view, x + 1, y)) && !scene.hit(test::SphereScene::ray(view, x - 1, y)) &&
-                        !scene.hit(test::SphereScene::ray(view, x, y + 1)) && !scene.hit(test::SphereScene::ray(view, x, y - 1)))
+                    if (!scene.hit(test::SphereScene::ray(view, x + 1, y)) &&
+                        !scene.hit(test::SphereScene::ray(view, x - 1, y)) &&
+                        !scene.hit(test::SphereScene::ray(view, x, y + 1)) &&
+                        !scene.hit(test::SphereScene::ray(view, x, y - 1)))
                         CHECK(int(px[0]) + px[1] + px[2] == 0);
                     continue;
                 }

@@ -15,8 +15,8 @@
 #include "zahir/contour/extractor.hpp"
 #include "zahir/contour/visibility.hpp"
 #include "zahir/io/load.hpp"
-#include "zahir/render/svg.hpp"
 #include "zahir/render/line_renderer.hpp"
+#include "zahir/render/svg.hpp"
 
 using namespace zahir;
 using namespace zahir::render;
@@ -96,10 +96,10 @@ TEST_CASE_FIXTURE(test::GlTest, "strokes: a horizontal line of known width cover
     // Width 4 centred on y = 32 spans [30, 34]: rows 30 to 33 (centres 30.5 to 33.5), one sample a pixel so
     // coverage is all or nothing; width 3 on y = 47.5 spans [46, 49]: rows 46 to 48.
     StrokeSet set{64, 64, {}};
-    set.pieces.push_back(RibbonStroke{Cap::flat}.build(run({{8, 32}, {30, 32}, {56, 32}}, 4.0f), false,
-                                                       LineFamily::silhouette, false));
-    set.pieces.push_back(RibbonStroke{Cap::flat}.build(run({{8, 47.5f}, {56, 47.5f}}, 3.0f), false,
-                                                       LineFamily::silhouette, false));
+    set.pieces.push_back(
+        RibbonStroke{Cap::flat}.build(run({{8, 32}, {30, 32}, {56, 32}}, 4.0f), false, LineFamily::silhouette, false));
+    set.pieces.push_back(
+        RibbonStroke{Cap::flat}.build(run({{8, 47.5f}, {56, 47.5f}}, 3.0f), false, LineFamily::silhouette, false));
     const Image im = draw_set(b, set, 1);
     for (int x = 8; x < 56; ++x) {
         INFO("column " << x);
@@ -342,9 +342,10 @@ TEST_CASE_FIXTURE(test::GlTest, "strokes: golden images of Spot for each curve p
     // (0.7% to 1.0% measured on llvmpipe), more than twice the golden's outlier budget of pixels differ.
     for (int i = 0; i < 3; ++i)
         for (int j = i + 1; j < 3; ++j) {
-            const double over = test::compare(images[std::size_t(i)], images[std::size_t(j)], strokes_tolerance.per_pixel).over;
-            MESSAGE(std::string(cases[std::size_t(i)].name) << " vs " << std::string(cases[std::size_t(j)].name) << ": "
-                                                           << over * 100 << "% of pixels differ");
+            const double over =
+                test::compare(images[std::size_t(i)], images[std::size_t(j)], strokes_tolerance.per_pixel).over;
+            MESSAGE(std::string(cases[std::size_t(i)].name)
+                    << " vs " << std::string(cases[std::size_t(j)].name) << ": " << over * 100 << "% of pixels differ");
             CHECK(over > 2.0 * strokes_tolerance.outliers);
         }
 }

@@ -19,9 +19,15 @@
 
 namespace zahir::test {
 
-inline std::filesystem::path test_data(const std::string& name) { return std::filesystem::path(ZAHIR_TEST_DATA_DIR) / name; }
-inline std::filesystem::path bundled_data(const std::string& name) { return std::filesystem::path(ZAHIR_BUNDLED_DATA_DIR) / name; }
-inline std::filesystem::path shared_data(const std::string& name) { return std::filesystem::path(ZAHIR_SHARED_DATA_DIR) / name; }
+inline std::filesystem::path test_data(const std::string& name) {
+    return std::filesystem::path(ZAHIR_TEST_DATA_DIR) / name;
+}
+inline std::filesystem::path bundled_data(const std::string& name) {
+    return std::filesystem::path(ZAHIR_BUNDLED_DATA_DIR) / name;
+}
+inline std::filesystem::path shared_data(const std::string& name) {
+    return std::filesystem::path(ZAHIR_SHARED_DATA_DIR) / name;
+}
 inline bool has_shared_data() { return std::filesystem::is_directory(ZAHIR_SHARED_DATA_DIR); }
 
 /// The bundled Spot and every static mesh of ../shared/data (those present), the 1.38M-face armadillo_loop2.ply
@@ -29,12 +35,12 @@ inline bool has_shared_data() { return std::filesystem::is_directory(ZAHIR_SHARE
 inline std::vector<std::filesystem::path> static_meshes() {
     std::vector<std::filesystem::path> files{bundled_data("spot/spot_triangulated.obj")};
     if (has_shared_data()) {
-        for (const char* f : {"static/bunny/bunny_pmp.off", "static/bunny/bunny_libigl.off", "static/bunny/bun_zipper.ply",
-                              "static/armadillo/armadillo_libigl.obj", "static/fandisk/fandisk_pmp.off",
-                              "static/maxplanck/max-planck.obj", "static/sphere/sphere_pmp.off",
-                              "static/sphere/hemisphere_pmp.off", "static/sphere/sphere_low_pmp.off",
-                              "static/camelhead/camelhead_libigl.off", "static/teapot/teapot.obj",
-                              "static/bob/bob_tri.obj", "static/spot/spot_quadrangulated.obj"})
+        for (const char* f :
+             {"static/bunny/bunny_pmp.off", "static/bunny/bunny_libigl.off", "static/bunny/bun_zipper.ply",
+              "static/armadillo/armadillo_libigl.obj", "static/fandisk/fandisk_pmp.off",
+              "static/maxplanck/max-planck.obj", "static/sphere/sphere_pmp.off", "static/sphere/hemisphere_pmp.off",
+              "static/sphere/sphere_low_pmp.off", "static/camelhead/camelhead_libigl.off", "static/teapot/teapot.obj",
+              "static/bob/bob_tri.obj", "static/spot/spot_quadrangulated.obj"})
             files.push_back(shared_data(f));
 #if defined(__OPTIMIZE__) && !defined(__SANITIZE_ADDRESS__)
         // 1.38M faces: in the optimised build only (its curvature alone takes minutes in Debug and under ASan).
@@ -143,7 +149,8 @@ inline mesh::PolygonSoup cylinder(int nt, int nz, double r = 0.5, double h = 1.0
     const auto id = [&](int i, int k) { return static_cast<Index>(k * nt + (i + nt) % nt); };
     for (int k = 0; k + 1 < nz; ++k)
         for (int i = 0; i < nt; ++i) {
-            const Index t1[3] = {id(i, k), id(i + 1, k), id(i + 1, k + 1)}, t2[3] = {id(i, k), id(i + 1, k + 1), id(i, k + 1)};
+            const Index t1[3] = {id(i, k), id(i + 1, k), id(i + 1, k + 1)},
+                        t2[3] = {id(i, k), id(i + 1, k + 1), id(i, k + 1)};
             soup.add_polygon(t1);
             soup.add_polygon(t2);
         }
@@ -213,4 +220,3 @@ inline void check_same_lines(const std::vector<Polyline>& a, const std::vector<P
 }
 
 }  // namespace zahir::test
-

@@ -129,9 +129,12 @@ std::string textured_triangle_gltf(const std::string& png, bool in_buffer_view) 
     return R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],)"
            R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"TEXCOORD_0":1},"material":0}]}],)"
            R"("materials":[{"name":"paint","pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],)"
-           R"("textures":[{"source":0}],"images":[)" + image + R"(],)"
-           R"("buffers":[{"byteLength":)" + std::to_string(buffer.size()) +
-           R"(,"uri":"data:application/octet-stream;base64,)" + base64(buffer) + R"("}],)"
+           R"("textures":[{"source":0}],"images":[)" +
+           image +
+           R"(],)"
+           R"("buffers":[{"byteLength":)" +
+           std::to_string(buffer.size()) + R"(,"uri":"data:application/octet-stream;base64,)" + base64(buffer) +
+           R"("}],)"
            R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":24})" +
            (in_buffer_view ? R"(,{"buffer":0,"byteOffset":60,"byteLength":)" + std::to_string(png.size()) + "}" : "") +
            R"(],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},)"
@@ -162,7 +165,8 @@ KeyframeModel stretching_sphere(float stretch) {
 TEST_CASE("png_crc: the known check values of CRC-32") {
     // "123456789" -> CBF43926 is the standard check value of this CRC; every PNG's IEND chunk ends AE426082.
     const std::string check = "123456789";
-    CHECK(io::detail::png_crc(std::span(reinterpret_cast<const std::uint8_t*>(check.data()), check.size())) == 0xCBF43926u);
+    CHECK(io::detail::png_crc(std::span(reinterpret_cast<const std::uint8_t*>(check.data()), check.size())) ==
+          0xCBF43926u);
     const std::uint8_t iend[] = {'I', 'E', 'N', 'D'};
     CHECK(io::detail::png_crc(iend) == 0xAE426082u);
 }
@@ -188,11 +192,13 @@ TEST_CASE("APNG: chunks in order with valid CRCs, and every frame decodes back t
     CHECK(be32(chunks[0].data, 0) == std::uint32_t(w));
     CHECK(be32(chunks[0].data, 4) == std::uint32_t(h));
     CHECK(chunks[0].data.substr(8) == std::string("\x08\x06\x00\x00\x00", 5));  // 8-bit RGBA, not interlaced
-    CHECK(be32(chunks[1].data, 0) == 3);  // frames
-    CHECK(be32(chunks[1].data, 4) == 0);  // plays: forever
+    CHECK(be32(chunks[1].data, 0) == 3);                                        // frames
+    CHECK(be32(chunks[1].data, 4) == 0);                                        // plays: forever
 
     // fcTL: sequence, width, height, x, y, delay 1/12 s, dispose none, blend source.
-    struct Control { std::uint32_t seq, w, h, x, y; };
+    struct Control {
+        std::uint32_t seq, w, h, x, y;
+    };
     const Control expected[] = {{0, 7, 5, 0, 0}, {1, 3, 3, 2, 1}, {3, 1, 1, 0, 0}};
     Image canvas(w, h);
     const Image* frames[] = {&f0, &f1, &f2};
@@ -325,7 +331,8 @@ TEST_CASE("textured shading: a decoded image is used before map_Kd, --texture be
         v.camera = render::frame_sphere(s.bounding_sphere(), 1.0f);
         (void)p.run(b, mesh, v);
         bool uploaded = false;
-        for (const auto& c : b.calls()) uploaded = uploaded || (c.op == "create_texture" && c.detail.starts_with("5x3 "));
+        for (const auto& c : b.calls())
+            uploaded = uploaded || (c.op == "create_texture" && c.detail.starts_with("5x3 "));
         CHECK(uploaded);
         CHECK(b.errors().empty());
     }

@@ -28,7 +28,8 @@ mesh::PolygonSoup parabolic_cylinder(int n, double s) {
     const auto id = [&](int i, int j) { return static_cast<Index>(j * n + i); };
     for (int j = 0; j + 1 < n; ++j)
         for (int i = 0; i + 1 < n; ++i) {
-            const Index t1[3] = {id(i, j), id(i + 1, j), id(i + 1, j + 1)}, t2[3] = {id(i, j), id(i + 1, j + 1), id(i, j + 1)};
+            const Index t1[3] = {id(i, j), id(i + 1, j), id(i + 1, j + 1)},
+                        t2[3] = {id(i, j), id(i + 1, j + 1), id(i, j + 1)};
             soup.add_polygon(t1);
             soup.add_polygon(t2);
         }
@@ -89,7 +90,8 @@ TEST_CASE("Apparent ridges of a sphere: only next to the contour, none inside") 
         // Threshold 0: every maximum of q1 along t1 is drawn. q1 grows towards the contour on both sides, so the
         // maxima are in the band of faces the contour crosses: |n.v| there is under the n.v change across a
         // face of this mesh (edges about 0.08 r long, so about 0.1), 0.2 with margin.
-        const auto lines = ContourExtractor<ApparentRidge>(ApparentRidge{1.0f, 0.0f}).extract(s, view, s.view_terms(eye));
+        const auto lines =
+            ContourExtractor<ApparentRidge>(ApparentRidge{1.0f, 0.0f}).extract(s, view, s.view_terms(eye));
         CHECK(count_points(lines) > 20);
         for (const auto& l : lines) {
             check_faces_shared(s, l);
@@ -104,8 +106,8 @@ TEST_CASE("Apparent ridges of a parabolic cylinder seen from above its axis: the
     const int n = 41;  // grid spacing 0.05
     const StaticSurface s(parabolic_cylinder(n, 2.0));
     const Vec3 eye(0.0f, 0.0f, 20.0f);
-    const auto lines = ContourExtractor<ApparentRidge>(ApparentRidge{1.0f, 0.5f}).extract(s, LineView{eye, {}},
-                                                                                           s.view_terms(eye));
+    const auto lines =
+        ContourExtractor<ApparentRidge>(ApparentRidge{1.0f, 0.5f}).extract(s, LineView{eye, {}}, s.view_terms(eye));
     REQUIRE(!lines.empty());
     float ymin = 1.0f, ymax = -1.0f;
     for (const auto& l : lines) {
@@ -129,7 +131,8 @@ TEST_CASE("Apparent ridges on Spot: lines, all of the family, with consistent ch
     const auto b = s.bounding_sphere();
     const Vec3 eye = b.center + 3.0f * b.radius * glm::normalize(Vec3(1.0f, 0.3f, 1.5f));
     const float fs = s.feature_size();
-    const auto lines = ContourExtractor<ApparentRidge>(ApparentRidge{fs}).extract(s, LineView{eye, {}}, s.view_terms(eye));
+    const auto lines =
+        ContourExtractor<ApparentRidge>(ApparentRidge{fs}).extract(s, LineView{eye, {}}, s.view_terms(eye));
     CHECK(count_points(lines) > 50);
     for (const auto& l : lines) {
         CHECK(l.family == LineFamily::apparent_ridge);

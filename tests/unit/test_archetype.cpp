@@ -16,7 +16,8 @@ using namespace zahir;
 // Exactly the Surface concept: three accessors, nothing else (no copy, no default construction).
 class SurfaceArchetype {
 public:
-    SurfaceArchetype(std::span<const Vec3> p, std::span<const Vec3> n, std::span<const Triangle> t) : p_(p), n_(n), t_(t) {}
+    SurfaceArchetype(std::span<const Vec3> p, std::span<const Vec3> n, std::span<const Triangle> t)
+        : p_(p), n_(n), t_(t) {}
     SurfaceArchetype(const SurfaceArchetype&) = delete;
     std::span<const Vec3> positions() const { return p_; }
     std::span<const Vec3> normals() const { return n_; }

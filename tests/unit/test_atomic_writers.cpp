@@ -17,8 +17,8 @@
 #include "zahir/io/gif.hpp"
 #include "zahir/io/lines_json.hpp"
 #include "zahir/io/png.hpp"
-#include "zahir/render/svg.hpp"
 #include "zahir/io/write_mesh.hpp"
+#include "zahir/render/svg.hpp"
 
 using namespace zahir;
 
@@ -83,11 +83,13 @@ TEST_CASE("Every writer, failing part-way (file-size limit), throws naming the f
         {"x.off", [&](const auto& p) { io::write_mesh(p, mesh); }},
         {"x.json", [&](const auto& p) { io::write_lines_json(p, lines, Vec3(0.0f, 0.0f, 5.0f), 1.0f, {}); }},
         {"x.svg", [&](const auto& p) { io::write_lines_svg(p, lines, glm::mat4(1.0f), 64, 64); }},
-        {"a.png", [&](const auto& p) {
+        {"a.png",
+         [&](const auto& p) {
              io::ApngWriter apng(p, 64, 64, 2, 10.0);
              apng.add(image), apng.add(atomic_writer_noise(64, 64)), apng.finish();
          }},
-        {"a.gif", [&](const auto& p) {
+        {"a.gif",
+         [&](const auto& p) {
              io::GifWriter gif(p, 64, 64, 10.0);
              gif.add(image), gif.finish();
          }},
@@ -132,6 +134,7 @@ TEST_CASE("A replaced file keeps its permissions") {
                                            std::filesystem::perms::group_read);
     io::write_mesh(path, StaticSurface(test::icosphere(0)));
     CHECK(std::filesystem::status(path).permissions() ==
-          (std::filesystem::perms::owner_read | std::filesystem::perms::owner_write | std::filesystem::perms::group_read));
+          (std::filesystem::perms::owner_read | std::filesystem::perms::owner_write |
+           std::filesystem::perms::group_read));
     CHECK(test::read_bytes(path).starts_with("OFF\n"));
 }

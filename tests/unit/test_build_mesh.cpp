@@ -36,8 +36,7 @@ Reference openmesh_reference(const mesh::PolygonSoup& soup) {
         if (c[0] == c[1] || c[1] == c[2] || c[0] == c[2]) continue;
         if (m.add_face(m.vertex_handle(c[0]), m.vertex_handle(c[1]), m.vertex_handle(c[2])).is_valid())
             r.triangles.push_back({c[0], c[1], c[2]});
-        else
-            ++r.refused;
+        else ++r.refused;
     }
     omerr().enable();
     r.neighbors = mesh::face_neighbors(m, r.triangles);
@@ -85,16 +84,16 @@ TEST_CASE("build_mesh: a manifold mesh, in file order and shuffled, needs no Ope
 
 TEST_CASE("build_mesh: dirty meshes are left to OpenMesh, with its choices") {
     const std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}, {-1, 0, 0}, {0, -1, 0}};
-    SUBCASE("an edge with three faces") { check_same_as_openmesh(soup_of(p, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}), false); }
-    SUBCASE("neighbours wound oppositely") { check_same_as_openmesh(soup_of(p, {{0, 1, 2}, {0, 1, 3}}), false); }
-    SUBCASE("a bow tie: two fans at vertex 0") {
-        check_same_as_openmesh(soup_of(p, {{0, 1, 2}, {0, 5, 6}}), false);
+    SUBCASE("an edge with three faces") {
+        check_same_as_openmesh(soup_of(p, {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}}), false);
     }
+    SUBCASE("neighbours wound oppositely") { check_same_as_openmesh(soup_of(p, {{0, 1, 2}, {0, 1, 3}}), false); }
+    SUBCASE("a bow tie: two fans at vertex 0") { check_same_as_openmesh(soup_of(p, {{0, 1, 2}, {0, 5, 6}}), false); }
     SUBCASE("two closed fans at one vertex: two tetrahedra sharing vertex 0") {
         const std::vector<Vec3> q = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {-1, 0, 0}, {0, -1, 0}, {0, 0, -1}};
-        check_same_as_openmesh(soup_of(q, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3},
-                                           {0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}}),
-                               false);
+        check_same_as_openmesh(
+            soup_of(q, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 5, 4}, {0, 4, 6}, {0, 6, 5}, {4, 5, 6}}),
+            false);
     }
     SUBCASE("a vertex of valence above the quadratic test's limit") {
         std::vector<Vec3> q = {{0, 0, 0}};
@@ -111,9 +110,10 @@ TEST_CASE("build_mesh: dirty meshes are left to OpenMesh, with its choices") {
 
 TEST_CASE("build_mesh: every shared mesh gives OpenMesh's triangles and neighbours") {
     if (!test::has_shared_data()) return;
-    for (const char* name : {"static/bunny/bun_zipper.ply", "static/bunny/bunny_pmp.off", "static/spot/spot_triangulated.obj",
-                             "static/fandisk/fandisk_pmp.off", "static/sphere/hemisphere_pmp.off",
-                             "static/camelhead/camelhead_libigl.off", "static/teapot/teapot.obj"}) {
+    for (const char* name :
+         {"static/bunny/bun_zipper.ply", "static/bunny/bunny_pmp.off", "static/spot/spot_triangulated.obj",
+          "static/fandisk/fandisk_pmp.off", "static/sphere/hemisphere_pmp.off", "static/camelhead/camelhead_libigl.off",
+          "static/teapot/teapot.obj"}) {
         CAPTURE(name);
         mesh::PolygonSoup soup = io::load_polygons(test::shared_data(name));
         // The reference takes triangles: split the file's polygons the way build_mesh does.

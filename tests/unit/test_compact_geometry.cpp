@@ -66,11 +66,13 @@ std::size_t compact_differences(const SignPassInput& in, int& loops) {
     };
     if (simd::cpu_has_avx2_fma())
         check_loop([&](std::uint8_t* b) {
-            return kr ? detail::sign_block_compact8<true>(in, b, 0, nv) : detail::sign_block_compact8<false>(in, b, 0, nv);
+            return kr ? detail::sign_block_compact8<true>(in, b, 0, nv)
+                      : detail::sign_block_compact8<false>(in, b, 0, nv);
         });
     if (simd::cpu_has_avx512())
         check_loop([&](std::uint8_t* b) {
-            return kr ? detail::sign_block_compact16<true>(in, b, 0, nv) : detail::sign_block_compact16<false>(in, b, 0, nv);
+            return kr ? detail::sign_block_compact16<true>(in, b, 0, nv)
+                      : detail::sign_block_compact16<false>(in, b, 0, nv);
         });
 #endif
     return differ;
@@ -128,10 +130,10 @@ TEST_CASE("Compact sign pass: every vertex's byte is the float inputs' exact byt
             const Vec3 dir = glm::normalize(Vec3(std::cos(a), std::sin(a), 0.6f - 0.25f * static_cast<float>(k)));
             eyes.push_back(b.center + (2.5f + 0.4f * static_cast<float>(k)) * b.radius * dir);
         }
-        eyes.push_back(p[17]);                                        // on a vertex: |eye - p| = 0 there
-        eyes.push_back(p[101] + 2.0f * b.radius * n[101]);            // along a normal: sin theta = 0
-        eyes.push_back(p[333] + 1e-3f * b.radius * n[333]);           // almost on the surface
-        eyes.push_back(b.center + Vec3(1e4f * b.radius, 0.0f, 0.0f)); // far away
+        eyes.push_back(p[17]);                                         // on a vertex: |eye - p| = 0 there
+        eyes.push_back(p[101] + 2.0f * b.radius * n[101]);             // along a normal: sin theta = 0
+        eyes.push_back(p[333] + 1e-3f * b.radius * n[333]);            // almost on the surface
+        eyes.push_back(b.center + Vec3(1e4f * b.radius, 0.0f, 0.0f));  // far away
         for (const bool kr : {false, true}) {
             for (const Vec3& eye : eyes) {
                 SignPassInput in{p, n, kr ? &s->curvature() : nullptr, kr ? &s->curvature_derivatives() : nullptr, eye};
@@ -149,8 +151,8 @@ TEST_CASE("Compact sign pass: inputs on the edge of every band give the exact by
     // most vertices fall on one side or the other of the compact loop's band, and those the quantisation could
     // flip must be handed to the exact terms. One differing byte fails.
     int loops = 0;
-    const Vec3 eyes[] = {Vec3(3.0f, 0.5f, 1.0f), Vec3(0.0f, 0.0f, 1.5f), Vec3(-40.0f, 7.0f, 3.0f), Vec3(0.3f, -0.2f, 0.1f),
-                         Vec3(1e3f, 1e3f, -1e3f)};
+    const Vec3 eyes[] = {Vec3(3.0f, 0.5f, 1.0f), Vec3(0.0f, 0.0f, 1.5f), Vec3(-40.0f, 7.0f, 3.0f),
+                         Vec3(0.3f, -0.2f, 0.1f), Vec3(1e3f, 1e3f, -1e3f)};
     std::uint32_t seed = 11;
     for (const Vec3& eye : eyes) {
         const RawInputs r = near_zero_inputs(40000, eye, seed++);
@@ -180,8 +182,8 @@ TEST_CASE("Compact sign pass: hostile values are decided from the floats (NaN, z
     r.p[3] = Vec3(nan, 0.0f, 0.0f);
     r.p[4] = Vec3(inf, 1.0f, 0.0f);
     r.n[5] = Vec3(0.0f);
-    r.n[6] = Vec3(2.0f, 0.0f, 0.0f);        // not unit
-    r.n[7] = Vec3(1.0004f, 0.0f, 0.0f);     // within 1e-3 of unit length, but a component over 1
+    r.n[6] = Vec3(2.0f, 0.0f, 0.0f);     // not unit
+    r.n[7] = Vec3(1.0004f, 0.0f, 0.0f);  // within 1e-3 of unit length, but a component over 1
     r.curv.k1[8] = 1e30f, r.curv.k2[8] = -1e30f;
     r.curv.k1[9] = nan;
     r.curv.k1[10] = 0.0f, r.curv.k2[10] = 0.0f;  // flat: kr = 0
@@ -286,8 +288,8 @@ TEST_CASE("Frame path: the lines from the compact copy are those of the float in
     std::size_t points = 0;
     for (const StaticSurface* s : {&torus, &loaded.surface}) {
         const float fs = s->feature_size();
-        const FrameExtractor<> frame({Silhouette{}, LocallyVisibleSilhouette{}, SuggestiveContour{fs},
-                                      SuggestiveHighlight{fs}});
+        const FrameExtractor<> frame(
+            {Silhouette{}, LocallyVisibleSilhouette{}, SuggestiveContour{fs}, SuggestiveHighlight{fs}});
         (void)s->still_view_geometry(true);
         REQUIRE(s->still_view_geometry(true) != nullptr);  // from now on every frame reads the copy
         const StaticSurface fresh = *s;                    // copies keep the cache: drop it by a "new" geometry

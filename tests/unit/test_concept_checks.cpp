@@ -21,13 +21,29 @@ namespace {
 using namespace zahir;
 
 struct NoHook {};
-struct FunctionHook { void hook(int) const {} };
-struct TemplateHook { template <class T> void hook(T&) const {} };
-struct OverloadedHook { void hook(int); void hook(float); };
-struct DataHook { int hook = 0; };
-struct StaticHook { static constexpr bool hook = true; };
-struct TypeHook { using hook = int; };
-struct OtherName { void hooks() const {} };
+struct FunctionHook {
+    void hook(int) const {}
+};
+struct TemplateHook {
+    template <class T>
+    void hook(T&) const {}
+};
+struct OverloadedHook {
+    void hook(int);
+    void hook(float);
+};
+struct DataHook {
+    int hook = 0;
+};
+struct StaticHook {
+    static constexpr bool hook = true;
+};
+struct TypeHook {
+    using hook = int;
+};
+struct OtherName {
+    void hooks() const {}
+};
 struct InheritedHook : FunctionHook {};
 
 static_assert(!detail::member_named_hook<NoHook>);
@@ -123,9 +139,11 @@ TEST_CASE("The contour archetypes run through ContourExtractor and find the sphe
     // The test clips the circle at y = 0, so about half of it stays; 0.4-0.6 allows for the tessellation.
     float whole = 0.0f, half = 0.0f;
     for (const auto& l : all.extract(sphere, view, terms))
-        for (std::size_t i = 1; i < l.points.size(); ++i) whole += glm::distance(l.points[i - 1].position, l.points[i].position);
+        for (std::size_t i = 1; i < l.points.size(); ++i)
+            whole += glm::distance(l.points[i - 1].position, l.points[i].position);
     for (const auto& l : kept)
-        for (std::size_t i = 1; i < l.points.size(); ++i) half += glm::distance(l.points[i - 1].position, l.points[i].position);
+        for (std::size_t i = 1; i < l.points.size(); ++i)
+            half += glm::distance(l.points[i - 1].position, l.points[i].position);
     CHECK(half / whole > 0.4f);
     CHECK(half / whole < 0.6f);
 

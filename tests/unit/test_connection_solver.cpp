@@ -86,10 +86,11 @@ TEST_CASE("connection solver: the multigrid field on Spot and a torus has the di
                 nd += std::norm(direct.value[i]), nm += std::norm(mg.value[i]);
             }
             const double cosine = std::abs(inner) / std::sqrt(nd * nm);
-            std::printf("%s %s: direct %zu singularities (sum %d), multigrid %zu (sum %d), %zu of %zu directions "
-                        "apart, |cos| %.5f\n",
-                        s == &torus ? "torus" : "spot", alignment > 0.0f ? "aligned" : "smoothest", n_direct, sum_direct,
-                        n_mg, sum_mg, apart, direct.direction.size(), cosine);
+            std::printf(
+                "%s %s: direct %zu singularities (sum %d), multigrid %zu (sum %d), %zu of %zu directions "
+                "apart, |cos| %.5f\n",
+                s == &torus ? "torus" : "spot", alignment > 0.0f ? "aligned" : "smoothest", n_direct, sum_direct, n_mg,
+                sum_mg, apart, direct.direction.size(), cosine);
             CHECK(sum_mg == sum_direct);
             CHECK(n_mg <= n_direct + 2);
             if (alignment > 0.0f) CHECK(apart <= direct.direction.size() / 50);
@@ -106,7 +107,8 @@ TEST_CASE("connection solver: multigrid stripe coordinates on Spot follow the fi
     npr::HatchFieldOptions o;
     o.tile = 0.1f * s.bounding_sphere().radius;
     const auto own_charts = [&](const npr::HatchFieldOptions& opt) {
-        const auto f = npr::hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius, opt);
+        const auto f =
+            npr::hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius, opt);
         return npr::hatch_coordinates(f, s.positions(), s.normals(), s.triangles()).own_charts;
     };
     const std::size_t direct = own_charts(o);

@@ -107,7 +107,8 @@ TEST_CASE("Isophotes of a sphere are the planes (p - c).l = r level") {
         REQUIRE(lines.size() == 1);
         CHECK(lines[0].closed);
         double err = 0.0;
-        for (const auto& p : lines[0].points) err = std::max(err, std::abs(static_cast<double>(glm::dot(p.position, light)) - level));
+        for (const auto& p : lines[0].points)
+            err = std::max(err, std::abs(static_cast<double>(glm::dot(p.position, light)) - level));
         CAPTURE(level);
         CHECK(err < 5e-4);  // the same chord and interpolation bound as the silhouette
     }
@@ -174,7 +175,8 @@ TEST_CASE("Ray-cast visibility: a sphere behind a sphere hides what geometry say
     }
     const StaticSurface s(both);
     const LineView view{Vec3(0, 0, 6), {}};
-    auto lines = ContourExtractor<Silhouette, LinearCrossing, RayCastVisibility>({}, {}, RayCastVisibility(s)).extract(s, view);
+    auto lines =
+        ContourExtractor<Silhouette, LinearCrossing, RayCastVisibility>({}, {}, RayCastVisibility(s)).extract(s, view);
     REQUIRE(lines.size() == 2);
     std::size_t checked = 0;
     for (const auto& line : lines) {
@@ -245,7 +247,8 @@ TEST_CASE("Ray-cast visibility: transitions are refined to where the occluder's 
     soup.add_polygon(quad);
     const StaticSurface s(soup);
     const LineView view{Vec3(0, 0, 10), {}};
-    auto lines = ContourExtractor<Silhouette, LinearCrossing, RayCastVisibility>({}, {}, RayCastVisibility(s)).extract(s, view);
+    auto lines =
+        ContourExtractor<Silhouette, LinearCrossing, RayCastVisibility>({}, {}, RayCastVisibility(s)).extract(s, view);
     REQUIRE(lines.size() == 1);
     const auto& pts = lines[0].points;
     std::size_t transitions = 0;
@@ -303,7 +306,9 @@ TEST_CASE("No suggestive contours on a sphere or an ellipsoid, and the locally v
         for (const Vec3 eye : {Vec3(0, 0, 3), Vec3(2, 1, 1.5f)}) {
             const LineView view{eye, {}};
             const ViewTerms terms = s.view_terms(eye);
-            CHECK(ContourExtractor<SuggestiveContour>(SuggestiveContour{s.feature_size()}).extract(s, view, terms).empty());
+            CHECK(ContourExtractor<SuggestiveContour>(SuggestiveContour{s.feature_size()})
+                      .extract(s, view, terms)
+                      .empty());
             // Convex: kr > 0 everywhere, so the kr test keeps the whole contour.
             const auto all = ContourExtractor<Silhouette>().extract(s, view, terms);
             const auto visible = ContourExtractor<LocallyVisibleSilhouette>().extract(s, view, terms);
@@ -339,7 +344,9 @@ TEST_CASE("Torus: the kr test removes the inner contour's hidden part, leaving o
 TEST_CASE("Families that need curvature refuse view terms without it") {
     const StaticSurface s(test::icosphere(2));
     const LineView view{Vec3(0, 0, 3), {}};
-    CHECK_THROWS_AS(ContourExtractor<SuggestiveContour>(SuggestiveContour{s.feature_size()}).extract(s, view, compute_view_terms(s, view)), std::invalid_argument);
+    CHECK_THROWS_AS(ContourExtractor<SuggestiveContour>(SuggestiveContour{s.feature_size()})
+                        .extract(s, view, compute_view_terms(s, view)),
+                    std::invalid_argument);
 }
 
 TEST_CASE("Families with thresholds in feature-size units refuse a feature size that is not one") {

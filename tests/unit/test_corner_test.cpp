@@ -63,7 +63,8 @@ TEST_CASE("Corner test: a rejected face's interpolated points are all dropped, o
             x = VertexSample{unit(rng) - 0.5f, -m, i % 5 == 0 ? 0.0f : unit(rng) * magnitude()};
         }
         std::uint8_t mask = 0;
-        for (int e = 0; e < 3; ++e) mask |= static_cast<std::uint8_t>(((v[e].value < 0.0f) != (v[(e + 1) % 3].value < 0.0f)) << e);
+        for (int e = 0; e < 3; ++e)
+            mask |= static_cast<std::uint8_t>(((v[e].value < 0.0f) != (v[(e + 1) % 3].value < 0.0f)) << e);
         if (mask == 0) continue;
         for (const TestRule rule : {TestRule::nonnegative, TestRule::rtsc}) {
             if (!drops(v[0], v[1], v[2], rule, mask)) continue;

@@ -94,10 +94,10 @@ TEST_CASE("Face fit returns the exact II on skewed triangles (the LDL^T pitfall)
     std::mt19937 rng(3);
     std::uniform_real_distribution<float> d(-1.0f, 1.0f);
     const Vec3 skewed[][3] = {
-        {{0, 0, 0}, {1, 0, 0}, {0.9f, 0.05f, 0}},      // needle-ish, aspect about 20
+        {{0, 0, 0}, {1, 0, 0}, {0.9f, 0.05f, 0}},  // needle-ish, aspect about 20
         {{0, 0, 0}, {3, 0, 0}, {0.2f, 1.0f, 0.3f}},
         {{0.1f, 0.2f, 0.3f}, {-1, 0.5f, 2}, {0.7f, -0.4f, 1.1f}},
-        {{-1, 0, 0}, {1, 0, 0}, {0, 0.2f, 0}},         // the fact sheet's obtuse example, edge 0 not its axis
+        {{-1, 0, 0}, {1, 0, 0}, {0, 0.2f, 0}},  // the fact sheet's obtuse example, edge 0 not its axis
     };
     for (const auto& tri : skewed) {
         const Vec3 nrm = glm::normalize(glm::cross(tri[1] - tri[0], tri[2] - tri[0]));
@@ -114,7 +114,8 @@ TEST_CASE("Face fit returns the exact II on skewed triangles (the LDL^T pitfall)
         // sum(u v) over the edges, in the face frame: nonzero, so the pitfall would show.
         const Vec3 e[3] = {tri[2] - tri[1], tri[0] - tri[2], tri[1] - tri[0]};
         float suv = 0.0f, suu = 0.0f;
-        for (const auto& ej : e) suv += glm::dot(ej, ft.t) * glm::dot(ej, ft.b), suu += glm::dot(ej, ft.t) * glm::dot(ej, ft.t);
+        for (const auto& ej : e)
+            suv += glm::dot(ej, ft.t) * glm::dot(ej, ft.b), suu += glm::dot(ej, ft.t) * glm::dot(ej, ft.t);
         CHECK(std::abs(suv) > 0.01f * suu);
         // Expected: M in (t, b).
         const float ee = glm::dot(ft.t, M(ft.t)), ff = glm::dot(ft.t, M(ft.b)), gg = glm::dot(ft.b, M(ft.b));
@@ -295,7 +296,8 @@ TEST_CASE("Regular torus: errors against the closed form, falling under refineme
         REQUIRE(all_finite(c));
         const auto e = torus_errors(s, c, R, r);
         MESSAGE("torus " << n << "x" << 2 * n / 5 << ": k1 rms " << e.k1_rms << " max " << e.k1_max << ", k2 rms "
-                         << e.k2_rms << ", C122 rms " << e.c_rms << " of " << e.c_ref_rms << ", others " << e.others_rms);
+                         << e.k2_rms << ", C122 rms " << e.c_rms << " of " << e.c_ref_rms << ", others "
+                         << e.others_rms);
         if (n == 160) {
             // Reference figures: k1 RMS relative error 1.1e-4 at 400 x 160 (fact sheet), the method's O(h^2);
             // at 160 x 64 (h 2.5x larger) expect about 6x that, so 1e-3 RMS and 3e-3 max are the bounds.

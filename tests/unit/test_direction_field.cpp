@@ -58,8 +58,8 @@ TEST_CASE("direction field: index sum = Euler characteristic and few singulariti
             DirectionFieldOptions o;
             o.alignment = alignment;
             const Census k = census(s, o);
-            std::printf("%s %s: %zu singularities, index sum %d/2\n", c.file, alignment > 0.0f ? "aligned" : "smoothest",
-                        k.count, k.sum);
+            std::printf("%s %s: %zu singularities, index sum %d/2\n", c.file,
+                        alignment > 0.0f ? "aligned" : "smoothest", k.count, k.sum);
             CHECK(k.sum == 4);
             CHECK(k.count >= 4);
             CHECK(k.count <= (alignment > 0.0f ? c.aligned_max : c.smoothest_max));
@@ -95,7 +95,8 @@ TEST_CASE("direction field: intrinsic values keep the directions on the surface 
     const StaticSurface s(test::cylinder(40, 21, 0.5, 1.0));
     const DirectionField f =
         npr::direction_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius);
-    std::vector<Vec3> moved(s.positions().begin(), s.positions().end()), moved_normals(s.normals().begin(), s.normals().end());
+    std::vector<Vec3> moved(s.positions().begin(), s.positions().end()),
+        moved_normals(s.normals().begin(), s.normals().end());
     for (std::size_t i = 0; i < moved.size(); ++i) {  // a rigid rotation about x: directions must rotate with it
         const auto rot = [](const Vec3& v) { return Vec3(v.x, 0.6f * v.y - 0.8f * v.z, 0.8f * v.y + 0.6f * v.z); };
         moved[i] = rot(moved[i]);
@@ -116,6 +117,8 @@ TEST_CASE("direction field: bad options are refused") {
     const StaticSurface s(test::icosphere(1));
     DirectionFieldOptions o;
     o.symmetry = 0;
-    CHECK_THROWS_AS(npr::direction_field(s.positions(), s.normals(), s.triangles(), s.curvature(), 1.0f, o), std::invalid_argument);
-    CHECK_THROWS_AS(npr::direction_field(s.positions(), s.normals(), s.triangles(), s.curvature(), 0.0f), std::invalid_argument);
+    CHECK_THROWS_AS(npr::direction_field(s.positions(), s.normals(), s.triangles(), s.curvature(), 1.0f, o),
+                    std::invalid_argument);
+    CHECK_THROWS_AS(npr::direction_field(s.positions(), s.normals(), s.triangles(), s.curvature(), 0.0f),
+                    std::invalid_argument);
 }

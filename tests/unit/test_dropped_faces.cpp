@@ -27,9 +27,8 @@ using SegmentKey = std::array<PointKey, 2>;
 
 PointKey key_of(const LinePoint& p) {
     const auto b = [](float x) { return std::bit_cast<std::uint32_t>(x); };
-    return {p.edge[0],        p.edge[1],     b(p.t),        b(p.position.x), b(p.position.y),
-            b(p.position.z),  b(p.normal.x), b(p.normal.y), b(p.normal.z),   b(p.value),
-            b(p.test),        b(p.ndotv),    b(p.depth)};
+    return {p.edge[0],     p.edge[1],     b(p.t),     b(p.position.x), b(p.position.y), b(p.position.z), b(p.normal.x),
+            b(p.normal.y), b(p.normal.z), b(p.value), b(p.test),       b(p.ndotv),      b(p.depth)};
 }
 
 /// The segments of `lines` (consecutive points, and last to first on a closed line), each with its ends in a
@@ -55,9 +54,9 @@ struct Counts {
 
 Counts compare(const StaticSurface& s) {
     const float fs = s.feature_size();
-    const std::vector<FrameFamily> families{
-        Silhouette{}, SuggestiveContour{fs}, SuggestiveContour{fs, SuggestiveContour::default_threshold, TestRule::rtsc},
-        SuggestiveHighlight{fs}};
+    const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{fs},
+                                            SuggestiveContour{fs, SuggestiveContour::default_threshold, TestRule::rtsc},
+                                            SuggestiveHighlight{fs}};
     FrameExtractor<> fast(families), full(families);
     full.skip_dropped_faces(false);
     fast.threads(1), full.threads(1);
@@ -87,7 +86,8 @@ Counts compare(const StaticSurface& s) {
 
 }  // namespace
 
-TEST_CASE("The chaining's skip of faces the test drops gives the full chaining's segments, bit for bit, on real meshes") {
+TEST_CASE(
+    "The chaining's skip of faces the test drops gives the full chaining's segments, bit for bit, on real meshes") {
     const std::vector<std::filesystem::path> files = test::static_meshes();
     std::size_t crossed = 0, skipped = 0, rejected = 0;
     for (const auto& f : files) {

@@ -125,8 +125,10 @@ TEST_CASE("Face scan: every loop gives the reference's crossed faces on random s
     std::mt19937 rng(5);
     const std::vector<std::vector<SignSelect>> family_sets{
         {{sign_bits::value, false}},
-        {{sign_bits::ndotv_nonnegative, false}, {sign_bits::ndotv_nonnegative, true},
-         {sign_bits::kr_sin2_nonnegative, true}, {0x80, false}},
+        {{sign_bits::ndotv_nonnegative, false},
+         {sign_bits::ndotv_nonnegative, true},
+         {sign_bits::kr_sin2_nonnegative, true},
+         {0x80, false}},
     };
     const std::size_t sizes[] = {0, 1, 3, 4, 5, 7, 8, 9, 15, 16, 17, 31, 33, 47, 48, 49, 100, 1001, 32768 + 21};
     std::size_t checked = 0, skipped_groups = 0, crossed = 0;
@@ -138,8 +140,7 @@ TEST_CASE("Face scan: every loop gives the reference's crossed faces on random s
                 std::uniform_int_distribution<int> byte(0, 255);
                 std::bernoulli_distribution flipped(flip);
                 const auto base = static_cast<std::uint8_t>(byte(rng));
-                for (Index v = 0; v < nv; ++v)
-                    sign[v] = flipped(rng) ? static_cast<std::uint8_t>(byte(rng)) : base;
+                for (Index v = 0; v < nv; ++v) sign[v] = flipped(rng) ? static_cast<std::uint8_t>(byte(rng)) : base;
                 for (std::size_t i = 0; i < detail::sign_padding; ++i) sign[nv + i] = static_cast<std::uint8_t>(~base);
                 for (const auto& families : family_sets) {
                     const auto want = reference(tri, sign.get(), families);

@@ -37,8 +37,8 @@ std::vector<LineView> eyes_around(const StaticSurface& s) {
 std::vector<std::size_t> compare_frame_with_generic(const StaticSurface& s) {
     const float fs = s.feature_size();
     const float tol = 1e-6f * s.bounding_sphere().radius;
-    const FrameExtractor<> frame({Silhouette{}, LocallyVisibleSilhouette{}, SuggestiveContour{fs},
-                                  SuggestiveHighlight{fs}});
+    const FrameExtractor<> frame(
+        {Silhouette{}, LocallyVisibleSilhouette{}, SuggestiveContour{fs}, SuggestiveHighlight{fs}});
     std::vector<std::size_t> points(4, 0);
     for (const LineView& view : eyes_around(s)) {
         const ViewTerms terms = s.view_terms(view.eye);
@@ -56,7 +56,8 @@ std::vector<std::size_t> compare_frame_with_generic(const StaticSurface& s) {
             points[static_cast<std::size_t>(k)] += count_points(generic[k]);
         }
         // The single-family path (ContourExtractor without view terms) is the frame path too.
-        test::check_same_lines(ContourExtractor<SuggestiveContour>(SuggestiveContour{fs}).extract(s, view), generic[2], tol);
+        test::check_same_lines(ContourExtractor<SuggestiveContour>(SuggestiveContour{fs}).extract(s, view), generic[2],
+                               tol);
     }
     return points;
 }
@@ -131,8 +132,9 @@ std::vector<Polyline> reference_chain(const StaticSurface& s, const LineView& vi
             if (visited[g]) return false;
             const Index a = tri[f][static_cast<std::size_t>(e)], b = tri[f][static_cast<std::size_t>((e + 1) % 3)];
             int j = 0;
-            while (j < 3 && !((tri[g][static_cast<std::size_t>(j)] == a && tri[g][static_cast<std::size_t>((j + 1) % 3)] == b) ||
-                              (tri[g][static_cast<std::size_t>(j)] == b && tri[g][static_cast<std::size_t>((j + 1) % 3)] == a)))
+            while (j < 3 &&
+                   !((tri[g][static_cast<std::size_t>(j)] == a && tri[g][static_cast<std::size_t>((j + 1) % 3)] == b) ||
+                     (tri[g][static_cast<std::size_t>(j)] == b && tri[g][static_cast<std::size_t>((j + 1) % 3)] == a)))
                 ++j;
             if (j == 3 || !(mask(g) >> j & 1)) return false;
             visited[g] = 1;
@@ -200,7 +202,8 @@ mesh::PolygonSoup shuffled(const mesh::PolygonSoup& in, unsigned seed) {
     out.positions.resize(nv);
     for (std::size_t v = 0; v < nv; ++v) out.positions[vperm[v]] = in.positions[v];
     for (const Index f : fperm) {
-        for (Index c = in.offsets[f]; c < in.offsets[f + 1]; ++c) out.corner_vertex.push_back(vperm[in.corner_vertex[c]]);
+        for (Index c = in.offsets[f]; c < in.offsets[f + 1]; ++c)
+            out.corner_vertex.push_back(vperm[in.corner_vertex[c]]);
         out.offsets.push_back(static_cast<Index>(out.corner_vertex.size()));
     }
     return out;
@@ -306,7 +309,8 @@ TEST_CASE("Frame path without curvature: silhouettes equal those from compute_vi
         const auto generic = ContourExtractor<Silhouette>().extract(s, view, compute_view_terms(s, view));
         const auto fast = frame.extract(s, view);
         test::check_same_lines(fast[0], generic, 1e-6f * s.bounding_sphere().radius);
-        test::check_same_lines(ContourExtractor<Silhouette>().extract(s, view), generic, 1e-6f * s.bounding_sphere().radius);
+        test::check_same_lines(ContourExtractor<Silhouette>().extract(s, view), generic,
+                               1e-6f * s.bounding_sphere().radius);
         CHECK(count_points(generic) > 100);
     }
     // Without curvature the surface's curvature caches are never filled.

@@ -62,6 +62,7 @@ TEST_CASE("run_frames: draws each frame in order, refuses before drawing anythin
                                          [&](std::size_t, double, const std::filesystem::path&) { ++drawn; }),
                          doctest::Contains("frame_0000.txt: exists"), UsageError);
     CHECK(drawn == 0);
-    cli::run_frames(schedule, out, "txt", {}, true, quiet, [&](std::size_t, double, const std::filesystem::path&) { ++drawn; });
+    cli::run_frames(schedule, out, "txt", {}, true, quiet,
+                    [&](std::size_t, double, const std::filesystem::path&) { ++drawn; });
     CHECK(drawn == 3);
 }

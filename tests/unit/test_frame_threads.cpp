@@ -37,9 +37,9 @@ std::vector<std::uint32_t> bits_of(const std::vector<Polyline>& lines) {
 /// Lines of four families over `views` on 1, 2 and 3 threads: the same bits. Returns the points compared.
 std::size_t compare_threads(const StaticSurface& s, const std::vector<LineView>& views) {
     const float fs = s.feature_size();
-    const std::vector<FrameFamily> families{
-        Silhouette{}, SuggestiveContour{fs}, SuggestiveContour{fs, SuggestiveContour::default_threshold, TestRule::rtsc},
-        SuggestiveHighlight{fs}};
+    const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{fs},
+                                            SuggestiveContour{fs, SuggestiveContour::default_threshold, TestRule::rtsc},
+                                            SuggestiveHighlight{fs}};
     FrameExtractor<> one(families), two(families), three(families);
     one.threads(1), two.threads(2), three.threads(3);
     std::size_t points = 0;

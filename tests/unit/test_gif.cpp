@@ -56,7 +56,8 @@ std::vector<std::uint8_t> lzw_decode(const std::vector<std::uint8_t>& data, int 
             entry = table[std::size_t(code)];
         } else {
             if (code < int(table.size())) entry = table[std::size_t(code)];
-            else if (code == int(table.size())) entry = table[std::size_t(old)], entry.push_back(table[std::size_t(old)][0]);
+            else if (code == int(table.size()))
+                entry = table[std::size_t(old)], entry.push_back(table[std::size_t(old)][0]);
             else FAIL("LZW code " << code << " beyond the table of " << table.size());
             if (table.size() < 4096) {
                 std::vector<std::uint8_t> added = table[std::size_t(old)];
@@ -168,7 +169,8 @@ DecodedGif decode_gif(const std::vector<std::uint8_t>& b) {
                 if (i == transparent_index) continue;
                 REQUIRE(i < int(table.size()));
                 std::uint8_t* p = canvas.pixel(f.x + x, f.y + y);
-                p[0] = table[std::size_t(i)][0], p[1] = table[std::size_t(i)][1], p[2] = table[std::size_t(i)][2], p[3] = 255;
+                p[0] = table[std::size_t(i)][0], p[1] = table[std::size_t(i)][1], p[2] = table[std::size_t(i)][2],
+                p[3] = 255;
             }
         g.frames.push_back(canvas);
         g.info.push_back(f);
@@ -187,7 +189,8 @@ Image grid_frame(int w, int h, int k) {
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             std::uint8_t* p = im.pixel(x, y);
-            p[0] = std::uint8_t(51 * (x % 6)), p[1] = std::uint8_t(51 * (y % 6)), p[2] = std::uint8_t(51 * ((x + y) / 7 % 6));
+            p[0] = std::uint8_t(51 * (x % 6)), p[1] = std::uint8_t(51 * (y % 6)),
+            p[2] = std::uint8_t(51 * ((x + y) / 7 % 6));
             p[3] = 255;
             if (x >= 3 + 4 * k && x < 10 + 4 * k && y >= 5 && y < 12) p[0] = 255, p[1] = 255, p[2] = 255;
         }
@@ -210,7 +213,8 @@ TEST_CASE("GIF LZW: a hand-worked stream, and round trips through an independent
         const int alphabet = 1 << min_code_size;
         // Random symbols (the table fills: clear codes mid-stream), long runs (codes grow to 12 bits on long
         // strings), and a mix, over lengths around the table's size.
-        for (const std::size_t n : {std::size_t{1}, std::size_t{2}, std::size_t{777}, std::size_t{4096}, std::size_t{60000}}) {
+        for (const std::size_t n :
+             {std::size_t{1}, std::size_t{2}, std::size_t{777}, std::size_t{4096}, std::size_t{60000}}) {
             std::vector<std::uint8_t> random(n), runs(n), mixed(n);
             for (std::size_t i = 0; i < n; ++i) {
                 random[i] = std::uint8_t(rng() % unsigned(alphabet));
@@ -230,7 +234,8 @@ TEST_CASE("GIF LZW: a hand-worked stream, and round trips through an independent
 
 TEST_CASE("GIF palette: exact for 256 colours or fewer, median cut within a stated error for more") {
     std::vector<std::uint32_t> few;
-    for (std::uint32_t c = 0; c < 256; ++c) few.push_back(c * 0x010203u % 0xFFFFFFu), few.push_back(c * 0x010203u % 0xFFFFFFu);
+    for (std::uint32_t c = 0; c < 256; ++c)
+        few.push_back(c * 0x010203u % 0xFFFFFFu), few.push_back(c * 0x010203u % 0xFFFFFFu);
     const auto exact = io::detail::gif_palette(few, 256);
     CHECK(exact.entries.size() == 256);
     for (const std::uint32_t c : few) {
@@ -249,7 +254,8 @@ TEST_CASE("GIF palette: exact for 256 colours or fewer, median cut within a stat
     double sum = 0.0;
     for (const std::uint32_t c : many) {
         const auto& e = cut.entries[cut.lookup(c)];
-        const int d[3] = {std::abs(int(c >> 16) - e[0]), std::abs(int(c >> 8 & 0xFF) - e[1]), std::abs(int(c & 0xFF) - e[2])};
+        const int d[3] = {std::abs(int(c >> 16) - e[0]), std::abs(int(c >> 8 & 0xFF) - e[1]),
+                          std::abs(int(c & 0xFF) - e[2])};
         worst = std::max({worst, d[0], d[1], d[2]});
         sum += (d[0] + d[1] + d[2]) / 3.0;
     }
@@ -312,8 +318,8 @@ TEST_CASE("GIF: a first frame with transparent pixels makes every frame whole, t
         Image im = grid_frame(w, h, 0);
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
-                if ((x + 3 * k) % 7 == 0) im.pixel(x, y)[3] = 0;        // transparent stripes that move
-                else if (x == 5) im.pixel(x, y)[3] = 200;                // opaque enough: drawn opaque
+                if ((x + 3 * k) % 7 == 0) im.pixel(x, y)[3] = 0;  // transparent stripes that move
+                else if (x == 5) im.pixel(x, y)[3] = 200;         // opaque enough: drawn opaque
         return im;
     };
     {
@@ -361,7 +367,8 @@ TEST_CASE("GIF: more than 256 colours in a frame stay within the palette's state
     REQUIRE(g.frames.size() == 1);
     CHECK(g.info[0].delay == 10);
     int worst = 0;
-    for (std::size_t i = 0; i < im.rgba.size(); ++i) worst = std::max(worst, std::abs(int(im.rgba[i]) - g.frames[0].rgba[i]));
+    for (std::size_t i = 0; i < im.rgba.size(); ++i)
+        worst = std::max(worst, std::abs(int(im.rgba[i]) - g.frames[0].rgba[i]));
     CHECK(worst <= 8);  // the palette test's bound, on the same 4096 colours
 }
 
@@ -371,17 +378,19 @@ TEST_CASE("GIF: bad sizes, rates and frames are errors naming the file, and an u
     CHECK_THROWS_WITH_AS(io::GifWriter(path, 0, 5, 10.0), doctest::Contains("x.gif: GIF size 0x5"), WriteError);
     CHECK_THROWS_WITH_AS(io::GifWriter(path, 70000, 5, 10.0), doctest::Contains("not within 1 to 65535"), WriteError);
     CHECK_THROWS_WITH_AS(io::GifWriter(path, 5, 5, 0.0), doctest::Contains("frame rate"), WriteError);
-    CHECK_THROWS_WITH_AS(io::GifWriter(dir.path() / "no" / "x.gif", 5, 5, 10.0), doctest::Contains("cannot write"), WriteError);
+    CHECK_THROWS_WITH_AS(io::GifWriter(dir.path() / "no" / "x.gif", 5, 5, 10.0), doctest::Contains("cannot write"),
+                         WriteError);
     {
         io::GifWriter gif(path, 5, 5, 10.0);
-        CHECK_THROWS_WITH_AS(gif.add(Image(4, 5)), doctest::Contains("GIF frame of 4x5 in an animation of 5x5"), WriteError);
+        CHECK_THROWS_WITH_AS(gif.add(Image(4, 5)), doctest::Contains("GIF frame of 4x5 in an animation of 5x5"),
+                             WriteError);
         CHECK_THROWS_WITH_AS(gif.finish(), doctest::Contains("at least one frame"), WriteError);
         gif.add(Image(5, 5));
         CHECK_FALSE(std::filesystem::exists(path));  // the frames go to a temporary until finish()
         CHECK(std::distance(std::filesystem::directory_iterator(dir.path()), {}) == 1);
     }
     CHECK(std::filesystem::is_empty(dir.path()));  // the temporary is gone too
-    CHECK_FALSE(std::filesystem::exists(path));  // not finished: removed
+    CHECK_FALSE(std::filesystem::exists(path));    // not finished: removed
 }
 
 TEST_CASE("changed_rectangle bounds exactly the pixels that differ, by colour or with alpha") {

@@ -30,28 +30,31 @@ struct TinySkin {
 
     std::string buffer() const {
         std::string b;
-        put<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});     // 0: positions, 36 bytes
-        put<std::uint16_t>(b, {0, 1, index2, 0});          // 36: indices, 6 bytes + 2 padding
-        put<std::uint16_t>(b, {0, 1, 0, 0, 0, 1, 0, 0, 0, joint1, 0, 0});  // 44: joints, 24 bytes
+        put<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0});                         // 0: positions, 36 bytes
+        put<std::uint16_t>(b, {0, 1, index2, 0});                           // 36: indices, 6 bytes + 2 padding
+        put<std::uint16_t>(b, {0, 1, 0, 0, 0, 1, 0, 0, 0, joint1, 0, 0});   // 44: joints, 24 bytes
         put<float>(b, {w0, w1, 0, 0, 0.5f, 0.5f, 0, 0, 0.5f, 0.5f, 0, 0});  // 68: weights, 48 bytes
         put<float>(b, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});    // 116: IBM 0
         put<float>(b, {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});    // 180: IBM 1
-        put<float>(b, {0, 1});                                               // 244: times
-        put<float>(b, {0, 0, 0, 1, 0, 0, 0.70710678f, 0.70710678f});         // 252: rotations, ends at 284
+        put<float>(b, {0, 1});                                              // 244: times
+        put<float>(b, {0, 0, 0, 1, 0, 0, 0.70710678f, 0.70710678f});        // 252: rotations, ends at 284
         return b;
     }
 
     /// The JSON, with the buffer as a data URI (`bin` false) or the .glb's BIN chunk.
     std::string json(bool bin = false) const {
         const std::string b = buffer();
-        const std::string uri = bin ? "" : R"("uri":"data:application/octet-stream;base64,)" + test::base64(b) + R"(",)";
+        const std::string uri =
+            bin ? "" : R"("uri":"data:application/octet-stream;base64,)" + test::base64(b) + R"(",)";
         return R"({"asset":{"version":"2.0"},"scenes":[{"nodes":[0]}],)"
                R"("nodes":[{"mesh":0,"skin":0,"children":[1]},{"name":"j0","children":[2]},{"name":"j1","translation":[0,1,0]}],)"
                R"("meshes":[{"primitives":[{"attributes":{"POSITION":0,"JOINTS_0":2,"WEIGHTS_0":3},"indices":1}]}],)"
                R"("skins":[{"joints":[1,2],"inverseBindMatrices":4}],)"
                R"("animations":[{"name":"turn","channels":[{"sampler":0,"target":{"node":2,"path":"rotation"}}],)"
                R"("samplers":[{"input":5,"output":6,"interpolation":"LINEAR"}]}],)"
-               R"("buffers":[{)" + uri + R"("byteLength":284}],)"
+               R"("buffers":[{)" +
+               uri +
+               R"("byteLength":284}],)"
                R"("bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":8},)"
                R"({"buffer":0,"byteOffset":44,"byteLength":24},{"buffer":0,"byteOffset":68,"byteLength":48},)"
                R"({"buffer":0,"byteOffset":116,"byteLength":128},{"buffer":0,"byteOffset":244,"byteLength":8},)"
@@ -131,7 +134,8 @@ TEST_CASE("gltf hostile: structural errors are clear LoadErrors") {
     TempDir dir;
     const TinySkin t;
     const std::string j = t.json();
-    CHECK_GLTF_ERROR("missing_accessor.gltf", replace(j, R"("POSITION":0)", R"("POSITION":42)"), "accessor 42 does not exist");
+    CHECK_GLTF_ERROR("missing_accessor.gltf", replace(j, R"("POSITION":0)", R"("POSITION":42)"),
+                     "accessor 42 does not exist");
     CHECK_GLTF_ERROR("missing_ibm.gltf", replace(j, R"("inverseBindMatrices":4)", R"("inverseBindMatrices":9)"),
                      "accessor 9 does not exist");
     CHECK_GLTF_ERROR("joint_not_in_tree.gltf", replace(j, R"("joints":[1,2])", R"("joints":[1,7])"),
@@ -141,16 +145,17 @@ TEST_CASE("gltf hostile: structural errors are clear LoadErrors") {
     CHECK_GLTF_ERROR("two_parents.gltf", replace(j, R"("name":"j0","children":[2])", R"("name":"j0","children":[2,1])"),
                      "");
     CHECK_GLTF_ERROR("beyond_view.gltf",
-                     replace(j, R"("bufferView":3,"componentType":5126,"count":3)", R"("bufferView":3,"componentType":5126,"count":4)"),
+                     replace(j, R"("bufferView":3,"componentType":5126,"count":3)",
+                             R"("bufferView":3,"componentType":5126,"count":4)"),
                      "need 64 bytes, its bufferView has 48");
     CHECK_GLTF_ERROR("view_beyond_buffer.gltf",
-                     replace(j, R"("byteOffset":252,"byteLength":32)", R"("byteOffset":252,"byteLength":320)"),
-                     "");
+                     replace(j, R"("byteOffset":252,"byteLength":32)", R"("byteOffset":252,"byteLength":320)"), "");
     CHECK_GLTF_ERROR("wrong_type.gltf", replace(j, R"("count":3,"type":"VEC3")", R"("count":3,"type":"VEC2")"),
                      "expected 3");
     CHECK_GLTF_ERROR("sampler_counts.gltf", replace(j, R"("count":2,"type":"VEC4"})", R"("count":1,"type":"VEC4"})"),
                      "1 values for 2 keys");
-    CHECK_GLTF_ERROR("bad_interp.gltf", replace(j, R"("interpolation":"LINEAR")", R"("interpolation":"SMOOTH")"), "SMOOTH");
+    CHECK_GLTF_ERROR("bad_interp.gltf", replace(j, R"("interpolation":"LINEAR")", R"("interpolation":"SMOOTH")"),
+                     "SMOOTH");
     CHECK_GLTF_ERROR("bad_json.gltf", j.substr(0, j.size() / 2), "invalid glTF");
     CHECK_GLTF_ERROR("not_json.gltf", "hello", "invalid glTF");
     CHECK_GLTF_ERROR("no_mesh.gltf", R"({"asset":{"version":"2.0"}})", "no mesh");

@@ -29,12 +29,12 @@ void append(std::string& buffer, std::initializer_list<T> values) {
 // over a second. No skin: both meshes move rigidly with their nodes.
 std::string rigid_scene_gltf() {
     std::string b;
-    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0});               // 0: strip, 48 bytes
-    append<float>(b, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0});     // 48: fan, 60 bytes
-    append<std::uint16_t>(b, {0, 1, 2, 3, 4, 0});                         // 108: fan indices (10 + 2 padding)
-    append<float>(b, {0, 1});                                             // 120: key times
-    append<float>(b, {0, 0, 0, 2, 0, 0});                                 // 128: node 0 translations
-    append<float>(b, {0, 0, 0});                                          // 152: the point
+    append<float>(b, {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0});            // 0: strip, 48 bytes
+    append<float>(b, {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0});  // 48: fan, 60 bytes
+    append<std::uint16_t>(b, {0, 1, 2, 3, 4, 0});                      // 108: fan indices (10 + 2 padding)
+    append<float>(b, {0, 1});                                          // 120: key times
+    append<float>(b, {0, 0, 0, 2, 0, 0});                              // 128: node 0 translations
+    append<float>(b, {0, 0, 0});                                       // 152: the point
     return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
  "nodes": [{"mesh": 0, "children": [1]}, {"mesh": 1, "translation": [0, 0, 5]}],
  "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "mode": 5}, {"attributes": {"POSITION": 5}, "mode": 0}]},
@@ -49,8 +49,8 @@ std::string rigid_scene_gltf() {
  "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 60},
   {"buffer": 0, "byteOffset": 108, "byteLength": 10}, {"buffer": 0, "byteOffset": 120, "byteLength": 8},
   {"buffer": 0, "byteOffset": 128, "byteLength": 24}, {"buffer": 0, "byteOffset": 152, "byteLength": 12}],
- "buffers": [{"byteLength": )" + std::to_string(b.size()) + R"(, "uri": "data:application/octet-stream;base64,)" +
-           test::base64(b) + R"("}],
+ "buffers": [{"byteLength": )" +
+           std::to_string(b.size()) + R"(, "uri": "data:application/octet-stream;base64,)" + test::base64(b) + R"("}],
  "animations": [{"name": "slide", "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}],
                  "samplers": [{"input": 3, "output": 4, "interpolation": "LINEAR"}]}]})";
 }
@@ -210,7 +210,8 @@ TEST_CASE("gltf scene: RobotExpressive loads its 19 meshes and 4 skins and plays
         // would throw the parts apart.
         CHECK(moved > 0.01f * rest.radius);
         CHECK(farthest < 4.0f * rest.radius);
-        MESSAGE(s.clips()[c].name << ": moved " << moved / rest.radius << " r, farthest " << farthest / rest.radius << " r");
+        MESSAGE(s.clips()[c].name << ": moved " << moved / rest.radius << " r, farthest " << farthest / rest.radius
+                                  << " r");
     }
 }
 

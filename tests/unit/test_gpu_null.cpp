@@ -49,8 +49,8 @@ TEST_CASE("gpu on the null backend: a frame runs the sign pass, then a scan and 
         CHECK_THROWS_AS(frame.run(LineView{}), std::logic_error);
         frame.set_geometry(p, n);
         frame.run(LineView{});
-        CHECK(b.count("dispatch") == 1 + 2 * 2);  // the sign pass; per family the scan and its group count
-        CHECK(b.count("dispatch_indirect") == 2);           // per family the segments
+        CHECK(b.count("dispatch") == 1 + 2 * 2);   // the sign pass; per family the scan and its group count
+        CHECK(b.count("dispatch_indirect") == 2);  // per family the segments
         CHECK(b.count("create_compute_program") == 4);
         CHECK(frame.read_signs().size() == 4);
         CHECK(frame.crossed_count(0) == 0);  // nothing computed: the counter stays zero

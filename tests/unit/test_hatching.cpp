@@ -46,7 +46,8 @@ TEST_CASE("hatch field: on a torus strokes run around the tube, the direction of
     // Torus R = 1, r = 0.4: |k| around the tube is 1/r = 2.5, along the ring at most 1/(R - r) = 1.67 on the inner
     // equator and 0.71 on the outer one, so the larger |k| is around the tube everywhere.
     const StaticSurface s(test::jittered_torus(48, 20, 1.0, 0.4, 0.3, 3));
-    const HatchField f = hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius);
+    const HatchField f =
+        hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius);
     std::size_t off = 0;
     for (std::size_t i = 0; i < s.num_vertices(); ++i) {
         CHECK(std::abs(glm::length(f.direction[i]) - 1.0f) < 1e-4f);
@@ -64,7 +65,8 @@ TEST_CASE("hatch field: stroke coordinates follow the field, modulo whole tiles,
     const StaticSurface s(test::cylinder(40, 21, 0.5, 1.0));
     HatchFieldOptions o;
     o.tile = std::numbers::pi_v<float> / 8.0f;
-    const HatchField f = hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius, o);
+    const HatchField f =
+        hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius, o);
     CHECK(f.tile == o.tile);
     const HatchCoordinates c = hatch_coordinates(f, s.positions(), s.normals(), s.triangles());
     REQUIRE(c.uv.size() == s.num_faces() * 3);
@@ -86,9 +88,11 @@ TEST_CASE("hatch field: stroke coordinates follow the field, modulo whole tiles,
         if (std::abs(det) < 1e-12f) continue;
         const Vec3 along_u = glm::normalize((e1 * d2.y - e2 * d1.y) / det);  // d p / d u at constant v
         const Vec3 t = glm::normalize(f.direction[tri[0]] + f.direction[tri[1]] + f.direction[tri[2]]);
-        aligned += std::abs(glm::dot(glm::normalize(along_u - glm::dot(along_u, n) * n), t)) > std::cos(glm::radians(5.0f));
+        aligned +=
+            std::abs(glm::dot(glm::normalize(along_u - glm::dot(along_u, n) * n), t)) > std::cos(glm::radians(5.0f));
         const Vec3 ea = e1;
-        const Vec2 want(glm::dot(ea, f.direction[tri[0]]), glm::dot(ea, glm::cross(s.normals()[tri[0]], f.direction[tri[0]])));
+        const Vec2 want(glm::dot(ea, f.direction[tri[0]]),
+                        glm::dot(ea, glm::cross(s.normals()[tri[0]], f.direction[tri[0]])));
         residual += glm::length(d1 - want / f.tile);
         length += glm::length(want / f.tile);
     }
@@ -162,7 +166,8 @@ TEST_CASE("extra corner attributes: reserved locations and wrong sizes are refus
     const StaticSurface s(test::icosphere(1));
     NullBackend b;
     std::vector<render::CornerAttribute> bad{{2, 4, std::vector<float>(s.num_faces() * 12)}};
-    CHECK_THROWS_WITH_AS(render::GpuMesh<NullBackend>(b, s, bad), doctest::Contains("locations from 3"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(render::GpuMesh<NullBackend>(b, s, bad), doctest::Contains("locations from 3"),
+                         std::invalid_argument);
     bad = {{3, 4, std::vector<float>(5)}};
     CHECK_THROWS_WITH_AS(render::GpuMesh<NullBackend>(b, s, bad), doctest::Contains("corners"), std::invalid_argument);
 }

@@ -27,10 +27,10 @@ std::string load_error(const TempDir& dir, const std::string& name, std::string_
     return {};
 }
 
-#define CHECK_LOAD_ERROR(name, content, expected)                                       \
-    do {                                                                                \
-        const std::string message_ = load_error(dir, name, content);                   \
-        CHECK_MESSAGE(message_.find(expected) != std::string::npos, message_);          \
+#define CHECK_LOAD_ERROR(name, content, expected)                              \
+    do {                                                                       \
+        const std::string message_ = load_error(dir, name, content);           \
+        CHECK_MESSAGE(message_.find(expected) != std::string::npos, message_); \
     } while (0)
 
 /// Either loads or throws LoadError: the contract for arbitrary bytes.
@@ -45,10 +45,12 @@ void load_surface_or_error(const std::filesystem::path& path) {
 constexpr std::string_view good_off = "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
 constexpr std::string_view good_ply =
     "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-    "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n";
+    "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 "
+    "3\n";
 constexpr std::string_view good_obj = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nvt 0 0\nf 1/1 2/1 3/1\nf 1 3 4\n";
-constexpr std::string_view good_stl = "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
-                                      "vertex 1 1 0\nendloop\nendfacet\nendsolid s\n";
+constexpr std::string_view good_stl =
+    "solid s\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+    "vertex 1 1 0\nendloop\nendfacet\nendsolid s\n";
 
 std::string binary_ply_header(std::size_t vertices, std::size_t faces) {
     return "ply\nformat binary_little_endian 1.0\nelement vertex " + std::to_string(vertices) +

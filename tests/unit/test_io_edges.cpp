@@ -158,17 +158,18 @@ TEST_CASE("io edges: JSON nesting is bounded by a scan that skips strings and es
 
 TEST_CASE("io edges: a binary PLY element of no properties and 2^63 - 1 items is refused at once") {
     TempDir dir;
-    const std::string head = "ply\nformat binary_little_endian 1.0\nelement junk 9223372036854775807\n"
-                             "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-                             "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+    const std::string head =
+        "ply\nformat binary_little_endian 1.0\nelement junk 9223372036854775807\n"
+        "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
     std::string body;
     for (const float f : {0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, 0.f})
         body.append(reinterpret_cast<const char*>(&f), 4);
     body += '\x03';
     for (const std::int32_t i : {0, 1, 2}) body.append(reinterpret_cast<const char*>(&i), 4);
     const auto path = dir.write("junk.ply", head + body);
-    CHECK_THROWS_WITH_AS(io::load_surface(path), doctest::Contains("has 9223372036854775807 items, larger than the file"),
-                         LoadError);
+    CHECK_THROWS_WITH_AS(io::load_surface(path),
+                         doctest::Contains("has 9223372036854775807 items, larger than the file"), LoadError);
     // A few property-less items are skipped in one step, with the usual warning.
     std::string small = head;
     small.replace(small.find("9223372036854775807"), 19, "5");
@@ -209,10 +210,10 @@ TEST_CASE("io edges: image headers are checked before decoding (TGA skins, PNG t
 TEST_CASE("io edges: a PCX header asking for 12.9 GB from 896 bytes is refused before allocating") {
     std::string pcx(128, '\0');
     pcx[0] = 0x0A, pcx[1] = 5, pcx[2] = 1, pcx[3] = 8;
-    pcx[10] = '\xff', pcx[11] = '\xff';    // ymax 65535: 65536 rows of one pixel
-    pcx[65] = 3;                           // three planes
-    pcx[66] = '\xff', pcx[67] = '\xff';    // 65535 bytes a line
-    pcx += std::string(768, '\xc1');       // runs of one
+    pcx[10] = '\xff', pcx[11] = '\xff';  // ymax 65535: 65536 rows of one pixel
+    pcx[65] = 3;                         // three planes
+    pcx[66] = '\xff', pcx[67] = '\xff';  // 65535 bytes a line
+    pcx += std::string(768, '\xc1');     // runs of one
     REQUIRE(pcx.size() == 896);
     TempDir dir;
     CHECK_THROWS_WITH_AS(io::load_skin_image(dir.write("skin.pcx", pcx)), doctest::Contains("can hold"), LoadError);

@@ -115,10 +115,10 @@ TEST_CASE("Looping and clamped time") {
     };
     CHECK(s.time_mode() == TimeMode::loop);
     CHECK(s.duration() == doctest::Approx(0.4));
-    CHECK(r(0.4) == doctest::Approx(1.0).epsilon(1e-6));   // one period later: key 0
-    CHECK(r(0.35) == doctest::Approx(2.5).epsilon(1e-6));  // halfway from the last key back to the first
-    CHECK(r(-0.05) == doctest::Approx(2.5).epsilon(1e-6)); // negative times wrap too
-    CHECK(r(1.25) == doctest::Approx(1.5).epsilon(1e-5));  // 12.5 frames = 3 periods + 0.5
+    CHECK(r(0.4) == doctest::Approx(1.0).epsilon(1e-6));    // one period later: key 0
+    CHECK(r(0.35) == doctest::Approx(2.5).epsilon(1e-6));   // halfway from the last key back to the first
+    CHECK(r(-0.05) == doctest::Approx(2.5).epsilon(1e-6));  // negative times wrap too
+    CHECK(r(1.25) == doctest::Approx(1.5).epsilon(1e-5));   // 12.5 frames = 3 periods + 0.5
     s.set_time_mode(TimeMode::clamp);
     CHECK(s.duration() == doctest::Approx(0.3));
     CHECK(r(0.35) == doctest::Approx(4.0).epsilon(1e-6));  // held at the last key
@@ -158,7 +158,7 @@ TEST_CASE("Normals: unit length between keys under both policies, the nearer key
     f.set_time(0.05);
     CHECK(f.normals()[0] == Vec3(0, 0, -1));  // s = 0.5: the later key (s < 0.5 takes the earlier)
     f.set_time(0.02);
-    CHECK(f.normals()[0] == Vec3(0, 0, 1));   // s = 0.2: blend (0, 0, 0.6), renormalised
+    CHECK(f.normals()[0] == Vec3(0, 0, 1));  // s = 0.2: blend (0, 0, 0.6), renormalised
 }
 
 TEST_CASE("A new time invalidates cached quantities, the same time does not") {
@@ -176,7 +176,8 @@ TEST_CASE("A new time invalidates cached quantities, the same time does not") {
     CHECK(s.feature_size() == doctest::Approx(fs * 2.0f / 3.0f).epsilon(1e-5));
 }
 
-TEST_CASE("set_time makes curvature stale: the next request recomputes it, in the same memory, as a fresh surface would") {
+TEST_CASE(
+    "set_time makes curvature stale: the next request recomputes it, in the same memory, as a fresh surface would") {
     // Keys: unit sphere, the sphere scaled by 3, an ellipsoid (x stretched by 2), 10 fps, looping.
     KeyframeModel m = sphere_keys({1.0f, 3.0f, 1.0f});
     for (Vec3& p : m.frames[2].positions) p.x *= 2.0f;
@@ -248,7 +249,8 @@ TEST_CASE("Keyframes from a sequence of OFF files") {
     const auto tetra = [](float z) {
         return "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 " + std::to_string(z) + "\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
     };
-    std::vector<std::filesystem::path> files = {dir.write("frame_0000.off", tetra(1)), dir.write("frame_0001.off", tetra(2)),
+    std::vector<std::filesystem::path> files = {dir.write("frame_0000.off", tetra(1)),
+                                                dir.write("frame_0001.off", tetra(2)),
                                                 dir.write("frame_0002.off", tetra(3))};
     dir.write("other.off", tetra(9));
     CHECK(io::keyframe_files(dir.path(), "frame_") == files);
@@ -258,9 +260,11 @@ TEST_CASE("Keyframes from a sequence of OFF files") {
     s.set_time(0.75);  // frame 1.5 at 2 fps: z = 2.5
     CHECK(s.positions()[3].z == doctest::Approx(2.5).epsilon(1e-6));
 
-    const auto bad = dir.write("frame_0003.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 3 2\n3 0 3 2\n");
+    const auto bad =
+        dir.write("frame_0003.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 3 2\n3 0 3 2\n");
     files.push_back(bad);
-    CHECK_THROWS_WITH_AS(io::load_keyframe_sequence(files), doctest::Contains("frame_0003.off: connectivity differs"), LoadError);
+    CHECK_THROWS_WITH_AS(io::load_keyframe_sequence(files), doctest::Contains("frame_0003.off: connectivity differs"),
+                         LoadError);
     CHECK_THROWS_WITH_AS(io::load_keyframe_sequence(files), doctest::Contains("at polygon 2"), LoadError);
     files.back() = dir.write("frame_0004.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
     CHECK_THROWS_WITH_AS(io::load_keyframe_sequence(files), doctest::Contains("has 3 vertices"), LoadError);

@@ -32,7 +32,8 @@ mesh::PolygonSoup flat_grid(int n, float h, float jitter = 0.0f) {
     const auto id = [&](int i, int j) { return Index(j * (n + 1) + i); };
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
-            const Index a[3] = {id(i, j), id(i + 1, j), id(i + 1, j + 1)}, b[3] = {id(i, j), id(i + 1, j + 1), id(i, j + 1)};
+            const Index a[3] = {id(i, j), id(i + 1, j), id(i + 1, j + 1)},
+                        b[3] = {id(i, j), id(i + 1, j + 1), id(i, j + 1)};
             soup.add_polygon(a);
             soup.add_polygon(b);
         }
@@ -105,7 +106,8 @@ TEST_CASE("lapped parameterisation: a faceted cylinder patch unrolls exactly") {
     float v_error = 0.0f;
     for (std::size_t k = 0; k < faces.size(); ++k)
         for (int c = 0; c < 3; ++c)
-            v_error = std::max(v_error, std::abs(uv[3 * k + c].y - (s.positions()[s.triangles()[faces[k]][c]].z - seed.z) - 0.5f));
+            v_error = std::max(
+                v_error, std::abs(uv[3 * k + c].y - (s.positions()[s.triangles()[faces[k]][c]].z - seed.z) - 0.5f));
     CHECK(v_error < 1e-4f);
     // ... and u advances by the polygon's side along each circle.
     const auto& p = s.positions();
@@ -172,7 +174,8 @@ TEST_CASE("tangent fields: axis field is tangent and unit, principal field follo
     around.follow = npr::PrincipalDirection::maximum;
     const auto af = npr::principal_direction_field(cyl, around);
     for (std::size_t k = 0; k < cyl.num_faces(); ++k) CHECK(std::abs(af.up[k].z) < 0.15f);
-    CHECK_THROWS_AS(npr::axis_field(sphere.positions(), sphere.triangles(), Vec3(0, 1, 0), 0.0f), std::invalid_argument);
+    CHECK_THROWS_AS(npr::axis_field(sphere.positions(), sphere.triangles(), Vec3(0, 1, 0), 0.0f),
+                    std::invalid_argument);
 }
 
 TEST_CASE("tangent fields: one user constraint on a flat grid reaches every face unchanged") {
@@ -233,8 +236,9 @@ TEST_CASE("lapped textures: every face is covered, within the distortion bound, 
             const npr::UvTriangle uv{p.uvs[3 * k], p.uvs[3 * k + 1], p.uvs[3 * k + 2]};
             if (c.splotch.covers(uv)) covered[p.faces[k]] = 1;
             const auto& t = c.surface.triangles()[p.faces[k]];
-            const auto st = npr::face_stretch(c.surface.positions()[t[0]], c.surface.positions()[t[1]],
-                                              c.surface.positions()[t[2]], uv[0], uv[1], uv[2], c.field.scale[p.faces[k]]);
+            const auto st =
+                npr::face_stretch(c.surface.positions()[t[0]], c.surface.positions()[t[1]], c.surface.positions()[t[2]],
+                                  uv[0], uv[1], uv[2], c.field.scale[p.faces[k]]);
             CHECK_MESSAGE(st.within(o.max_stretch), "patch face " << p.faces[k] << " sigma " << st.sigma_min << ".."
                                                                   << st.sigma_max << " det " << st.det);
         }
@@ -267,8 +271,8 @@ TEST_CASE("lapped textures: a tighter bound still holds, with smaller patches") 
     for (const auto& p : a.patches)
         for (std::size_t k = 0; k < p.faces.size(); ++k) {
             const auto& t = c.surface.triangles()[p.faces[k]];
-            CHECK(npr::face_stretch(c.surface.positions()[t[0]], c.surface.positions()[t[1]], c.surface.positions()[t[2]],
-                                    p.uvs[3 * k], p.uvs[3 * k + 1], p.uvs[3 * k + 2], 0.5f)
+            CHECK(npr::face_stretch(c.surface.positions()[t[0]], c.surface.positions()[t[1]],
+                                    c.surface.positions()[t[2]], p.uvs[3 * k], p.uvs[3 * k + 1], p.uvs[3 * k + 2], 0.5f)
                       .within(1.25f));
         }
     for (Index n : a.coverage) CHECK(n > 0);

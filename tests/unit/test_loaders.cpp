@@ -66,8 +66,10 @@ TEST_CASE("OFF: counts, vertex order, isolated vertex kept and reported") {
 
 TEST_CASE("OFF: counts on the keyword line, COFF colours and polygons") {
     TempDir dir;
-    const auto s = io::load_surface(dir.write("a.off", "COFF 4 1 0\n0 0 0 1 0 0 1\n1 0 0 1 0 0 1\n1 1 0 1 0 0 1\n"
-                                                      "0 1 0 1 0 0 1\n4 0 1 2 3 255 0 0\n")).surface;
+    const auto s = io::load_surface(dir.write("a.off",
+                                              "COFF 4 1 0\n0 0 0 1 0 0 1\n1 0 0 1 0 0 1\n1 1 0 1 0 0 1\n"
+                                              "0 1 0 1 0 0 1\n4 0 1 2 3 255 0 0\n"))
+                       .surface;
     CHECK(s.num_vertices() == 4);
     CHECK(s.num_faces() == 2);
     CHECK(s.build_report().non_triangles == 1);
@@ -75,11 +77,12 @@ TEST_CASE("OFF: counts on the keyword line, COFF colours and polygons") {
 
 TEST_CASE("PLY: ASCII, binary little- and big-endian give the same mesh") {
     TempDir dir;
-    const auto ascii = io::load_surface(dir.write("a.ply", "ply\nformat ascii 1.0\ncomment hi\nelement vertex 4\n"
-                                                          "property float x\nproperty float y\nproperty float z\n"
-                                                          "property uchar confidence\n"
-                                                          "element face 1\nproperty list uchar int vertex_indices\n"
-                                                          "end_header\n0 0 0 1\n1 0 0 1\n1 1 0 1\n0 1 0 1\n4 0 1 2 3\n"))
+    const auto ascii = io::load_surface(dir.write("a.ply",
+                                                  "ply\nformat ascii 1.0\ncomment hi\nelement vertex 4\n"
+                                                  "property float x\nproperty float y\nproperty float z\n"
+                                                  "property uchar confidence\n"
+                                                  "element face 1\nproperty list uchar int vertex_indices\n"
+                                                  "end_header\n0 0 0 1\n1 0 0 1\n1 1 0 1\n0 1 0 1\n4 0 1 2 3\n"))
                            .surface;
     const auto le = io::load_surface(dir.write("le.ply", binary_ply(false))).surface;
     const auto be = io::load_surface(dir.write("be.ply", binary_ply(true))).surface;
@@ -93,11 +96,12 @@ TEST_CASE("PLY: ASCII, binary little- and big-endian give the same mesh") {
 
 TEST_CASE("PLY: per-vertex texture coordinates become corner UVs") {
     TempDir dir;
-    const auto s = io::load_surface(dir.write("uv.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
-                                                        "property float y\nproperty float z\nproperty float u\n"
-                                                        "property float v\nelement face 1\n"
-                                                        "property list uchar uint vertex_indices\nend_header\n"
-                                                        "0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n"))
+    const auto s = io::load_surface(dir.write("uv.ply",
+                                              "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+                                              "property float y\nproperty float z\nproperty float u\n"
+                                              "property float v\nelement face 1\n"
+                                              "property list uchar uint vertex_indices\nend_header\n"
+                                              "0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n"))
                        .surface;
     REQUIRE(s.has_uvs());
     CHECK(s.corner_uvs()[1] == Vec2(1, 0));
@@ -106,10 +110,11 @@ TEST_CASE("PLY: per-vertex texture coordinates become corner UVs") {
 
 TEST_CASE("STL: ASCII and binary, corners welded into shared vertices") {
     TempDir dir;
-    const auto ascii = io::load_surface(dir.write("a.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
-                                                           "vertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"
-                                                           "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\n"
-                                                           "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n"))
+    const auto ascii = io::load_surface(dir.write("a.stl",
+                                                  "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n"
+                                                  "vertex 1 0 0\nvertex 1 1 0\nendloop\nendfacet\n"
+                                                  "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 1 0\n"
+                                                  "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n"))
                            .surface;
     // A binary STL may begin with "solid": the size decides.
     std::string bin = binary_stl({{0, 0, 0, 1, 0, 0, 1, 1, 0}, {0, 0, 0, 1, 1, 0, -0.0f, 1, 0}});
@@ -125,12 +130,14 @@ TEST_CASE("STL: ASCII and binary, corners welded into shared vertices") {
 TEST_CASE("OBJ: materials from MTL, texture paths, corner UVs, negative indices, polygons") {
     TempDir dir;
     dir.write("tex.png", "not really a png; only its existence is checked");
-    dir.write("m.mtl", "newmtl red\nKd 1 0 0\nKs 0.5 0.5 0.5\nNs 32\nmap_Kd -s 1 1 1 tex.png\n"
-                       "newmtl blue\nKd 0 0 1\nd 0.5\nmap_Kd missing.png\n");
-    const auto loaded = io::load_surface(dir.write("a.obj", "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
-                                                            "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
-                                                            "usemtl red\nf 1/1/1 2/2/1 3/3/1\n"
-                                                            "usemtl blue\nf -4/-4 -2/-2 -1/-1\n"));
+    dir.write("m.mtl",
+              "newmtl red\nKd 1 0 0\nKs 0.5 0.5 0.5\nNs 32\nmap_Kd -s 1 1 1 tex.png\n"
+              "newmtl blue\nKd 0 0 1\nd 0.5\nmap_Kd missing.png\n");
+    const auto loaded = io::load_surface(dir.write("a.obj",
+                                                   "mtllib m.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n"
+                                                   "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvn 0 0 1\n"
+                                                   "usemtl red\nf 1/1/1 2/2/1 3/3/1\n"
+                                                   "usemtl blue\nf -4/-4 -2/-2 -1/-1\n"));
     const auto& s = loaded.surface;
     CHECK(s.num_vertices() == 4);
     CHECK(s.num_faces() == 2);
@@ -153,8 +160,9 @@ TEST_CASE("OBJ: one mtllib statement may name several libraries") {
     TempDir dir;
     dir.write("a.mtl", "newmtl red\nKd 1 0 0\n");
     dir.write("b.mtl", "newmtl green\nKd 0 1 0\n");
-    const auto loaded = io::load_surface(dir.write("two.obj", "mtllib a.mtl b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
-                                                              "usemtl green\nf 1 2 3\n"));
+    const auto loaded = io::load_surface(dir.write("two.obj",
+                                                   "mtllib a.mtl b.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\n"
+                                                   "usemtl green\nf 1 2 3\n"));
     REQUIRE(loaded.surface.materials().size() == 2);
     CHECK(loaded.surface.materials()[loaded.surface.face_materials()[0]].diffuse == Vec3(0, 1, 0));
     for (const auto& w : loaded.warnings) CHECK_MESSAGE(w.find("material") == std::string::npos, w);
@@ -173,8 +181,9 @@ TEST_CASE("OBJ: a missing .mtl and an undefined material are warnings, not failu
 TEST_CASE("Triangulation: a concave polygon keeps its area and orientation") {
     TempDir dir;
     // An L-shaped hexagon of area 3 in z = 0, counter-clockwise about +z.
-    const auto s = io::load_surface(dir.write("l.obj", "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\n"
-                                                       "f 1 2 3 4 5 6\n"))
+    const auto s = io::load_surface(dir.write("l.obj",
+                                              "v 0 0 0\nv 2 0 0\nv 2 1 0\nv 1 1 0\nv 1 2 0\nv 0 2 0\n"
+                                              "f 1 2 3 4 5 6\n"))
                        .surface;
     REQUIRE(s.num_faces() == 4);
     double area = 0.0;
@@ -203,8 +212,9 @@ TEST_CASE("Welding merges duplicate vertices only when asked") {
 TEST_CASE("Non-manifold input: OpenMesh's refusals are counted and reported") {
     TempDir dir;
     // Three triangles on one edge (0, 1): the third makes it a complex edge.
-    const auto loaded = io::load_surface(dir.write("fin.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n"
-                                                              "3 0 1 2\n3 1 0 3\n3 0 1 4\n"));
+    const auto loaded = io::load_surface(dir.write("fin.off",
+                                                   "OFF\n5 3 0\n0 0 0\n1 0 0\n0 1 0\n0 -1 0\n0 0 1\n"
+                                                   "3 0 1 2\n3 1 0 3\n3 0 1 4\n"));
     CHECK(loaded.surface.num_faces() == 2);
     CHECK(loaded.surface.build_report().dropped_non_manifold == 1);
     bool said = false;

@@ -37,16 +37,31 @@ void put(std::string& b, std::size_t at, T v) {
 }
 
 // The synthetic file's layout (byte offsets), so hostile tests can name the byte they corrupt.
-constexpr std::size_t ofs_skins = 68, ofs_st = 132, ofs_tris = 148, ofs_frames = 196, frame_size = 56,
-                      ofs_glcmds = 364, ofs_end = 448;
+constexpr std::size_t ofs_skins = 68, ofs_st = 132, ofs_tris = 148, ofs_frames = 196, frame_size = 56, ofs_glcmds = 364,
+                      ofs_end = 448;
 
 /// A tetrahedron: 4 vertices, 4 st, 4 triangles, 3 frames ("wave01", "wave02", "run1"), one skin name,
 /// a strip and a fan of OpenGL commands. Frame 0 is the fact sheet's example: scale (0.1, 0.2, 0.3),
 /// translate (-10, 0, 5), vertex 0 bytes (100, 50, 255) -> (0, 10, 81.5).
 std::string synthetic_md2() {
     std::string b;
-    const std::int32_t header[17] = {844121161, 8, 64, 32, int(frame_size), 1, 4, 4, 4, 21, 3,
-                                     int(ofs_skins), int(ofs_st), int(ofs_tris), int(ofs_frames), int(ofs_glcmds), int(ofs_end)};
+    const std::int32_t header[17] = {844121161,
+                                     8,
+                                     64,
+                                     32,
+                                     int(frame_size),
+                                     1,
+                                     4,
+                                     4,
+                                     4,
+                                     21,
+                                     3,
+                                     int(ofs_skins),
+                                     int(ofs_st),
+                                     int(ofs_tris),
+                                     int(ofs_frames),
+                                     int(ofs_glcmds),
+                                     int(ofs_end)};
     for (int i = 0; i < 17; ++i) put(b, 4 * i, header[i]);
     const char skin[] = "models/test/skin.pcx";
     b.resize(ofs_skins + 64, '\0');
@@ -82,11 +97,12 @@ std::string synthetic_md2() {
 
 /// A minimal MD2 (no skins, st or OpenGL commands): `xyz` vertex bytes, `tris` triangles (clockwise, as Quake II
 /// stores them), `frames` frames whose translate z is the frame number.
-std::string tiny_md2(const std::vector<std::array<std::uint8_t, 3>>& xyz, const std::vector<std::array<std::int16_t, 3>>& tris,
-                     int frames) {
+std::string tiny_md2(const std::vector<std::array<std::uint8_t, 3>>& xyz,
+                     const std::vector<std::array<std::int16_t, 3>>& tris, int frames) {
     const std::int32_t n = std::int32_t(xyz.size()), t = std::int32_t(tris.size()), fsize = 40 + 4 * n;
     const std::int32_t ofs_tri = 68, ofs_frame = ofs_tri + 12 * t, end = ofs_frame + frames * fsize;
-    const std::int32_t header[17] = {844121161, 8, 0, 0, fsize, 0, n, 0, t, 0, frames, 68, 68, ofs_tri, ofs_frame, end, end};
+    const std::int32_t header[17] = {844121161, 8,      0,  0,  fsize,   0,         n,   0,  t,
+                                     0,         frames, 68, 68, ofs_tri, ofs_frame, end, end};
     std::string b;
     for (int i = 0; i < 17; ++i) put(b, 4 * std::size_t(i), header[i]);
     for (std::size_t i = 0; i < tris.size(); ++i)
@@ -124,8 +140,8 @@ void check_error(const std::string& bytes, std::size_t byte, const std::string& 
 }
 
 double angle_degrees(Vec3 a, Vec3 b) {
-    return std::acos(std::clamp(static_cast<double>(glm::dot(glm::normalize(a), glm::normalize(b))), -1.0, 1.0)) * 180.0 /
-           3.14159265358979323846;
+    return std::acos(std::clamp(static_cast<double>(glm::dot(glm::normalize(a), glm::normalize(b))), -1.0, 1.0)) *
+           180.0 / 3.14159265358979323846;
 }
 
 }  // namespace
@@ -149,7 +165,8 @@ TEST_CASE("MD2 normal table: 162 unit vectors on the frequency-4 geodesic icosah
                 if (!adjacent(a, b) || !adjacent(b, c) || !adjacent(a, c)) continue;
                 for (int i = 0; i <= 4; ++i)
                     for (int j = 0; i + j <= 4; ++j) {
-                        const DVec3 p = glm::normalize(double(i) * ico[a] + double(j) * ico[b] + double(4 - i - j) * ico[c]);
+                        const DVec3 p =
+                            glm::normalize(double(i) * ico[a] + double(j) * ico[b] + double(4 - i - j) * ico[c]);
                         bool seen = false;
                         for (const auto& g : geodesic) seen = seen || glm::length(g - p) < 1e-6;
                         if (!seen) geodesic.push_back(p);
@@ -218,8 +235,8 @@ TEST_CASE("MD2 synthetic: header, skins, st, triangles, frames, names, OpenGL co
     CHECK(s.num_vertices() == 4);
     // Reversed winding: file (0, 2, 1) becomes (0, 1, 2), and its corner UVs follow.
     CHECK(s.triangles()[0] == Triangle{0, 1, 2});
-    CHECK(s.corner_uvs()[1] == Vec2(1.0f, 1.0f));    // st (64, 0) / (64, 32), v flipped: (1, 1 - 0)
-    CHECK(s.corner_uvs()[2] == Vec2(0.0f, 0.0f));    // st (0, 32)
+    CHECK(s.corner_uvs()[1] == Vec2(1.0f, 1.0f));  // st (64, 0) / (64, 32), v flipped: (1, 1 - 0)
+    CHECK(s.corner_uvs()[2] == Vec2(0.0f, 0.0f));  // st (0, 32)
     // Triangle 3 gives vertex 0 the st (32, 16): vertex 0 has two UVs, so the seam split makes one extra vertex.
     const UvSeamSplit split = split_uv_seams(s);
     CHECK(split.vertex.size() == 5);
@@ -315,7 +332,8 @@ TEST_CASE("MD2 load_md2: the skin is found beside the model and decoded, errors 
     REQUIRE(loaded.skin);
     CHECK(loaded.skin_path->filename() == "skin.pcx");
     CHECK(loaded.skin->width == 2);
-    CHECK(loaded.skin->rgba == std::vector<std::uint8_t>{10, 20, 30, 255, 10, 20, 30, 255, 10, 20, 30, 255, 200, 0, 0, 255});
+    CHECK(loaded.skin->rgba ==
+          std::vector<std::uint8_t>{10, 20, 30, 255, 10, 20, 30, 255, 10, 20, 30, 255, 200, 0, 0, 255});
 
     std::string cut = synthetic_md2();
     cut.resize(100);
@@ -334,7 +352,8 @@ TEST_CASE("BMP skins: 8-bit palettised bottom-up and 24-bit top-down") {
     };
     // Palette: 0 -> red, 1 -> blue (stored blue, green, red, 0); rows padded to 4 bytes; bottom row first.
     const std::string pal{char(0), char(0), char(255), char(0), char(255), char(0), char(0), char(0)};
-    auto img = io::detail::decode_bmp(bmp(8, 2, pal + std::string(1016, '\0'), std::string{0, 1, 0, 0, 1, 1, 0, 0}), "a.bmp");
+    auto img =
+        io::detail::decode_bmp(bmp(8, 2, pal + std::string(1016, '\0'), std::string{0, 1, 0, 0, 1, 1, 0, 0}), "a.bmp");
     CHECK(img.rgba == std::vector<std::uint8_t>{0, 0, 255, 255, 0, 0, 255, 255, 255, 0, 0, 255, 0, 0, 255, 255});
     img = io::detail::decode_bmp(bmp(24, -1, "", std::string{1, 2, 3, 4, 5, 6, 0, 0}), "b.bmp");
     CHECK(img.rgba == std::vector<std::uint8_t>{3, 2, 1, 255, 6, 5, 4, 255});
@@ -344,7 +363,12 @@ TEST_CASE("BMP skins: 8-bit palettised bottom-up and 24-bit top-down") {
 
 TEST_CASE("MD2 real files: counts from ../shared/data/README.md, frames, animations, decoding, normals") {
     if (!test::has_shared_data()) return;
-    struct Expected { const char* file; int xyz, st, tris, glcmds; int skin_w, skin_h; const char* skin; };
+    struct Expected {
+        const char* file;
+        int xyz, st, tris, glcmds;
+        int skin_w, skin_h;
+        const char* skin;
+    };
     for (const Expected e : {Expected{"md2/sydney/sydney.md2", 342, 456, 679, 3326, 308, 193, "sydney.bmp"},
                              Expected{"md2/faerie/faerie.md2", 366, 487, 654, 3335, 220, 193, "faerie2.bmp"}}) {
         CAPTURE(e.file);
@@ -364,14 +388,14 @@ TEST_CASE("MD2 real files: counts from ../shared/data/README.md, frames, animati
         CHECK(anims[1].name == "run");
         CHECK(anims[1].first_frame == 40);
         CHECK(anims[1].frame_count == 6);
-        CHECK(anims[3].name == "pain");     // pain1-3, 54-65, once trailing digits are stripped
+        CHECK(anims[3].name == "pain");  // pain1-3, 54-65, once trailing digits are stripped
         CHECK(anims[3].first_frame == 54);
         CHECK(anims[3].frame_count == 12);
         CHECK(anims[15].name == "death");
         CHECK(anims[15].first_frame + anims[15].frame_count == 198);
         REQUIRE(loaded.skin);
         CHECK(loaded.skin_path->filename() == e.skin);
-        CHECK(loaded.skin->width == e.skin_w);   // the image has the header's skin size
+        CHECK(loaded.skin->width == e.skin_w);  // the image has the header's skin size
         CHECK(loaded.skin->height == e.skin_h);
 
         // Every frame of these files uses bytes 0 and 255 on every axis, so its box is exactly
@@ -424,8 +448,8 @@ TEST_CASE("MD2 non-manifold: a fan of four triangles on one edge keeps every tri
     // Vertices 0 and 1 span the shared edge; 2..5 are the fins' tips around it. Triangles (0,1,2), (1,0,3),
     // (0,1,4), (1,0,5): the edge has four faces, and the third and fourth repeat the first two's direction,
     // so a half-edge mesh takes the first two only (before this, the last two were dropped).
-    const std::vector<std::array<std::uint8_t, 3>> xyz = {{0, 0, 0}, {0, 0, 100}, {100, 0, 50}, {0, 100, 50},
-                                                          {200, 0, 50}, {0, 200, 50}};
+    const std::vector<std::array<std::uint8_t, 3>> xyz = {{0, 0, 0},    {0, 0, 100},  {100, 0, 50},
+                                                          {0, 100, 50}, {200, 0, 50}, {0, 200, 50}};
     const std::vector<std::array<std::int16_t, 3>> tris = {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}, {1, 0, 5}};
     TempDir dir;
     const auto path = dir.write("fan.md2", tiny_md2(xyz, tris, 3));
@@ -451,7 +475,8 @@ TEST_CASE("MD2 non-manifold: a fan of four triangles on one edge keeps every tri
     }
     s.set_time(0.15);  // between frames 1 and 2: copies stay on their file vertex
     for (std::size_t v = 6; v < s.num_vertices(); ++v) CHECK(s.positions()[v] == s.positions()[m.source_vertex[v]]);
-    const std::string added = std::to_string(s.num_vertices() - 6) + " vertices duplicated so that 2 triangles are kept";
+    const std::string added =
+        std::to_string(s.num_vertices() - 6) + " vertices duplicated so that 2 triangles are kept";
     CHECK(std::any_of(loaded.warnings.begin(), loaded.warnings.end(),
                       [&](const std::string& w) { return w.find(added) != std::string::npos; }));
 
@@ -477,7 +502,8 @@ TEST_CASE("split_non_manifold: three faces on an edge, a flipped neighbour, a re
     // A mesh built from the result refuses nothing but the repeated-vertex triangle.
     mesh::PolygonSoup soup;
     soup.positions.resize(split.source.size(), Vec3(0.0f));
-    for (std::size_t v = 0; v < split.source.size(); ++v) soup.positions[v] = Vec3(float(split.source[v]), float(v % 3), 0.0f);
+    for (std::size_t v = 0; v < split.source.size(); ++v)
+        soup.positions[v] = Vec3(float(split.source[v]), float(v % 3), 0.0f);
     for (const Triangle& t : split.triangles) soup.add_polygon(t);
     const auto built = mesh::build_mesh(soup);
     CHECK(built.report.dropped_non_manifold == 0);

@@ -75,12 +75,20 @@ std::size_t count_points(const std::vector<Polyline>& lines, bool visible) {
 
 // The closed meshes of ../shared/data/static (README: "closed"), and the open ones.
 constexpr const char* closed_meshes[] = {
-    "static/spot/spot_triangulated.obj", "static/bob/bob_tri.obj",          "static/bunny/bunny_pmp.off",
-    "static/bunny/bunny_libigl.off",     "static/armadillo/armadillo_libigl.obj", "static/fandisk/fandisk_pmp.off",
-    "static/sphere/sphere_pmp.off",      "static/sphere/sphere_low_pmp.off", "static/maxplanck/max-planck.obj",
+    "static/spot/spot_triangulated.obj",
+    "static/bob/bob_tri.obj",
+    "static/bunny/bunny_pmp.off",
+    "static/bunny/bunny_libigl.off",
+    "static/armadillo/armadillo_libigl.obj",
+    "static/fandisk/fandisk_pmp.off",
+    "static/sphere/sphere_pmp.off",
+    "static/sphere/sphere_low_pmp.off",
+    "static/maxplanck/max-planck.obj",
 };
 constexpr const char* open_meshes[] = {
-    "static/bunny/bun_zipper.ply", "static/teapot/teapot.obj", "static/sphere/hemisphere_pmp.off",
+    "static/bunny/bun_zipper.ply",
+    "static/teapot/teapot.obj",
+    "static/sphere/hemisphere_pmp.off",
     "static/camelhead/camelhead_libigl.off",
 };
 

@@ -22,13 +22,16 @@ const std::vector<std::array<Index, 3>> strip_triangles = {{0, 1, 2}, {2, 1, 3},
                                                            {4, 5, 6}, {6, 5, 7}, {8, 9, 10}};
 
 std::string strips_header(const char* format, const char* list_type) {
-    return std::string("ply\nformat ") + format + " 1.0\nelement vertex 11\nproperty float x\nproperty float y\n"
-           "property float z\nelement tristrips 1\nproperty list int " + list_type + " vertex_indices\nend_header\n";
+    return std::string("ply\nformat ") + format +
+           " 1.0\nelement vertex 11\nproperty float x\nproperty float y\n"
+           "property float z\nelement tristrips 1\nproperty list int " +
+           list_type + " vertex_indices\nend_header\n";
 }
 
 std::string ascii_strips() {
     std::string s = strips_header("ascii", "int");
-    for (const auto& p : strip_xyz) s += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+    for (const auto& p : strip_xyz)
+        s += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
     s += std::to_string(std::size(strip_list));
     for (auto i : strip_list) s += " " + std::to_string(i);
     return s + "\n";
@@ -36,7 +39,8 @@ std::string ascii_strips() {
 
 /// `unsigned_list`: the indices as uint, the restart as 2^32 - 1.
 std::string binary_strips(bool big_endian, bool unsigned_list) {
-    std::string s = strips_header(big_endian ? "binary_big_endian" : "binary_little_endian", unsigned_list ? "uint" : "int");
+    std::string s =
+        strips_header(big_endian ? "binary_big_endian" : "binary_little_endian", unsigned_list ? "uint" : "int");
     const auto put = [&](auto v) {
         char b[sizeof v];
         std::memcpy(b, &v, sizeof v);
@@ -81,7 +85,8 @@ TEST_CASE("PLY strips: ASCII and binary tristrips give the known triangles, ever
         // The ribbon's six triangles face -z (the strip's first, (0,0) (0,1) (1,0), does), the last one +z.
         for (std::size_t f = 0; f < s.num_faces(); ++f) {
             const auto& t = s.triangles()[f];
-            const Vec3 n = glm::cross(s.positions()[t[1]] - s.positions()[t[0]], s.positions()[t[2]] - s.positions()[t[0]]);
+            const Vec3 n =
+                glm::cross(s.positions()[t[1]] - s.positions()[t[0]], s.positions()[t[2]] - s.positions()[t[0]]);
             CHECK(n.z == (f < 6 ? -1.0f : 1.0f));
         }
         // The repeated 10s make no triangle and no warning about dropped ones.
@@ -99,8 +104,9 @@ TEST_CASE("PLY strips: bad strips fail with one line that says what") {
     floats.replace(floats.find("list int int"), 12, "list int float");
     CHECK_THROWS_WITH_AS(io::load_polygons(dir.write("float.ply", floats)),
                          doctest::Contains("tristrips vertex_indices are not integers"), LoadError);
-    const std::string empty = strips_header("ascii", "int") + "0 0 0\n1 0 0\n0 1 0\n0 0 0\n0 0 0\n0 0 0\n0 0 0\n"
-                                                              "0 0 0\n0 0 0\n0 0 0\n0 0 0\n2 0 1\n";
+    const std::string empty = strips_header("ascii", "int") +
+                              "0 0 0\n1 0 0\n0 1 0\n0 0 0\n0 0 0\n0 0 0\n0 0 0\n"
+                              "0 0 0\n0 0 0\n0 0 0\n0 0 0\n2 0 1\n";
     CHECK_THROWS_WITH_AS(io::load_polygons(dir.write("empty.ply", empty)),
                          doctest::Contains("no faces: the triangle strips hold no triangle"), LoadError);
 }

@@ -193,7 +193,8 @@ TEST_CASE("textured shading: a material without map_Kd or a mesh without UVs is 
     NullBackend b;
     {
         const GpuMesh<NullBackend> mesh(b, s);
-        Shaded<TexturedShading> p{ShadePass<NullBackend, TexturedShading>(b, {std::filesystem::path("/nonexistent/t.png")})};
+        Shaded<TexturedShading> p{
+            ShadePass<NullBackend, TexturedShading>(b, {std::filesystem::path("/nonexistent/t.png")})};
         CHECK_THROWS_AS((void)p.run(b, mesh, test_view(s)), LoadError);
     }
     CHECK(b.live_resources() == 0);

@@ -31,7 +31,8 @@ mesh::PolygonSoup elliptic_cylinder(int nt, int nz, double a, double b, double h
     const auto id = [&](int i, int k) { return static_cast<Index>(k * nt + (i + nt) % nt); };
     for (int k = 0; k + 1 < nz; ++k)
         for (int i = 0; i < nt; ++i) {
-            Index t1[3] = {id(i, k), id(i + 1, k), id(i + 1, k + 1)}, t2[3] = {id(i, k), id(i + 1, k + 1), id(i, k + 1)};
+            Index t1[3] = {id(i, k), id(i + 1, k), id(i + 1, k + 1)},
+                  t2[3] = {id(i, k), id(i + 1, k + 1), id(i, k + 1)};
             if (inside_out) std::swap(t1[1], t1[2]), std::swap(t2[1], t2[2]);
             soup.add_polygon(t1);
             soup.add_polygon(t2);
@@ -64,8 +65,7 @@ void check_segment_chain(const S& s, const Polyline& line) {
 /// two ends are both at or below it.
 void check_segments_above(const Polyline& line) {
     const std::size_t n = line.points.size(), pairs = line.closed ? n : n - 1;
-    for (std::size_t i = 0; i < pairs; ++i)
-        CHECK((line.points[i].test > 0.0f || line.points[(i + 1) % n].test > 0.0f));
+    for (std::size_t i = 0; i < pairs; ++i) CHECK((line.points[i].test > 0.0f || line.points[(i + 1) % n].test > 0.0f));
 }
 
 }  // namespace
@@ -100,8 +100,8 @@ TEST_CASE("Ridges of an elliptic cylinder: the lines x = +-a, y = 0, and no vall
     const auto& curv = s.curvature();
     const MajorCurvature m = major_curvature(curv, s.curvature_derivatives());
     // No cull (ndotv empty) and threshold 0: the fact sheet's known answer.
-    RidgeInput in{s.positions(), s.normals(), s.triangles(), {}, m.k, m.dk, m.dir, Vec3(0), 0.0f, false,
-                  LineFamily::ridge};
+    RidgeInput in{s.positions(), s.normals(), s.triangles(),    {}, m.k, m.dk, m.dir, Vec3(0),
+                  0.0f,          false,       LineFamily::ridge};
     const auto ridges = extract_ridges(in);
     std::size_t plus = 0, minus = 0, interior = 0;
     double max_y = 0.0, max_x = 0.0;
@@ -137,8 +137,8 @@ TEST_CASE("Ridges of an elliptic cylinder: the lines x = +-a, y = 0, and no vall
 TEST_CASE("An elliptic cylinder turned inside out has valleys where it had ridges, and no ridges") {
     const StaticSurface s(elliptic_cylinder(160, 41, 1.0, 0.5, 2.0, true));
     const MajorCurvature m = major_curvature(s.curvature(), s.curvature_derivatives());
-    RidgeInput in{s.positions(), s.normals(), s.triangles(), {}, m.k, m.dk, m.dir, Vec3(0), 0.0f, true,
-                  LineFamily::valley};
+    RidgeInput in{s.positions(), s.normals(), s.triangles(),     {}, m.k, m.dk, m.dir, Vec3(0),
+                  0.0f,          true,        LineFamily::valley};
     const auto valleys = extract_ridges(in);
     std::size_t interior = 0;
     double max_y = 0.0;

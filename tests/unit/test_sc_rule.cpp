@@ -42,7 +42,8 @@ RuleCounts compare_rules(const StaticSurface& s) {
     for (const LineView& view : bench::orbit_views(s.bounding_sphere())) {
         const auto lines = frame.extract(s, view);
         // The frame path and the full view terms agree under RTSC's rule too.
-        test::check_same_lines(lines[1], generic.extract(s, view, s.view_terms(view.eye)), 1e-6f * s.bounding_sphere().radius);
+        test::check_same_lines(lines[1], generic.extract(s, view, s.view_terms(view.eye)),
+                               1e-6f * s.bounding_sphere().radius);
         const auto z = crossings(lines[0]), r = crossings(lines[1]);
         // Where the surface faces the eye the rules are the same: the same crossings kept, bit for bit.
         for (const auto& [key, p] : z)
@@ -73,7 +74,8 @@ RuleCounts compare_rules(const StaticSurface& s) {
 
 }  // namespace
 
-TEST_CASE("Suggestive contours, RTSC's test rule: the same lines where n.v > 0, RTSC's own pieces behind, on real meshes") {
+TEST_CASE(
+    "Suggestive contours, RTSC's test rule: the same lines where n.v > 0, RTSC's own pieces behind, on real meshes") {
     const std::vector<std::filesystem::path> files = test::static_meshes();
     std::size_t back_rtsc = 0, front = 0;
     for (const auto& f : files) {

@@ -53,14 +53,15 @@ std::pair<Vec3, Vec3> skin_one(const SkinningArrays& a, std::span<const glm::mat
 }
 
 void check_near(Vec3 a, Vec3 b, double t = skin_tol) {
-    CHECK_MESSAGE(glm::length(a - b) < t, "(" << a.x << ", " << a.y << ", " << a.z << ") vs (" << b.x << ", " << b.y
-                                              << ", " << b.z << ")");
+    CHECK_MESSAGE(glm::length(a - b) < t,
+                  "(" << a.x << ", " << a.y << ", " << a.z << ") vs (" << b.x << ", " << b.y << ", " << b.z << ")");
 }
 
 }  // namespace
 
 TEST_CASE("skeleton: global transforms of a chain, given out of order") {
-    // Nodes given child first: 2 -> 0 -> 1 (node 1 is the root). Each translates by (1, 0, 0) and rotates 90 deg about z.
+    // Nodes given child first: 2 -> 0 -> 1 (node 1 is the root). Each translates by (1, 0, 0) and rotates 90 deg about
+    // z.
     std::vector<Trs> rest(3);
     for (auto& t : rest) t.translation = Vec3(1, 0, 0), t.rotation = glm::angleAxis(float(pi / 2), Vec3(0, 0, 1));
     const std::vector<Index> parents = {1, invalid_index, 0};
@@ -85,8 +86,9 @@ TEST_CASE("skeleton: a cycle or an out-of-range parent is refused") {
     std::vector<Trs> rest(2);
     CHECK_THROWS_AS(Skeleton(std::vector<Index>{1, 0}, rest, {"a", "b"}, std::vector<Index>{0}, {glm::mat4(1.0f)}),
                     std::invalid_argument);
-    CHECK_THROWS_AS(Skeleton(std::vector<Index>{invalid_index, 7}, rest, {"a", "b"}, std::vector<Index>{0}, {glm::mat4(1.0f)}),
-                    std::invalid_argument);
+    CHECK_THROWS_AS(
+        Skeleton(std::vector<Index>{invalid_index, 7}, rest, {"a", "b"}, std::vector<Index>{0}, {glm::mat4(1.0f)}),
+        std::invalid_argument);
 }
 
 TEST_CASE("skinning: one joint at weight 1 is the joint transform (fact sheet: 90 deg about z, t = (1,2,3))") {
@@ -302,7 +304,8 @@ TEST_CASE("skinning: every loop (baseline, AVX2 and AVX-512, plain and streaming
     const bool avx2 = isa_available(Isa::avx2);
     if (!avx2) MESSAGE("this CPU has no AVX2 + FMA: the AVX2 loop falls back to the baseline loop here");
     if (!isa_available(Isa::avx512))
-        MESSAGE("this CPU has no AVX-512: the AVX-512 request runs the " << (avx2 ? "AVX2" : "baseline") << " loop here");
+        MESSAGE("this CPU has no AVX-512: the AVX-512 request runs the " << (avx2 ? "AVX2" : "baseline")
+                                                                         << " loop here");
     const std::size_t n = 100;
     const std::vector<std::size_t> cuts = {0, 5, 6, 17, 80, 100};
     for (const std::size_t joints : {7u, 70u}) {  // 70: above DualQuaternion::table_joints (dot per influence)
@@ -316,7 +319,8 @@ TEST_CASE("skinning: every loop (baseline, AVX2 and AVX-512, plain and streaming
             flip_some(dd), flip_some(dr);
             for (const SkinIsa isa : {SkinIsa::scalar, SkinIsa::avx2, SkinIsa::avx512})
                 for (const SkinStores stores : {SkinStores::plain, SkinStores::streaming})
-                    for (const auto& [po, no] : {std::pair<std::size_t, std::size_t>{0, 0}, {1, 1}, {2, 2}, {3, 3}, {0, 1}, {2, 0}}) {
+                    for (const auto& [po, no] :
+                         {std::pair<std::size_t, std::size_t>{0, 0}, {1, 1}, {2, 2}, {3, 3}, {0, 1}, {2, 0}}) {
                         CAPTURE(joints);
                         CAPTURE(K);
                         CAPTURE(int(isa));
@@ -354,8 +358,10 @@ TEST_CASE("skinning: the AVX-512 LBS loop gives bitwise the AVX2 loop's results"
             LinearBlend::prepare(r.mats, d);
             std::vector<Vec3> p1(n), n1(n), p2(n), n2(n);
             for (std::size_t c = 0; c + 1 < cuts.size(); ++c) {
-                LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p1.data(), n1.data(), {SkinIsa::avx2, SkinStores::plain});
-                LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p2.data(), n2.data(), {SkinIsa::avx512, SkinStores::plain});
+                LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p1.data(), n1.data(),
+                                  {SkinIsa::avx2, SkinStores::plain});
+                LinearBlend::skin(r.a, d, cuts[c], cuts[c + 1], p2.data(), n2.data(),
+                                  {SkinIsa::avx512, SkinStores::plain});
             }
             CHECK(p1 == p2);
             CHECK(n1 == n2);
@@ -368,7 +374,7 @@ TEST_CASE("skinning: a large mesh gives identical results on one and two threads
     // takes default_skin_path(): the widest loop the CPU has (AVX-512, AVX2 + FMA, baseline), plain stores.
     CHECK(default_skin_path().isa == (isa_available(Isa::avx512) ? SkinIsa::avx512
                                       : isa_available(Isa::avx2) ? SkinIsa::avx2
-                                                              : SkinIsa::scalar));
+                                                                 : SkinIsa::scalar));
     CHECK(default_skin_path().stores == SkinStores::plain);
     const std::size_t n = 200003;
     const RandomSkin r = random_skin(50, 4, n, 11);
@@ -386,7 +392,8 @@ TEST_CASE("skinning: a large mesh gives identical results on one and two threads
         M::skin_scalar(r.a, d, 0, n, p3.data(), n3.data());
         double ep = 0.0, en = 0.0;
         for (std::size_t v = 0; v < n; ++v)
-            ep = std::max(ep, double(glm::length(p1[v] - p3[v]))), en = std::max(en, double(glm::length(n1[v] - n3[v])));
+            ep = std::max(ep, double(glm::length(p1[v] - p3[v]))),
+            en = std::max(en, double(glm::length(n1[v] - n3[v])));
         CHECK(ep < 2e-6);
         CHECK(en < (runnable_isa(path.isa) != SkinIsa::scalar || skin_baseline_may_fuse ? 2e-5 : 2e-6));
     };

@@ -10,8 +10,8 @@
 #include "support.hpp"
 #include "zahir/contour/extractor.hpp"
 #include "zahir/gl/null_backend.hpp"
-#include "zahir/render/svg.hpp"
 #include "zahir/render/line_renderer.hpp"
+#include "zahir/render/svg.hpp"
 #include "zahir/surface/static_surface.hpp"
 
 using namespace zahir;
@@ -41,7 +41,7 @@ float cross2(Vec2 a, Vec2 b) { return a.x * b.y - a.y * b.x; }
 
 bool in_triangle(Vec2 p, Vec2 a, Vec2 b, Vec2 c) {
     const float d1 = cross2(b - a, p - a), d2 = cross2(c - b, p - b), d3 = cross2(a - c, p - c);
-    const bool neg = d1 < 0 || d2 < 0 || d3 < 0, pos = d1 > 0 || d2 > 0 || d3 > 0;
+    const bool neg = d1 < 0 || d2 < 0 || d3<0, pos = d1> 0 || d2 > 0 || d3 > 0;
     return !(neg && pos);
 }
 
@@ -250,11 +250,11 @@ TEST_CASE("strokes: the depth test keeps silhouettes and drops lines behind an o
     for (int y = 0; y < 20; ++y)
         for (int x = 0; x < 50; ++x) img.depth[std::size_t(y * 100 + x)] = 5.0f;
     const DepthTest t;
-    CHECK(t.visible(img, {20.5f, 10.5f}, 5.04f));   // on the surface, within 1%
-    CHECK(!t.visible(img, {20.5f, 10.5f}, 5.2f));   // behind it
-    CHECK(t.visible(img, {49.5f, 10.5f}, 5.2f));    // within a pixel of its outline: no occluder beside it
-    CHECK(t.visible(img, {80.5f, 10.5f}, 50.0f));   // no surface there
-    CHECK(t.visible(img, {0.2f, 10.5f}, 50.0f));    // at the image's border, nothing known beyond it
+    CHECK(t.visible(img, {20.5f, 10.5f}, 5.04f));  // on the surface, within 1%
+    CHECK(!t.visible(img, {20.5f, 10.5f}, 5.2f));  // behind it
+    CHECK(t.visible(img, {49.5f, 10.5f}, 5.2f));   // within a pixel of its outline: no occluder beside it
+    CHECK(t.visible(img, {80.5f, 10.5f}, 50.0f));  // no surface there
+    CHECK(t.visible(img, {0.2f, 10.5f}, 50.0f));   // at the image's border, nothing known beyond it
 }
 
 TEST_CASE("strokes: width by depth, taper, fade") {
@@ -279,7 +279,7 @@ TEST_CASE("strokes: width by depth, taper, fade") {
     auto set = b.build(lines, view);
     REQUIRE(set.pieces.size() == 1);
     const auto& s = set.pieces[0].samples;
-    CHECK(s.front().width == doctest::Approx(4.0f).epsilon(1e-4));            // at the reference depth
+    CHECK(s.front().width == doctest::Approx(4.0f).epsilon(1e-4));               // at the reference depth
     CHECK(s.back().width == doctest::Approx(4.0f * 5.0f / 7.0f).epsilon(1e-4));  // 2 units farther
     b.style.width_by = WidthBy::constant;
     b.style.taper = 20.0f;
@@ -319,7 +319,8 @@ TEST_CASE("strokes: the SVG writes the ribbons' own points, once each") {
     auto grey = stroke_points({{10, 20}, {30, 20}, {50, 25}});
     for (auto& q : grey) q.color = Vec3(0.125f);
     set.pieces.push_back(RibbonStroke{}.build(grey, false, LineFamily::suggestive, false));
-    set.pieces.push_back(RibbonStroke{Cap::flat}.build(stroke_points({{10, 40}, {90, 40}}), false, LineFamily::silhouette, false));
+    set.pieces.push_back(
+        RibbonStroke{Cap::flat}.build(stroke_points({{10, 40}, {90, 40}}), false, LineFamily::silhouette, false));
     std::ostringstream out;
     io::write_strokes_svg(out, set);
     const std::string svg = out.str();

@@ -1,8 +1,8 @@
 // Loading a tonal art map that `zahir tam` wrote (npr/tam_io.hpp): the images come back with their tones, and
 // a folder that is not such a map is refused with one line naming the file.
 
-#include <glm/glm.hpp>
 #include <doctest/doctest.h>
+#include <glm/glm.hpp>
 
 #include "support.hpp"
 #include "zahir/io/png.hpp"

@@ -54,7 +54,8 @@ std::vector<LineView> up_axis_eyes(const StaticSurface& s) {
 
 }  // namespace
 
-TEST_CASE("up axis: each conversion takes its axis to +Y by a rotation that from_y_up undoes, and names that parse back") {
+TEST_CASE(
+    "up axis: each conversion takes its axis to +Y by a rotation that from_y_up undoes, and names that parse back") {
     for (const UpAxis a : all_up_axes) {
         CAPTURE(up_axis_name(a));
         CHECK(to_y_up(a, up_direction(a)) == Vec3(0, 1, 0));

@@ -17,7 +17,8 @@ TEST_CASE("PLY, OBJ and OFF round trips keep positions, order and triangles") {
         const auto back = io::load_surface(dir.path() / name).surface;
         REQUIRE(back.num_vertices() == s.num_vertices());
         REQUIRE(back.num_faces() == s.num_faces());
-        for (std::size_t v = 0; v < s.num_vertices(); ++v) CHECK(back.positions()[v] == s.positions()[v]);  // %.9g is exact for float
+        for (std::size_t v = 0; v < s.num_vertices(); ++v)
+            CHECK(back.positions()[v] == s.positions()[v]);  // %.9g is exact for float
         CHECK(std::equal(back.triangles().begin(), back.triangles().end(), s.triangles().begin()));
     }
     io::write_ply(dir.path() / "a.ply", s, {}, {.binary = false});
@@ -44,7 +45,8 @@ TEST_CASE("PLY extra vertex properties are written in the header and the body") 
 TEST_CASE("Writes into a missing folder or an unknown format fail with the path, leaving no file") {
     test::TempDir dir;
     const StaticSurface s(test::icosphere(0));
-    CHECK_THROWS_WITH_AS(io::write_mesh(dir.path() / "no/such/dir/x.ply", s), doctest::Contains("does not exist"), WriteError);
+    CHECK_THROWS_WITH_AS(io::write_mesh(dir.path() / "no/such/dir/x.ply", s), doctest::Contains("does not exist"),
+                         WriteError);
     CHECK_THROWS_WITH_AS(io::write_mesh(dir.path() / "x.stl", s), doctest::Contains("unknown mesh format"), WriteError);
     CHECK(std::filesystem::is_empty(dir.path()));
 }

@@ -32,7 +32,11 @@ inline void triad(benchmark::State& state) {
 
 /// Registers the triad for one and two threads, labelled as the floor.
 inline void register_bandwidth_floor() {
-    benchmark::RegisterBenchmark("floor/triad", triad)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("floor/triad", triad)
+        ->Threads(1)
+        ->Threads(2)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
 }
 
 /// The end of every benchmark's main(): registers the floor beside what the caller registered, then runs.

@@ -40,32 +40,35 @@ inline void compute_apparent_curvature(std::span<const Vec3> positions, std::spa
                                        unsigned threads = 0) {
     const std::size_t nv = positions.size();
     out.q1.resize(nv), out.t1.resize(nv), out.ndotv.resize(nv), out.dq1.resize(nv);
-    parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            const Vec3 v = unit_view(positions[i], normals[i], eye);
-            const float c = glm::dot(normals[i], v);
-            out.ndotv[i] = c;
-            const float a = glm::dot(v, curv.d1[i]), b = glm::dot(v, curv.d2[i]);
-            const float s = std::sqrt(a * a + b * b);
-            const float wa = s > 1e-6f ? a / s : 1.0f, wb = s > 1e-6f ? b / s : 0.0f;
-            const float stretch = 1.0f / std::max(std::abs(c), detail::apparent_min_cos) - 1.0f;
-            const float k1 = curv.k1[i], k2 = curv.k2[i];
-            // Q = [[q11, q12], [q21, q22]] and M = Q^T Q = [[m1, m12], [m12, m2]].
-            const float q11 = k1 * (1.0f + stretch * wa * wa), q12 = k1 * stretch * wa * wb;
-            const float q21 = k2 * stretch * wa * wb, q22 = k2 * (1.0f + stretch * wb * wb);
-            const float m1 = q11 * q11 + q21 * q21, m12 = q11 * q12 + q21 * q22, m2 = q12 * q12 + q22 * q22;
-            const float half = 0.5f * (m2 - m1);
-            const float lambda = 0.5f * (m1 + m2) + std::sqrt(m12 * m12 + half * half);
-            float x = m2 - lambda, y = -m12;
-            const float len = std::sqrt(x * x + y * y);
-            if (len > 0.0f) x /= len, y /= len;
-            else x = 0.0f, y = 1.0f;
-            out.q1[i] = lambda;
-            const Vec3 t = x * curv.d1[i] + y * curv.d2[i];
-            const float tl = glm::length(t);
-            out.t1[i] = tl > 0.0f ? t / tl : curv.d2[i];
-        }
-    }, 4096);
+    parallel_for(
+        nv, threads,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i) {
+                const Vec3 v = unit_view(positions[i], normals[i], eye);
+                const float c = glm::dot(normals[i], v);
+                out.ndotv[i] = c;
+                const float a = glm::dot(v, curv.d1[i]), b = glm::dot(v, curv.d2[i]);
+                const float s = std::sqrt(a * a + b * b);
+                const float wa = s > 1e-6f ? a / s : 1.0f, wb = s > 1e-6f ? b / s : 0.0f;
+                const float stretch = 1.0f / std::max(std::abs(c), detail::apparent_min_cos) - 1.0f;
+                const float k1 = curv.k1[i], k2 = curv.k2[i];
+                // Q = [[q11, q12], [q21, q22]] and M = Q^T Q = [[m1, m12], [m12, m2]].
+                const float q11 = k1 * (1.0f + stretch * wa * wa), q12 = k1 * stretch * wa * wb;
+                const float q21 = k2 * stretch * wa * wb, q22 = k2 * (1.0f + stretch * wb * wb);
+                const float m1 = q11 * q11 + q21 * q21, m12 = q11 * q12 + q21 * q22, m2 = q12 * q12 + q22 * q22;
+                const float half = 0.5f * (m2 - m1);
+                const float lambda = 0.5f * (m1 + m2) + std::sqrt(m12 * m12 + half * half);
+                float x = m2 - lambda, y = -m12;
+                const float len = std::sqrt(x * x + y * y);
+                if (len > 0.0f) x /= len, y /= len;
+                else x = 0.0f, y = 1.0f;
+                out.q1[i] = lambda;
+                const Vec3 t = x * curv.d1[i] + y * curv.d2[i];
+                const float tl = glm::length(t);
+                out.t1[i] = tl > 0.0f ? t / tl : curv.d2[i];
+            }
+        },
+        4096);
 }
 
 /// D_t1 q1 per vertex (fact sheet sec. 4): the plane through p_i normal to t2 = n x t1 cuts the ring's opposite
@@ -76,31 +79,34 @@ inline void compute_apparent_derivative(std::span<const Vec3> positions, std::sp
                                         std::span<const Triangle> triangles, const VertexCorners& corners,
                                         ApparentCurvature& ac, unsigned threads = 0) {
     const std::size_t nv = positions.size();
-    parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t i = begin; i < end; ++i) {
-            const Vec3 t1 = ac.t1[i];
-            const Vec3 t2 = glm::cross(normals[i], t1);
-            const Vec3 pi = positions[i];
-            const float cos_abs = std::max(std::abs(ac.ndotv[i]), detail::apparent_min_cos);
-            float sum = 0.0f;
-            int count = 0;
-            for (const Index corner : corners.of(i)) {
-                if (count == 2) break;
-                const Triangle& t = triangles[corner / 3];
-                const Index j = t[(corner % 3 + 1) % 3], k = t[(corner % 3 + 2) % 3];
-                const float dj = glm::dot(positions[j] - pi, t2), dk = glm::dot(positions[k] - pi, t2);
-                if (dj == dk) continue;
-                const float w = -dk / (dj - dk);  // (w p_j + (1 - w) p_k - p_i) . t2 = 0
-                if (!(w >= 0.0f && w < 1.0f)) continue;
-                const Vec3 p = w * positions[j] + (1.0f - w) * positions[k];
-                const float dist = glm::dot(p - pi, t1) * cos_abs;
-                if (dist == 0.0f) continue;
-                sum += (w * ac.q1[j] + (1.0f - w) * ac.q1[k] - ac.q1[i]) / dist;
-                ++count;
+    parallel_for(
+        nv, threads,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t i = begin; i < end; ++i) {
+                const Vec3 t1 = ac.t1[i];
+                const Vec3 t2 = glm::cross(normals[i], t1);
+                const Vec3 pi = positions[i];
+                const float cos_abs = std::max(std::abs(ac.ndotv[i]), detail::apparent_min_cos);
+                float sum = 0.0f;
+                int count = 0;
+                for (const Index corner : corners.of(i)) {
+                    if (count == 2) break;
+                    const Triangle& t = triangles[corner / 3];
+                    const Index j = t[(corner % 3 + 1) % 3], k = t[(corner % 3 + 2) % 3];
+                    const float dj = glm::dot(positions[j] - pi, t2), dk = glm::dot(positions[k] - pi, t2);
+                    if (dj == dk) continue;
+                    const float w = -dk / (dj - dk);  // (w p_j + (1 - w) p_k - p_i) . t2 = 0
+                    if (!(w >= 0.0f && w < 1.0f)) continue;
+                    const Vec3 p = w * positions[j] + (1.0f - w) * positions[k];
+                    const float dist = glm::dot(p - pi, t1) * cos_abs;
+                    if (dist == 0.0f) continue;
+                    sum += (w * ac.q1[j] + (1.0f - w) * ac.q1[k] - ac.q1[i]) / dist;
+                    ++count;
+                }
+                ac.dq1[i] = count > 0 ? sum / static_cast<float>(count) : 0.0f;
             }
-            ac.dq1[i] = count > 0 ? sum / static_cast<float>(count) : 0.0f;
-        }
-    }, 4096);
+        },
+        4096);
 }
 
 /// Apparent ridges from per-vertex q1, t1 and D_t1 q1 (RTSC's face rule, fact sheet sec. 4). A face is skipped

@@ -27,7 +27,8 @@ public:
         std::iota(order_.begin(), order_.end(), Index{0});
         centroids_.resize(triangles.size());
         for (std::size_t f = 0; f < triangles.size(); ++f)
-            centroids_[f] = (positions_[triangles_[f][0]] + positions_[triangles_[f][1]] + positions_[triangles_[f][2]]) / 3.0f;
+            centroids_[f] =
+                (positions_[triangles_[f][0]] + positions_[triangles_[f][1]] + positions_[triangles_[f][2]]) / 3.0f;
         if (!triangles.empty()) {
             nodes_.reserve(2 * triangles.size() / leaf_size + 1);
             build(0, static_cast<Index>(triangles.size()));
@@ -75,7 +76,9 @@ private:
 
     void build(Index begin, Index end) {
         // Iterative, with an explicit work list, so deep meshes cannot overflow the call stack.
-        struct Task { Index node, begin, end; };
+        struct Task {
+            Index node, begin, end;
+        };
         nodes_.push_back({});
         std::vector<Task> work{{0, begin, end}};
         while (!work.empty()) {
@@ -125,7 +128,8 @@ private:
 
     // Moller and Trumbore 1997, in double precision: grazing rays at silhouettes are the common case here.
     bool intersect(Index f, Vec3 origin, Vec3 dir, float s_min, float s_max) const {
-        const DVec3 p0(positions_[triangles_[f][0]]), p1(positions_[triangles_[f][1]]), p2(positions_[triangles_[f][2]]);
+        const DVec3 p0(positions_[triangles_[f][0]]), p1(positions_[triangles_[f][1]]),
+            p2(positions_[triangles_[f][2]]);
         const DVec3 o(origin), d(dir);
         const DVec3 e1 = p1 - p0, e2 = p2 - p0;
         const DVec3 h = glm::cross(d, e2);

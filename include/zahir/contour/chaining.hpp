@@ -91,8 +91,7 @@ inline void chain_records(const ZeroSetInput& in, const CrossedFaces& crossed, C
     for (std::size_t r = 0; r < nc; ++r) {
         faces[r] = ChainFace{};
         faces[r].mask = crossed.masks[r];
-        for (std::size_t c = 0; c < 3; ++c)
-            keys[3 * r + c] = std::uint64_t{crossed.corners[r][c]} << 32 | (3 * r + c);
+        for (std::size_t c = 0; c < 3; ++c) keys[3 * r + c] = std::uint64_t{crossed.corners[r][c]} << 32 | (3 * r + c);
     }
     radix_sort_high(keys, cs.tmp, std::max(1, static_cast<int>(std::bit_width(in.positions.size()))));
     verts.clear();
@@ -315,7 +314,6 @@ std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool
     return lines;
 }
 
-
 /// Chains one family's crossed faces (from scan_faces) into polylines, splitting them by the test when there
 /// is one. `sample(v)` gives the value, test and n.v at a vertex of a crossed face (read from arrays by the
 /// generic path, computed on demand by the frame path), called once per such vertex, in increasing vertex
@@ -334,11 +332,13 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
                                           bool has_test, const CrossedFaces& crossed, ChainScratch& cs,
                                           unsigned threads = 1) {
     chain_records(in, crossed, cs);
-    parallel_for(cs.vertices.size(), threads,
-                 [&](std::size_t begin, std::size_t end) { chain_samples(in, sample, cs, begin, end); }, 8192);
+    parallel_for(
+        cs.vertices.size(), threads,
+        [&](std::size_t begin, std::size_t end) { chain_samples(in, sample, cs, begin, end); }, 8192);
     if (chain_marks_apply(has_test, cs))
-        parallel_for(crossed.size(), threads,
-                     [&](std::size_t begin, std::size_t end) { chain_marks(in, crossing, cs, begin, end); }, 8192);
+        parallel_for(
+            crossed.size(), threads,
+            [&](std::size_t begin, std::size_t end) { chain_marks(in, crossing, cs, begin, end); }, 8192);
     return chain_walk(in, crossing, has_test, crossed, cs);
 }
 

@@ -77,9 +77,18 @@ private:
         const std::size_t nv = surface.positions().size();
         values_.resize(nv);
         function_.values(surface, terms, std::span<float>(values_));
-        ZeroSetInput in{surface.positions(), surface.normals(), surface.triangles(), surface.face_neighbors(),
-                        values_,             {},                terms.ndotv,          view.eye,
-                        Function::cull_back_faces, Function::family, {}, test_rule_of(function_)};
+        ZeroSetInput in{surface.positions(),
+                        surface.normals(),
+                        surface.triangles(),
+                        surface.face_neighbors(),
+                        values_,
+                        {},
+                        terms.ndotv,
+                        view.eye,
+                        Function::cull_back_faces,
+                        Function::family,
+                        {},
+                        test_rule_of(function_)};
         if constexpr (FilteredContourFunction<Function, S>) {
             tests_.resize(nv);
             function_.tests(surface, terms, std::span<float>(tests_));

@@ -26,10 +26,10 @@ struct VertexSample {
 /// so a + fl(t d) <= -|b| (1 + u)^2 + |a| (2u + u^2), which is < 0 when |b| >= 2^-22 |a| (with FMA, a + t d <=
 /// -|b| (1 + u) + u |a|, the same). Without that ratio the point can round to exactly 0, which `nonnegative` keeps
 /// (a = -1, b = -1e-10, t = 1 gives 0): hence the ratio condition. Both bounds are at most -|b| / 2, so with
-/// |b| >= 2^-100 the rounded result cannot underflow to -0 (which `nonnegative` would keep) either. A NaN t gives a NaN test, which both rules
-/// drop, except that RTSC's rule keeps a point whose test and n.v are both NaN: under it every crossed edge must
-/// have one value < 0 and one >= 0, both finite (then fa - fb != 0, and LinearCrossing's t = fa / (fa - fb) is
-/// finite; `finite_crossing` says the crossing rule gives a finite t there, else RTSC's rule rejects nothing).
+/// |b| >= 2^-100 the rounded result cannot underflow to -0 (which `nonnegative` would keep) either. A NaN t gives a NaN
+/// test, which both rules drop, except that RTSC's rule keeps a point whose test and n.v are both NaN: under it every
+/// crossed edge must have one value < 0 and one >= 0, both finite (then fa - fb != 0, and LinearCrossing's t = fa / (fa
+/// - fb) is finite; `finite_crossing` says the crossing rule gives a finite t there, else RTSC's rule rejects nothing).
 /// A finite n.v >= 0 at the three corners gives an interpolated n.v >= 0 (b < a: fl(b - a) >= -a, so
 /// a + t fl(b - a) >= 0), so RTSC's rule, test / n.v >= 0, drops the point too.
 inline bool corners_drop_face(const VertexSample* const s[3], std::uint8_t mask, TestRule rule, bool finite_crossing) {

@@ -102,7 +102,7 @@ std::vector<Polyline> crease_lines(const S& surface, const ViewTerms& terms, flo
     for (std::size_t f = 0; f < t.size(); ++f)
         for (int i = 0; i < 3; ++i) {
             const Index g = nb[f][i];
-            if (g == invalid_index || g < f) continue;  // each interior edge once
+            if (g == invalid_index || g < f) continue;                 // each interior edge once
             if (fn[f] == Vec3(0.0f) || fn[g] == Vec3(0.0f)) continue;  // degenerate face: no defined angle
             if (glm::dot(fn[f], fn[g]) < cos_limit) edges.emplace_back(t[f][i], t[f][(i + 1) % 3]);
         }

@@ -2,18 +2,18 @@
 // The face scan: one pass over the triangles that lists, for every family at once, the faces its zero set
 // crosses, from one sign byte per vertex (contour/sign_pass.hpp). The wide loops are in core/arch/.
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <mutex>
 #include <span>
 #include <utility>
 #include <vector>
-#include <algorithm>
 
 #include "zahir/contour/sign_pass.hpp"
-#include "zahir/core/arch/isa.hpp"
 #include "zahir/core/arch/avx2/face_scan.hpp"
 #include "zahir/core/arch/avx512/face_scan.hpp"
+#include "zahir/core/arch/isa.hpp"
 #include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
 
@@ -117,46 +117,50 @@ inline ScanIsa scan_faces(std::span<const Triangle> tri, const std::uint8_t* sig
     for (auto* c : crossed) c->clear();
     std::mutex blocks_mutex;
     std::vector<std::pair<std::size_t, std::vector<CrossedFaces>>> blocks;
-    parallel_for(nf, threads, [&](std::size_t begin, std::size_t end) {
-        // One block (one thread) appends straight to the lists, which keep their capacity from frame to frame;
-        // several fill lists of their own, joined below.
-        const bool whole = begin == 0 && end == nf;
-        std::vector<CrossedFaces> own(whole ? 0 : nk);
-        std::vector<CrossedFaces*> local(nk);
-        for (std::size_t k = 0; k < nk; ++k) local[k] = whole ? crossed[k] : &own[k];
-        const auto changes = [&](std::size_t f) {
-            const Triangle& t = tri[f];
-            const unsigned s0 = sign[t[0]], s1 = sign[t[1]], s2 = sign[t[2]];
-            return (s0 ^ s1) | (s0 ^ s2);
-        };
-        // Faces f + j, j < n, with their bit set in `changed`, each family's crossed ones appended in order.
-        const auto test = [&](std::size_t f, std::uint32_t changed) {
-            for (; changed; changed &= changed - 1) {
-                const std::size_t g = f + static_cast<std::size_t>(std::countr_zero(changed));
-                for (std::size_t k = 0; k < nk; ++k)
-                    if (const std::uint8_t m = face_mask(sign, tri[g], families[k]))
-                        local[k]->push_back(static_cast<Index>(g), tri[g], m);
+    parallel_for(
+        nf, threads,
+        [&](std::size_t begin, std::size_t end) {
+            // One block (one thread) appends straight to the lists, which keep their capacity from frame to frame;
+            // several fill lists of their own, joined below.
+            const bool whole = begin == 0 && end == nf;
+            std::vector<CrossedFaces> own(whole ? 0 : nk);
+            std::vector<CrossedFaces*> local(nk);
+            for (std::size_t k = 0; k < nk; ++k) local[k] = whole ? crossed[k] : &own[k];
+            const auto changes = [&](std::size_t f) {
+                const Triangle& t = tri[f];
+                const unsigned s0 = sign[t[0]], s1 = sign[t[1]], s2 = sign[t[2]];
+                return (s0 ^ s1) | (s0 ^ s2);
+            };
+            // Faces f + j, j < n, with their bit set in `changed`, each family's crossed ones appended in order.
+            const auto test = [&](std::size_t f, std::uint32_t changed) {
+                for (; changed; changed &= changed - 1) {
+                    const std::size_t g = f + static_cast<std::size_t>(std::countr_zero(changed));
+                    for (std::size_t k = 0; k < nk; ++k)
+                        if (const std::uint8_t m = face_mask(sign, tri[g], families[k]))
+                            local[k]->push_back(static_cast<Index>(g), tri[g], m);
+                }
+            };
+            // Bit j: face f + j changes in a family's bit (no branch per face: a step that changes has a few such
+            // faces among unchanged ones, a branch on each would be mispredicted).
+            const auto changed_in = [&](std::size_t f, std::size_t n) {
+                std::uint32_t bits = 0;
+                for (std::size_t j = 0; j < n; ++j)
+                    bits |= static_cast<std::uint32_t>((changes(f + j) & any) != 0) << j;
+                return bits;
+            };
+            // The common case is that no family changes sign on any face of a step: the loop skips those steps,
+            // and the faces of the others (and the last few of the block) go face by face.
+            std::size_t f = begin;
+            while ((f = next_changed(tri.data(), sign, any, f, end)) + width <= end) {
+                test(f, changed_in(f, width));
+                f += width;
             }
-        };
-        // Bit j: face f + j changes in a family's bit (no branch per face: a step that changes has a few such
-        // faces among unchanged ones, a branch on each would be mispredicted).
-        const auto changed_in = [&](std::size_t f, std::size_t n) {
-            std::uint32_t bits = 0;
-            for (std::size_t j = 0; j < n; ++j) bits |= static_cast<std::uint32_t>((changes(f + j) & any) != 0) << j;
-            return bits;
-        };
-        // The common case is that no family changes sign on any face of a step: the loop skips those steps,
-        // and the faces of the others (and the last few of the block) go face by face.
-        std::size_t f = begin;
-        while ((f = next_changed(tri.data(), sign, any, f, end)) + width <= end) {
-            test(f, changed_in(f, width));
-            f += width;
-        }
-        test(f, changed_in(f, end - f));
-        if (whole) return;
-        const std::lock_guard<std::mutex> lock(blocks_mutex);
-        blocks.emplace_back(begin, std::move(own));
-    }, 32768);
+            test(f, changed_in(f, end - f));
+            if (whole) return;
+            const std::lock_guard<std::mutex> lock(blocks_mutex);
+            blocks.emplace_back(begin, std::move(own));
+        },
+        32768);
     std::sort(blocks.begin(), blocks.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
     for (const auto& [begin, local] : blocks)
         for (std::size_t k = 0; k < nk; ++k) crossed[k]->append(local[k]);

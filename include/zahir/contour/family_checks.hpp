@@ -1,8 +1,8 @@
 #pragma once
-// Named checks of the contour concepts (line families, crossings, visibility policies), as Eigen's named static assertions: where a
-// family type is first used (ContourExtractor::extract), a static_assert per member says which
-// one is missing and of which concept, instead of "no matching function" or a constraint trace that names the
-// member only with -fconcepts-diagnostics-depth=3.
+// Named checks of the contour concepts (line families, crossings, visibility policies), as Eigen's named static
+// assertions: where a family type is first used (ContourExtractor::extract), a static_assert per member says which one
+// is missing and of which concept, instead of "no matching function" or a constraint trace that names the member only
+// with -fconcepts-diagnostics-depth=3.
 
 #include <concepts>
 #include <span>
@@ -28,35 +28,43 @@ constexpr bool valid_family_name(std::string_view name) {
 /// segment family is told apart), one static_assert per member. Always true: the assertions are the check.
 template <class F, class S>
 consteval bool check_line_family() {
-    static_assert(requires { { F::family } -> std::convertible_to<LineFamily>; },
-                  "zahir::ContourFunction / SegmentFamily: the family type has no `static constexpr LineFamily "
-                  "family` (which lines it draws, and their default style)");
-    if constexpr (requires { { F::family } -> std::convertible_to<LineFamily>; })
+    static_assert(
+        requires {
+            { F::family } -> std::convertible_to<LineFamily>;
+        },
+        "zahir::ContourFunction / SegmentFamily: the family type has no `static constexpr LineFamily "
+        "family` (which lines it draws, and their default style)");
+    if constexpr (requires {
+                      { F::family } -> std::convertible_to<LineFamily>;
+                  })
         static_assert(valid_family_name(LineFamily(F::family).name),
                       "zahir::LineFamily: a family's name must be letters, digits, '_' or '-' (it is an SVG id and a "
                       "JSON string)");
     if constexpr (requires(const F& f, const S& s, const ViewTerms& t) { f.lines(s, t); }) {
-        static_assert(requires(const F& f, const S& s, const ViewTerms& t) {
-                          { f.lines(s, t) } -> std::same_as<std::vector<Polyline>>;
-                      },
-                      "zahir::SegmentFamily: `lines(const S&, const ViewTerms&) const` must return "
-                      "std::vector<Polyline>");
+        static_assert(
+            requires(const F& f, const S& s, const ViewTerms& t) {
+                { f.lines(s, t) } -> std::same_as<std::vector<Polyline>>;
+            },
+            "zahir::SegmentFamily: `lines(const S&, const ViewTerms&) const` must return "
+            "std::vector<Polyline>");
     } else {
-        static_assert(requires { { F::cull_back_faces } -> std::convertible_to<bool>; },
-                      "zahir::ContourFunction: the function type has no `static constexpr bool cull_back_faces` "
-                      "(whether faces with no corner towards the eye are skipped)");
-        static_assert(requires(const F& f, const S& s, const ViewTerms& t, std::span<float> out) {
-                          f.values(s, t, out);
-                      },
-                      "zahir::ContourFunction: the function type has no member `void values(const S& surface, const "
-                      "ViewTerms& terms, std::span<float> out) const` (one value per vertex; its zero set is the "
-                      "line). A segment family has `lines(surface, terms)` instead");
-        if constexpr (requires { &F::test; } || requires { &F::test_values; })
-            static_assert(requires(const F& f, const S& s, const ViewTerms& t, std::span<float> out) {
-                              f.tests(s, t, out);
-                          },
-                          "zahir::FilteredContourFunction: a test is named `tests(const S&, const ViewTerms&, "
-                          "std::span<float>) const` (one value per vertex, the line kept where >= 0)");
+        static_assert(
+            requires {
+                { F::cull_back_faces } -> std::convertible_to<bool>;
+            },
+            "zahir::ContourFunction: the function type has no `static constexpr bool cull_back_faces` "
+            "(whether faces with no corner towards the eye are skipped)");
+        static_assert(
+            requires(const F& f, const S& s, const ViewTerms& t, std::span<float> out) { f.values(s, t, out); },
+            "zahir::ContourFunction: the function type has no member `void values(const S& surface, const "
+            "ViewTerms& terms, std::span<float> out) const` (one value per vertex; its zero set is the "
+            "line). A segment family has `lines(surface, terms)` instead");
+        if constexpr (
+            requires { &F::test; } || requires { &F::test_values; })
+            static_assert(
+                requires(const F& f, const S& s, const ViewTerms& t, std::span<float> out) { f.tests(s, t, out); },
+                "zahir::FilteredContourFunction: a test is named `tests(const S&, const ViewTerms&, "
+                "std::span<float>) const` (one value per vertex, the line kept where >= 0)");
     }
     return true;
 }
@@ -74,11 +82,12 @@ consteval bool check_zero_crossing() {
 /// Checks V against VisibilityPolicy for surfaces of type S.
 template <class V, class S>
 consteval bool check_visibility_policy() {
-    static_assert(requires(const V& v, const S& s, const LineView& view, std::vector<Polyline>& lines) {
-                      v.apply(s, view, lines);
-                  },
-                  "zahir::VisibilityPolicy: the visibility type has no member `void apply(const S& surface, const "
-                  "LineView& view, std::vector<Polyline>& lines) const` (it sets each point's `visible`)");
+    static_assert(
+        requires(const V& v, const S& s, const LineView& view, std::vector<Polyline>& lines) {
+            v.apply(s, view, lines);
+        },
+        "zahir::VisibilityPolicy: the visibility type has no member `void apply(const S& surface, const "
+        "LineView& view, std::vector<Polyline>& lines) const` (it sets each point's `visible`)");
     return true;
 }
 

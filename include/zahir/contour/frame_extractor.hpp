@@ -41,16 +41,17 @@ struct FrameScratch {
     std::vector<std::uint8_t> signs;
     std::vector<detail::CrossedFaces> crossed;
     std::vector<detail::ChainScratch> chains;  // one per family
-    bool skip_dropped_faces = true;             // see ChainScratch
-    std::vector<std::size_t> skipped;           // per family: crossed faces its test dropped whole, last frame
-    std::vector<std::size_t> corner_rejected;   // of those, per family: the faces rejected at their corners
+    bool skip_dropped_faces = true;            // see ChainScratch
+    std::vector<std::size_t> skipped;          // per family: crossed faces its test dropped whole, last frame
+    std::vector<std::size_t> corner_rejected;  // of those, per family: the faces rejected at their corners
 };
 
 namespace detail {
 
 inline bool frame_needs_curvature(std::span<const FrameFamily> families) {
     bool any = false;
-    for (const auto& f : families) any |= std::visit([](const auto& g) { return needs_curvature<std::decay_t<decltype(g)>>; }, f);
+    for (const auto& f : families)
+        any |= std::visit([](const auto& g) { return needs_curvature<std::decay_t<decltype(g)>>; }, f);
     return any;
 }
 
@@ -68,12 +69,15 @@ SignPassInput frame_sign_input(const S& surface, const LineView& view, std::span
             in.curvature = &surface.curvature();
             in.derivatives = &surface.curvature_derivatives();
         } else {
-            throw std::invalid_argument("zahir: this line family needs curvature, which this surface type does not "
-                                        "provide (curvature() and curvature_derivatives())");
+            throw std::invalid_argument(
+                "zahir: this line family needs curvature, which this surface type does not "
+                "provide (curvature() and curvature_derivatives())");
         }
     }
     // A surface that keeps a compact copy of these inputs while it stays still (SurfaceBase): the same signs.
-    if constexpr (requires { { surface.still_view_geometry(true) } -> std::convertible_to<const CompactViewGeometry*>; })
+    if constexpr (requires {
+                      { surface.still_view_geometry(true) } -> std::convertible_to<const CompactViewGeometry*>;
+                  })
         in.compact = surface.still_view_geometry(in.curvature != nullptr);
     return in;
 }
@@ -82,12 +86,14 @@ SignPassInput frame_sign_input(const S& surface, const LineView& view, std::span
 inline std::vector<SignSelect> frame_selects(std::span<const FrameFamily> families) {
     std::vector<SignSelect> sel(families.size());
     for (std::size_t k = 0; k < families.size(); ++k)
-        sel[k] = std::visit([](const auto& g) {
-            using F = std::decay_t<decltype(g)>;
-            return SignSelect{F::sign_source == SignSource::ndotv ? sign_bits::ndotv_nonnegative
-                                                                  : sign_bits::kr_sin2_nonnegative,
-                              F::cull_back_faces};
-        }, families[k]);
+        sel[k] = std::visit(
+            [](const auto& g) {
+                using F = std::decay_t<decltype(g)>;
+                return SignSelect{
+                    F::sign_source == SignSource::ndotv ? sign_bits::ndotv_nonnegative : sign_bits::kr_sin2_nonnegative,
+                    F::cull_back_faces};
+            },
+            families[k]);
     return sel;
 }
 
@@ -144,17 +150,20 @@ void weighted_for(std::span<const std::size_t> counts, std::span<const std::size
                   std::size_t serial_below, Body&& body) {
     std::vector<std::size_t> offset(counts.size() + 1, 0);
     for (std::size_t k = 0; k < counts.size(); ++k) offset[k + 1] = offset[k] + counts[k] * weights[k];
-    parallel_for(offset.back(), threads, [&](std::size_t vb, std::size_t ve) {
-        for (std::size_t k = 0; k < counts.size(); ++k) {
-            if (weights[k] == 0 || ve <= offset[k] || vb >= offset[k + 1]) continue;
-            // Item i of k is at offset[k] + i weights[k]: it belongs to the block that holds that point.
-            const auto first = [&](std::size_t v) {
-                return v <= offset[k] ? 0 : std::min(counts[k], (v - offset[k] + weights[k] - 1) / weights[k]);
-            };
-            const std::size_t begin = first(vb), end = first(ve);
-            if (begin < end) body(k, begin, end);
-        }
-    }, serial_below);
+    parallel_for(
+        offset.back(), threads,
+        [&](std::size_t vb, std::size_t ve) {
+            for (std::size_t k = 0; k < counts.size(); ++k) {
+                if (weights[k] == 0 || ve <= offset[k] || vb >= offset[k + 1]) continue;
+                // Item i of k is at offset[k] + i weights[k]: it belongs to the block that holds that point.
+                const auto first = [&](std::size_t v) {
+                    return v <= offset[k] ? 0 : std::min(counts[k], (v - offset[k] + weights[k] - 1) / weights[k]);
+                };
+                const std::size_t begin = first(vb), end = first(ve);
+                if (begin < end) body(k, begin, end);
+            }
+        },
+        serial_below);
 }
 
 /// Step 3 of the frame path: each family's crossed faces chained (chain_crossed_faces' steps), with its value,
@@ -163,9 +172,10 @@ void weighted_for(std::span<const std::size_t> counts, std::span<const std::size
 /// kr and D_w kr there) and the marks of faces the test drops are split over all families' vertices and faces at
 /// once, in blocks of equal cost: the lines are the same for any thread count.
 template <TopologicalSurface S, ZeroCrossing Z>
-    requires(!HermiteZeroCrossing<Z>)
-void frame_chain(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing, const SignPassInput& in, FrameScratch& scratch,
-                 std::vector<std::vector<Polyline>>& out, unsigned threads) {
+requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineView& view,
+                                                   std::span<const FrameFamily> families, const Z& crossing,
+                                                   const SignPassInput& in, FrameScratch& scratch,
+                                                   std::vector<std::vector<Polyline>>& out, unsigned threads) {
     const std::size_t nk = families.size();
     const std::span<const Vec3> positions = in.positions, normals = in.normals;
     const std::span<const Triangle> tri = surface.triangles();
@@ -176,56 +186,70 @@ void frame_chain(const S& surface, const LineView& view, std::span<const FrameFa
     std::vector<ZeroSetInput> zin(nk);
     std::vector<std::size_t> vertices(nk), faces(nk), sample_cost(nk), mark_cost(nk);
     for (std::size_t k = 0; k < nk; ++k) {
-        std::visit([&](const auto& g) {
-            using F = std::decay_t<decltype(g)>;
-            zin[k] = ZeroSetInput{positions, normals, tri,      surface.face_neighbors(), {}, {}, {},
-                                  view.eye,  F::cull_back_faces, F::family, {}, test_rule_of(g)};
-            sample_cost[k] = needs_curvature<F> ? 4 : 1;  // kr and D_w kr against n.v alone
-            mark_cost[k] = FilteredSignPassFunction<F> ? 1 : 0;
-        }, families[k]);
+        std::visit(
+            [&](const auto& g) {
+                using F = std::decay_t<decltype(g)>;
+                zin[k] =
+                    ZeroSetInput{positions,          normals,   tri, surface.face_neighbors(), {}, {}, {}, view.eye,
+                                 F::cull_back_faces, F::family, {},  test_rule_of(g)};
+                sample_cost[k] = needs_curvature<F> ? 4 : 1;  // kr and D_w kr against n.v alone
+                mark_cost[k] = FilteredSignPassFunction<F> ? 1 : 0;
+            },
+            families[k]);
         scratch.chains[k].skip_dropped_faces = scratch.skip_dropped_faces;
         if (!chain_marks_apply(mark_cost[k] != 0, scratch.chains[k])) mark_cost[k] = 0;
     }
     // 1. Records and vertex tables, family by family.
-    parallel_for(nk, threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t k = begin; k < end; ++k) {
-            chain_records(zin[k], scratch.crossed[k], scratch.chains[k]);
-            vertices[k] = scratch.chains[k].vertices.size();
-            faces[k] = scratch.crossed[k].size();
-        }
-    }, 2);
+    parallel_for(
+        nk, threads,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) {
+                chain_records(zin[k], scratch.crossed[k], scratch.chains[k]);
+                vertices[k] = scratch.chains[k].vertices.size();
+                faces[k] = scratch.crossed[k].size();
+            }
+        },
+        2);
     // 2. Samples, over every family's vertices at once.
     weighted_for(vertices, sample_cost, threads, 16384, [&](std::size_t k, std::size_t begin, std::size_t end) {
-        std::visit([&](const auto& g) {
-            const FrameSampler<std::decay_t<decltype(g)>> sample{g, in};
-            chain_samples(zin[k], sample, scratch.chains[k], begin, end);
-        }, families[k]);
+        std::visit(
+            [&](const auto& g) {
+                const FrameSampler<std::decay_t<decltype(g)>> sample{g, in};
+                chain_samples(zin[k], sample, scratch.chains[k], begin, end);
+            },
+            families[k]);
     });
     // 2b. Marks of the faces each test drops, over every tested family's faces at once.
     weighted_for(faces, mark_cost, threads, 4096, [&](std::size_t k, std::size_t begin, std::size_t end) {
         chain_marks(zin[k], crossing, scratch.chains[k], begin, end);
     });
     // 3. Pairing, walk and split, family by family.
-    parallel_for(nk, threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t k = begin; k < end; ++k) {
-            std::visit([&](const auto& g) {
-                using F = std::decay_t<decltype(g)>;
-                out[k] = chain_walk(zin[k], crossing, FilteredSignPassFunction<F>, scratch.crossed[k], scratch.chains[k]);
-            }, families[k]);
-            scratch.skipped[k] = scratch.chains[k].skipped;
-            scratch.corner_rejected[k] = scratch.chains[k].corner_rejected;
-        }
-    }, 2);
+    parallel_for(
+        nk, threads,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t k = begin; k < end; ++k) {
+                std::visit(
+                    [&](const auto& g) {
+                        using F = std::decay_t<decltype(g)>;
+                        out[k] = chain_walk(zin[k], crossing, FilteredSignPassFunction<F>, scratch.crossed[k],
+                                            scratch.chains[k]);
+                    },
+                    families[k]);
+                scratch.skipped[k] = scratch.chains[k].skipped;
+                scratch.corner_rejected[k] = scratch.chains[k].corner_rejected;
+            }
+        },
+        2);
 }
 
 /// The frame path for `families` (one list of polylines per family, in order). `with_curvature` makes n.v that
 /// of the curvature view terms (surface.view_terms(eye)) even when no family needs kr, for callers that mix
 /// these lines with families computed from those terms.
 template <TopologicalSurface S, ZeroCrossing Z>
-    requires(!HermiteZeroCrossing<Z>)
-void extract_frame(const S& surface, const LineView& view, std::span<const FrameFamily> families, const Z& crossing,
-                   FrameScratch& scratch, std::vector<std::vector<Polyline>>& out, bool with_curvature = false,
-                   unsigned threads = 0) {
+requires(!HermiteZeroCrossing<Z>) void extract_frame(const S& surface, const LineView& view,
+                                                     std::span<const FrameFamily> families, const Z& crossing,
+                                                     FrameScratch& scratch, std::vector<std::vector<Polyline>>& out,
+                                                     bool with_curvature = false, unsigned threads = 0) {
     out.assign(families.size(), {});
     if (families.empty()) return;
     const SignPassInput in = frame_sign_input(surface, view, families, with_curvature);
@@ -245,8 +269,7 @@ void extract_frame(const S& surface, const LineView& view, std::span<const Frame
 /// family needs curvature, compute_view_terms(surface, view) otherwise), without visibility: apply a policy
 /// to each list. Not shared between threads (it keeps scratch).
 template <ZeroCrossing Crossing = LinearCrossing>
-    requires(!HermiteZeroCrossing<Crossing>)
-class FrameExtractor {
+requires(!HermiteZeroCrossing<Crossing>) class FrameExtractor {
 public:
     explicit FrameExtractor(std::vector<FrameFamily> families, Crossing crossing = {})
         : families_(std::move(families)), crossing_(std::move(crossing)) {}

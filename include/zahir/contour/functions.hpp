@@ -5,8 +5,8 @@
 #include <cmath>
 #include <concepts>
 #include <span>
-#include <string>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <glm/geometric.hpp>
@@ -29,8 +29,8 @@ concept ContourFunction = Surface<S> && requires(const F& f, const S& s, const V
 /// A contour function with a test: a second per-vertex scalar, interpolated along the line, that must be
 /// >= 0 where the line is kept (DeCarlo 2003's D_w kr > 0 for suggestive contours, kr >= 0 for contours).
 template <class F, class S>
-concept FilteredContourFunction = ContourFunction<F, S> && requires(const F& f, const S& s, const ViewTerms& terms,
-                                                                    std::span<float> out) {
+concept FilteredContourFunction = ContourFunction<F, S> &&
+    requires(const F& f, const S& s, const ViewTerms& terms, std::span<float> out) {
     f.tests(s, terms, out);
 };
 
@@ -62,13 +62,16 @@ concept FilteredSignPassFunction = SignPassFunction<F> && requires(const F& f, c
 /// The view terms a family needs beyond n.v: curvature-based families ask for kr and D_w kr, which the caller
 /// computes once per view with the surface's curvature (SurfaceBase::view_terms(eye)).
 template <class F>
-inline constexpr bool needs_curvature = requires { requires F::needs_curvature; };
+inline constexpr bool needs_curvature = requires {
+    requires F::needs_curvature;
+};
 
 namespace detail {
 inline void require_curvature_terms(const ViewTerms& terms, std::size_t n) {
     if (terms.kr.size() != n || terms.dwkr.size() != n)
-        throw std::invalid_argument("zahir: this line family needs kr and Dw kr in its ViewTerms: compute them with "
-                                    "surface.view_terms(eye), not the n.v-only compute_view_terms()");
+        throw std::invalid_argument(
+            "zahir: this line family needs kr and Dw kr in its ViewTerms: compute them with "
+            "surface.view_terms(eye), not the n.v-only compute_view_terms()");
 }
 
 /// kr sin^2 theta (RTSC's kr_s): the suggestive contours' and highlights' value, the locally visible
@@ -95,9 +98,13 @@ inline float suggestive_test(const VertexViewTerms& t, float sign, float thresho
 template <class F>
 void per_vertex_terms(const ViewTerms& terms, std::span<float> out, F&& f) {
     require_curvature_terms(terms, out.size());
-    parallel_for(out.size(), 0, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) out[v] = f(VertexViewTerms{terms.ndotv[v], terms.kr[v], terms.dwkr[v]});
-    }, 16384);
+    parallel_for(
+        out.size(), 0,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t v = begin; v < end; ++v)
+                out[v] = f(VertexViewTerms{terms.ndotv[v], terms.kr[v], terms.dwkr[v]});
+        },
+        16384);
 }
 
 }  // namespace detail
@@ -162,8 +169,10 @@ struct SuggestiveLine {
 
     explicit SuggestiveLine(float feature_size_, float threshold_ = default_threshold,
                             TestRule rule_ = TestRule::nonnegative)
-        : feature_size(detail::checked_feature_size(feature_size_, Sign > 0 ? "SuggestiveContour" : "SuggestiveHighlight")),
-          threshold(threshold_), rule(rule_) {}
+        : feature_size(
+              detail::checked_feature_size(feature_size_, Sign > 0 ? "SuggestiveContour" : "SuggestiveHighlight")),
+          threshold(threshold_),
+          rule(rule_) {}
 
     template <Surface S>
     void values(const S&, const ViewTerms& terms, std::span<float> out) const {

@@ -4,9 +4,9 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <utility>
 #include <span>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "zahir/core/types.hpp"
@@ -69,11 +69,13 @@ inline constexpr std::array<std::pair<LineFamily, std::string_view>, 10> line_fa
     {LineFamily::crease, LineFamily::crease.name},
     {LineFamily::apparent_ridge, LineFamily::apparent_ridge.name},
 }};
-static_assert([] {
-    for (std::size_t i = 0; i < line_family_names.size(); ++i)
-        if (line_family_names[i].first.builtin != static_cast<int>(i)) return false;
-    return true;
-}(), "line_family_names: each built-in's index is its place in the list");
+static_assert(
+    [] {
+        for (std::size_t i = 0; i < line_family_names.size(); ++i)
+            if (line_family_names[i].first.builtin != static_cast<int>(i)) return false;
+        return true;
+    }(),
+    "line_family_names: each built-in's index is its place in the list");
 
 inline constexpr std::string_view name(const LineFamily& f) { return f.name; }
 
@@ -85,11 +87,11 @@ struct LinePoint {
     Index face = invalid_index;     // the face whose segment reaches this point
     std::array<Index, 2> edge{invalid_index, invalid_index};
     float t = 0.0f;
-    float value = 0.0f;  // the family's function, interpolated (about 0 on a zero set)
-    float test = 0.0f;   // the family's test, interpolated (kept where >= 0); 0 when the family has none
-    float ndotv = 0.0f;  // n.v at the point, v towards the eye
-    float depth = 0.0f;  // distance from the eye
-    bool visible = true; // set by a visibility policy
+    float value = 0.0f;              // the family's function, interpolated (about 0 on a zero set)
+    float test = 0.0f;               // the family's test, interpolated (kept where >= 0); 0 when the family has none
+    float ndotv = 0.0f;              // n.v at the point, v towards the eye
+    float depth = 0.0f;              // distance from the eye
+    bool visible = true;             // set by a visibility policy
     unsigned char invisibility = 0;  // quantitative invisibility: occluders between the point and the eye (capped)
 };
 

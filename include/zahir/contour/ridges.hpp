@@ -235,8 +235,9 @@ inline std::vector<Polyline> extract_principal_highlights(const PrincipalHighlig
 namespace detail {
 inline void require_curvature_size(std::size_t curvature, std::size_t vertices, const ViewTerms& terms) {
     if (curvature != vertices || terms.ndotv.size() != vertices)
-        throw std::invalid_argument("zahir: ridge-like families need the surface's curvature and the view's n.v for "
-                                    "every vertex");
+        throw std::invalid_argument(
+            "zahir: ridge-like families need the surface's curvature and the view's n.v for "
+            "every vertex");
 }
 }  // namespace detail
 
@@ -249,14 +250,17 @@ struct RidgeLines {
     float threshold = 0.1f;  // in 1 / feature size
 
     explicit RidgeLines(float feature_size_, float threshold_ = 0.1f)
-        : feature_size(detail::checked_feature_size(feature_size_, Valley ? "Valley" : "Ridge")), threshold(threshold_) {}
+        : feature_size(detail::checked_feature_size(feature_size_, Valley ? "Valley" : "Ridge")),
+          threshold(threshold_) {}
 
     template <CurvedSurface S>
     std::vector<Polyline> lines(const S& s, const ViewTerms& terms) const {
         const MajorCurvature m = major_curvature(s.curvature(), s.curvature_derivatives());
         detail::require_curvature_size(m.k.size(), s.positions().size(), terms);
-        RidgeInput in{s.positions(), s.normals(), s.triangles(), terms.ndotv, m.k, m.dk, m.dir, terms.eye,
-                      threshold / feature_size, Valley, family};
+        RidgeInput in{s.positions(), s.normals(), s.triangles(),
+                      terms.ndotv,   m.k,         m.dk,
+                      m.dir,         terms.eye,   threshold / feature_size,
+                      Valley,        family};
         return extract_ridges(in);
     }
 };
@@ -272,16 +276,21 @@ struct PrincipalHighlight {
     float threshold = 0.04f;  // in 1 / feature size^2
     bool ridges = true, valleys = true;
 
-    explicit PrincipalHighlight(float feature_size_, float threshold_ = 0.04f, bool ridges_ = true, bool valleys_ = true)
-        : feature_size(detail::checked_feature_size(feature_size_, "PrincipalHighlight")), threshold(threshold_),
-          ridges(ridges_), valleys(valleys_) {}
+    explicit PrincipalHighlight(float feature_size_, float threshold_ = 0.04f, bool ridges_ = true,
+                                bool valleys_ = true)
+        : feature_size(detail::checked_feature_size(feature_size_, "PrincipalHighlight")),
+          threshold(threshold_),
+          ridges(ridges_),
+          valleys(valleys_) {}
 
     template <CurvedSurface S>
     std::vector<Polyline> lines(const S& s, const ViewTerms& terms) const {
         const MajorCurvature m = major_curvature(s.curvature(), s.curvature_derivatives());
         detail::require_curvature_size(m.k.size(), s.positions().size(), terms);
-        PrincipalHighlightInput in{s.positions(), s.normals(), s.triangles(), terms.ndotv, m.k, m.other, m.dir,
-                                   terms.eye, threshold / (feature_size * feature_size), false};
+        PrincipalHighlightInput in{s.positions(), s.normals(), s.triangles(),
+                                   terms.ndotv,   m.k,         m.other,
+                                   m.dir,         terms.eye,   threshold / (feature_size * feature_size),
+                                   false};
         std::vector<Polyline> out;
         if (ridges) out = extract_principal_highlights(in);
         if (valleys) {

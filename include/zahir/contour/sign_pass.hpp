@@ -212,7 +212,8 @@ ZAHIR_TARGET_AVX512 std::size_t sign_block_compact16(const SignPassInput& in, st
             const F16 e3 = splat16(3.0f) * e * e;
             const F16 err_n2 = splat16(2.0f) * abs_nd * e + e3, err_a2 = splat16(2.0f) * abs16(a) * e + e3;
             const F16 err_t = err_n2 + splat16(1.8f) * dist + splat16(0.8f);
-            const F16 err_q = abs16(c1 - c2) * err_a2 + abs16(c2) * err_t + splat16(1e-5f) * (abs16(c1) + abs16(c2)) * len2;
+            const F16 err_q =
+                abs16(c1 - c2) * err_a2 + abs16(c2) * err_t + splat16(1e-5f) * (abs16(c1) + abs16(c2)) * len2;
             out |= (q >= zero) & bit_kr;
             ok &= (abs16(q) > err_q) & (tangential > splat16(1e-4f) * len2 + err_t);
         }
@@ -253,14 +254,16 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block_compact8(const SignPassInput& in, s
         I8 ok = abs_nd > e + simd::splat8(1e-5f) * dist;
         if constexpr (Kr) {
             const G::CurvatureBlock& c = g.curvature[i / G::block];
-            const F8 a = (load_fixed8(c.ax + h) * dx + load_fixed8(c.ay + h) * dy + load_fixed8(c.az + h) * dz) * inv_unit;
+            const F8 a =
+                (load_fixed8(c.ax + h) * dx + load_fixed8(c.ay + h) * dy + load_fixed8(c.az + h) * dz) * inv_unit;
             const F8 c1 = simd::load8(c.k1 + h), c2 = simd::load8(c.k2 + h);
             const F8 tangential = len2 - nd * nd;
             const F8 q = (c1 - c2) * a * a + c2 * tangential;
             const F8 e3 = simd::splat8(3.0f) * e * e;
             const F8 err_n2 = simd::splat8(2.0f) * abs_nd * e + e3, err_a2 = simd::splat8(2.0f) * abs8(a) * e + e3;
             const F8 err_t = err_n2 + simd::splat8(1.8f) * dist + simd::splat8(0.8f);
-            const F8 err_q = abs8(c1 - c2) * err_a2 + abs8(c2) * err_t + simd::splat8(1e-5f) * (abs8(c1) + abs8(c2)) * len2;
+            const F8 err_q =
+                abs8(c1 - c2) * err_a2 + abs8(c2) * err_t + simd::splat8(1e-5f) * (abs8(c1) + abs8(c2)) * len2;
             out |= (q >= zero) & bit_kr;
             ok &= (abs8(q) > err_q) & (tangential > simd::splat8(1e-4f) * len2 + err_t);
         }
@@ -277,7 +280,8 @@ ZAHIR_TARGET_AVX2_FMA std::size_t sign_block_compact8(const SignPassInput& in, s
 inline bool compact_applies(const SignPassInput& in, bool kr) {
     const CompactViewGeometry* g = in.compact;
     if (!g || g->vertices != in.positions.size() || (kr && !g->has_curvature())) return false;
-    const double reach = static_cast<double>(glm::length(in.eye - g->origin)) + 32767.0 * 1.8 * static_cast<double>(g->step);
+    const double reach =
+        static_cast<double>(glm::length(in.eye - g->origin)) + 32767.0 * 1.8 * static_cast<double>(g->step);
     return g->step >= 1e-15f && reach < 1e18;
 }
 
@@ -337,7 +341,8 @@ void sign_block(const SignPassInput& in, std::uint8_t* bits, std::size_t begin, 
         for (int k = 0; k < 4; ++k) bits[i + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(b[k]);
         if (simd::any(~ok)) [[unlikely]] {
             for (int k = 0; k < 4; ++k)
-                if (!ok[k]) bits[i + static_cast<std::size_t>(k)] = exact_sign_byte(in, i + static_cast<std::size_t>(k));
+                if (!ok[k])
+                    bits[i + static_cast<std::size_t>(k)] = exact_sign_byte(in, i + static_cast<std::size_t>(k));
         }
     }
 #endif
@@ -348,10 +353,13 @@ void sign_block(const SignPassInput& in, std::uint8_t* bits, std::size_t begin, 
 
 /// The sign byte of every vertex into `bits` (size of positions), split over `threads` (0: default_threads()).
 inline void sign_pass(const SignPassInput& in, std::span<std::uint8_t> bits, unsigned threads = 0) {
-    parallel_for(in.positions.size(), threads, [&](std::size_t begin, std::size_t end) {
-        if (in.curvature) detail::sign_block<true>(in, bits.data(), begin, end);
-        else detail::sign_block<false>(in, bits.data(), begin, end);
-    }, 32768);
+    parallel_for(
+        in.positions.size(), threads,
+        [&](std::size_t begin, std::size_t end) {
+            if (in.curvature) detail::sign_block<true>(in, bits.data(), begin, end);
+            else detail::sign_block<false>(in, bits.data(), begin, end);
+        },
+        32768);
 }
 
 }  // namespace zahir

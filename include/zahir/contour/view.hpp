@@ -40,9 +40,12 @@ void compute_view_terms(const S& surface, const LineView& view, ViewTerms& terms
     terms.dwkr.clear();
     terms.ndotv.resize(p.size());
     float* out = terms.ndotv.data();
-    parallel_for(p.size(), threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v) out[v] = vertex_ndotv(p[v], n[v], view.eye);
-    }, 16384);
+    parallel_for(
+        p.size(), threads,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t v = begin; v < end; ++v) out[v] = vertex_ndotv(p[v], n[v], view.eye);
+        },
+        16384);
 }
 
 /// n.v alone for an orthographic view, v = `towards_viewer` (unit) at every vertex; `eye` (the camera's

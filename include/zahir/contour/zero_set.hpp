@@ -27,11 +27,14 @@ std::vector<Polyline> extract_zero_set(const ZeroSetInput& in, const Z& crossing
     // The sign bytes make the face scan read a quarter of what the values would take.
     signs.resize(in.values.size() + detail::sign_padding);
     const bool cull = in.cull_back_faces;
-    parallel_for(in.values.size(), 0, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t v = begin; v < end; ++v)
-            signs[v] = static_cast<std::uint8_t>((in.values[v] >= 0.0f ? sign_bits::value : 0) |
-                                                 (cull && in.ndotv[v] > 0.0f ? sign_bits::front : 0));
-    }, 32768);
+    parallel_for(
+        in.values.size(), 0,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t v = begin; v < end; ++v)
+                signs[v] = static_cast<std::uint8_t>((in.values[v] >= 0.0f ? sign_bits::value : 0) |
+                                                     (cull && in.ndotv[v] > 0.0f ? sign_bits::front : 0));
+        },
+        32768);
     const SignSelect sel{sign_bits::value, cull};
     detail::CrossedFaces* crossed[1] = {&scratch.crossed};
     detail::scan_faces(in.triangles, signs.data(), std::span<const SignSelect>(&sel, 1), crossed);

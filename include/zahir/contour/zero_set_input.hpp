@@ -21,14 +21,17 @@ struct ZeroSetInput {
     Vec3 eye{0.0f};
     bool cull_back_faces = false;
     LineFamily family = LineFamily::silhouette;
-    std::span<const Vec3> gradients;  // of `values`, one per vertex: only for a HermiteZeroCrossing
+    std::span<const Vec3> gradients;             // of `values`, one per vertex: only for a HermiteZeroCrossing
     TestRule test_rule = TestRule::nonnegative;  // where `tests` keeps the line (see TestRule)
 };
 
 /// The test rule of a family: its `rule` member where it has one (SuggestiveLine), else Zahir's.
 template <class F>
 TestRule test_rule_of(const F& f) {
-    if constexpr (requires { { f.rule } -> std::convertible_to<TestRule>; }) return f.rule;
+    if constexpr (requires {
+                      { f.rule } -> std::convertible_to<TestRule>;
+                  })
+        return f.rule;
     else return TestRule::nonnegative;
 }
 

@@ -47,8 +47,9 @@ inline Ball ball_from(const DVec3* s, int n) {
     const DVec3 e = s[3] - s[0];
     const double det = glm::dot(a, glm::cross(b, e));
     if (std::abs(det) <= 1e-300) return {};  // coplanar
-    const DVec3 off = (glm::dot(a, a) * glm::cross(b, e) + glm::dot(b, b) * glm::cross(e, a) +
-                       glm::dot(e, e) * glm::cross(a, b)) / (2.0 * det);
+    const DVec3 off =
+        (glm::dot(a, a) * glm::cross(b, e) + glm::dot(b, b) * glm::cross(e, a) + glm::dot(e, e) * glm::cross(a, b)) /
+        (2.0 * det);
     return {s[0] + off, glm::dot(off, off)};
 }
 

@@ -50,9 +50,13 @@ concept AnimatedSurface = Surface<S> && requires(S& s, const S& cs, double t) {
 };
 
 template <Surface S>
-std::size_t num_vertices(const S& s) { return std::span<const Vec3>(s.positions()).size(); }
+std::size_t num_vertices(const S& s) {
+    return std::span<const Vec3>(s.positions()).size();
+}
 
 template <Surface S>
-std::size_t num_faces(const S& s) { return std::span<const Triangle>(s.triangles()).size(); }
+std::size_t num_faces(const S& s) {
+    return std::span<const Triangle>(s.triangles()).size();
+}
 
 }  // namespace zahir

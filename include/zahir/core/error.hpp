@@ -15,7 +15,10 @@ public:
     LoadError(std::string file, std::string reason, std::optional<std::size_t> line = {},
               std::optional<std::size_t> byte_offset = {})
         : std::runtime_error(format(file, reason, line, byte_offset)),
-          file_(std::move(file)), reason_(std::move(reason)), line_(line), byte_offset_(byte_offset) {}
+          file_(std::move(file)),
+          reason_(std::move(reason)),
+          line_(line),
+          byte_offset_(byte_offset) {}
 
     const std::string& file() const noexcept { return file_; }
     const std::string& reason() const noexcept { return reason_; }

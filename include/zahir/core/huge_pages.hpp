@@ -41,7 +41,8 @@ inline constexpr int madv_collapse = 25;  // Linux's value; older C library head
 
 /// The byte count to ask malloc for so that a block of at least `bytes` is one mapping of whole 2 MiB pages.
 inline std::size_t huge_request_bytes(std::size_t bytes) {
-    const std::size_t mapped = (bytes + malloc_overhead_bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+    const std::size_t mapped =
+        (bytes + malloc_overhead_bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
     return mapped - malloc_overhead_bytes;
 }
 

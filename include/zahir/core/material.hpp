@@ -4,8 +4,8 @@
 #include <memory>
 #include <string>
 
-#include "zahir/core/types.hpp"
 #include "zahir/core/image.hpp"
+#include "zahir/core/types.hpp"
 
 namespace zahir {
 

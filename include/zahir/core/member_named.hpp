@@ -10,14 +10,15 @@
 #include <type_traits>
 
 /// Defines `zahir::detail::member_named_NAME<T>`, true when the class T has a member called NAME.
-#define ZAHIR_DEFINE_MEMBER_NAMED(NAME)                                                                 \
-    namespace zahir::detail {                                                                          \
-    struct member_named_fallback_##NAME {                                                              \
-        int NAME;                                                                                      \
-    };                                                                                                 \
-    template <class T>                                                                                 \
-    struct member_named_probe_##NAME : T, member_named_fallback_##NAME {};                             \
-    template <class T>                                                                                 \
-    concept member_named_##NAME = std::is_class_v<T> && !std::is_final_v<T> &&                        \
-                                  !requires { &member_named_probe_##NAME<T>::NAME; };                  \
+#define ZAHIR_DEFINE_MEMBER_NAMED(NAME)                                                    \
+    namespace zahir::detail {                                                              \
+    struct member_named_fallback_##NAME {                                                  \
+        int NAME;                                                                          \
+    };                                                                                     \
+    template <class T>                                                                     \
+    struct member_named_probe_##NAME : T, member_named_fallback_##NAME {};                 \
+    template <class T>                                                                     \
+    concept member_named_##NAME = std::is_class_v<T> && !std::is_final_v<T> && !requires { \
+        &member_named_probe_##NAME<T>::NAME;                                               \
+    };                                                                                     \
     }

@@ -128,7 +128,8 @@ inline void set_default_threads(unsigned n) { detail::default_threads_storage().
 template <class Body>
 void parallel_for(std::size_t n, unsigned threads, Body&& body, std::size_t serial_below = 2048) {
     if (threads == 0) threads = default_threads();
-    const std::size_t blocks = std::min<std::size_t>(threads, std::max<std::size_t>(1, n / std::max<std::size_t>(1, serial_below / 2)));
+    const std::size_t blocks =
+        std::min<std::size_t>(threads, std::max<std::size_t>(1, n / std::max<std::size_t>(1, serial_below / 2)));
     if (blocks <= 1 || n < serial_below) {
         if (n > 0) body(std::size_t{0}, n);
         return;

@@ -67,8 +67,8 @@ inline void gather3(const Vec3* a, const Index* id, F4& x, F4& y, F4& z) {
 /// Writes four points given as coordinate vectors (x, y, z over four lanes) to 12 consecutive floats
 /// (x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3): three stores, six shuffles.
 inline void store_xyz4(float* p, F4 x, F4 y, F4 z) {
-    const F4 lo = __builtin_shufflevector(x, y, 0, 4, 1, 5);  // x0 y0 x1 y1
-    const F4 hi = __builtin_shufflevector(x, y, 2, 6, 3, 7);  // x2 y2 x3 y3
+    const F4 lo = __builtin_shufflevector(x, y, 0, 4, 1, 5);    // x0 y0 x1 y1
+    const F4 hi = __builtin_shufflevector(x, y, 2, 6, 3, 7);    // x2 y2 x3 y3
     const F4 yz1 = __builtin_shufflevector(lo, z, 3, 5, 3, 5);  // y1 z1 . .
     store(p, __builtin_shufflevector(lo, z, 0, 1, 4, 2));
     store(p + 4, __builtin_shufflevector(yz1, hi, 0, 1, 4, 5));
@@ -162,7 +162,9 @@ ZAHIR_TARGET_AVX2_FMA inline F8 sqrt(F8 x) { return _mm256_sqrt_ps(x); }
 ZAHIR_TARGET_AVX2_FMA inline F8 select(I8 mask, F8 a, F8 b) {
     return __builtin_bit_cast(F8, (mask & __builtin_bit_cast(I8, a)) | (~mask & __builtin_bit_cast(I8, b)));
 }
-ZAHIR_TARGET_AVX2_FMA inline F8 flip_sign(F8 x, I8 mask) { return __builtin_bit_cast(F8, __builtin_bit_cast(I8, x) ^ mask); }
+ZAHIR_TARGET_AVX2_FMA inline F8 flip_sign(F8 x, I8 mask) {
+    return __builtin_bit_cast(F8, __builtin_bit_cast(I8, x) ^ mask);
+}
 ZAHIR_TARGET_AVX2_FMA inline F4 low(F8 v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); }
 ZAHIR_TARGET_AVX2_FMA inline F4 high(F8 v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); }
 ZAHIR_TARGET_AVX2_FMA inline F8 concat(F4 a, F4 b) { return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7); }

@@ -107,7 +107,7 @@ struct VertexLayout {
 
 struct DrawState {
     bool depth_test = true;
-    bool blend = false;  // premultiplied "over"
+    bool blend = false;        // premultiplied "over"
     bool depth_equal = false;  // pass at the stored depth too (GL_LEQUAL): faces drawn again, lapped patches
 };
 
@@ -140,7 +140,9 @@ class ShaderError : public GlError {
 public:
     ShaderError(std::string program, std::string stage, std::string log)
         : GlError("shader '" + program + "' (" + stage + "): " + log),
-          program_(std::move(program)), stage_(std::move(stage)), log_(std::move(log)) {}
+          program_(std::move(program)),
+          stage_(std::move(stage)),
+          log_(std::move(log)) {}
     const std::string& program() const noexcept { return program_; }
     const std::string& stage() const noexcept { return stage_; }  // "vertex", "fragment", "compute" or "link"
     const std::string& log() const noexcept { return log_; }
@@ -156,10 +158,10 @@ struct BackendTraits;
 /// What renderers may ask of a backend. Pixel rows read back are bottom-up (GL's origin).
 template <class B>
 concept GlBackend = requires(B& b, const B& cb, std::span<const float> floats, std::span<const std::uint8_t> bytes,
-                             const VertexLayout& layout, const TextureDesc& desc,
-                             std::span<const TextureId> colors, std::string_view text, const DrawState& state,
-                             const ClearValue& clear, BufferId buf, VertexArrayId vao, TextureId tex,
-                             FramebufferId fb, ProgramId prog, float f, int i, Vec3 v3, Vec4 v4, Mat3 m3, Mat4 m4) {
+                             const VertexLayout& layout, const TextureDesc& desc, std::span<const TextureId> colors,
+                             std::string_view text, const DrawState& state, const ClearValue& clear, BufferId buf,
+                             VertexArrayId vao, TextureId tex, FramebufferId fb, ProgramId prog, float f, int i,
+                             Vec3 v3, Vec4 v4, Mat3 m3, Mat4 m4) {
     { b.create_buffer(floats) } -> std::same_as<BufferId>;
     b.update_buffer(buf, floats);  // replaces the buffer's contents; the same size it was created with
     { b.create_vertex_array(layout) } -> std::same_as<VertexArrayId>;
@@ -184,7 +186,7 @@ concept GlBackend = requires(B& b, const B& cb, std::span<const float> floats, s
     b.resolve(fb, fb, i, i);
     { b.read_rgba8(fb, i, i, i) } -> std::same_as<std::vector<std::uint8_t>>;
     { b.read_rgba32f(fb, i, i, i) } -> std::same_as<std::vector<float>>;
-    { b.check_error(text) };
+    {b.check_error(text)};
     { cb.capabilities() } -> std::convertible_to<const Capabilities&>;
     { cb.live_resources() } -> std::same_as<std::size_t>;
     { BackendTraits<B>::name } -> std::convertible_to<std::string_view>;

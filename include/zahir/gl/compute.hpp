@@ -34,10 +34,10 @@ constexpr bool has(Barrier set, Barrier bit) {
 /// GPU time between begin_timer and end_timer (one at a time); timer_ns waits for it.
 /// BackendTraits<B>::computes says whether dispatches run (false: recorded only).
 template <class B>
-concept ComputeBackend = GlBackend<B> && requires(B& b, std::span<const std::byte> bytes, std::span<std::byte> out,
-                                                  std::size_t n, BufferId buf, ProgramId prog, QueryId q,
-                                                  std::string_view text, int i, std::uint32_t u, Barrier bar, VertexArrayId vao,
-                                                  const DrawState& state) {
+concept ComputeBackend = GlBackend<B> &&
+    requires(B& b, std::span<const std::byte> bytes, std::span<std::byte> out, std::size_t n, BufferId buf,
+             ProgramId prog, QueryId q, std::string_view text, int i, std::uint32_t u, Barrier bar, VertexArrayId vao,
+             const DrawState& state) {
     { b.create_storage_buffer(n) } -> std::same_as<BufferId>;
     b.write_buffer(buf, n, bytes);
     b.read_buffer(buf, n, out);

@@ -29,8 +29,9 @@ class CurrentContext {
 public:
     static CurrentContext check() {
         if (!epoxy_has_egl() || eglGetCurrentContext() == EGL_NO_CONTEXT)
-            throw ContextError("no OpenGL context is current on this thread (asked EGL; for a GLX or WGL "
-                               "context use CurrentContext::assume)");
+            throw ContextError(
+                "no OpenGL context is current on this thread (asked EGL; for a GLX or WGL "
+                "context use CurrentContext::assume)");
         return CurrentContext("the caller's EGL context");
     }
     static CurrentContext assume(std::string description) { return CurrentContext(std::move(description)); }

@@ -16,8 +16,7 @@ namespace zahir::gl {
 class EglBackend : private EglContext, public Gl45Backend {
 public:
     explicit EglBackend(std::vector<EglPlatform> order = egl_platform_order())
-        : EglContext(std::move(order)),
-          Gl45Backend(CurrentContext::assume(EglContext::platform())) {}
+        : EglContext(std::move(order)), Gl45Backend(CurrentContext::assume(EglContext::platform())) {}
 
     /// Makes this backend's context current on the calling thread again (after another backend was made or used).
     void make_current() { EglContext::make_current(); }

@@ -89,8 +89,9 @@ public:
     /// Makes the context, trying each platform of `order` in turn. Throws ContextError saying what each try found.
     explicit EglContext(std::vector<EglPlatform> order = egl_platform_order()) {
         if (!epoxy_has_egl())
-            throw ContextError("no EGL library (libEGL.so.1 not found; on Debian: apt-get install libegl1 "
-                               "libgl1-mesa-dri)");
+            throw ContextError(
+                "no EGL library (libEGL.so.1 not found; on Debian: apt-get install libegl1 "
+                "libgl1-mesa-dri)");
         const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
         std::string why;
         for (const auto p : order) {
@@ -103,7 +104,8 @@ public:
     EglContext(const EglContext&) = delete;
     EglContext& operator=(const EglContext&) = delete;
     ~EglContext() {
-        if (eglGetCurrentContext() == context_) eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        if (eglGetCurrentContext() == context_)
+            eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
         eglDestroyContext(display_, context_);
         if (--detail::display_users()[display_] == 0) {
             detail::display_users().erase(display_);
@@ -178,9 +180,9 @@ private:
         EGLint configs = 0;
         if (!eglChooseConfig(d, config_attribs, &config, 1, &configs) || configs == 0)
             return fail("no EGL config for desktop OpenGL");
-        const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 4, EGL_CONTEXT_MINOR_VERSION, 5,
-                                          EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                          EGL_NONE};
+        const EGLint context_attribs[] = {
+            EGL_CONTEXT_MAJOR_VERSION,           4,       EGL_CONTEXT_MINOR_VERSION, 5, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+            EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
         const EGLContext c = eglCreateContext(d, config, EGL_NO_CONTEXT, context_attribs);
         if (c == EGL_NO_CONTEXT)
             return fail("no OpenGL 4.5 core context (" + detail::egl_error_name(eglGetError()) + ")");

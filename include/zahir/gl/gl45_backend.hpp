@@ -50,7 +50,6 @@ inline FormatInfo format_info(TextureFormat f) {
     return {GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE};
 }
 
-
 }  // namespace detail
 
 /// Creates, uses and destroys GL objects on the current context. One backend per context and thread.
@@ -60,8 +59,10 @@ public:
     /// ContextError when the context is not OpenGL 4.5 core or better.
     explicit Gl45Backend(const CurrentContext& current = CurrentContext::check()) {
         if (!epoxy_is_desktop_gl() || epoxy_gl_version() < 45)
-            throw ContextError("the current context (" + current.description() + ") is not desktop OpenGL 4.5 or "
-                               "better (version " + std::to_string(epoxy_gl_version()) + ")");
+            throw ContextError("the current context (" + current.description() +
+                               ") is not desktop OpenGL 4.5 or "
+                               "better (version " +
+                               std::to_string(epoxy_gl_version()) + ")");
         caps_.platform = current.description();
         query_capabilities();
     }
@@ -144,7 +145,8 @@ public:
                 }
             }
             const GLint mag = d.filter == Filter::nearest ? GL_NEAREST : GL_LINEAR;
-            const GLint min = d.filter == Filter::nearest ? GL_NEAREST : (levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+            const GLint min =
+                d.filter == Filter::nearest ? GL_NEAREST : (levels > 1 ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
             const GLint wrap = d.wrap == Wrap::repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
             glTextureParameteri(t, GL_TEXTURE_MIN_FILTER, min);
             glTextureParameteri(t, GL_TEXTURE_MAG_FILTER, mag);
@@ -212,18 +214,22 @@ public:
     void write_buffer(BufferId b, std::size_t offset, std::span<const std::byte> data) {
         check_range("write_buffer", b, offset, data.size());
         if (!data.empty())
-            glNamedBufferSubData(b.id, static_cast<GLintptr>(offset), static_cast<GLsizeiptr>(data.size()), data.data());
+            glNamedBufferSubData(b.id, static_cast<GLintptr>(offset), static_cast<GLsizeiptr>(data.size()),
+                                 data.data());
     }
     void read_buffer(BufferId b, std::size_t offset, std::span<std::byte> out) {
         check_range("read_buffer", b, offset, out.size());
         if (!out.empty())
-            glGetNamedBufferSubData(b.id, static_cast<GLintptr>(offset), static_cast<GLsizeiptr>(out.size()), out.data());
+            glGetNamedBufferSubData(b.id, static_cast<GLintptr>(offset), static_cast<GLsizeiptr>(out.size()),
+                                    out.data());
     }
     ProgramId create_compute_program(std::string_view name, std::string_view source) {
         const GLuint cs = compile(name, GL_COMPUTE_SHADER, source);
         return link(name, {cs});
     }
-    void bind_storage_buffer(int binding, BufferId b) { glBindBufferBase(GL_SHADER_STORAGE_BUFFER, GLuint(binding), b.id); }
+    void bind_storage_buffer(int binding, BufferId b) {
+        glBindBufferBase(GL_SHADER_STORAGE_BUFFER, GLuint(binding), b.id);
+    }
     void dispatch(ProgramId p, std::uint32_t x, std::uint32_t y, std::uint32_t z) {
         glUseProgram(p.id);
         if (x && y && z) glDispatchCompute(x, y, z);
@@ -310,8 +316,8 @@ public:
     /// Throws GlError naming `where` and every error flag GL has raised since the last check.
     void check_error(std::string_view where) {
         std::string errors;
-        for (GLenum e; (e = glGetError()) != GL_NO_ERROR;) errors += std::string(errors.empty() ? "" : ", ") +
-                                                                    detail::gl_error_name(e);
+        for (GLenum e; (e = glGetError()) != GL_NO_ERROR;)
+            errors += std::string(errors.empty() ? "" : ", ") + detail::gl_error_name(e);
         if (!errors.empty()) throw GlError(std::string(where) + ": " + errors);
     }
 
@@ -375,8 +381,8 @@ private:
     void check_range(const char* op, BufferId b, std::size_t offset, std::size_t bytes) const {
         const std::size_t size = buffer_bytes(b);
         if (offset > size || bytes > size - offset)
-            throw GlError(std::string(op) + ": bytes [" + std::to_string(offset) + ", " + std::to_string(offset + bytes) +
-                          ") outside a buffer of " + std::to_string(size));
+            throw GlError(std::string(op) + ": bytes [" + std::to_string(offset) + ", " +
+                          std::to_string(offset + bytes) + ") outside a buffer of " + std::to_string(size));
     }
     GLint loc(ProgramId p, std::string_view name) const {
         return glGetUniformLocation(p.id, std::string(name).c_str());
@@ -393,7 +399,10 @@ private:
             const std::string log = info_log(s, glGetShaderiv, glGetShaderInfoLog);
             glDeleteShader(s);
             throw ShaderError(std::string(name),
-                              stage == GL_VERTEX_SHADER ? "vertex" : stage == GL_COMPUTE_SHADER ? "compute" : "fragment", log);
+                              stage == GL_VERTEX_SHADER    ? "vertex"
+                              : stage == GL_COMPUTE_SHADER ? "compute"
+                                                           : "fragment",
+                              log);
         }
         return s;
     }
@@ -403,7 +412,6 @@ private:
         glPixelStorei(GL_PACK_ALIGNMENT, 1);
         glReadPixels(0, 0, width, height, GL_RGBA, type, out);
     }
-
 
     Capabilities caps_;
     std::size_t live_[resource_kinds] = {};

@@ -55,9 +55,9 @@ public:
         if (!data.empty() && data.size() != texture_bytes(d))
             error("create_texture: data size does not match the description");
         if (d.levels > 0 && data.empty()) error("create_texture: levels given without their data");
-        const auto id = make(ResourceKind::texture, "create_texture",
-                             std::to_string(d.width) + "x" + std::to_string(d.height) + " samples=" +
-                                 std::to_string(d.samples));
+        const auto id =
+            make(ResourceKind::texture, "create_texture",
+                 std::to_string(d.width) + "x" + std::to_string(d.height) + " samples=" + std::to_string(d.samples));
         textures_[id] = d;
         return {id};
     }
@@ -250,7 +250,8 @@ private:
     /// Where bytes [offset, offset + bytes) of storage buffer b start, or nullptr (an error recorded) outside it.
     std::byte* range(const char* op, BufferId b, std::size_t offset, std::size_t bytes) {
         const auto it = storage_.find(b.id);
-        if (it == storage_.end()) return error(std::string(op) + ": buffer " + std::to_string(b.id) + " is not a storage buffer"), nullptr;
+        if (it == storage_.end())
+            return error(std::string(op) + ": buffer " + std::to_string(b.id) + " is not a storage buffer"), nullptr;
         if (offset > it->second.size() || bytes > it->second.size() - offset)
             return error(std::string(op) + ": bytes outside a buffer of " + std::to_string(it->second.size())), nullptr;
         return it->second.data() + offset;

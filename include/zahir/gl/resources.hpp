@@ -37,17 +37,27 @@ private:
     Handle<K> handle_{};
 };
 
-template <GlBackend B> using Buffer = Owned<B, ResourceKind::buffer>;
-template <GlBackend B> using VertexArray = Owned<B, ResourceKind::vertex_array>;
-template <GlBackend B> using Texture = Owned<B, ResourceKind::texture>;
-template <GlBackend B> using Framebuffer = Owned<B, ResourceKind::framebuffer>;
-template <GlBackend B> using Program = Owned<B, ResourceKind::program>;
-template <GlBackend B> using Query = Owned<B, ResourceKind::query>;  // a GPU timer (gl/compute.hpp)
+template <GlBackend B>
+using Buffer = Owned<B, ResourceKind::buffer>;
+template <GlBackend B>
+using VertexArray = Owned<B, ResourceKind::vertex_array>;
+template <GlBackend B>
+using Texture = Owned<B, ResourceKind::texture>;
+template <GlBackend B>
+using Framebuffer = Owned<B, ResourceKind::framebuffer>;
+template <GlBackend B>
+using Program = Owned<B, ResourceKind::program>;
+template <GlBackend B>
+using Query = Owned<B, ResourceKind::query>;  // a GPU timer (gl/compute.hpp)
 
 template <GlBackend B>
-Buffer<B> make_buffer(B& b, std::span<const float> data) { return {b, b.create_buffer(data)}; }
+Buffer<B> make_buffer(B& b, std::span<const float> data) {
+    return {b, b.create_buffer(data)};
+}
 template <GlBackend B>
-VertexArray<B> make_vertex_array(B& b, const VertexLayout& layout) { return {b, b.create_vertex_array(layout)}; }
+VertexArray<B> make_vertex_array(B& b, const VertexLayout& layout) {
+    return {b, b.create_vertex_array(layout)};
+}
 template <GlBackend B>
 Texture<B> make_texture(B& b, const TextureDesc& desc, std::span<const std::uint8_t> data = {}) {
     return {b, b.create_texture(desc, data)};

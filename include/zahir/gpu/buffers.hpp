@@ -26,8 +26,7 @@ StorageBuffer<B> make_storage(B& b, std::size_t bytes) {
 
 /// A storage buffer holding `data`.
 template <gl::ComputeBackend B, class T>
-    requires std::is_trivially_copyable_v<T>
-StorageBuffer<B> make_storage(B& b, std::span<const T> data) {
+requires std::is_trivially_copyable_v<T> StorageBuffer<B> make_storage(B& b, std::span<const T> data) {
     StorageBuffer<B> out = make_storage(b, data.size_bytes());
     b.write_buffer(out.get(), 0, std::as_bytes(data));
     return out;
@@ -35,15 +34,15 @@ StorageBuffer<B> make_storage(B& b, std::span<const T> data) {
 
 /// Writes `data` at element `first` (a T index) of `buf`.
 template <gl::ComputeBackend B, class T>
-    requires std::is_trivially_copyable_v<T>
+requires std::is_trivially_copyable_v<T>
 void write(B& b, gl::BufferId buf, std::span<const T> data, std::size_t first = 0) {
     b.write_buffer(buf, first * sizeof(T), std::as_bytes(data));
 }
 
 /// Reads `count` elements of T from element `first` of `buf` (waits for the GPU work that writes it).
 template <class T, gl::ComputeBackend B>
-    requires std::is_trivially_copyable_v<T>
-std::vector<T> read(B& b, gl::BufferId buf, std::size_t count, std::size_t first = 0) {
+requires std::is_trivially_copyable_v<T> std::vector<T> read(B& b, gl::BufferId buf, std::size_t count,
+                                                             std::size_t first = 0) {
     std::vector<T> out(count);
     b.read_buffer(buf, first * sizeof(T), std::as_writable_bytes(std::span<T>(out)));
     return out;

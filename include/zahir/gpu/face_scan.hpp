@@ -47,7 +47,8 @@ void main() {
         uint sel = uint(positive);
         uint p0 = s0 & sel, p1 = s1 & sel, p2 = s2 & sel;
         bool crossed = !(p0 == p1 && p1 == p2);
-        if (crossed && cull != 0 && ((s0 | s1 | s2) & )" + std::to_string(sign_bits::front) + R"(u) == 0u) crossed = false;
+        if (crossed && cull != 0 && ((s0 | s1 | s2) & )" +
+           std::to_string(sign_bits::front) + R"(u) == 0u) crossed = false;
         if (crossed) mask = (p0 != p1 ? 1u : 0u) | (p1 != p2 ? 2u : 0u) | (p2 != p0 ? 4u : 0u);
     }
     uint local = 0u;
@@ -69,8 +70,10 @@ inline std::string face_scan_groups_source() {
 layout(local_size_x = 1) in;
 layout(std430, binding = 2) buffer Counter { uint count_; uint pad_[3]; uvec3 groups_; };
 void main() {
-    uint g = max((count_ + )" + std::to_string(glsl::group_size - 1) + R"(u) / )" + std::to_string(glsl::group_size) + R"(u, 1u);
-    uint rows = (g + )" + std::to_string(glsl::max_groups_x - 1) + R"(u) / )" + std::to_string(glsl::max_groups_x) + R"(u;
+    uint g = max((count_ + )" +
+           std::to_string(glsl::group_size - 1) + R"(u) / )" + std::to_string(glsl::group_size) + R"(u, 1u);
+    uint rows = (g + )" +
+           std::to_string(glsl::max_groups_x - 1) + R"(u) / )" + std::to_string(glsl::max_groups_x) + R"(u;
     groups_ = uvec3((g + rows - 1u) / rows, rows, 1u);
 }
 )";
@@ -84,7 +87,8 @@ template <gl::ComputeBackend B>
 class GpuFaceScan {
 public:
     explicit GpuFaceScan(B& b)
-        : b_(&b), scan_(make_compute_program(b, "gpu face scan", detail::face_scan_source())),
+        : b_(&b),
+          scan_(make_compute_program(b, "gpu face scan", detail::face_scan_source())),
           groups_(make_compute_program(b, "gpu face scan groups", detail::face_scan_groups_source())) {}
 
     void run(gl::BufferId triangles, std::size_t num_faces, gl::BufferId signs, const SignSelect& select,

@@ -28,23 +28,32 @@ namespace zahir::gpu {
 
 /// Whether GpuFrame runs family F: its zero set is that of n.v, without curvature or a test.
 template <class F>
-inline constexpr bool gpu_frame_family = F::sign_source == SignSource::ndotv && !needs_curvature<F> &&
-                                         !FilteredSignPassFunction<F>;
+inline constexpr bool gpu_frame_family =
+    F::sign_source == SignSource::ndotv && !needs_curvature<F> && !FilteredSignPassFunction<F>;
 
 template <gl::ComputeBackend B>
 class GpuFrame {
 public:
     /// A mesh of `vertices` vertices and `triangles` (uploaded once) for `families`.
     GpuFrame(B& b, std::span<const Triangle> triangles, std::size_t vertices, std::vector<FrameFamily> families)
-        : b_(&b), vertices_(vertices), faces_(triangles.size()), families_(std::move(families)),
-          selects_(zahir::detail::frame_selects(families_)), sign_pass_(b), scan_(b), segments_(b) {
+        : b_(&b),
+          vertices_(vertices),
+          faces_(triangles.size()),
+          families_(std::move(families)),
+          selects_(zahir::detail::frame_selects(families_)),
+          sign_pass_(b),
+          scan_(b),
+          segments_(b) {
         for (const auto& f : families_)
-            std::visit([](const auto& g) {
-                using F = std::decay_t<decltype(g)>;
-                if constexpr (!gpu_frame_family<F>)
-                    throw std::invalid_argument("zahir: GpuFrame: this line family needs curvature or a test, which "
-                                                "the GPU frame path does not compute yet (Silhouette only)");
-            }, f);
+            std::visit(
+                [](const auto& g) {
+                    using F = std::decay_t<decltype(g)>;
+                    if constexpr (!gpu_frame_family<F>)
+                        throw std::invalid_argument(
+                            "zahir: GpuFrame: this line family needs curvature or a test, which "
+                            "the GPU frame path does not compute yet (Silhouette only)");
+                },
+                f);
         if (vertices_ > 0x7fffffffu / 3 || faces_ > 0x7fffffffu / 6)
             throw std::invalid_argument("zahir: GpuFrame: " + std::to_string(vertices_) + " vertices and " +
                                         std::to_string(faces_) + " faces is more than the GPU passes index");
@@ -85,8 +94,8 @@ public:
     void use_geometry(gl::BufferId positions, gl::BufferId normals) {
         const std::size_t need = 3 * vertices_ * sizeof(float);
         if (b_->buffer_bytes(positions) < need || b_->buffer_bytes(normals) < need)
-            throw std::invalid_argument("zahir: GpuFrame::use_geometry: buffers smaller than " + std::to_string(vertices_) +
-                                        " vertices' positions and normals");
+            throw std::invalid_argument("zahir: GpuFrame::use_geometry: buffers smaller than " +
+                                        std::to_string(vertices_) + " vertices' positions and normals");
         positions_ = positions, normals_ = normals;
     }
 
@@ -96,9 +105,10 @@ public:
         sign_pass_.run(positions_, normals_, vertices_, view.eye, signs_.get());
         for (std::size_t k = 0; k < lists_.size(); ++k) {
             Lists& l = lists_[k];
-            scan_.run(triangles_.get(), faces_, signs_.get(), selects_[k], l.counter.get(), l.faces.get(), l.masks.get());
-            segments_.run(positions_, normals_, triangles_.get(), l.counter.get(), l.faces.get(), l.masks.get(), view.eye,
-                          l.points.get(), l.edges.get());
+            scan_.run(triangles_.get(), faces_, signs_.get(), selects_[k], l.counter.get(), l.faces.get(),
+                      l.masks.get());
+            segments_.run(positions_, normals_, triangles_.get(), l.counter.get(), l.faces.get(), l.masks.get(),
+                          view.eye, l.points.get(), l.edges.get());
         }
     }
 
@@ -112,7 +122,9 @@ public:
         return out;
     }
     /// How many faces family k's zero set crosses.
-    std::size_t crossed_count(std::size_t k) const { return read<std::uint32_t>(*b_, lists_.at(k).counter.get(), 1)[0]; }
+    std::size_t crossed_count(std::size_t k) const {
+        return read<std::uint32_t>(*b_, lists_.at(k).counter.get(), 1)[0];
+    }
     /// Family k's crossed faces with their edge masks, in increasing face order (as the CPU's face scan lists
     /// them; the GPU's list is in scheduling order). The corners are the mesh's triangles (`triangles`).
     zahir::detail::CrossedFaces read_crossed(std::size_t k, std::span<const Triangle> triangles) const {
@@ -143,7 +155,8 @@ public:
     /// on the CPU (contour/frame_extractor.hpp's chaining, from `surface`'s positions and normals, which must be
     /// the geometry the GPU has). The lines FrameExtractor gives the same families, without visibility.
     template <TopologicalSurface S>
-    void extract(const S& surface, const LineView& view, std::vector<std::vector<Polyline>>& out, unsigned threads = 0) {
+    void extract(const S& surface, const LineView& view, std::vector<std::vector<Polyline>>& out,
+                 unsigned threads = 0) {
         run(view);
         scratch_.crossed.resize(families_.size());
         for (std::size_t k = 0; k < families_.size(); ++k) scratch_.crossed[k] = read_crossed(k, surface.triangles());

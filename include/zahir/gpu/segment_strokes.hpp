@@ -84,9 +84,11 @@ template <gl::ComputeBackend B>
 class GpuSegmentStrokes {
 public:
     explicit GpuSegmentStrokes(B& b)
-        : b_(&b), args_program_(make_compute_program(b, "gpu stroke args", detail::stroke_args_source())),
+        : b_(&b),
+          args_program_(make_compute_program(b, "gpu stroke args", detail::stroke_args_source())),
           program_(gl::make_program(b, "gpu segment strokes", detail::stroke_vertex, detail::stroke_fragment)),
-          vao_(gl::make_vertex_array(b, gl::VertexLayout{})), args_(make_storage(b, 16)) {}
+          vao_(gl::make_vertex_array(b, gl::VertexLayout{})),
+          args_(make_storage(b, 16)) {}
 
     /// Draws into the bound framebuffer (of `width` x `height` pixels) the segments of `points` (6 floats each),
     /// as many as the first uint32 of `counter` says (a GpuFaceScan counter), seen through `view_projection`.

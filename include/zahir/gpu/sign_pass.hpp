@@ -38,7 +38,8 @@ void main() {
         uint v = first + i;
         if (v >= uint(vertices)) break;
         float nv = zahir_ndotv(position(v), normal(v), eye);
-        uint b = (nv >= 0.0 ? )" + std::to_string(sign_bits::ndotv_nonnegative) + R"(u : 0u) | (nv > 0.0 ? )" +
+        uint b = (nv >= 0.0 ? )" +
+           std::to_string(sign_bits::ndotv_nonnegative) + R"(u : 0u) | (nv > 0.0 ? )" +
            std::to_string(sign_bits::front) + R"(u : 0u);
         word |= b << (8u * i);
     }
@@ -53,7 +54,8 @@ void main() {
 template <gl::ComputeBackend B>
 class GpuSignPass {
 public:
-    explicit GpuSignPass(B& b) : b_(&b), program_(make_compute_program(b, "gpu sign pass", detail::sign_pass_source())) {}
+    explicit GpuSignPass(B& b)
+        : b_(&b), program_(make_compute_program(b, "gpu sign pass", detail::sign_pass_source())) {}
 
     void run(gl::BufferId positions, gl::BufferId normals, std::size_t vertices, Vec3 eye, gl::BufferId signs) {
         b_->set_uniform(program_.get(), "vertices", static_cast<int>(vertices));

@@ -61,8 +61,9 @@ public:
                                         " morph targets, which the GPU skinner does not apply (it uploads the bind "
                                         "pose once); skin it on the CPU (SkinnedSurface)");
         if (vertices_ > 0x7fffffffu / 6 || influences_ > 64)
-            throw std::invalid_argument(std::string(GpuSkinningMethod<M>::name) + ": " + std::to_string(vertices_) + " vertices with " +
-                                        std::to_string(influences_) + " influences is more than the GPU pass indexes");
+            throw std::invalid_argument(std::string(GpuSkinningMethod<M>::name) + ": " + std::to_string(vertices_) +
+                                        " vertices with " + std::to_string(influences_) +
+                                        " influences is more than the GPU pass indexes");
         std::vector<float> bind(6 * vertices_);
         for (std::size_t v = 0; v < vertices_; ++v) {
             const float f[6] = {in.px[v], in.py[v], in.pz[v], in.nx[v], in.ny[v], in.nz[v]};
@@ -72,7 +73,8 @@ public:
         bind_ = make_storage(b, std::span<const float>(bind));
         joints_ = make_storage(b, std::span<const std::uint32_t>(joints));
         weights_ = make_storage(b, std::span<const float>(in.weights));
-        rows_ = make_storage(b, std::max<std::size_t>(num_joints, 1) * GpuSkinningMethod<M>::vec4s_per_joint * 4 * sizeof(float));
+        rows_ = make_storage(
+            b, std::max<std::size_t>(num_joints, 1) * GpuSkinningMethod<M>::vec4s_per_joint * 4 * sizeof(float));
         positions_ = make_storage(b, 3 * vertices_ * sizeof(float));
         normals_ = make_storage(b, 3 * vertices_ * sizeof(float));
         program_ = make_compute_program(b, GpuSkinningMethod<M>::name, detail::skinning_source<M>());
@@ -83,8 +85,9 @@ public:
     /// Skins every vertex with one frame's joint data.
     void skin(std::span<const JointData> joints) {
         if (joints.size() != joints_count_)
-            throw std::invalid_argument(std::string(GpuSkinningMethod<M>::name) + ": skin: " + std::to_string(joints.size()) +
-                                        " joints, the mesh has " + std::to_string(joints_count_));
+            throw std::invalid_argument(std::string(GpuSkinningMethod<M>::name) +
+                                        ": skin: " + std::to_string(joints.size()) + " joints, the mesh has " +
+                                        std::to_string(joints_count_));
         const int flags = GpuSkinningMethod<M>::pack(joints, packed_);
         write(*b_, rows_.get(), std::span<const float>(packed_));
         b_->set_uniform(program_.get(), "flags", flags);

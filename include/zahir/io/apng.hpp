@@ -20,8 +20,8 @@
 #include <stb_image_write.h>
 
 #include "zahir/core/error.hpp"
-#include "zahir/io/detail/animation_file.hpp"
 #include "zahir/core/image.hpp"
+#include "zahir/io/detail/animation_file.hpp"
 
 // Compiled into libstb (stb_image_write's implementation) but declared by stb_image_write.h only inside that
 // implementation; this is its signature there. The result is malloc'd (STBIW_FREE is free).
@@ -87,7 +87,11 @@ inline std::vector<std::uint8_t> filtered_rows(const Image& image, int x0, int y
             std::uint64_t cost = 0;
             for (std::size_t i = 0; i < stride; ++i) {
                 const int a = i >= 4 ? row[i - 4] : 0, b = up[i], c = i >= 4 ? up[i - 4] : 0;
-                const int predicted = type == 0 ? 0 : type == 1 ? a : type == 2 ? b : type == 3 ? (a + b) / 2 : paeth(a, b, c);
+                const int predicted = type == 0   ? 0
+                                      : type == 1 ? a
+                                      : type == 2 ? b
+                                      : type == 3 ? (a + b) / 2
+                                                  : paeth(a, b, c);
                 trial[i] = std::uint8_t(row[i] - predicted);
                 cost += std::uint64_t(std::abs(int(std::int8_t(trial[i]))));
             }
@@ -115,7 +119,8 @@ inline std::vector<std::uint8_t> zlib_compress(std::vector<std::uint8_t>& raw, c
 /// frame in order, then finish(). The file is written as frames arrive; one that is not finished is removed.
 class ApngWriter {
 public:
-    ApngWriter(std::filesystem::path path, int width, int height, std::size_t frames, double fps, std::uint32_t plays = 0)
+    ApngWriter(std::filesystem::path path, int width, int height, std::size_t frames, double fps,
+               std::uint32_t plays = 0)
         : file_(std::move(path), "APNG"), width_(width), height_(height), frames_(frames) {
         if (width <= 0 || height <= 0) throw WriteError(file_.name() + ": APNG size is not positive");
         if (frames == 0 || frames > std::numeric_limits<std::uint32_t>::max())
@@ -171,7 +176,8 @@ public:
     /// Ends the file (IEND). Throws when fewer frames were added than announced.
     void finish() {
         if (added_ != frames_)
-            throw WriteError(file_.name() + ": " + std::to_string(added_) + " APNG frames of " + std::to_string(frames_));
+            throw WriteError(file_.name() + ": " + std::to_string(added_) + " APNG frames of " +
+                             std::to_string(frames_));
         write(detail::png_chunk("IEND", {}));
         file_.close();
     }

@@ -22,8 +22,8 @@
 #include <vector>
 
 #include "zahir/core/error.hpp"
-#include "zahir/io/detail/animation_file.hpp"
 #include "zahir/core/image.hpp"
+#include "zahir/io/detail/animation_file.hpp"
 
 namespace zahir::io {
 
@@ -61,7 +61,8 @@ inline GifPalette gif_palette(std::vector<std::uint32_t> pixels, std::size_t max
     if (p.colours.size() <= max_entries) {
         for (std::size_t i = 0; i < p.colours.size(); ++i) {
             const std::uint32_t c = p.colours[i];
-            p.entries.push_back({std::uint8_t(channel(c, 0)), std::uint8_t(channel(c, 1)), std::uint8_t(channel(c, 2))});
+            p.entries.push_back(
+                {std::uint8_t(channel(c, 0)), std::uint8_t(channel(c, 1)), std::uint8_t(channel(c, 2))});
             p.index.push_back(std::uint8_t(i));
         }
         return p;
@@ -97,7 +98,9 @@ inline GifPalette gif_palette(std::vector<std::uint32_t> pixels, std::size_t max
         if (it->priority < 0.0) break;  // every box holds one colour
         const Box box = *it;
         std::sort(order.begin() + std::ptrdiff_t(box.begin), order.begin() + std::ptrdiff_t(box.end),
-                  [&](std::uint32_t a, std::uint32_t b) { return channel(p.colours[a], box.axis) < channel(p.colours[b], box.axis); });
+                  [&](std::uint32_t a, std::uint32_t b) {
+                      return channel(p.colours[a], box.axis) < channel(p.colours[b], box.axis);
+                  });
         double total = 0.0;
         for (std::size_t i = box.begin; i < box.end; ++i) total += counts[order[i]];
         // The weighted median, kept strictly inside the box so that both halves hold a colour.
@@ -259,7 +262,8 @@ public:
 
         std::vector<std::uint8_t> d;
         // Graphic control extension: disposal 2 (restore to background) or 1 (do not dispose), delay, transparency.
-        const long long now = std::llround(100.0 * double(added_ + 1) / fps_), before = std::llround(100.0 * double(added_) / fps_);
+        const long long now = std::llround(100.0 * double(added_ + 1) / fps_),
+                        before = std::llround(100.0 * double(added_) / fps_);
         const int delay = int(std::clamp(now - before, 0LL, 65535LL));
         d.insert(d.end(), {0x21, 0xF9, 4, std::uint8_t((transparent_ ? 2 : 1) << 2 | (transparent_ ? 1 : 0))});
         detail::put_le16(d, delay);

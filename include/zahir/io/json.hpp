@@ -30,11 +30,27 @@ public:
         return *this;
     }
 
-    JsonWriter& value(std::string_view s) { separate(); string_literal(s); return *this; }
+    JsonWriter& value(std::string_view s) {
+        separate();
+        string_literal(s);
+        return *this;
+    }
     JsonWriter& value(const char* s) { return value(std::string_view(s)); }
-    JsonWriter& value(bool b) { separate(); out_ << (b ? "true" : "false"); return *this; }
-    JsonWriter& value(std::size_t n) { separate(); out_ << n; return *this; }
-    JsonWriter& value(int n) { separate(); out_ << n; return *this; }
+    JsonWriter& value(bool b) {
+        separate();
+        out_ << (b ? "true" : "false");
+        return *this;
+    }
+    JsonWriter& value(std::size_t n) {
+        separate();
+        out_ << n;
+        return *this;
+    }
+    JsonWriter& value(int n) {
+        separate();
+        out_ << n;
+        return *this;
+    }
     JsonWriter& value(double x) {
         separate();
         number(x);
@@ -46,7 +62,9 @@ public:
     JsonWriter& value(const Vec2& v) { return inline_numbers({v.x, v.y}); }
 
     template <class T>
-    JsonWriter& field(std::string_view k, const T& v) { return key(k).value(v); }
+    JsonWriter& field(std::string_view k, const T& v) {
+        return key(k).value(v);
+    }
 
 private:
     JsonWriter& inline_numbers(std::initializer_list<float> xs) {

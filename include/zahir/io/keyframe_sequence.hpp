@@ -33,11 +33,14 @@ KeyframeModel load_keyframe_sequence(std::span<const std::filesystem::path> file
         const auto& first = model.connectivity;
         if (soup.positions.size() != first.positions.size())
             throw LoadError(path.string(), "has " + std::to_string(soup.positions.size()) + " vertices, " +
-                                               files.front().string() + " has " + std::to_string(first.positions.size()));
+                                               files.front().string() + " has " +
+                                               std::to_string(first.positions.size()));
         if (soup.offsets != first.offsets || soup.corner_vertex != first.corner_vertex) {
             std::size_t k = 0;
-            while (k < std::min(soup.num_polygons(), first.num_polygons()) && soup.offsets[k + 1] == first.offsets[k + 1] &&
-                   std::equal(soup.corner_vertex.begin() + soup.offsets[k], soup.corner_vertex.begin() + soup.offsets[k + 1],
+            while (k < std::min(soup.num_polygons(), first.num_polygons()) &&
+                   soup.offsets[k + 1] == first.offsets[k + 1] &&
+                   std::equal(soup.corner_vertex.begin() + soup.offsets[k],
+                              soup.corner_vertex.begin() + soup.offsets[k + 1],
                               first.corner_vertex.begin() + first.offsets[k]))
                 ++k;
             throw LoadError(path.string(), "connectivity differs from " + files.front().string() + " at polygon " +
@@ -60,7 +63,8 @@ inline std::vector<std::filesystem::path> keyframe_files(const std::filesystem::
     std::error_code ec;
     for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
         const std::string ext = detail::lowercase(e.path().extension().string());
-        if (e.path().filename().string().starts_with(prefix) && (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl"))
+        if (e.path().filename().string().starts_with(prefix) &&
+            (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl"))
             out.push_back(e.path());
     }
     if (ec) throw LoadError(dir.string(), "cannot list the folder: " + ec.message());

@@ -18,7 +18,11 @@ inline void write_lines_json(std::ostream& out, std::span<const Polyline> lines,
     JsonWriter json(out);
     json.begin_object();
     json.field("eye", eye).field("feature_size", feature_size);
-    json.key("bounding_sphere").begin_object().field("center", sphere.center).field("radius", sphere.radius).end_object();
+    json.key("bounding_sphere")
+        .begin_object()
+        .field("center", sphere.center)
+        .field("radius", sphere.radius)
+        .end_object();
     json.key("lines").begin_array();
     for (const auto& line : lines) {
         json.begin_object().field("type", name(line.family)).field("closed", line.closed);

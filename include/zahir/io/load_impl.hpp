@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "zahir/io/detail/text.hpp"
+#include "zahir/io/load_api.hpp"
 #include "zahir/io/obj.hpp"
 #include "zahir/io/off.hpp"
 #include "zahir/io/ply.hpp"
@@ -15,7 +16,6 @@
 #include "zahir/surface/mesh_report.hpp"
 #include "zahir/surface/orientation.hpp"
 #include "zahir/surface/static_surface.hpp"
-#include "zahir/io/load_api.hpp"
 
 namespace zahir::io {
 
@@ -31,8 +31,8 @@ ZAHIR_CORE_INLINE MeshFormat detect_format(const std::filesystem::path& path, st
         return MeshFormat::off;
     if (head.starts_with("solid")) return MeshFormat::stl;
     if (head.starts_with("v ") || head.starts_with("#") || head.starts_with("mtllib")) return MeshFormat::obj;
-    throw LoadError(path.string(), "unknown mesh format (extension '" + ext +
-                                       "'; Zahir reads .obj, .off, .ply and .stl)");
+    throw LoadError(path.string(),
+                    "unknown mesh format (extension '" + ext + "'; Zahir reads .obj, .off, .ply and .stl)");
 }
 
 ZAHIR_CORE_INLINE mesh::PolygonSoup load_polygons(const std::filesystem::path& path) {
@@ -72,8 +72,8 @@ ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, co
     }
     const auto& b = surface.build_report();
     if (surface.num_faces() == 0)
-        throw LoadError(name, "no faces left: all " + std::to_string(b.polygons) +
-                           " polygons were degenerate or non-manifold");
+        throw LoadError(
+            name, "no faces left: all " + std::to_string(b.polygons) + " polygons were degenerate or non-manifold");
     if (b.dropped_repeated_vertex)
         warnings.push_back(std::to_string(b.dropped_repeated_vertex) +
                            " triangles dropped: they name the same vertex twice");

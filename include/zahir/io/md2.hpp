@@ -63,8 +63,8 @@ struct Md2GlCommand {
 /// Everything the file holds, decoded and validated.
 struct Md2File {
     Md2Header header{};
-    std::vector<std::string> skins;                         // char[64] paths (often none in player models)
-    std::vector<std::array<std::int16_t, 2>> st;            // texture coordinates in skin pixels
+    std::vector<std::string> skins;               // char[64] paths (often none in player models)
+    std::vector<std::array<std::int16_t, 2>> st;  // texture coordinates in skin pixels
     std::vector<Md2Triangle> triangles;
     std::vector<Md2Frame> frames;
     std::vector<Md2GlCommand> gl_commands;
@@ -79,9 +79,21 @@ public:
 
     [[noreturn]] void fail(std::size_t at, const std::string& reason) const { throw LoadError(name_, reason, {}, at); }
 
-    std::int32_t i32(std::size_t at) const { std::int32_t v; std::memcpy(&v, d_.data() + at, 4); return v; }
-    std::int16_t i16(std::size_t at) const { std::int16_t v; std::memcpy(&v, d_.data() + at, 2); return v; }
-    std::uint16_t u16(std::size_t at) const { std::uint16_t v; std::memcpy(&v, d_.data() + at, 2); return v; }
+    std::int32_t i32(std::size_t at) const {
+        std::int32_t v;
+        std::memcpy(&v, d_.data() + at, 4);
+        return v;
+    }
+    std::int16_t i16(std::size_t at) const {
+        std::int16_t v;
+        std::memcpy(&v, d_.data() + at, 2);
+        return v;
+    }
+    std::uint16_t u16(std::size_t at) const {
+        std::uint16_t v;
+        std::memcpy(&v, d_.data() + at, 2);
+        return v;
+    }
     std::uint8_t u8(std::size_t at) const { return static_cast<std::uint8_t>(d_[at]); }
     float f32(std::size_t at, const char* what) const {
         float v;
@@ -112,50 +124,67 @@ inline Md2File parse_md2(std::string_view data, const std::string& name) {
     Md2Header& h = out.header;
     std::int32_t w17[17];
     for (std::size_t i = 0; i < 17; ++i) w17[i] = r.i32(4 * i);
-    h = {w17[0], w17[1], w17[2],  w17[3],  w17[4],  w17[5],  w17[6],  w17[7], w17[8],
+    h = {w17[0], w17[1],  w17[2],  w17[3],  w17[4],  w17[5],  w17[6],  w17[7], w17[8],
          w17[9], w17[10], w17[11], w17[12], w17[13], w17[14], w17[15], w17[16]};
     if (h.ident != md2_ident) r.fail(0, "not an MD2 file (magic is not 'IDP2')");
     if (h.version != md2_version) r.fail(4, "MD2 version " + std::to_string(h.version) + " (Zahir reads version 8)");
 
     // Counts first: negative ones are errors, and Quake II's own limits are warnings (engines differ).
-    struct Count { const char* name; std::int32_t value; std::size_t at; std::int32_t quake_limit; };
-    const Count counts[] = {{"num_skins", h.num_skins, 20, 32},       {"num_xyz", h.num_xyz, 24, 2048},
-                            {"num_st", h.num_st, 28, 2048 * 3},        {"num_tris", h.num_tris, 32, 4096},
+    struct Count {
+        const char* name;
+        std::int32_t value;
+        std::size_t at;
+        std::int32_t quake_limit;
+    };
+    const Count counts[] = {{"num_skins", h.num_skins, 20, 32},          {"num_xyz", h.num_xyz, 24, 2048},
+                            {"num_st", h.num_st, 28, 2048 * 3},          {"num_tris", h.num_tris, 32, 4096},
                             {"num_glcmds", h.num_glcmds, 36, 16384 * 4}, {"num_frames", h.num_frames, 40, 512}};
     for (const auto& c : counts) {
         if (c.value < 0) r.fail(c.at, std::string(c.name) + " is negative (" + std::to_string(c.value) + ")");
         if (c.value > c.quake_limit)
-            out.warnings.push_back(std::string(c.name) + " = " + std::to_string(c.value) + " exceeds Quake II's limit of " +
-                                   std::to_string(c.quake_limit));
+            out.warnings.push_back(std::string(c.name) + " = " + std::to_string(c.value) +
+                                   " exceeds Quake II's limit of " + std::to_string(c.quake_limit));
     }
     if (h.num_xyz == 0) r.fail(24, "no vertices (num_xyz = 0)");
     if (h.num_tris == 0) r.fail(32, "no triangles (num_tris = 0)");
     if (h.num_frames == 0) r.fail(40, "no frames (num_frames = 0)");
-    if (h.num_xyz > 65536) r.fail(24, "num_xyz = " + std::to_string(h.num_xyz) + " cannot be indexed by 16-bit triangles");
+    if (h.num_xyz > 65536)
+        r.fail(24, "num_xyz = " + std::to_string(h.num_xyz) + " cannot be indexed by 16-bit triangles");
     const std::int64_t min_frame = 40 + 4 * std::int64_t{h.num_xyz};
     if (h.frame_size < min_frame)
-        r.fail(16, "framesize " + std::to_string(h.frame_size) + " is smaller than 40 + 4 * num_xyz = " + std::to_string(min_frame));
+        r.fail(16, "framesize " + std::to_string(h.frame_size) +
+                       " is smaller than 40 + 4 * num_xyz = " + std::to_string(min_frame));
     if (h.num_st > 0 && (h.skin_width <= 0 || h.skin_height <= 0))
         r.fail(8, "skin size " + std::to_string(h.skin_width) + " x " + std::to_string(h.skin_height) +
                       " is not positive, so texture coordinates cannot be scaled");
 
     // Sections: each inside [68, ofs_end], and ofs_end inside the file.
-    if (h.ofs_end < std::int32_t{md2_header_size}) r.fail(64, "ofs_end " + std::to_string(h.ofs_end) + " is inside the header");
+    if (h.ofs_end < std::int32_t{md2_header_size})
+        r.fail(64, "ofs_end " + std::to_string(h.ofs_end) + " is inside the header");
     if (std::size_t(h.ofs_end) > data.size())
-        r.fail(data.size(), "truncated: the header says the file ends at byte " + std::to_string(h.ofs_end) + ", it has " +
-                                std::to_string(data.size()) + " bytes");
+        r.fail(data.size(), "truncated: the header says the file ends at byte " + std::to_string(h.ofs_end) +
+                                ", it has " + std::to_string(data.size()) + " bytes");
     if (std::size_t(h.ofs_end) < data.size())
         out.warnings.push_back(std::to_string(data.size() - h.ofs_end) + " bytes after ofs_end ignored");
-    struct Section { const char* name; std::int32_t offset; std::size_t offset_at; std::int32_t count; std::int64_t record; };
-    const Section sections[] = {{"skins", h.ofs_skins, 44, h.num_skins, 64},   {"st", h.ofs_st, 48, h.num_st, 4},
-                                {"triangles", h.ofs_tris, 52, h.num_tris, 12}, {"frames", h.ofs_frames, 56, h.num_frames, h.frame_size},
+    struct Section {
+        const char* name;
+        std::int32_t offset;
+        std::size_t offset_at;
+        std::int32_t count;
+        std::int64_t record;
+    };
+    const Section sections[] = {{"skins", h.ofs_skins, 44, h.num_skins, 64},
+                                {"st", h.ofs_st, 48, h.num_st, 4},
+                                {"triangles", h.ofs_tris, 52, h.num_tris, 12},
+                                {"frames", h.ofs_frames, 56, h.num_frames, h.frame_size},
                                 {"glcmds", h.ofs_glcmds, 60, h.num_glcmds, 4}};
     for (const auto& s : sections) {
         if (s.count == 0) continue;  // an empty section may point anywhere
         const std::int64_t end = std::int64_t{s.offset} + std::int64_t{s.count} * s.record;
         if (s.offset < std::int32_t{md2_header_size} || end > h.ofs_end)
-            r.fail(s.offset_at, std::string(s.name) + " section [" + std::to_string(s.offset) + ", " + std::to_string(end) +
-                                    ") lies outside the file's data [68, " + std::to_string(h.ofs_end) + ")");
+            r.fail(s.offset_at, std::string(s.name) + " section [" + std::to_string(s.offset) + ", " +
+                                    std::to_string(end) + ") lies outside the file's data [68, " +
+                                    std::to_string(h.ofs_end) + ")");
     }
 
     for (std::int32_t i = 0; i < h.num_skins; ++i) out.skins.push_back(r.text(h.ofs_skins + 64 * std::size_t(i), 64));
@@ -171,12 +200,13 @@ inline Md2File parse_md2(std::string_view data, const std::string& name) {
             t.xyz[c] = r.u16(at + 2 * c);
             t.st[c] = r.u16(at + 6 + 2 * c);
             if (t.xyz[c] >= h.num_xyz)
-                r.fail(at + 2 * c, "triangle " + std::to_string(i) + ": vertex index " + std::to_string(r.i16(at + 2 * c)) +
+                r.fail(at + 2 * c, "triangle " + std::to_string(i) + ": vertex index " +
+                                       std::to_string(r.i16(at + 2 * c)) +
                                        " out of range (num_xyz = " + std::to_string(h.num_xyz) + ")");
             if (h.num_st > 0 && t.st[c] >= h.num_st)
                 r.fail(at + 6 + 2 * c, "triangle " + std::to_string(i) + ": texture coordinate index " +
-                                           std::to_string(r.i16(at + 6 + 2 * c)) + " out of range (num_st = " +
-                                           std::to_string(h.num_st) + ")");
+                                           std::to_string(r.i16(at + 6 + 2 * c)) +
+                                           " out of range (num_st = " + std::to_string(h.num_st) + ")");
         }
     }
 
@@ -193,7 +223,8 @@ inline Md2File parse_md2(std::string_view data, const std::string& name) {
         for (int c = 0; c < 3; ++c)
             if (!(std::abs(fr.translate[c]) + 255.0f * std::abs(fr.scale[c]) <= 1e18f))
                 r.fail(at + 4 * c, "frame " + std::to_string(f) + " reaches coordinates beyond 1e18 (scale " +
-                                       std::to_string(fr.scale[c]) + ", translate " + std::to_string(fr.translate[c]) + ")");
+                                       std::to_string(fr.scale[c]) + ", translate " + std::to_string(fr.translate[c]) +
+                                       ")");
         fr.name = r.text(at + 24, 16);
         fr.vertices.resize(h.num_xyz);
         for (std::int32_t v = 0; v < h.num_xyz; ++v) {
@@ -203,8 +234,9 @@ inline Md2File parse_md2(std::string_view data, const std::string& name) {
         }
     }
     if (bad_normals)
-        out.warnings.push_back(std::to_string(bad_normals) + " vertex normal indices above 161: those normals are "
-                                                             "recomputed from the faces");
+        out.warnings.push_back(std::to_string(bad_normals) +
+                               " vertex normal indices above 161: those normals are "
+                               "recomputed from the faces");
 
     // GL commands: n > 0 a strip, n < 0 a fan of -n corners, 0 ends the list (gl_mesh.c, GL_DrawAliasFrameLerp).
     std::size_t w = 0;
@@ -228,8 +260,8 @@ inline Md2File parse_md2(std::string_view data, const std::string& name) {
             const std::size_t p = h.ofs_glcmds + 4 * w;
             const std::int32_t xyz = r.i32(p + 8);
             if (xyz < 0 || xyz >= h.num_xyz)
-                r.fail(p + 8, "OpenGL command: vertex index " + std::to_string(xyz) + " out of range (num_xyz = " +
-                                  std::to_string(h.num_xyz) + ")");
+                r.fail(p + 8, "OpenGL command: vertex index " + std::to_string(xyz) +
+                                  " out of range (num_xyz = " + std::to_string(h.num_xyz) + ")");
             cmd.corners[c] = {r.f32(p, "OpenGL command s"), r.f32(p + 4, "OpenGL command t"), std::uint32_t(xyz)};
         }
         out.gl_commands.push_back(std::move(cmd));
@@ -239,7 +271,7 @@ inline Md2File parse_md2(std::string_view data, const std::string& name) {
 }
 
 struct Md2Options {
-    double fps = 10.0;   // Quake II animates at 10 Hz
+    double fps = 10.0;  // Quake II animates at 10 Hz
     // The file's up axis, turned to +Y on load: MD2 is Z-up by format (X forward, Y left), so by default
     // (x, y, z) -> (x, z, -y) and the model stands facing +X; UpAxis::y keeps the file's coordinates.
     UpAxis up_axis = UpAxis::z;
@@ -247,10 +279,10 @@ struct Md2Options {
 
 /// The keyframe model of a parsed file, on the file's vertices (so topology and curvature see one connected
 /// surface) plus the copies split_non_manifold makes so that no triangle is dropped (source_vertex maps every
-/// vertex to the file's), with a texture coordinate per triangle corner: st / skin size with v flipped (v = 1 - t / height,
-/// the OBJ convention; the skin image keeps its rows top to bottom). Renderers that need one UV per vertex split
-/// the seams with split_uv_seams (surface/uv_seams.hpp), which keeps the map back to these vertices.
-/// Triangles are reversed: Quake II's front faces are clockwise, Zahir's counter-clockwise.
+/// vertex to the file's), with a texture coordinate per triangle corner: st / skin size with v flipped (v = 1 - t /
+/// height, the OBJ convention; the skin image keeps its rows top to bottom). Renderers that need one UV per vertex
+/// split the seams with split_uv_seams (surface/uv_seams.hpp), which keeps the map back to these vertices. Triangles
+/// are reversed: Quake II's front faces are clockwise, Zahir's counter-clockwise.
 inline KeyframeModel md2_keyframes(const Md2File& file, const Md2Options& options = {}) {
     const auto& h = file.header;
     KeyframeModel model;
@@ -268,7 +300,8 @@ inline KeyframeModel md2_keyframes(const Md2File& file, const Md2Options& option
     for (std::size_t i = 0; i < triangles.size(); ++i) {
         soup.add_polygon(triangles[i]);
         const auto& t = file.triangles[i];
-        if (!file.st.empty()) soup.corner_uv.insert(soup.corner_uv.end(), {Index{t.st[0]}, Index{t.st[2]}, Index{t.st[1]}});
+        if (!file.st.empty())
+            soup.corner_uv.insert(soup.corner_uv.end(), {Index{t.st[0]}, Index{t.st[2]}, Index{t.st[1]}});
     }
     if (split.added_vertices() > 0) {
         model.source_vertex = split.source;
@@ -306,7 +339,7 @@ struct LoadedMd2 {
     Md2File file;
     KeyframeModel model;
     std::optional<std::filesystem::path> skin_path;  // the image used, when one was found
-    std::optional<SkinImage> skin;                    // decoded (PCX, BMP, PNG, JPEG, TGA); also model's material
+    std::optional<SkinImage> skin;                   // decoded (PCX, BMP, PNG, JPEG, TGA); also model's material
     std::vector<std::string> warnings;
 };
 
@@ -331,7 +364,8 @@ inline std::optional<std::filesystem::path> find_md2_skin(const std::filesystem:
             if (is_file(dir / fs::path(name).replace_extension(e))) return dir / fs::path(name).replace_extension(e);
     }
     for (auto e : exts)
-        if (is_file(dir / fs::path(model.stem()).replace_extension(e))) return dir / fs::path(model.stem()).replace_extension(e);
+        if (is_file(dir / fs::path(model.stem()).replace_extension(e)))
+            return dir / fs::path(model.stem()).replace_extension(e);
     std::vector<fs::path> guesses;
     const std::string stem = detail::lowercase(model.stem().string());
     for (const auto& entry : fs::directory_iterator(dir, ec)) {
@@ -360,8 +394,9 @@ inline LoadedMd2 load_md2(const std::filesystem::path& path, const Md2Options& o
         out.warnings.push_back("no skin image found beside the model");
     if (out.skin_path) {
         if (!can_decode_skin(*out.skin_path)) {
-            out.warnings.push_back("skin " + out.skin_path->filename().string() +
-                                   " found but not decoded (Zahir decodes .pcx, .bmp, .png, .jpg, .jpeg and .tga skins)");
+            out.warnings.push_back(
+                "skin " + out.skin_path->filename().string() +
+                " found but not decoded (Zahir decodes .pcx, .bmp, .png, .jpg, .jpeg and .tga skins)");
         } else {
             try {
                 out.skin = load_skin_image(*out.skin_path);

@@ -75,8 +75,9 @@ inline void parse_mtl(std::string_view data, const std::string& file, const std:
                     std::string_view before = probe;
                     const std::string_view value = next_token(probe);
                     // -o/-s/-t take 1 to 3 numbers: stop at the first word that is not one.
-                    if (value.empty() || (arity == 3 && k > 0 && !(std::isdigit(static_cast<unsigned char>(value[0])) ||
-                                                                   value[0] == '-' || value[0] == '.'))) {
+                    if (value.empty() ||
+                        (arity == 3 && k > 0 &&
+                         !(std::isdigit(static_cast<unsigned char>(value[0])) || value[0] == '-' || value[0] == '.'))) {
                         probe = before;
                         break;
                     }
@@ -205,7 +206,8 @@ inline mesh::PolygonSoup parse_obj(std::string_view data, const std::string& fil
                 ++corners;
             }
             if (corners < 3)
-                throw LoadError(file, "face with " + std::to_string(corners) + " vertices (at least 3 needed)", at.line);
+                throw LoadError(file, "face with " + std::to_string(corners) + " vertices (at least 3 needed)",
+                                at.line);
             soup.offsets.push_back(static_cast<Index>(raw_vertex.size()));
             soup.polygon_material.push_back(current_material);
             polygon_line.push_back(at.line);

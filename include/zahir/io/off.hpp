@@ -104,8 +104,8 @@ inline mesh::PolygonSoup parse_off(std::string_view data, const std::string& fil
         for (long long k = 0; k < n; ++k) {
             const std::string_view token = next_token(rest);
             if (token.empty())
-                throw LoadError(file,
-                                "face says " + std::to_string(n) + " vertices but lists " + std::to_string(k), at.line);
+                throw LoadError(file, "face says " + std::to_string(n) + " vertices but lists " + std::to_string(k),
+                                at.line);
             const long long v = parse_integer(token, at, "vertex index");
             if (v < 0 || v >= nv)
                 throw LoadError(file,

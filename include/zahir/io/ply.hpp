@@ -21,13 +21,16 @@ namespace detail {
 enum class PlyType { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
 
 inline bool ply_type_from_name(std::string_view name, PlyType& type) {
-    struct Entry { std::string_view name; PlyType type; };
+    struct Entry {
+        std::string_view name;
+        PlyType type;
+    };
     static constexpr Entry table[] = {
-        {"char", PlyType::int8},     {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
-        {"uint8", PlyType::uint8},   {"short", PlyType::int16},     {"int16", PlyType::int16},
-        {"ushort", PlyType::uint16}, {"uint16", PlyType::uint16},   {"int", PlyType::int32},
-        {"int32", PlyType::int32},   {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
-        {"float", PlyType::float32}, {"float32", PlyType::float32}, {"double", PlyType::float64},
+        {"char", PlyType::int8},      {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
+        {"uint8", PlyType::uint8},    {"short", PlyType::int16},     {"int16", PlyType::int16},
+        {"ushort", PlyType::uint16},  {"uint16", PlyType::uint16},   {"int", PlyType::int32},
+        {"int32", PlyType::int32},    {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
+        {"float", PlyType::float32},  {"float32", PlyType::float32}, {"double", PlyType::float64},
         {"float64", PlyType::float64}};
     for (const auto& e : table)
         if (e.name == name) return type = e.type, true;
@@ -36,9 +39,13 @@ inline bool ply_type_from_name(std::string_view name, PlyType& type) {
 
 inline std::size_t ply_type_size(PlyType t) {
     switch (t) {
-        case PlyType::int8: case PlyType::uint8: return 1;
-        case PlyType::int16: case PlyType::uint16: return 2;
-        case PlyType::int32: case PlyType::uint32: case PlyType::float32: return 4;
+        case PlyType::int8:
+        case PlyType::uint8: return 1;
+        case PlyType::int16:
+        case PlyType::uint16: return 2;
+        case PlyType::int32:
+        case PlyType::uint32:
+        case PlyType::float32: return 4;
         case PlyType::float64: return 8;
     }
     return 1;
@@ -116,7 +123,11 @@ public:
             for (std::size_t i = 0; i < size / 2; ++i) std::swap(bytes[i], bytes[size - 1 - i]);
         const std::size_t at = pos_;
         pos_ += size;
-        const auto get = [&]<class T>(T) { T v; std::memcpy(&v, bytes, sizeof v); return v; };
+        const auto get = [&]<class T>(T) {
+            T v;
+            std::memcpy(&v, bytes, sizeof v);
+            return v;
+        };
         switch (type) {
             case PlyType::int8: return get(std::int8_t{});
             case PlyType::uint8: return get(std::uint8_t{});
@@ -199,7 +210,8 @@ inline void read_tristrips(PlyBody& body, const PlyElement& e, std::size_t nv, m
                            const std::string& file) {
     int indices = -1;
     for (std::size_t k = 0; k < e.properties.size(); ++k)
-        if (e.properties[k].is_list && (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
+        if (e.properties[k].is_list &&
+            (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
             indices = static_cast<int>(k);
     if (indices < 0) throw LoadError(file, "tristrips element has no vertex_indices list", e.header_line);
     const PlyType type = e.properties[static_cast<std::size_t>(indices)].type;
@@ -315,7 +327,8 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
     using namespace detail;
     LineReader lines(data);
     std::string_view line;
-    if (!lines.next(line) || trim(line) != "ply") throw LoadError(file, "not a PLY file: it does not start with 'ply'", 1);
+    if (!lines.next(line) || trim(line) != "ply")
+        throw LoadError(file, "not a PLY file: it does not start with 'ply'", 1);
 
     PlyFormat format = PlyFormat::ascii;
     bool have_format = false, have_end = false;
@@ -340,8 +353,9 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
             // No item takes less than a byte in a file that means anything (an element without properties takes
             // none, and is skipped in one step below): a count above the file's size is a lie.
             if (static_cast<unsigned long long>(count) > data.size())
-                throw LoadError(file, "element '" + e.name + "' has " + std::to_string(count) +
-                                          " items, larger than the file (" + std::to_string(data.size()) + " bytes)",
+                throw LoadError(file,
+                                "element '" + e.name + "' has " + std::to_string(count) +
+                                    " items, larger than the file (" + std::to_string(data.size()) + " bytes)",
                                 at);
             e.count = static_cast<std::size_t>(count);
             e.header_line = at;
@@ -357,7 +371,8 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                     throw LoadError(file, "bad list count type '" + std::string(count_type) + "'", at);
                 type = next_token(rest);
             }
-            if (!ply_type_from_name(type, p.type)) throw LoadError(file, "unknown property type '" + std::string(type) + "'", at);
+            if (!ply_type_from_name(type, p.type))
+                throw LoadError(file, "unknown property type '" + std::string(type) + "'", at);
             p.name = std::string(next_token(rest));
             if (p.name.empty()) throw LoadError(file, "property without a name", at);
             elements.back().properties.push_back(std::move(p));
@@ -378,12 +393,14 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
         for (const auto& e : elements) {
             std::size_t item = 0;
             for (const auto& p : e.properties) item += p.is_list ? ply_type_size(p.count_type) : ply_type_size(p.type);
-            least += static_cast<long double>(e.count) * static_cast<long double>(body.ascii() ? 2 * e.properties.size() : item);
+            least += static_cast<long double>(e.count) *
+                     static_cast<long double>(body.ascii() ? 2 * e.properties.size() : item);
         }
         if (least > static_cast<long double>(body.remaining_bytes()) + 1)
-            throw LoadError(file, "truncated, or element counts larger than the file: the header's elements need at least " +
-                                      std::to_string(static_cast<unsigned long long>(least)) + " bytes, " +
-                                      std::to_string(body.remaining_bytes()) + " follow the header");
+            throw LoadError(file,
+                            "truncated, or element counts larger than the file: the header's elements need at least " +
+                                std::to_string(static_cast<unsigned long long>(least)) + " bytes, " +
+                                std::to_string(body.remaining_bytes()) + " follow the header");
     }
 
     mesh::PolygonSoup soup;
@@ -398,7 +415,9 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                 const auto& n = e.properties[k].name;
                 const int ki = static_cast<int>(k);
                 if (e.properties[k].is_list) continue;
-                if (n == "x") ix = ki; else if (n == "y") iy = ki; else if (n == "z") iz = ki;
+                if (n == "x") ix = ki;
+                else if (n == "y") iy = ki;
+                else if (n == "z") iz = ki;
                 else if (n == "u" || n == "s" || n == "texture_u" || n == "texture_s") iu = ki;
                 else if (n == "v" || n == "t" || n == "texture_v" || n == "texture_t") iv = ki;
             }
@@ -422,8 +441,10 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                     const double value =
                         body.read_as(p.type, [&] { return "vertex " + std::to_string(i) + " " + p.name; });
                     const int ki = static_cast<int>(k);
-                    if (ki == ix) values[0] = value; else if (ki == iy) values[1] = value;
-                    else if (ki == iz) values[2] = value; else if (ki == iu) values[3] = value;
+                    if (ki == ix) values[0] = value;
+                    else if (ki == iy) values[1] = value;
+                    else if (ki == iz) values[2] = value;
+                    else if (ki == iu) values[3] = value;
                     else if (ki == iv) values[4] = value;
                 }
                 body.end_item();
@@ -437,7 +458,8 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
             int indices = -1, texcoords = -1;
             for (std::size_t k = 0; k < e.properties.size(); ++k) {
                 const auto& p = e.properties[k];
-                if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index")) indices = static_cast<int>(k);
+                if (p.is_list && (p.name == "vertex_indices" || p.name == "vertex_index"))
+                    indices = static_cast<int>(k);
                 if (p.is_list && p.name == "texcoord") texcoords = static_cast<int>(k);
             }
             if (indices < 0) throw LoadError(file, "face element has no vertex_indices list", e.header_line);
@@ -451,12 +473,15 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                 body.begin_item("face");
                 const auto start = body.item_start();
                 const auto name = [&] { return "face " + std::to_string(f); };
-                const auto fail = [&](const std::string& reason) { return body.error_at(start, name() + ": " + reason); };
+                const auto fail = [&](const std::string& reason) {
+                    return body.error_at(start, name() + ": " + reason);
+                };
                 polygon.clear();
                 const std::size_t uv_start = soup.uvs.size();
                 body.read_lists(e, start, name, [&](std::size_t k, const PlyProperty& p, std::size_t count) {
                     if (static_cast<int>(k) == indices) {
-                        if (count < 3) throw fail("face with " + std::to_string(count) + " vertices (at least 3 needed)");
+                        if (count < 3)
+                            throw fail("face with " + std::to_string(count) + " vertices (at least 3 needed)");
                         for (std::size_t j = 0; j < count; ++j) {
                             const double v = body.read(p.type, "vertex index");
                             if (v < 0 || v >= static_cast<double>(nv))
@@ -471,8 +496,7 @@ inline mesh::PolygonSoup parse_ply(std::string_view data, const std::string& fil
                             soup.uvs.emplace_back(u, v);
                         }
                         if (count % 2) body.read(p.type, "texcoord");
-                        if (polygon.empty())
-                            throw fail("texcoord list comes before vertex_indices");
+                        if (polygon.empty()) throw fail("texcoord list comes before vertex_indices");
                         if (count != 0 && count != 2 * polygon.size())
                             throw fail("texcoord list has " + std::to_string(count) + " values for " +
                                        std::to_string(polygon.size()) + " corners");

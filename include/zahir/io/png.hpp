@@ -12,10 +12,10 @@
 #include <stb_image_write.h>
 
 #include "zahir/core/error.hpp"
-#include "zahir/io/detail/image_header.hpp"
-#include "zahir/io/detail/read_file.hpp"
-#include "zahir/io/detail/output.hpp"
 #include "zahir/core/image.hpp"
+#include "zahir/io/detail/image_header.hpp"
+#include "zahir/io/detail/output.hpp"
+#include "zahir/io/detail/read_file.hpp"
 
 namespace zahir::io {
 

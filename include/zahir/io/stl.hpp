@@ -20,9 +20,9 @@ inline mesh::PolygonSoup parse_stl_binary(std::string_view data, const std::stri
     std::memcpy(&count, data.data() + 80, 4);  // little-endian on every platform we build for
     const std::size_t expected = 84 + 50 * static_cast<std::size_t>(count);
     if (expected != data.size())
-        throw LoadError(file, "binary STL header says " + std::to_string(count) + " triangles (" +
-                                  std::to_string(expected) + " bytes) but the file has " + std::to_string(data.size()) +
-                                  " bytes",
+        throw LoadError(file,
+                        "binary STL header says " + std::to_string(count) + " triangles (" + std::to_string(expected) +
+                            " bytes) but the file has " + std::to_string(data.size()) + " bytes",
                         std::nullopt, 80);
     if (count == 0) throw LoadError(file, "no faces (binary STL with 0 triangles)", std::nullopt, 80);
     mesh::PolygonSoup soup;

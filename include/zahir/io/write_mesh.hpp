@@ -130,7 +130,8 @@ void write_obj(const std::filesystem::path& path, const S& surface) {
         out << "vn ", detail::append_float(out, q.x), out << ' ', detail::append_float(out, q.y), out << ' ';
         detail::append_float(out, q.z), out << '\n';
     }
-    for (const Vec2& q : uv) out << "vt ", detail::append_float(out, q.x), out << ' ', detail::append_float(out, q.y), out << '\n';
+    for (const Vec2& q : uv)
+        out << "vt ", detail::append_float(out, q.x), out << ' ', detail::append_float(out, q.y), out << '\n';
     for (std::size_t f = 0; f < t.size(); ++f) {
         out << 'f';
         for (int c = 0; c < 3; ++c) {

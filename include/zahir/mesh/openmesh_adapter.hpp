@@ -49,9 +49,9 @@ struct BuiltMesh {
     std::shared_ptr<TriMesh> mesh;
     std::vector<Vec3> positions;
     std::vector<Triangle> triangles;
-    std::vector<Vec2> corner_uvs;        // 3 per triangle, or empty
-    std::vector<Index> face_material;    // one per triangle
-    std::vector<Index> face_polygon;     // the polygon of the file each triangle came from
+    std::vector<Vec2> corner_uvs;      // 3 per triangle, or empty
+    std::vector<Index> face_material;  // one per triangle
+    std::vector<Index> face_polygon;   // the polygon of the file each triangle came from
     std::vector<FaceNeighbors> neighbors;
     std::vector<Vec3> normals;  // Max 1999 vertex normals when build_mesh was asked for them and made them, else empty
     BuildReport report;
@@ -62,7 +62,8 @@ inline std::vector<FaceNeighbors> face_neighbors(const TriMesh& m, std::span<con
     std::vector<FaceNeighbors> out(triangles.size(), FaceNeighbors{invalid_index, invalid_index, invalid_index});
     for (std::size_t f = 0; f < triangles.size(); ++f) {
         for (int i = 0; i < 3; ++i) {
-            const auto heh = m.find_halfedge(m.vertex_handle(triangles[f][i]), m.vertex_handle(triangles[f][(i + 1) % 3]));
+            const auto heh =
+                m.find_halfedge(m.vertex_handle(triangles[f][i]), m.vertex_handle(triangles[f][(i + 1) % 3]));
             if (!heh.is_valid()) continue;
             const auto opposite = m.face_handle(m.opposite_halfedge_handle(heh));
             if (opposite.is_valid()) out[f][i] = static_cast<Index>(opposite.idx());
@@ -261,9 +262,8 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup, bool max1999_normals = fals
     if (has_uv) reserve_huge(corner_of, most / 3 + 1);
     std::vector<std::array<Index, 3>> local;
     const bool all_triangles = !has_uv && soup.corner_vertex.size() == 3 * soup.num_polygons() &&
-                               std::adjacent_find(soup.offsets.begin(), soup.offsets.end(), [](Index a, Index b) {
-                                   return b - a != 3;
-                               }) == soup.offsets.end();
+                               std::adjacent_find(soup.offsets.begin(), soup.offsets.end(),
+                                                  [](Index a, Index b) { return b - a != 3; }) == soup.offsets.end();
     for (std::size_t k = 0; all_triangles && k < soup.num_polygons(); ++k) {
         // The loop below, for a soup of triangles only (most files): the same triangles, without the ring.
         const Triangle tri{soup.corner_vertex[3 * k], soup.corner_vertex[3 * k + 1], soup.corner_vertex[3 * k + 2]};
@@ -365,7 +365,8 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup, bool max1999_normals = fals
 /// Copies positions into the OpenMesh mesh (after a deformation), keeping the two views in step.
 inline void write_points(TriMesh& m, std::span<const Vec3> positions) {
     for (std::size_t v = 0; v < positions.size(); ++v)
-        m.set_point(m.vertex_handle(static_cast<int>(v)), TriMesh::Point(positions[v].x, positions[v].y, positions[v].z));
+        m.set_point(m.vertex_handle(static_cast<int>(v)),
+                    TriMesh::Point(positions[v].x, positions[v].y, positions[v].z));
 }
 
 inline void write_normals(TriMesh& m, std::span<const Vec3> normals) {

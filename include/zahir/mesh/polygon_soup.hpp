@@ -15,13 +15,13 @@ namespace zahir::mesh {
 /// index there. Indices are validated by the loader that filled the soup.
 struct PolygonSoup {
     std::vector<Vec3> positions;
-    std::vector<Vec2> uvs;                 // the pool `corner_uv` indexes; may be empty
-    std::vector<Index> offsets{0};         // size = polygons + 1
-    std::vector<Index> corner_vertex;      // size = offsets.back()
-    std::vector<Index> corner_uv;          // empty, or size = offsets.back(); invalid_index where a corner has none
-    std::vector<Index> polygon_material;   // empty, or one per polygon, indexing `materials`
+    std::vector<Vec2> uvs;                // the pool `corner_uv` indexes; may be empty
+    std::vector<Index> offsets{0};        // size = polygons + 1
+    std::vector<Index> corner_vertex;     // size = offsets.back()
+    std::vector<Index> corner_uv;         // empty, or size = offsets.back(); invalid_index where a corner has none
+    std::vector<Index> polygon_material;  // empty, or one per polygon, indexing `materials`
     std::vector<Material> materials;
-    std::vector<std::string> warnings;     // problems that did not stop the load (missing .mtl, unused data...)
+    std::vector<std::string> warnings;  // problems that did not stop the load (missing .mtl, unused data...)
 
     std::size_t num_polygons() const { return offsets.size() - 1; }
     std::size_t polygon_size(std::size_t k) const { return offsets[k + 1] - offsets[k]; }

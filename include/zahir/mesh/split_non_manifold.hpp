@@ -16,7 +16,7 @@ namespace zahir::mesh {
 /// vertex it copies (the first `num_vertices` are the input's own, in order).
 struct ManifoldSplit {
     std::vector<Triangle> triangles;
-    std::vector<Index> source;          // size = vertex count after the split; source[v] = v for v < num_input
+    std::vector<Index> source;  // size = vertex count after the split; source[v] = v for v < num_input
     std::size_t num_input = 0;
     std::size_t triangles_changed = 0;  // triangles that use a copy
 
@@ -44,8 +44,9 @@ inline ManifoldSplit split_non_manifold(std::span<const Triangle> triangles, std
     const bool was_enabled = omerr().is_enabled();
     omerr().disable();
     const auto add = [&](const Triangle& t) {
-        return m.add_face(m.vertex_handle(static_cast<int>(t[0])), m.vertex_handle(static_cast<int>(t[1])),
-                          m.vertex_handle(static_cast<int>(t[2])))
+        return m
+            .add_face(m.vertex_handle(static_cast<int>(t[0])), m.vertex_handle(static_cast<int>(t[1])),
+                      m.vertex_handle(static_cast<int>(t[2])))
             .is_valid();
     };
     const auto new_copy = [&] {

@@ -140,10 +140,12 @@ public:
             l.inv_diag.assign(std::size_t(l.a.rows()), 0.0);
             for (Eigen::Index k = 0; k < l.a.outerSize(); ++k)
                 for (detail::ComplexMatrix::InnerIterator it(l.a, k); it; ++it)
-                    if (it.row() == k) l.inv_diag[std::size_t(k)] = it.value().real() > 0.0 ? 1.0 / it.value().real() : 0.0;
+                    if (it.row() == k)
+                        l.inv_diag[std::size_t(k)] = it.value().real() > 0.0 ? 1.0 / it.value().real() : 0.0;
         }
         direct_ = std::make_unique<Eigen::SimplicialLDLT<detail::ComplexMatrix>>(levels_.back().a);
-        if (direct_->info() != Eigen::Success) throw std::runtime_error("connection solver: coarse factorisation failed");
+        if (direct_->info() != Eigen::Success)
+            throw std::runtime_error("connection solver: coarse factorisation failed");
     }
 
     bool multigrid() const { return !levels_.empty(); }
@@ -166,7 +168,8 @@ public:
         if (!multigrid()) {
             detail::ComplexVector u(n);
             for (Eigen::Index k = 0; k < n; ++k) u[k] = start(k);
-            return inverse_iteration(u, mass, iterations, [&](const detail::ComplexVector& b) { return direct_->solve(b); });
+            return inverse_iteration(u, mass, iterations,
+                                     [&](const detail::ComplexVector& b) { return direct_->solve(b); });
         }
         // The coarse mass, P^H M P (diagonal: each aggregate's members' masses), level by level.
         std::vector<double> m = mass;
@@ -189,7 +192,8 @@ public:
             const double rho = u.dot(au).real() / u.dot(mu).real();
             u -= vcycle(0, au - rho * mu);
             const double norm = u.norm();
-            if (!(norm > 0.0) || !std::isfinite(norm)) throw std::runtime_error("connection solver: inverse iteration diverged");
+            if (!(norm > 0.0) || !std::isfinite(norm))
+                throw std::runtime_error("connection solver: inverse iteration diverged");
             u /= norm;
         }
         return u;
@@ -197,14 +201,15 @@ public:
 
 private:
     template <class Solve>
-    static detail::ComplexVector inverse_iteration(detail::ComplexVector u, const std::vector<double>& mass, int iterations,
-                                                   Solve&& solve) {
+    static detail::ComplexVector inverse_iteration(detail::ComplexVector u, const std::vector<double>& mass,
+                                                   int iterations, Solve&& solve) {
         for (int it = 0; it < iterations; ++it) {
             detail::ComplexVector mu(u.size());
             for (Eigen::Index k = 0; k < u.size(); ++k) mu[k] = mass[std::size_t(k)] * u[k];
             u = solve(mu);
             const double norm = u.norm();
-            if (!(norm > 0.0) || !std::isfinite(norm)) throw std::runtime_error("connection solver: inverse iteration diverged");
+            if (!(norm > 0.0) || !std::isfinite(norm))
+                throw std::runtime_error("connection solver: inverse iteration diverged");
             u /= norm;
         }
         return u;
@@ -213,13 +218,15 @@ private:
     detail::ComplexVector prolong(std::size_t l, const detail::ComplexVector& coarse) const {
         const auto& lv = levels_[l];
         detail::ComplexVector out(Eigen::Index(lv.aggregate.size()));
-        for (std::size_t v = 0; v < lv.aggregate.size(); ++v) out[Eigen::Index(v)] = lv.phase[v] * coarse[Eigen::Index(lv.aggregate[v])];
+        for (std::size_t v = 0; v < lv.aggregate.size(); ++v)
+            out[Eigen::Index(v)] = lv.phase[v] * coarse[Eigen::Index(lv.aggregate[v])];
         return out;
     }
     detail::ComplexVector restrict_to(std::size_t l, const detail::ComplexVector& fine) const {
         const auto& lv = levels_[l];
         detail::ComplexVector out = detail::ComplexVector::Zero(Eigen::Index(lv.coarse));
-        for (std::size_t v = 0; v < lv.aggregate.size(); ++v) out[Eigen::Index(lv.aggregate[v])] += std::conj(lv.phase[v]) * fine[Eigen::Index(v)];
+        for (std::size_t v = 0; v < lv.aggregate.size(); ++v)
+            out[Eigen::Index(lv.aggregate[v])] += std::conj(lv.phase[v]) * fine[Eigen::Index(v)];
         return out;
     }
 

@@ -42,10 +42,10 @@
 namespace zahir::npr {
 
 struct DirectionFieldOptions {
-    int symmetry = 2;        // 1 vector field, 2 line field, 4 cross field
-    float feature = 0.0f;    // model units: the smallest form the field follows; 0: 0.15 x bounding radius
-    float alignment = 0.1f;  // weight s of the curvature alignment; 0: the smoothest field
-    int eigen_iterations = 20;  // inverse-iteration steps of the smoothest field
+    int symmetry = 2;                  // 1 vector field, 2 line field, 4 cross field
+    float feature = 0.0f;              // model units: the smallest form the field follows; 0: 0.15 x bounding radius
+    float alignment = 0.1f;            // weight s of the curvature alignment; 0: the smoothest field
+    int eigen_iterations = 20;         // inverse-iteration steps of the smoothest field
     ConnectionSolverOptions solver{};  // LDLT up to solver.direct_limit vertices, multigrid CG beyond
 };
 
@@ -96,7 +96,7 @@ struct FieldMesh {
     std::vector<double> theta, alpha;
     std::vector<FieldEdge> edges;
     std::vector<double> area;
-    std::vector<std::uint32_t> first;    // CSR: the corners of vertex v are corner_of[first[v] .. first[v + 1])
+    std::vector<std::uint32_t> first;  // CSR: the corners of vertex v are corner_of[first[v] .. first[v + 1])
     std::vector<std::uint32_t> corner_of;
 };
 
@@ -142,7 +142,8 @@ inline FieldMesh field_mesh(std::span<const Vec3> p, std::span<const Triangle> t
                 if (done[c]) continue;
                 bool preceded = false;
                 for (auto r = b; r < e; ++r)
-                    if (!done[m.corner_of[r]] && m.corner_of[r] != c && vert(m.corner_of[r], 2) == vert(c, 1)) preceded = true;
+                    if (!done[m.corner_of[r]] && m.corner_of[r] != c && vert(m.corner_of[r], 2) == vert(c, 1))
+                        preceded = true;
                 if (!preceded) start = c;
             }
             if (start < 0)
@@ -190,9 +191,8 @@ inline FieldMesh field_mesh(std::span<const Vec3> p, std::span<const Triangle> t
             half.push_back({std::min(i, j), std::max(i, j), 0.5 * cot, rho});
         }
     }
-    std::sort(half.begin(), half.end(), [](const FieldEdge& x, const FieldEdge& y) {
-        return x.i != y.i ? x.i < y.i : x.j < y.j;
-    });
+    std::sort(half.begin(), half.end(),
+              [](const FieldEdge& x, const FieldEdge& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
     for (const auto& h : half) {
         if (h.i == h.j) continue;
         if (!m.edges.empty() && m.edges.back().i == h.i && m.edges.back().j == h.j) m.edges.back().weight += h.weight;
@@ -290,7 +290,8 @@ inline DirectionField direction_field(std::span<const Vec3> positions, std::span
     if (normals.size() != n || curv.size() != n)
         throw std::invalid_argument("direction_field: normals or curvature have a different vertex count");
     if (o.symmetry < 1 || o.symmetry > 6) throw std::invalid_argument("direction_field: symmetry must be 1 to 6");
-    if (!(radius > 0.0f) || !std::isfinite(radius)) throw std::invalid_argument("direction_field: the radius must be positive");
+    if (!(radius > 0.0f) || !std::isfinite(radius))
+        throw std::invalid_argument("direction_field: the radius must be positive");
     const double L = o.feature > 0.0f ? double(o.feature) : 0.15 * double(radius);
     const int sym = o.symmetry;
     DirectionField f;

@@ -40,15 +40,15 @@ namespace zahir::npr {
 
 struct HatchFieldOptions {
     DirectionFieldOptions field{};  // the stroke direction: a line field (symmetry 2)
-    float tile = 0.0f;     // model units one tonal-art-map tile spans; 0: 0.5 x the bounding radius
-    int eigen_iterations = 30;  // inverse-iteration steps for the stroke coordinates
+    float tile = 0.0f;              // model units one tonal-art-map tile spans; 0: 0.5 x the bounding radius
+    int eigen_iterations = 30;      // inverse-iteration steps for the stroke coordinates
 };
 
 /// Per-vertex unit stroke directions and stroke coordinates (see the header comment).
 struct HatchField {
     std::vector<Vec3> direction;
-    std::vector<Vec2> uv;   // in tiles: one tile is one copy of the tonal art map
-    float tile = 1.0f;      // model units per tile
+    std::vector<Vec2> uv;  // in tiles: one tile is one copy of the tonal art map
+    float tile = 1.0f;     // model units per tile
 };
 
 /// Per-corner stroke coordinates (corner 3f + j of face f), in tiles, and how many faces got their own chart.
@@ -206,8 +206,8 @@ inline HatchCoordinates hatch_coordinates_from_uvs(std::span<const Vec2> corner_
 /// The field and coordinates of any Surface with SurfaceBase's caches (curvature, bounding sphere).
 template <Surface S>
 HatchCoordinates hatch_coordinates(const S& s, const HatchFieldOptions& o = {}) {
-    const HatchField f = hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(),
-                                     s.bounding_sphere().radius, o);
+    const HatchField f =
+        hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius, o);
     return hatch_coordinates(f, s.positions(), s.normals(), s.triangles());
 }
 

@@ -30,7 +30,7 @@
 namespace zahir::npr {
 
 struct LappedOptions {
-    std::uint64_t seed = 1;   // the same seed, mesh, field and splotch give the same patches, bit for bit
+    std::uint64_t seed = 1;  // the same seed, mesh, field and splotch give the same patches, bit for bit
     // Distortion bound: the singular values of each patch face's map to uv, in units of the field's scale, lie in
     // [1 / max_stretch, max_stretch], and no face is flipped. Praun 2000's own thresholds were not retrieved;
     // 2 (the fact sheet's "within 2x of 1/|T|") is what the tests and pictures use.
@@ -65,8 +65,8 @@ struct LappedOptions {
 struct LappedPatch {
     Index seed_face = invalid_index;
     std::vector<Index> faces;
-    std::vector<Vec2> uvs;           // 3 per face of `faces`
-    std::vector<Index> covered;      // faces this patch newly covers (its opaque region holds their whole uv image)
+    std::vector<Vec2> uvs;       // 3 per face of `faces`
+    std::vector<Index> covered;  // faces this patch newly covers (its opaque region holds their whole uv image)
 };
 
 struct LappedTextures {
@@ -181,11 +181,14 @@ inline LappedTextures lapped_textures(std::span<const Vec3> positions, std::span
     while (!seeds.empty()) {
         const std::vector<Index> batch = seeds.batch(o.seed_distance, o.batch, 2.0f * o.max_stretch, 64 * o.batch);
         grown.assign(batch.size(), {});
-        parallel_for(batch.size(), o.threads, [&](std::size_t begin, std::size_t end) {
-            auto st = take_scratch();
-            for (std::size_t i = begin; i < end; ++i) grown[i] = detail::grow_patch(in, batch[i], *st);
-            give_scratch(std::move(st));
-        }, 2);
+        parallel_for(
+            batch.size(), o.threads,
+            [&](std::size_t begin, std::size_t end) {
+                auto st = take_scratch();
+                for (std::size_t i = begin; i < end; ++i) grown[i] = detail::grow_patch(in, batch[i], *st);
+                give_scratch(std::move(st));
+            },
+            2);
         for (std::size_t i = 0; i < batch.size(); ++i) {
             const Index seed = batch[i];
             if (!seeds.contains(seed)) continue;  // covered by an earlier patch of this batch

@@ -45,8 +45,12 @@ struct GrowState {
     std::uint32_t stamp = 0, keep_stamp = 0;
 
     GrowState(std::size_t faces, std::size_t vertices)
-        : face_mark(faces, 0), vert_mark(vertices, 0), keep_mark(faces, 0), vert_uv(vertices, Vec2(0.0f)),
-          face_sign(faces, 1.0f), local_of(vertices, invalid_index) {}
+        : face_mark(faces, 0),
+          vert_mark(vertices, 0),
+          keep_mark(faces, 0),
+          vert_uv(vertices, Vec2(0.0f)),
+          face_sign(faces, 1.0f),
+          local_of(vertices, invalid_index) {}
 };
 
 struct Candidate {
@@ -156,11 +160,14 @@ inline void fill_holes(const GrowInput& in, GrowState& st, GrownPatch& p) {
         for (Index g : in.neighbors[p.faces[k]]) {
             if (g == invalid_index || !in.usable[g] || st.face_mark[g] == stamp) continue;
             const Triangle& tri = in.triangles[g];
-            if (st.vert_mark[tri[0]] != stamp || st.vert_mark[tri[1]] != stamp || st.vert_mark[tri[2]] != stamp) continue;
+            if (st.vert_mark[tri[0]] != stamp || st.vert_mark[tri[1]] != stamp || st.vert_mark[tri[2]] != stamp)
+                continue;
             const UvTriangle uv{st.vert_uv[tri[0]], st.vert_uv[tri[1]], st.vert_uv[tri[2]]};
             st.face_mark[g] = stamp;  // looked at once, whatever the answer
             if (!face_stretch(in.positions[tri[0]], in.positions[tri[1]], in.positions[tri[2]], uv[0], uv[1], uv[2],
-                              in.field.scale[g]).within(in.max_stretch) || !in.splotch.touches(uv))
+                              in.field.scale[g])
+                     .within(in.max_stretch) ||
+                !in.splotch.touches(uv))
                 continue;
             p.faces.push_back(g);
             p.uvs.insert(p.uvs.end(), uv.begin(), uv.end());
@@ -186,7 +193,9 @@ inline GrownPatch grow_patch(const GrowInput& in, Index seed, GrowState& st) {
             const Triangle& tri = in.triangles[faces[k]];
             const UvTriangle uv{uvs[3 * k], uvs[3 * k + 1], uvs[3 * k + 2]};
             ok[k] = face_stretch(in.positions[tri[0]], in.positions[tri[1]], in.positions[tri[2]], uv[0], uv[1], uv[2],
-                                 in.field.scale[faces[k]]).within(in.max_stretch) && in.splotch.touches(uv);
+                                 in.field.scale[faces[k]])
+                        .within(in.max_stretch) &&
+                    in.splotch.touches(uv);
             all_ok = all_ok && ok[k];
         }
         if (all_ok) break;

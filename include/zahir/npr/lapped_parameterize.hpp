@@ -117,7 +117,8 @@ inline std::vector<Vec2> parameterize_patch(std::span<const Vec3> positions, std
         m.setFromTriplets(entries.begin(), entries.end());
         Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(m);
         if (solver.info() != Eigen::Success)
-            throw std::runtime_error("parameterize_patch: the normal matrix is singular (is the patch edge-connected?)");
+            throw std::runtime_error(
+                "parameterize_patch: the normal matrix is singular (is the patch edge-connected?)");
         const Eigen::MatrixX2d x = solver.solve(rhs);
         for (Eigen::Index k = 0; k < n; ++k) uv_of[std::size_t(k) + 1] = Vec2(float(x(k, 0)), float(x(k, 1)));
     }
@@ -128,7 +129,8 @@ inline std::vector<Vec2> parameterize_patch(std::span<const Vec3> positions, std
     const glm::dvec3 q = glm::dvec3(seed_point) - a;
     const double g11 = glm::dot(e1, e1), g12 = glm::dot(e1, e2), g22 = glm::dot(e2, e2), d = g11 * g22 - g12 * g12;
     const double r1 = glm::dot(q, e1), r2 = glm::dot(q, e2);
-    const double beta = d > 0.0 ? (g22 * r1 - g12 * r2) / d : 1.0 / 3.0, gamma = d > 0.0 ? (g11 * r2 - g12 * r1) / d : 1.0 / 3.0;
+    const double beta = d > 0.0 ? (g22 * r1 - g12 * r2) / d : 1.0 / 3.0,
+                 gamma = d > 0.0 ? (g11 * r2 - g12 * r1) / d : 1.0 / 3.0;
     const glm::dvec2 ua(uv_of[local(st[0])]), ub(uv_of[local(st[1])]), uc(uv_of[local(st[2])]);
     const glm::dvec2 at = ua + beta * (ub - ua) + gamma * (uc - ua);
     const Vec2 shift = Vec2(glm::dvec2(0.5) - at);

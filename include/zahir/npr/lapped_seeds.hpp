@@ -33,8 +33,13 @@ class SeedQueue {
 public:
     SeedQueue(std::span<const Vec3> centroids, std::span<const float> scale, std::span<const FaceNeighbors> nbr,
               std::span<const std::uint8_t> candidate, std::span<const Index> order, float cap)
-        : c_(centroids), scale_(scale), nbr_(nbr), cap_(cap), dist_(centroids.size(), cap),
-          rank_(centroids.size(), 0), in_(centroids.size(), 0) {
+        : c_(centroids),
+          scale_(scale),
+          nbr_(nbr),
+          cap_(cap),
+          dist_(centroids.size(), cap),
+          rank_(centroids.size(), 0),
+          in_(centroids.size(), 0) {
         for (std::size_t i = 0; i < order.size(); ++i) rank_[order[i]] = std::uint32_t(i);
         // The faces at the cap in rank order: `order` is the ranks' inverse.
         at_cap_.reserve(order.size());
@@ -179,10 +184,10 @@ private:
     std::vector<float> dist_;
     std::vector<std::uint32_t> rank_;
     std::vector<std::uint8_t> in_;
-    std::set<Key> band_;          // uncovered faces below the cap, by (distance, rank)
-    std::vector<Index> at_cap_;   // uncovered faces at the cap, by rank (and faces that left it, skipped)
-    std::size_t cap_first_ = 0;   // at_cap_[0 .. cap_first_) have all left
-    std::size_t cap_live_ = 0;    // faces still at the cap
+    std::set<Key> band_;         // uncovered faces below the cap, by (distance, rank)
+    std::vector<Index> at_cap_;  // uncovered faces at the cap, by rank (and faces that left it, skipped)
+    std::size_t cap_first_ = 0;  // at_cap_[0 .. cap_first_) have all left
+    std::size_t cap_live_ = 0;   // faces still at the cap
 };
 
 }  // namespace zahir::npr::detail

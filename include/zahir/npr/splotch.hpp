@@ -13,8 +13,8 @@
 #include <glm/geometric.hpp>
 
 #include "zahir/core/error.hpp"
-#include "zahir/core/types.hpp"
 #include "zahir/core/image.hpp"
+#include "zahir/core/types.hpp"
 
 namespace zahir::npr {
 
@@ -56,7 +56,8 @@ public:
                         if (a < 255) opaque = false;
                     }
                 // Texels past the image's edge are transparent (the renderer clamps uv to the unit square).
-                if (i == 0 || j == 0 || i == r_ - 1 || j == r_ - 1) opaque = opaque && x0 > 0 && y0 > 0 && x1 < w && y1 < h;
+                if (i == 0 || j == 0 || i == r_ - 1 || j == r_ - 1)
+                    opaque = opaque && x0 > 0 && y0 > 0 && x1 < w && y1 < h;
                 support_[cell(i, j)] = support;
                 opaque_[cell(i, j)] = opaque;
                 any_opaque = any_opaque || opaque;
@@ -121,7 +122,8 @@ private:
                     if (side == 0.0f) continue;  // degenerate: the box axes decide
                     // The box's corner farthest toward the triangle's side of edge (a, b).
                     const float s = side > 0.0f ? 1.0f : -1.0f;
-                    const Vec2 corner(float(i) + (n.x * s > 0.0f ? 1.0f : 0.0f), float(j) + (n.y * s > 0.0f ? 1.0f : 0.0f));
+                    const Vec2 corner(float(i) + (n.x * s > 0.0f ? 1.0f : 0.0f),
+                                      float(j) + (n.y * s > 0.0f ? 1.0f : 0.0f));
                     if (glm::dot(n, corner - a) * s < 0.0f) separated = true;
                 }
                 if (!separated && !visit(i, j)) return;
@@ -202,15 +204,19 @@ inline Image example_texture(int size = 256) {
             color[std::size_t(y) * size + x] = ground * (1.0f + 0.12f * std::clamp(m, -1.0f, 1.0f));
         }
     // Strokes: tapered, slightly curved blades from a base point upward; drawn in order, later over earlier.
-    const Vec3 palette[] = {{0.12f, 0.26f, 0.07f}, {0.50f, 0.66f, 0.22f}, {0.20f, 0.38f, 0.10f},
-                            {0.72f, 0.78f, 0.36f}, {0.36f, 0.54f, 0.16f}};
+    const Vec3 palette[] = {{0.12f, 0.26f, 0.07f},
+                            {0.50f, 0.66f, 0.22f},
+                            {0.20f, 0.38f, 0.10f},
+                            {0.72f, 0.78f, 0.36f},
+                            {0.36f, 0.54f, 0.16f}};
     for (int k = 0; k < 70; ++k) {
         const Vec2 base(0.12f + 0.76f * detail::uniform01(seed), 0.08f + 0.62f * detail::uniform01(seed));
         const float length = 0.18f + 0.16f * detail::uniform01(seed);
         const float bend = (detail::uniform01(seed) - 0.5f) * 0.12f;
         const float width = 0.018f + 0.012f * detail::uniform01(seed);
         const Vec3 c = palette[k % 5] * (0.9f + 0.2f * detail::uniform01(seed));
-        const int x0 = std::max(0, int((base.x - 0.1f) * float(size))), x1 = std::min(size - 1, int((base.x + 0.1f) * float(size)));
+        const int x0 = std::max(0, int((base.x - 0.1f) * float(size))),
+                  x1 = std::min(size - 1, int((base.x + 0.1f) * float(size)));
         const int yt0 = std::max(0, int((1.0f - base.y - length - 0.02f) * float(size)));
         const int yt1 = std::min(size - 1, int((1.0f - base.y + 0.02f) * float(size)));
         for (int y = yt0; y <= yt1; ++y)
@@ -221,7 +227,8 @@ inline Image example_texture(int size = 256) {
                 const float centre = base.x + bend * s * s;
                 const float half = 0.5f * width * (1.0f - s * s);  // tapering to a point
                 const float dist = std::abs(uv.x - centre);
-                const float cover = 1.0f - detail::smoothstep(half - 1.0f / float(size), half + 1.0f / float(size), dist);
+                const float cover =
+                    1.0f - detail::smoothstep(half - 1.0f / float(size), half + 1.0f / float(size), dist);
                 if (cover <= 0.0f) continue;
                 const float shade = 0.85f + 0.3f * s;  // lighter toward the tip
                 Vec3& dst = color[std::size_t(y) * size + x];

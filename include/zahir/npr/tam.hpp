@@ -31,9 +31,9 @@
 #include <string>
 #include <vector>
 
+#include "zahir/core/image.hpp"
 #include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
-#include "zahir/core/image.hpp"
 
 namespace zahir::npr {
 
@@ -42,16 +42,16 @@ struct TamOptions {
     /// close to paper white and the darkest, cross-hatched, close to black, so a picture's lit side can be nearly
     /// white and its shadow nearly black; the steps between them grow with darkness (strokes overlap more).
     std::vector<float> targets{0.03f, 0.1f, 0.2f, 0.33f, 0.48f, 0.63f, 0.78f, 0.9f};
-    int finest = 256;             // side of the finest level, a power of two (the paper: 256)
-    int levels = 4;               // levels with their own strokes: finest, finest / 2, ...
-    float stroke_width = 1.6f;    // pixels, at every level
+    int finest = 256;                            // side of the finest level, a power of two (the paper: 256)
+    int levels = 4;                              // levels with their own strokes: finest, finest / 2, ...
+    float stroke_width = 1.6f;                   // pixels, at every level
     float min_length = 0.3f, max_length = 1.0f;  // stroke length as a fraction of the tile (sec. 4)
-    float tilt_degrees = 3.0f;    // largest random deviation from the stroke's axis
+    float tilt_degrees = 3.0f;                   // largest random deviation from the stroke's axis
     int candidates_light = 1000, candidates_dark = 100;
-    int cross_from = 3;           // first tone (0-based) whose new strokes run along v
-    int both_from = 5;            // first tone whose new strokes run along u or v at random
+    int cross_from = 3;  // first tone (0-based) whose new strokes run along v
+    int both_from = 5;   // first tone whose new strokes run along u or v at random
     std::uint64_t seed = 1;
-    unsigned threads = 0;         // candidate scoring; 0: default_threads() (the map is the same for any count)
+    unsigned threads = 0;  // candidate scoring; 0: default_threads() (the map is the same for any count)
 };
 
 /// One hatching stroke on the unit torus: a segment through `center`, `length` long (tile widths) at `angle`
@@ -110,8 +110,8 @@ void rasterize_stroke(const TamStroke& s, int size, float width, Visit&& visit) 
     };
     const float beyond = reach * reach * 1.0001f;  // safely above reach^2 whatever the rounding
     const Vec2 side(-dir.y, dir.x);
-    const Vec2 box[4] = {a - dir * reach - side * reach, b + dir * reach - side * reach,
-                         b + dir * reach + side * reach, a - dir * reach + side * reach};
+    const Vec2 box[4] = {a - dir * reach - side * reach, b + dir * reach - side * reach, b + dir * reach + side * reach,
+                         a - dir * reach + side * reach};
     for (int y = y0; y < y0 + span_y; ++y) {
         const float yc = float(y) + 0.5f;
         float lo = std::numeric_limits<float>::infinity(), hi = -lo;
@@ -246,7 +246,8 @@ public:
             std::vector<std::uint8_t> bytes(std::size_t(s) * s * 4);
             for (std::size_t i = 0; i < std::size_t(s) * s; ++i)
                 for (std::size_t c = 0; c < 4; ++c)
-                    bytes[4 * i + c] = std::uint8_t(std::lround(255.0f * (1.0f - std::clamp(channel[c][i], 0.0f, 1.0f))));
+                    bytes[4 * i + c] =
+                        std::uint8_t(std::lround(255.0f * (1.0f - std::clamp(channel[c][i], 0.0f, 1.0f))));
             out.push_back(std::move(bytes));
         }
         return out;
@@ -276,10 +277,12 @@ inline void check_tam_options(const TamOptions& o) {
         if (!(o.targets[i] > 0.0f && o.targets[i] < 0.95f)) fail("tone targets must lie in (0, 0.95)");
         if (i > 0 && !(o.targets[i] > o.targets[i - 1])) fail("tone targets must increase");
     }
-    if (o.finest < 8 || o.finest > 4096 || (o.finest & (o.finest - 1)) != 0) fail("finest must be a power of two, 8 to 4096");
+    if (o.finest < 8 || o.finest > 4096 || (o.finest & (o.finest - 1)) != 0)
+        fail("finest must be a power of two, 8 to 4096");
     if (o.levels < 1 || (o.finest >> (o.levels - 1)) < 8) fail("levels must leave the coarsest at least 8 pixels");
     if (!(o.stroke_width >= 0.5f && o.stroke_width <= 8.0f)) fail("stroke width must be 0.5 to 8 pixels");
-    if (!(o.min_length > 0.0f && o.min_length <= o.max_length && o.max_length <= 1.0f)) fail("0 < min length <= max length <= 1");
+    if (!(o.min_length > 0.0f && o.min_length <= o.max_length && o.max_length <= 1.0f))
+        fail("0 < min length <= max length <= 1");
     if (o.candidates_light < 1 || o.candidates_dark < 1) fail("at least one candidate per stroke");
 }
 
@@ -297,8 +300,8 @@ inline TonalArtMap generate_tam(const TamOptions& o = {}) {
         if (t > 0)
             for (int l = 0; l < levels; ++l) tam.darkness_mut(t, l) = tam.darkness(t - 1, l);
         const float mix = tones > 1 ? float(t) / float(tones - 1) : 0.0f;
-        const int candidates =
-            std::max(1, int(std::lround(float(o.candidates_light) + mix * float(o.candidates_dark - o.candidates_light))));
+        const int candidates = std::max(
+            1, int(std::lround(float(o.candidates_light) + mix * float(o.candidates_dark - o.candidates_light))));
         for (int l = 0; l < levels; ++l) {
             // The pyramids of this tone's unfilled images (levels l and finer), rebuilt after each stroke.
             std::vector<std::vector<std::vector<float>>> pyramids(std::size_t(levels - l));
@@ -318,7 +321,8 @@ inline TonalArtMap generate_tam(const TamOptions& o = {}) {
                     float width = o.stroke_width;
                     for (const auto& img : p) {
                         double sum = 0.0;
-                        detail::rasterize_stroke(s, size, width, [&](std::size_t i, float c) { sum += c * (1.0f - img[i]); });
+                        detail::rasterize_stroke(s, size, width,
+                                                 [&](std::size_t i, float c) { sum += c * (1.0f - img[i]); });
                         added += sum / (double(size) * size);
                         size /= 2;
                         width /= 2.0f;
@@ -335,15 +339,19 @@ inline TonalArtMap generate_tam(const TamOptions& o = {}) {
                     s.center = Vec2(rng.uniform(), rng.uniform());
                     s.length = o.min_length + (o.max_length - o.min_length) * rng.uniform();
                     const bool along_v = t >= o.both_from ? rng.uniform() < 0.5f : t >= o.cross_from;
-                    const float tilt = (2.0f * rng.uniform() - 1.0f) * o.tilt_degrees * std::numbers::pi_v<float> / 180.0f;
+                    const float tilt =
+                        (2.0f * rng.uniform() - 1.0f) * o.tilt_degrees * std::numbers::pi_v<float> / 180.0f;
                     s.angle = (along_v ? 0.5f * std::numbers::pi_v<float> : 0.0f) + tilt;
                     s.tone = t;
                     s.level = l;
                 }
                 std::vector<double> score(pool.size());
-                parallel_for(pool.size(), o.threads, [&](std::size_t b, std::size_t e) {
-                    for (std::size_t k = b; k < e; ++k) score[k] = goodness(pool[k]);
-                }, 16);
+                parallel_for(
+                    pool.size(), o.threads,
+                    [&](std::size_t b, std::size_t e) {
+                        for (std::size_t k = b; k < e; ++k) score[k] = goodness(pool[k]);
+                    },
+                    16);
                 const TamStroke best = pool[std::size_t(std::max_element(score.begin(), score.end()) - score.begin())];
                 // Stop when the stroke would overshoot by more than the tone still missing.
                 std::vector<float> trial = tam.darkness(t, l);

@@ -14,21 +14,25 @@ namespace zahir::npr {
 
 /// The map in `dir` (see above); LoadError naming the file and what is wrong otherwise.
 inline TonalArtMap load_tam(const std::filesystem::path& dir) {
-    const auto file = [&](int t, int l) { return dir / ("tam-" + std::to_string(t) + "-" + std::to_string(l) + ".png"); };
+    const auto file = [&](int t, int l) {
+        return dir / ("tam-" + std::to_string(t) + "-" + std::to_string(l) + ".png");
+    };
     std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) throw LoadError(dir.string(), "not a folder (a tonal art map that zahir tam wrote)");
+    if (!std::filesystem::is_directory(dir, ec))
+        throw LoadError(dir.string(), "not a folder (a tonal art map that zahir tam wrote)");
     int tones = 0, levels = 0;
     while (tones < 9 && std::filesystem::exists(file(tones, 0), ec)) ++tones;
     while (levels < 13 && std::filesystem::exists(file(0, levels), ec)) ++levels;
     if (tones == 0) throw LoadError(file(0, 0).string(), "missing (the lightest tone's coarsest level)");
     if (tones > 8) throw LoadError(dir.string(), "more than 8 tones");
-    std::vector<std::vector<std::vector<float>>> dark(static_cast<std::size_t>(tones),
-                                                      std::vector<std::vector<float>>(static_cast<std::size_t>(levels)));
+    std::vector<std::vector<std::vector<float>>> dark(
+        static_cast<std::size_t>(tones), std::vector<std::vector<float>>(static_cast<std::size_t>(levels)));
     int finest = 0;
     for (int t = 0; t < tones; ++t)
         for (int l = 0; l < levels; ++l) {
             const auto path = file(t, l);
-            if (!std::filesystem::exists(path, ec)) throw LoadError(path.string(), "missing (every tone needs every level)");
+            if (!std::filesystem::exists(path, ec))
+                throw LoadError(path.string(), "missing (every tone needs every level)");
             const Image im = io::read_png(path);
             if (t == 0 && l == levels - 1) finest = im.width;
             if (im.width != im.height) throw LoadError(path.string(), "not square");
@@ -46,7 +50,8 @@ inline TonalArtMap load_tam(const std::filesystem::path& dir) {
             const int side = finest >> (levels - 1 - l);
             if (dark[std::size_t(t)][std::size_t(l)].size() != std::size_t(side) * std::size_t(side))
                 throw LoadError(file(t, l).string(), "is not " + std::to_string(side) + " pixels square (level " +
-                                                         std::to_string(l) + " of a " + std::to_string(finest) + " map)");
+                                                         std::to_string(l) + " of a " + std::to_string(finest) +
+                                                         " map)");
         }
     try {
         check_tam_options(o);

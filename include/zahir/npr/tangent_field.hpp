@@ -120,7 +120,8 @@ inline void comb(std::span<const FaceNeighbors> nbr, std::vector<Vec3>& up, cons
 
 inline void check_scale(float scale) {
     if (!(scale > 0.0f) || !std::isfinite(scale))
-        throw std::invalid_argument("tangent field: the scale must be positive and finite, got " + std::to_string(scale));
+        throw std::invalid_argument("tangent field: the scale must be positive and finite, got " +
+                                    std::to_string(scale));
 }
 
 }  // namespace detail
@@ -128,10 +129,10 @@ inline void check_scale(float scale) {
 enum class PrincipalDirection { minimum, maximum };
 
 struct PrincipalFieldOptions {
-    float scale = 1.0f;               // model units per texture width, on every face
-    int smoothing_iterations = 20;    // Jacobi steps of neighbour averaging (each reaches one ring further)
+    float scale = 1.0f;             // model units per texture width, on every face
+    int smoothing_iterations = 20;  // Jacobi steps of neighbour averaging (each reaches one ring further)
     PrincipalDirection follow = PrincipalDirection::minimum;  // texture up along d2 (least curving) or d1
-    Vec3 prefer{0.0f, 1.0f, 0.0f};    // the sign each component's combing starts from
+    Vec3 prefer{0.0f, 1.0f, 0.0f};                            // the sign each component's combing starts from
 };
 
 /// The texture's up along a principal curvature direction, as a line field: each face averages its vertices'

@@ -22,11 +22,11 @@ namespace zahir::render {
 struct StrokePoint {
     Vec2 p{0.0f};
     float depth = 0.0f;
-    float width = 1.0f;   // pixels
-    float alpha = 1.0f;   // opacity
+    float width = 1.0f;  // pixels
+    float alpha = 1.0f;  // opacity
     Vec3 color{0.0f};
     bool visible = true;
-    float s = 0.0f;       // arc length from the stroke's start, pixels (set on samples)
+    float s = 0.0f;  // arc length from the stroke's start, pixels (set on samples)
 };
 
 namespace detail {
@@ -91,8 +91,8 @@ struct BSplineCurve {
     static constexpr bool keeps_corners = false;
     Vec2 operator()(Vec2 p0, Vec2 p1, Vec2 p2, Vec2 p3, float u) const {
         const float v = 1.0f - u, u2 = u * u, u3 = u2 * u;
-        return (p0 * (v * v * v) + p1 * (3.0f * u3 - 6.0f * u2 + 4.0f) + p2 * (-3.0f * u3 + 3.0f * u2 + 3.0f * u + 1.0f) +
-                p3 * u3) /
+        return (p0 * (v * v * v) + p1 * (3.0f * u3 - 6.0f * u2 + 4.0f) +
+                p2 * (-3.0f * u3 + 3.0f * u2 + 3.0f * u + 1.0f) + p3 * u3) /
                6.0f;
     }
 };
@@ -206,7 +206,7 @@ std::vector<StrokePoint> resample(const C& curve, std::span<const StrokePoint> c
 }
 
 inline std::vector<StrokePoint> resample(const AnyCurve& any, std::span<const StrokePoint> control, bool closed,
-                                  float spacing) {
+                                         float spacing) {
     return std::visit([&](const auto& c) { return resample(c, control, closed, spacing); }, any.curve);
 }
 

@@ -50,8 +50,9 @@ public:
     void apply(const S&, const LineView& line_view, std::vector<Polyline>& lines) const {
         const float scale = std::max(1.0f, glm::length(view_.camera.eye));
         if (glm::length(line_view.eye - view_.camera.eye) > 1e-4f * scale)
-            throw std::invalid_argument("zahir: DepthBufferVisibility: the lines' eye is not the eye the depth was "
-                                        "rendered from");
+            throw std::invalid_argument(
+                "zahir: DepthBufferVisibility: the lines' eye is not the eye the depth was "
+                "rendered from");
         zahir::detail::mark_and_refine(lines, [&](LinePoint& p) { mark(p); });
     }
 

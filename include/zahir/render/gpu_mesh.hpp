@@ -3,8 +3,6 @@
 // per-corner attributes a shading policy reads), grouped by material.
 
 #include <numeric>
-#include <stdexcept>
-#include <string>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -63,11 +61,12 @@ std::vector<float> corner_vertices(const S& s, std::vector<MaterialRange>& range
     for (const auto& a : extra) {
         if (a.location < first_extra_location || a.components < 1 || a.components > 4)
             throw std::invalid_argument("GpuMesh: extra attribute at location " + std::to_string(a.location) +
-                                        " with " + std::to_string(a.components) + " components (locations from 3, 1-4 floats)");
+                                        " with " + std::to_string(a.components) +
+                                        " components (locations from 3, 1-4 floats)");
         if (a.values.size() != tri.size() * 3 * std::size_t(a.components))
             throw std::invalid_argument("GpuMesh: extra attribute at location " + std::to_string(a.location) + " has " +
-                                        std::to_string(a.values.size()) + " values for " + std::to_string(tri.size() * 3) +
-                                        " corners");
+                                        std::to_string(a.values.size()) + " values for " +
+                                        std::to_string(tri.size() * 3) + " corners");
         stride += a.components;
     }
     std::vector<float> out;
@@ -82,7 +81,8 @@ std::vector<float> corner_vertices(const S& s, std::vector<MaterialRange>& range
             const Vec2 uv = uvs.empty() ? Vec2(0.0f) : uvs[std::size_t(f) * 3 + c];
             out.insert(out.end(), {p.x, p.y, p.z, n.x, n.y, n.z, uv.x, uv.y});
             for (const auto& a : extra) {
-                const auto first = a.values.begin() + std::ptrdiff_t((std::size_t(f) * 3 + std::size_t(c)) * std::size_t(a.components));
+                const auto first = a.values.begin() +
+                                   std::ptrdiff_t((std::size_t(f) * 3 + std::size_t(c)) * std::size_t(a.components));
                 out.insert(out.end(), first, first + a.components);
             }
         }
@@ -100,8 +100,8 @@ public:
     GpuMesh(B& backend, const S& surface, std::span<const CornerAttribute> extra = {}) {
         const auto vertices = detail::corner_vertices(surface, ranges_, extra);
         buffer_ = gl::make_buffer(backend, vertices);
-        gl::VertexLayout layout{buffer_.get(), 8,
-                                {{position_location, 3, 0}, {normal_location, 3, 3}, {uv_location, 2, 6}}};
+        gl::VertexLayout layout{
+            buffer_.get(), 8, {{position_location, 3, 0}, {normal_location, 3, 3}, {uv_location, 2, 6}}};
         for (const auto& a : extra) {
             layout.attributes.push_back({a.location, a.components, layout.stride});
             layout.stride += a.components;

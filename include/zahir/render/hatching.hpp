@@ -53,9 +53,9 @@ inline std::shared_ptr<const npr::TonalArtMap> default_tam() {
 struct HatchingShading {
     static constexpr std::string_view name = "hatching";
     std::shared_ptr<const npr::TonalArtMap> tam;  // null: default_tam()
-    float ambient = 0.1f;     // brightness facing away from the light (0: darkest tone there)
-    float wrap = 0.5f;        // wrapped diffuse, max(0, (N.L + wrap) / (1 + wrap)): the light reaches past the
-                              // terminator, so single hatching covers more of the lit side (0: plain Lambert)
+    float ambient = 0.1f;                         // brightness facing away from the light (0: darkest tone there)
+    float wrap = 0.5f;  // wrapped diffuse, max(0, (N.L + wrap) / (1 + wrap)): the light reaches past the
+                        // terminator, so single hatching covers more of the lit side (0: plain Lambert)
 
     const npr::TonalArtMap& map() const { return tam ? *tam : *default_tam(); }
 
@@ -135,8 +135,8 @@ vec4 shade(vec3 n, vec3 v, vec3 l, vec2 uv, float depth) {
         for (int t = 0; t < 2; ++t) {
             std::array<int, 4> channels{};
             for (int c = 0; c < 4; ++c) channels[std::size_t(c)] = 4 * t + c < m.tones() ? 4 * t + c : -1;
-            out.push_back({t == 0 ? "u_tam_a" : "u_tam_b", m.options().finest, m.options().finest, m.mip_chain(channels),
-                           gl::Filter::linear, gl::Wrap::repeat, true});
+            out.push_back({t == 0 ? "u_tam_a" : "u_tam_b", m.options().finest, m.options().finest,
+                           m.mip_chain(channels), gl::Filter::linear, gl::Wrap::repeat, true});
         }
         return out;
     }

@@ -156,8 +156,7 @@ public:
         if (!target_ || target_->width() != width || target_->height() != height || target_->format() != format)
             target_.emplace(*backend_, width, height, format, 1, false);
         target_->begin(gl::ClearValue{});
-        if constexpr (zahir::detail::member_named_set_uniforms<F>)
-            filter_.set_uniforms(*backend_, program_.get());
+        if constexpr (zahir::detail::member_named_set_uniforms<F>) filter_.set_uniforms(*backend_, program_.get());
         for (std::size_t i = 0; i < inputs.size(); ++i) backend_->bind_texture(int(i), inputs[i]);
         backend_->draw(program_.get(), vao_.get(), 0, 3, gl::DrawState{false, false});
         target_->end();

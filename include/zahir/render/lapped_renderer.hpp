@@ -8,8 +8,8 @@
 
 #include <glm/matrix.hpp>
 
-#include "zahir/gl/resources.hpp"
 #include "zahir/core/image.hpp"
+#include "zahir/gl/resources.hpp"
 #include "zahir/npr/lapped.hpp"
 #include "zahir/render/gpu_mesh.hpp"
 #include "zahir/render/render_target.hpp"
@@ -97,10 +97,10 @@ public:
         base_corners_ = int(vertices.size() / 8) - corners_;
         if (!vertices.empty()) {
             buffer_ = gl::make_buffer(backend, vertices);
-            vao_ = gl::make_vertex_array(backend, gl::VertexLayout{buffer_.get(), 8,
-                                                                   {{position_location, 3, 0},
-                                                                    {normal_location, 3, 3},
-                                                                    {uv_location, 2, 6}}});
+            vao_ = gl::make_vertex_array(
+                backend,
+                gl::VertexLayout{
+                    buffer_.get(), 8, {{position_location, 3, 0}, {normal_location, 3, 3}, {uv_location, 2, 6}}});
         }
         // The base pass and the patch pass draw each face from the same positions with this one program; an
         // invariant gl_Position makes their depth equal bit for bit, so GL_LEQUAL lets a patch paint over the
@@ -108,9 +108,10 @@ public:
         program_ = gl::make_program(backend, "lapped", surface_vertex_glsl({}, /*invariant_position=*/true),
                                     detail::lapped_fragment_glsl);
         const auto rows = flip_rows(texture.rgba, texture.width, texture.height);
-        texture_ = gl::make_texture(backend, {texture.width, texture.height, gl::TextureFormat::rgba8, 1,
-                                              gl::Filter::linear, gl::Wrap::clamp, true},
-                                    rows);
+        texture_ = gl::make_texture(
+            backend,
+            {texture.width, texture.height, gl::TextureFormat::rgba8, 1, gl::Filter::linear, gl::Wrap::clamp, true},
+            rows);
         backend.set_uniform(program_.get(), "u_texture", 0);
         if constexpr (requires { surface.bounding_sphere(); }) sphere_ = surface.bounding_sphere();
         else sphere_ = zahir::bounding_sphere(surface.positions());

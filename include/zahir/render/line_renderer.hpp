@@ -93,7 +93,10 @@ public:
     using Builder = StrokeBuilder<Curve, Stroke, Style>;
 
     LinePass(B& b, Builder builder, std::vector<Polyline> lines = {})
-        : backend_(&b), builder_(std::move(builder)), lines_(std::move(lines)), renderer_(b),
+        : backend_(&b),
+          builder_(std::move(builder)),
+          lines_(std::move(lines)),
+          renderer_(b),
           depth_(b, SurfaceRenderer<B, GBufferShading>(b), gl::TextureFormat::rgba32f) {}
 
     /// The lines to draw (in the mesh's coordinates, extracted for the frame's view).

@@ -23,14 +23,16 @@ struct Frame {
     int samples = 4;
     Vec4 background{1.0f, 1.0f, 1.0f, 1.0f};  // straight (not premultiplied) RGBA
 
-    gl::TextureId color{};    // the shaded image
-    gl::TextureId gbuffer{};  // normals and depth
-    gl::TextureId edges{};    // premultiplied lines
+    gl::TextureId color{};                    // the shaded image
+    gl::TextureId gbuffer{};                  // normals and depth
+    gl::TextureId edges{};                    // premultiplied lines
     const RenderTarget<B>* output = nullptr;  // what the pipeline returns
 };
 
 template <class P, class B>
-concept RenderPass = requires(P& p, Frame<B>& f) { p.run(f); };
+concept RenderPass = requires(P& p, Frame<B>& f) {
+    p.run(f);
+};
 
 namespace detail {
 /// The named check of RenderPass, where Pipeline first uses a pass type.
@@ -125,10 +127,14 @@ public:
     }
 
     template <std::size_t I>
-    auto& pass() { return std::get<I>(passes_); }
+    auto& pass() {
+        return std::get<I>(passes_);
+    }
     /// The pass of type P (the pipeline must hold exactly one).
     template <class P>
-    P& pass() { return std::get<P>(passes_); }
+    P& pass() {
+        return std::get<P>(passes_);
+    }
     static constexpr std::size_t size() { return sizeof...(Passes); }
 
 private:

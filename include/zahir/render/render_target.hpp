@@ -17,21 +17,26 @@ public:
     /// `samples` is clamped to what the backend allows; 1 (or 0) means no multisampling.
     RenderTarget(B& b, int width, int height, gl::TextureFormat format = gl::TextureFormat::rgba8, int samples = 1,
                  bool with_depth = true)
-        : backend_(&b), width_(width), height_(height),
-          samples_(std::clamp(samples, 1, std::max(1, b.capabilities().max_samples))), format_(format) {
+        : backend_(&b),
+          width_(width),
+          height_(height),
+          samples_(std::clamp(samples, 1, std::max(1, b.capabilities().max_samples))),
+          format_(format) {
         using gl::TextureDesc;
         const gl::Filter filter = format == gl::TextureFormat::rgba8 ? gl::Filter::linear : gl::Filter::nearest;
         resolved_ = gl::make_texture(b, TextureDesc{width, height, format, 1, filter});
         const gl::TextureId resolved[] = {resolved_.get()};
         if (samples_ > 1) {
             msaa_color_ = gl::make_texture(b, TextureDesc{width, height, format, samples_});
-            if (with_depth) depth_ = gl::make_texture(b, TextureDesc{width, height, gl::TextureFormat::depth32f, samples_});
+            if (with_depth)
+                depth_ = gl::make_texture(b, TextureDesc{width, height, gl::TextureFormat::depth32f, samples_});
             const gl::TextureId colors[] = {msaa_color_.get()};
             draw_fb_ = gl::make_framebuffer(b, colors, depth_.get());
             resolved_fb_ = gl::make_framebuffer(b, resolved, gl::TextureId{});
         } else {
             if (with_depth)
-                depth_ = gl::make_texture(b, TextureDesc{width, height, gl::TextureFormat::depth32f, 1, gl::Filter::nearest});
+                depth_ = gl::make_texture(
+                    b, TextureDesc{width, height, gl::TextureFormat::depth32f, 1, gl::Filter::nearest});
             resolved_fb_ = gl::make_framebuffer(b, resolved, depth_.get());
         }
     }

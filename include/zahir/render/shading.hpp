@@ -21,9 +21,9 @@
 #include <glm/geometric.hpp>
 
 #include "zahir/core/error.hpp"
+#include "zahir/core/image.hpp"
 #include "zahir/core/material.hpp"
 #include "zahir/gl/backend.hpp"
-#include "zahir/core/image.hpp"
 #include "zahir/render/view.hpp"
 
 namespace zahir::render {
@@ -82,7 +82,7 @@ struct GoochShading {
     float y = 0.4f;
     float alpha = 0.2f;
     float beta = 0.6f;
-    float highlight = 0.5f;           // strength of the white highlight (0: none)
+    float highlight = 0.5f;  // strength of the white highlight (0: none)
     float highlight_exponent = 32.0f;
 
     Vec3 cool(Vec3 kd) const { return Vec3(0.0f, 0.0f, b) + alpha * kd; }

@@ -63,7 +63,8 @@ struct DepthTest {
         float far = 0.0f;
         for (int y = cy - radius; y <= cy + radius; ++y)
             for (int x = cx - radius; x <= cx + radius; ++x) {
-                if (x < 0 || y < 0 || x >= image.width || y >= image.height) return true;  // off screen: no occluder known
+                if (x < 0 || y < 0 || x >= image.width || y >= image.height)
+                    return true;  // off screen: no occluder known
                 const float d = image.at(x, y);
                 if (d <= 0.0f) return true;
                 far = std::max(far, d);
@@ -74,7 +75,7 @@ struct DepthTest {
 
 /// The style policy Zahir ships: width, opacity and colour per point from the line's attributes.
 struct AttributeStyle {
-    float width = 2.0f;  // pixels
+    float width = 2.0f;                                           // pixels
     std::array<float, line_family_names.size()> family_widths{};  // pixels per built-in family (0: `width`)
     std::array<Vec3, line_family_names.size()> colors = default_family_colors();  // the built-ins', by index
     /// DeCarlo et al. 2004: suggestive contours fade in as tan(theta) D_w kr grows past the threshold
@@ -272,8 +273,10 @@ struct ScreenProjection {
     int width = 0, height = 0;
 
     explicit ScreenProjection(const View& v)
-        : view_matrix(v.camera.view()), view_projection(v.camera.projection(v.aspect()) * v.camera.view()),
-          width(v.width), height(v.height) {}
+        : view_matrix(v.camera.view()),
+          view_projection(v.camera.projection(v.aspect()) * v.camera.view()),
+          width(v.width),
+          height(v.height) {}
     /// False for a point at or behind the eye plane.
     bool operator()(Vec3 x, Vec2& pixel, float& depth) const {
         const glm::vec4 c = view_projection * glm::vec4(x, 1.0f);
@@ -382,7 +385,7 @@ struct StrokeBuilder {
     Curve curve{};
     Stroke stroke{};
     Style style{};
-    float spacing = 2.0f;  // pixels between samples
+    float spacing = 2.0f;                 // pixels between samples
     std::optional<DepthTest> depth_test;  // used when build() is given a depth image
 
     StrokeSet build(std::span<const Polyline> lines, const View& view, const DepthImage* depth = nullptr) const {

@@ -70,8 +70,8 @@ public:
                 const int levels = int(t.levels.size());
                 std::vector<std::uint8_t> bytes;
                 for (const auto& l : t.levels) bytes.insert(bytes.end(), l.begin(), l.end());
-                const gl::TextureDesc desc{t.width, t.height, gl::TextureFormat::rgba8, 1, t.filter, t.wrap,
-                                           t.mipmaps || levels > 1, levels > 1 ? levels : 0};
+                const gl::TextureDesc desc{t.width,  t.height, gl::TextureFormat::rgba8, 1,
+                                           t.filter, t.wrap,   t.mipmaps || levels > 1,  levels > 1 ? levels : 0};
                 policy_textures_.push_back(gl::make_texture(backend, desc, bytes));
                 backend.set_uniform(program_.get(), t.uniform, unit++);
             }
@@ -113,7 +113,8 @@ public:
             b.set_uniform(p, "u_ks", m.specular);
             b.set_uniform(p, "u_ns", m.shininess);
             if (!slots_.empty())
-                b.bind_texture(texture_unit, textures_[slots_[std::min<std::size_t>(r.material, slots_.size() - 1)]].get());
+                b.bind_texture(texture_unit,
+                               textures_[slots_[std::min<std::size_t>(r.material, slots_.size() - 1)]].get());
             b.draw(p, mesh.vertex_array(), r.first, r.count, gl::DrawState{});
         }
     }
@@ -145,10 +146,10 @@ private:
             }
             // OBJ's v = 0 is the image's bottom row; GL's t = 0 is the first row uploaded.
             const auto rows = flip_rows(image->rgba, image->width, image->height);
-            textures_.push_back(gl::make_texture(*backend_,
-                                              {image->width, image->height, gl::TextureFormat::rgba8, 1,
-                                               gl::Filter::linear, gl::Wrap::repeat, true},
-                                              rows));
+            textures_.push_back(gl::make_texture(
+                *backend_,
+                {image->width, image->height, gl::TextureFormat::rgba8, 1, gl::Filter::linear, gl::Wrap::repeat, true},
+                rows));
             loaded.push_back(source);
             slots_.push_back(textures_.size() - 1);
         }
@@ -160,8 +161,8 @@ private:
     gl::Program<B> program_;
     gl::Texture<B> ramp_;
     std::vector<gl::Texture<B>> policy_textures_;  // the policy's textures(), in its order
-    std::vector<gl::Texture<B>> textures_;  // one per distinct image
-    std::vector<std::size_t> slots_;         // material -> textures_ index
+    std::vector<gl::Texture<B>> textures_;         // one per distinct image
+    std::vector<std::size_t> slots_;               // material -> textures_ index
     const GpuMesh<B>* prepared_for_ = nullptr;
 };
 

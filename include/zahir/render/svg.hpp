@@ -23,8 +23,8 @@
 namespace zahir::io {
 
 struct SvgStyle {
-    float stroke_width = 1.5f;  // pixels
-    bool hidden_dashed = false; // draw hidden runs dashed and faint instead of leaving them out
+    float stroke_width = 1.5f;   // pixels
+    bool hidden_dashed = false;  // draw hidden runs dashed and faint instead of leaving them out
     std::string background = "white";
 };
 
@@ -42,7 +42,8 @@ inline void write_lines_svg(std::ostream& out, std::span<const Polyline> lines, 
     const auto project = [&](const Vec3& p, Vec2& q) {
         const glm::vec4 c = view_projection * glm::vec4(p, 1.0f);
         if (c.w <= 0.0f) return false;
-        q = Vec2((c.x / c.w * 0.5f + 0.5f) * static_cast<float>(width), (0.5f - c.y / c.w * 0.5f) * static_cast<float>(height));
+        q = Vec2((c.x / c.w * 0.5f + 0.5f) * static_cast<float>(width),
+                 (0.5f - c.y / c.w * 0.5f) * static_cast<float>(height));
         return true;
     };
     char buf[64];
@@ -101,7 +102,8 @@ inline void write_lines_svg(const std::filesystem::path& path, std::span<const P
 /// same way so the nonzero rule fills their union once (as the GL renderer blends each ribbon once). Pieces
 /// are painted in the set's order. Coordinates are pixels with 3 decimals; `background` (a CSS colour, empty
 /// for none) fills the page first.
-inline void write_strokes_svg(std::ostream& out, const render::StrokeSet& set, const std::string& background = "white") {
+inline void write_strokes_svg(std::ostream& out, const render::StrokeSet& set,
+                              const std::string& background = "white") {
     char buf[160];
     out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
         << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << set.width << "\" height=\"" << set.height

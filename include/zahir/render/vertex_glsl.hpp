@@ -22,10 +22,11 @@ struct PassThroughAttribute {
 /// for bit from the same positions (lapped textures draw a base pass and then patches with GL_LEQUAL).
 inline std::string surface_vertex_glsl(std::initializer_list<PassThroughAttribute> extra = {},
                                        bool invariant_position = false) {
-    std::string s = "#version 450 core\n"
-                    "layout(location = 0) in vec3 a_position;\n"
-                    "layout(location = 1) in vec3 a_normal;\n"
-                    "layout(location = 2) in vec2 a_uv;\n";
+    std::string s =
+        "#version 450 core\n"
+        "layout(location = 0) in vec3 a_position;\n"
+        "layout(location = 1) in vec3 a_normal;\n"
+        "layout(location = 2) in vec2 a_uv;\n";
     for (const auto& a : extra)
         s += "layout(location = " + std::to_string(a.location) + ") in " + std::string(a.type) + " a_" +
              std::string(a.name) + ";\n";

@@ -110,11 +110,10 @@ inline void sample(const Sampler& s, double t, bool rotation, float* out) {
     }
     // Cubic Hermite spline, tangents per second hence the factor t_d (glTF 2.0 Appendix C):
     // v = (2u^3 - 3u^2 + 1) v_k + t_d (u^3 - 2u^2 + u) b_k + (-2u^3 + 3u^2) v_{k+1} + t_d (u^3 - u^2) a_{k+1}
-    const float* bk = vk + w;       // out-tangent of key k
-    const float* ak1 = vk1 - w;     // in-tangent of key k + 1
+    const float* bk = vk + w;    // out-tangent of key k
+    const float* ak1 = vk1 - w;  // in-tangent of key k + 1
     const double u2 = u * u, u3 = u2 * u;
-    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = td * (u3 - 2 * u2 + u), h01 = -2 * u3 + 3 * u2,
-                 h11 = td * (u3 - u2);
+    const double h00 = 2 * u3 - 3 * u2 + 1, h10 = td * (u3 - 2 * u2 + u), h01 = -2 * u3 + 3 * u2, h11 = td * (u3 - u2);
     for (int i = 0; i < w; ++i) out[i] = static_cast<float>(h00 * vk[i] + h10 * bk[i] + h01 * vk1[i] + h11 * ak1[i]);
     if (rotation && w == 4) detail::normalise4(out);
 }

@@ -90,7 +90,8 @@ inline void make_compact_view_geometry(std::span<const Vec3> positions, std::spa
     // every finite offset rounds into [-32766, 32766], so no position is clamped (each is within half a step).
     double extent = 0.0;
     for (int c = 0; c < 3; ++c)
-        extent = std::max({extent, hi[c] - static_cast<double>(out.origin[c]), static_cast<double>(out.origin[c]) - lo[c]});
+        extent =
+            std::max({extent, hi[c] - static_cast<double>(out.origin[c]), static_cast<double>(out.origin[c]) - lo[c]});
     const double step = (extent * (1.0 + 1e-6)) / 32766.0;
     out.step = step >= 1e-30 ? static_cast<float>(step) : 1.0f;  // a single point (or a speck): any step will do
     out.vertices = nv;

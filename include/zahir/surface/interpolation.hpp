@@ -31,8 +31,8 @@ enum class EndCondition {
 /// An interpolation policy: `interpolate(keys, s, out)` with s in [0, 1] the fraction from `from` to `to`;
 /// s = 0 must give `from` and s = 1 `to`, exactly.
 template <class P>
-concept Interpolation = std::default_initializable<P> && requires(const P& p, const KeySegment& k, float s,
-                                                                 std::span<Vec3> out) {
+concept Interpolation = std::default_initializable<P> &&
+    requires(const P& p, const KeySegment& k, float s, std::span<Vec3> out) {
     p.interpolate(k, s, out);
 };
 

@@ -82,8 +82,8 @@ public:
                 compute_vertex_normals(f.positions, built_.triangles, f.normals);
             } else if (f.normals.size() != nv) {
                 throw std::invalid_argument("KeyframeSurface: keyframe '" + f.name + "' has " +
-                                            std::to_string(f.normals.size()) + " normals for " +
-                                            std::to_string(nv) + " vertices");
+                                            std::to_string(f.normals.size()) + " normals for " + std::to_string(nv) +
+                                            " vertices");
             }
         }
         for (const auto& a : animations_)
@@ -124,8 +124,8 @@ public:
             }
         std::string known;
         for (const auto& a : animations_) known += (known.empty() ? "" : ", ") + a.name;
-        throw std::out_of_range("no animation '" + std::string(name) + "' (there are: " +
-                                (known.empty() ? std::string("none") : known) + ")");
+        throw std::out_of_range("no animation '" + std::string(name) +
+                                "' (there are: " + (known.empty() ? std::string("none") : known) + ")");
     }
 
     /// Plays the whole keyframe sequence, as one animation, from t = 0.
@@ -163,9 +163,9 @@ public:
 
     /// The keys around time t and the fraction between them, within the selected animation.
     struct Sample {
-        Index from, to;                        // keyframe indices (into keyframes())
-        std::optional<Index> before, after;    // neighbours, absent at a clamped end
-        float s;                               // in [0, 1)
+        Index from, to;                      // keyframe indices (into keyframes())
+        std::optional<Index> before, after;  // neighbours, absent at a clamped end
+        float s;                             // in [0, 1)
     };
     Sample sample(double t) const {
         const Index n = active_.frame_count, first = active_.first_frame;
@@ -216,8 +216,7 @@ private:
             const auto& key = frames_[q.from];
             std::copy(key.normals.begin(), key.normals.end(), normals_.begin());
         } else {
-            normals_policy_.update(interpolation_, segment(q, true), q.s, built_.positions, built_.triangles,
-                                   normals_);
+            normals_policy_.update(interpolation_, segment(q, true), q.s, built_.positions, built_.triangles, normals_);
         }
         this->invalidate_geometry();
     }

@@ -17,11 +17,11 @@ namespace zahir {
 struct MeshReport {
     std::size_t vertices = 0;
     std::size_t faces = 0;
-    std::size_t boundary_edges = 0;     // face edges with no face on the other side
-    std::size_t components = 0;         // edge-connected components of faces
-    std::size_t isolated_vertices = 0;  // vertices no face uses
-    std::size_t degenerate_faces = 0;   // zero area in floating point
-    std::size_t duplicate_vertices = 0; // vertices at the position of an earlier one
+    std::size_t boundary_edges = 0;      // face edges with no face on the other side
+    std::size_t components = 0;          // edge-connected components of faces
+    std::size_t isolated_vertices = 0;   // vertices no face uses
+    std::size_t degenerate_faces = 0;    // zero area in floating point
+    std::size_t duplicate_vertices = 0;  // vertices at the position of an earlier one
     Vec3 bbox_min{0.0f}, bbox_max{0.0f};
 };
 
@@ -73,10 +73,10 @@ MeshReport analyze(const S& surface, std::size_t known_components = unknown_comp
         const Vec3 n = glm::cross(p[t[f][1]] - p[t[f][0]], p[t[f][2]] - p[t[f][0]]);
         if (glm::dot(n, n) == 0.0f) ++r.degenerate_faces;
     }
-    if (!count_components)
-        r.components = known_components;
+    if (!count_components) r.components = known_components;
     else
-        for (std::size_t f = 0; f < t.size(); ++f) r.components += detail::find_root(parent, static_cast<Index>(f)) == f;
+        for (std::size_t f = 0; f < t.size(); ++f)
+            r.components += detail::find_root(parent, static_cast<Index>(f)) == f;
     for (char u : used) r.isolated_vertices += !u;
     r.duplicate_vertices = mesh::count_duplicate_vertices(p);
     return r;

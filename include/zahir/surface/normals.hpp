@@ -53,11 +53,8 @@ inline void compute_vertex_normals(std::span<const Vec3> positions, std::span<co
             const DVec3 b = p[(c + 2) % 3] - p[c];
             const DVec3 n = glm::cross(a, b);
             switch (weighting) {
-                case NormalWeighting::max1999:
-                    break;
-                case NormalWeighting::area:
-                    sum[t[c]] += n;
-                    break;
+                case NormalWeighting::max1999: break;
+                case NormalWeighting::area: sum[t[c]] += n; break;
                 case NormalWeighting::angle: {
                     const double len = glm::length(n);
                     if (len > 0.0) sum[t[c]] += n / len * std::atan2(len, glm::dot(a, b));

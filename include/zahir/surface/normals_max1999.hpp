@@ -113,9 +113,9 @@ inline void normals_max1999_simd(std::span<const Vec3> positions, std::span<cons
 inline void vertex_normals_max1999(std::span<const Vec3> positions, std::span<const Triangle> triangles,
                                    const VertexCorners& vc, std::span<Vec3> out, unsigned threads = 0) {
     parallel_for(positions.size(), threads, [&](std::size_t begin, std::size_t end) {
-        // Float. The weight 1/(|a|^2 |b|^2) scales as length^-4, which over- or underflows a float for edges
-        // far from 1, so the edges are first divided by one edge length of the vertex (the direction, the only
-        // thing kept, does not change).
+    // Float. The weight 1/(|a|^2 |b|^2) scales as length^-4, which over- or underflows a float for edges
+    // far from 1, so the edges are first divided by one edge length of the vertex (the direction, the only
+    // thing kept, does not change).
 #if ZAHIR_HAS_SIMD
         detail::normals_max1999_simd(positions, triangles, vc, out, begin, end);
 #else

@@ -26,16 +26,16 @@ enum class Orient { automatic, keep, flip };
 
 struct ComponentOrientation {
     std::size_t faces = 0;
-    bool closed = false;     // no boundary edge, every shared edge wound oppositely by its two faces
-    double volume = 0.0;     // signed, about the component's bounding-box centre (for an open one, a convention)
+    bool closed = false;  // no boundary edge, every shared edge wound oppositely by its two faces
+    double volume = 0.0;  // signed, about the component's bounding-box centre (for an open one, a convention)
     /// +1 when the component's normals point away from its inside (outward, or, open, away from its centre),
     /// -1 otherwise. Ray casts offset their start along sign * normal, off the surface on the outside.
     int outward_sign() const { return volume < 0.0 ? -1 : 1; }
 };
 
 struct OrientationReport {
-    std::vector<Index> face_component;             // component of each face
-    std::vector<ComponentOrientation> components;  // in order of their first face
+    std::vector<Index> face_component;              // component of each face
+    std::vector<ComponentOrientation> components;   // in order of their first face
     std::size_t outward = 0, inward = 0, open = 0;  // closed outward, closed inward, open components
 
     /// "outward" or "inward" when every closed component is, "mixed" when closed ones disagree, "open" when
@@ -143,7 +143,8 @@ inline OrientationReport orientation_by_position(std::span<const Vec3> p, std::s
     uses.reserve(3 * t.size());
     for (std::size_t f = 0; f < t.size(); ++f)
         for (int i = 0; i < 3; ++i) {
-            auto& u = uses.try_emplace(key(welded[f][i], welded[f][(i + 1) % 3]), std::array<Index, 3>{0, 0, 0}).first->second;
+            auto& u = uses.try_emplace(key(welded[f][i], welded[f][(i + 1) % 3]), std::array<Index, 3>{0, 0, 0})
+                          .first->second;
             if (u[0] < 2) u[1 + u[0]] = static_cast<Index>(f);
             ++u[0];
         }
@@ -172,7 +173,8 @@ inline void reverse(Triangle& t) { std::swap(t[1], t[2]); }
 
 /// Reverses polygon k of a soup keeping its first corner (v0, v1, ..., vn) -> (v0, vn, ..., v1), UVs with it.
 inline void reverse_polygon(mesh::PolygonSoup& soup, std::size_t k) {
-    const auto first = soup.corner_vertex.begin() + soup.offsets[k] + 1, last = soup.corner_vertex.begin() + soup.offsets[k + 1];
+    const auto first = soup.corner_vertex.begin() + soup.offsets[k] + 1,
+               last = soup.corner_vertex.begin() + soup.offsets[k + 1];
     std::reverse(first, last);
     if (!soup.corner_uv.empty())
         std::reverse(soup.corner_uv.begin() + soup.offsets[k] + 1, soup.corner_uv.begin() + soup.offsets[k + 1]);
@@ -188,8 +190,10 @@ inline std::string describe_flips(const OrientationReport& r, const std::vector<
     const std::size_t comps = static_cast<std::size_t>(std::count(comp.begin(), comp.end(), char{1}));
     return "orientation: " + std::to_string(faces) + " faces of " + std::to_string(comps) + " of " +
            std::to_string(r.components.size()) + " components reversed (" +
-           (mode == Orient::flip ? std::string("--orient flip") : std::string("inward closed components turned outward; "
-                                                                              "--orient keep leaves them")) + ")";
+           (mode == Orient::flip ? std::string("--orient flip")
+                                 : std::string("inward closed components turned outward; "
+                                               "--orient keep leaves them")) +
+           ")";
 }
 
 }  // namespace zahir

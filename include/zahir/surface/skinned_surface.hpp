@@ -60,7 +60,8 @@ inline constexpr float weight_sum_tolerance = 1e-3f;
 
 /// Clamps negative weights to 0, rescales each vertex's weights to sum to 1, and sorts its slots largest weight
 /// first (unused slots: weight 0, joint 0). Reports the vertices that needed more than rounding.
-inline WeightReport normalize_weights(std::size_t influences, std::span<std::uint32_t> joints, std::span<float> weights) {
+inline WeightReport normalize_weights(std::size_t influences, std::span<std::uint32_t> joints,
+                                      std::span<float> weights) {
     WeightReport report;
     if (influences == 0) return report;
     const std::size_t n = weights.size() / influences;
@@ -212,8 +213,9 @@ public:
             }
         }
         arrays_.validate(skeleton_.num_joints());
-        morph_ = MorphedBind(m.morphs, vertex_of_file_, m.normals.size() == nf ? std::span<const Vec3>(m.normals)
-                                                                               : std::span<const Vec3>(), arrays_);
+        morph_ =
+            MorphedBind(m.morphs, vertex_of_file_,
+                        m.normals.size() == nf ? std::span<const Vec3>(m.normals) : std::span<const Vec3>(), arrays_);
         arrays_.morph_targets = morph_.num_targets();
         for (std::size_t i = 0; i < m.joints.size(); ++i)
             if (m.joints[i] >= skeleton_.num_joints())

@@ -21,7 +21,8 @@ public:
     /// Builds from a loader's polygons: triangulates, inserts into OpenMesh (counting refused faces), computes
     /// normals. The soup's materials become the table; a soup without materials gets one default material.
     explicit StaticSurface(const mesh::PolygonSoup& soup, NormalWeighting weighting = NormalWeighting::max1999)
-        : built_(mesh::build_mesh(soup, weighting == NormalWeighting::max1999)), materials_(soup.materials),
+        : built_(mesh::build_mesh(soup, weighting == NormalWeighting::max1999)),
+          materials_(soup.materials),
           weighting_(weighting) {
         if (materials_.empty()) materials_.emplace_back();
         if (built_.normals.size() == built_.positions.size()) {
@@ -81,9 +82,7 @@ public:
     }
 
 private:
-    void update_normals() {
-        compute_vertex_normals(built_.positions, built_.triangles, normals_, weighting_);
-    }
+    void update_normals() { compute_vertex_normals(built_.positions, built_.triangles, normals_, weighting_); }
 
     // The OpenMesh copy, made once; shared by copies of the surface until one of them moves its vertices.
     struct Lazy {

@@ -5,7 +5,6 @@
 
 namespace zahir::detail {
 
-
 // The wide loops find the next group of faces where some corner's sign byte differs from another's in a bit of
 // `any` (the families' bits), and leave the faces of that group to the scalar code. The 3n indices of n faces,
 // read as a flat array w[0..3n), and their gathered sign words g[i] = 4 bytes at sign + w[i] (the sign byte in

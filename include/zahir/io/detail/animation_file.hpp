@@ -9,8 +9,8 @@
 #include <string>
 
 #include "zahir/core/error.hpp"
-#include "zahir/io/detail/output.hpp"
 #include "zahir/core/image.hpp"
+#include "zahir/io/detail/output.hpp"
 
 namespace zahir::io::detail {
 

@@ -23,7 +23,10 @@ inline void check_finite(std::span<const float> values, std::size_t components, 
         if (!std::isfinite(values[i]))
             throw LoadError(file, what + ": element " + std::to_string(i / components) + " component " +
                                       std::to_string(i % components) + " is not finite (" +
-                                      (std::isnan(values[i]) ? "NaN" : values[i] > 0 ? "inf" : "-inf") + ")");
+                                      (std::isnan(values[i]) ? "NaN"
+                                       : values[i] > 0       ? "inf"
+                                                             : "-inf") +
+                                      ")");
 }
 
 /// The JSON numbers that become floats: each node's matrix, translation, rotation and scale, each material's

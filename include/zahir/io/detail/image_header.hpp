@@ -41,8 +41,14 @@ inline std::optional<ImageSize> jpeg(std::span<const std::uint8_t> d) {
     while (at + 4 <= d.size()) {
         if (d[at] != 0xFF) return std::nullopt;
         const std::uint8_t marker = d[at + 1];
-        if (marker == 0xFF) { ++at; continue; }  // fill byte
-        if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) { at += 2; continue; }  // no length
+        if (marker == 0xFF) {
+            ++at;
+            continue;
+        }  // fill byte
+        if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) {
+            at += 2;
+            continue;
+        }  // no length
         const std::size_t length = static_cast<std::size_t>(be(d, at + 2, 2));
         const bool sof = marker >= 0xC0 && marker <= 0xCF && marker != 0xC4 && marker != 0xC8 && marker != 0xCC;
         if (sof) {
@@ -63,8 +69,7 @@ inline std::optional<ImageSize> pnm(std::span<const std::uint8_t> d) {
         while (at < d.size() && (d[at] == ' ' || (d[at] >= '\t' && d[at] <= '\r') || d[at] == '#')) {
             if (d[at] == '#')
                 while (at < d.size() && d[at] != '\n') ++at;
-            else
-                ++at;
+            else ++at;
         }
         if (at >= d.size() || d[at] < '0' || d[at] > '9') return std::nullopt;
         for (; at < d.size() && d[at] >= '0' && d[at] <= '9' && x < (std::uint64_t{1} << 31); ++at)
@@ -124,9 +129,8 @@ inline void check_image_header(std::span<const std::uint8_t> bytes, const std::s
     if (!s) throw LoadError(name, "not a decodable image (no PNG, JPEG, BMP, GIF, PSD, PNM or TGA header)");
     check_pixel_count(s->width, s->height, name);
     if (s->width * s->height > s->most_pixels)
-        throw LoadError(name, "image header declares " + std::to_string(s->width) + " x " +
-                                  std::to_string(s->height) + " pixels, more than its " +
-                                  std::to_string(bytes.size()) + " bytes can hold");
+        throw LoadError(name, "image header declares " + std::to_string(s->width) + " x " + std::to_string(s->height) +
+                                  " pixels, more than its " + std::to_string(bytes.size()) + " bytes can hold");
 }
 
 }  // namespace zahir::io::detail

@@ -39,8 +39,10 @@ inline void check_writable_path(const std::filesystem::path& path) {
     std::error_code ec;
     const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
     const auto fst = fs::status(folder, ec);
-    if (!fs::exists(fst)) throw WriteError(path.string() + ": cannot write: folder " + folder.string() + " does not exist");
-    if (!fs::is_directory(fst)) throw WriteError(path.string() + ": cannot write: " + folder.string() + " is not a folder");
+    if (!fs::exists(fst))
+        throw WriteError(path.string() + ": cannot write: folder " + folder.string() + " does not exist");
+    if (!fs::is_directory(fst))
+        throw WriteError(path.string() + ": cannot write: " + folder.string() + " is not a folder");
     const auto st = fs::status(path, ec);
     if (fs::is_directory(st)) throw WriteError(path.string() + ": cannot write: it is a directory");
     if (fs::exists(st) && !fs::is_regular_file(st))

@@ -7,13 +7,13 @@
 
 #include <cstdint>
 #include <cstdlib>
-#include <memory>
-#include <new>
-#include <string_view>
 #include <filesystem>
 #include <fstream>
+#include <memory>
+#include <new>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 #include "zahir/core/error.hpp"

@@ -43,9 +43,11 @@ inline void gltf_clips(const tinygltf::Model& m, const GltfReader& rd, const Glt
             const auto& c = a.channels[ci];
             const std::string cw = where + " channel " + std::to_string(ci);
             if (c.sampler < 0 || static_cast<std::size_t>(c.sampler) >= a.samplers.size())
-                rd.fail(cw + ": sampler " + std::to_string(c.sampler) + " does not exist (" + std::to_string(a.samplers.size()) + " samplers)");
+                rd.fail(cw + ": sampler " + std::to_string(c.sampler) + " does not exist (" +
+                        std::to_string(a.samplers.size()) + " samplers)");
             if (c.target_node < 0 || static_cast<std::size_t>(c.target_node) >= nn)
-                rd.fail(cw + ": target node " + std::to_string(c.target_node) + " is not in the node tree (" + std::to_string(nn) + " nodes)");
+                rd.fail(cw + ": target node " + std::to_string(c.target_node) + " is not in the node tree (" +
+                        std::to_string(nn) + " nodes)");
             ChannelPath target = ChannelPath::translation;
             const bool weights = c.target_path == "weights";
             if (c.target_path == "translation") target = ChannelPath::translation;
@@ -60,8 +62,9 @@ inline void gltf_clips(const tinygltf::Model& m, const GltfReader& rd, const Glt
             }
             // A weights sampler's output holds one scalar per morph target per key (three per key for a cubic
             // spline: in-tangents, values, out-tangents, each one per target; glTF 2.0 sec. 3.11).
-            const int width = weights ? static_cast<int>(out.model.mesh.morphs[morph].targets)
-                                      : target == ChannelPath::rotation ? 4 : 3;
+            const int width = weights                           ? static_cast<int>(out.model.mesh.morphs[morph].targets)
+                              : target == ChannelPath::rotation ? 4
+                                                                : 3;
             const std::size_t si = static_cast<std::size_t>(c.sampler);
             if (sampler_slot[si] == invalid_index) {
                 const auto& s = a.samplers[si];
@@ -88,7 +91,8 @@ inline void gltf_clips(const tinygltf::Model& m, const GltfReader& rd, const Glt
                             (cubic ? ": the cubic spline needs 3 per key and target)" : ")"));
                 if (out_s.values.size() != expect)
                     rd.fail(sw + " output: " + std::to_string(out_s.values.size() / static_cast<std::size_t>(width)) +
-                            " values for " + std::to_string(n) + " keys" + (cubic ? " (cubic spline needs 3 per key)" : ""));
+                            " values for " + std::to_string(n) + " keys" +
+                            (cubic ? " (cubic spline needs 3 per key)" : ""));
                 sampler_slot[si] = static_cast<Index>(clip.samplers.size());
                 sampler_width[si] = width;
                 clip.samplers.push_back(std::move(out_s));

@@ -9,9 +9,9 @@
 
 #include <tiny_gltf.h>
 
+#include "zahir/core/image.hpp"
 #include "zahir/io/detail/stb_decode.hpp"
 #include "zahir/io/gltf/reader.hpp"
-#include "zahir/core/image.hpp"
 
 namespace zahir::io {
 
@@ -24,8 +24,7 @@ namespace detail {
 inline bool keep_data_uri_images(tinygltf::Image* image, const int index, std::string*, std::string*, int, int,
                                  const unsigned char* bytes, int size, void* user) {
     auto& kept = *static_cast<std::map<int, std::vector<std::uint8_t>>*>(user);
-    if (image->bufferView < 0 && image->uri.empty() && bytes && size > 0)
-        kept[index].assign(bytes, bytes + size);
+    if (image->bufferView < 0 && image->uri.empty() && bytes && size > 0) kept[index].assign(bytes, bytes + size);
     return true;
 }
 
@@ -50,7 +49,8 @@ inline std::shared_ptr<const Image> decode_embedded_image(const tinygltf::Model&
             warnings.push_back(what + ": buffer view " + std::to_string(v) + " lies outside its buffer (no texture)");
             return nullptr;
         }
-        bytes = std::span(m.buffers[static_cast<std::size_t>(view.buffer)].data).subspan(view.byteOffset, view.byteLength);
+        bytes =
+            std::span(m.buffers[static_cast<std::size_t>(view.buffer)].data).subspan(view.byteOffset, view.byteLength);
     } else if (const auto it = data_uris.find(static_cast<int>(index)); it != data_uris.end()) {
         bytes = it->second;
     } else {

@@ -54,7 +54,9 @@ inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesys
     for (const Part& part : parts)
         for (const auto& p : m.meshes[part.mesh].primitives) {
             std::size_t s = 0;
-            while (p.attributes.count("JOINTS_" + std::to_string(s)) && p.attributes.count("WEIGHTS_" + std::to_string(s))) ++s;
+            while (p.attributes.count("JOINTS_" + std::to_string(s)) &&
+                   p.attributes.count("WEIGHTS_" + std::to_string(s)))
+                ++s;
             if (part.node != invalid_index && m.nodes[part.node].skin >= 0) sets = std::max(sets, s);
             all_normals = all_normals && p.attributes.count("NORMAL");
             any_uvs = any_uvs || p.attributes.count("TEXCOORD_0");
@@ -65,9 +67,12 @@ inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesys
     std::map<std::size_t, std::shared_ptr<const Image>> decoded_images;  // image index -> pixels (or none)
     std::vector<std::string> image_warnings;
     const auto material_of = [&](int mi) -> Index {
-        const std::size_t key = mi >= 0 && static_cast<std::size_t>(mi) < m.materials.size() ? static_cast<std::size_t>(mi) : m.materials.size();
+        const std::size_t key = mi >= 0 && static_cast<std::size_t>(mi) < m.materials.size()
+                                    ? static_cast<std::size_t>(mi)
+                                    : m.materials.size();
         if (mi >= 0 && key == m.materials.size())
-            rd.fail("primitive material " + std::to_string(mi) + " does not exist (" + std::to_string(m.materials.size()) + " materials)");
+            rd.fail("primitive material " + std::to_string(mi) + " does not exist (" +
+                    std::to_string(m.materials.size()) + " materials)");
         if (material_slot[key] != invalid_index) return material_slot[key];
         Material mat;
         if (key < m.materials.size()) {
@@ -103,16 +108,19 @@ inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesys
     for (const Part& part : parts) {
         const auto& mesh = m.meshes[part.mesh];
         const int skin_index = part.node == invalid_index ? -1 : m.nodes[part.node].skin;
-        const std::size_t skin_joints = skin_index >= 0 ? m.skins[static_cast<std::size_t>(skin_index)].joints.size() : 0;
+        const std::size_t skin_joints =
+            skin_index >= 0 ? m.skins[static_cast<std::size_t>(skin_index)].joints.size() : 0;
         const Index joint_base = skin_index >= 0 ? skin_base[static_cast<std::size_t>(skin_index)] : 0;
         const Index rigid = part.node == invalid_index ? 0 : rigid_joint[part.node];
         GltfMorphBuilder morph(m, rd, part.node, part.mesh, sm.positions.size());
         for (std::size_t pi = 0; pi < mesh.primitives.size(); ++pi) {
             const auto& p = mesh.primitives[pi];
-            const std::string where = (part.node == invalid_index ? std::string() : "node " + std::to_string(part.node) + " ") +
-                                      "mesh " + std::to_string(part.mesh) + " primitive " + std::to_string(pi);
+            const std::string where =
+                (part.node == invalid_index ? std::string() : "node " + std::to_string(part.node) + " ") + "mesh " +
+                std::to_string(part.mesh) + " primitive " + std::to_string(pi);
             const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+                mode != TINYGLTF_MODE_TRIANGLE_FAN) {
                 static constexpr const char* names[] = {"points", "lines", "line loops", "line strips"};
                 ++skipped[mode >= 0 && mode < 4 ? names[mode] : "mode " + std::to_string(mode)];
                 continue;
@@ -172,7 +180,8 @@ inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesys
                         }
                 }
             } else {
-                for (std::size_t v = 0; v < nv; ++v) sm.joints[(base + v) * K] = rigid, sm.weights[(base + v) * K] = 1.0f;
+                for (std::size_t v = 0; v < nv; ++v)
+                    sm.joints[(base + v) * K] = rigid, sm.weights[(base + v) * K] = 1.0f;
             }
             const Index mat = material_of(p.material);
             std::vector<std::uint32_t> idx;
@@ -180,20 +189,21 @@ inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesys
                 idx = rd.uints(p.indices, where + " indices", 1);
                 for (std::size_t i = 0; i < idx.size(); ++i)
                     if (idx[i] >= nv)
-                        rd.fail(where + " indices: index " + std::to_string(idx[i]) + " at position " + std::to_string(i) +
-                                " is out of range (" + std::to_string(nv) + " vertices)");
+                        rd.fail(where + " indices: index " + std::to_string(idx[i]) + " at position " +
+                                std::to_string(i) + " is out of range (" + std::to_string(nv) + " vertices)");
             } else {
                 idx.resize(nv);
                 std::iota(idx.begin(), idx.end(), std::uint32_t{0});
             }
             const auto add = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-                sm.triangles.push_back({static_cast<Index>(base + a), static_cast<Index>(base + b), static_cast<Index>(base + c)});
+                sm.triangles.push_back(
+                    {static_cast<Index>(base + a), static_cast<Index>(base + b), static_cast<Index>(base + c)});
                 sm.triangle_material.push_back(mat);
             };
             if (mode == TINYGLTF_MODE_TRIANGLES) {
                 if (idx.size() % 3)
-                    rd.fail(where + ": " + std::to_string(idx.size()) + (p.indices >= 0 ? " indices" : " non-indexed vertices") +
-                            " is not a multiple of 3");
+                    rd.fail(where + ": " + std::to_string(idx.size()) +
+                            (p.indices >= 0 ? " indices" : " non-indexed vertices") + " is not a multiple of 3");
                 for (std::size_t i = 0; i < idx.size(); i += 3) add(idx[i], idx[i + 1], idx[i + 2]);
             } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
                 // glTF 2.0 sec. 3.7.2.1: triangle i is (i, i+1, i+2), its first two swapped for odd i.
@@ -212,8 +222,9 @@ inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesys
             sm.morphs.push_back(std::move(targets));
         }
     }
-    if (sm.triangles.empty()) rd.fail(parts.size() == 1 ? "mesh " + std::to_string(parts[0].mesh) + " has no triangles"
-                                                        : "the scene's meshes have no triangles");
+    if (sm.triangles.empty())
+        rd.fail(parts.size() == 1 ? "mesh " + std::to_string(parts[0].mesh) + " has no triangles"
+                                  : "the scene's meshes have no triangles");
     if (!all_normals) sm.normals.clear();
     info.vertices = sm.positions.size(), info.triangles = sm.triangles.size();
     info.influences = K, info.has_normals = !sm.normals.empty(), info.has_uvs = !sm.uvs.empty();
@@ -223,7 +234,8 @@ inline std::vector<Index> gltf_mesh(const ParsedGltf& parsed, const std::filesys
     if (info.skinned) {
         const WeightReport wr = normalize_weights(K, sm.joints, sm.weights);
         if (wr.renormalised)
-            warnings.push_back(std::to_string(wr.renormalised) + " vertices had weights not summing to 1 (off by more than " +
+            warnings.push_back(std::to_string(wr.renormalised) +
+                               " vertices had weights not summing to 1 (off by more than " +
                                std::to_string(weight_sum_tolerance) + "): normalised");
         if (wr.negative) warnings.push_back(std::to_string(wr.negative) + " vertices had negative weights: set to 0");
         if (wr.unweighted)

@@ -56,7 +56,8 @@ inline void parse_gltf(const std::filesystem::path& path, ParsedGltf& out) {
                                                  static_cast<unsigned int>(length), base);
             } else {
                 check_json_depth(data, file);
-                ok = loader.LoadASCIIFromString(&m, &err, &warn, data.data(), static_cast<unsigned int>(data.size()), base);
+                ok = loader.LoadASCIIFromString(&m, &err, &warn, data.data(), static_cast<unsigned int>(data.size()),
+                                                base);
             }
         } catch (const LoadError&) {
             throw;

@@ -48,14 +48,16 @@ public:
     /// `sparse`: the accessor may be sparse, and may then lack a buffer view (a base of zeros; data is null).
     AccessorView accessor(int index, const std::string& what, std::size_t components, bool sparse = false) const {
         if (index < 0 || static_cast<std::size_t>(index) >= m_.accessors.size())
-            fail(what + ": accessor " + std::to_string(index) + " does not exist (" + std::to_string(m_.accessors.size()) +
-                 " accessors)");
+            fail(what + ": accessor " + std::to_string(index) + " does not exist (" +
+                 std::to_string(m_.accessors.size()) + " accessors)");
         const auto& a = m_.accessors[static_cast<std::size_t>(index)];
         const std::string name = what + " (accessor " + std::to_string(index) + ")";
         if (a.sparse.isSparse && !sparse) fail(name + ": sparse accessors are supported only for float attributes");
-        const std::size_t comps = static_cast<std::size_t>(std::max(0, tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type))));
+        const std::size_t comps =
+            static_cast<std::size_t>(std::max(0, tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type))));
         if (comps != components)
-            fail(name + ": has " + std::to_string(comps) + " components per element, expected " + std::to_string(components));
+            fail(name + ": has " + std::to_string(comps) + " components per element, expected " +
+                 std::to_string(components));
         const std::size_t csize = component_size(a.componentType);
         if (csize == 0) fail(name + ": unknown componentType " + std::to_string(a.componentType));
         if (a.bufferView < 0 && sparse) {
@@ -72,8 +74,9 @@ public:
             fail(name + ": buffer " + std::to_string(v.buffer) + " does not exist");
         const auto& b = m_.buffers[static_cast<std::size_t>(v.buffer)];
         if (v.byteOffset > b.data.size() || v.byteLength > b.data.size() - v.byteOffset)
-            fail(name + ": bufferView " + std::to_string(a.bufferView) + " (bytes " + std::to_string(v.byteOffset) + " + " +
-                 std::to_string(v.byteLength) + ") lies beyond its buffer's " + std::to_string(b.data.size()) + " bytes");
+            fail(name + ": bufferView " + std::to_string(a.bufferView) + " (bytes " + std::to_string(v.byteOffset) +
+                 " + " + std::to_string(v.byteLength) + ") lies beyond its buffer's " + std::to_string(b.data.size()) +
+                 " bytes");
         const std::size_t elem = comps * csize;
         const std::size_t stride = v.byteStride ? v.byteStride : elem;
         if (stride < elem) fail(name + ": byteStride " + std::to_string(stride) + " is smaller than an element");
@@ -134,8 +137,11 @@ public:
             for (std::size_t k = 0; k < n; ++k) {
                 std::uint32_t i = 0;
                 if (isize == 1) i = idx[k];
-                else if (isize == 2) { std::uint16_t v; std::memcpy(&v, idx + 2 * k, 2); i = v; }
-                else std::memcpy(&i, idx + 4 * k, 4);
+                else if (isize == 2) {
+                    std::uint16_t v;
+                    std::memcpy(&v, idx + 2 * k, 2);
+                    i = v;
+                } else std::memcpy(&i, idx + 4 * k, 4);
                 if (i >= a.count || (k > 0 && i <= previous))
                     fail(name + ": sparse index " + std::to_string(i) + " at position " + std::to_string(k) +
                          " is out of range or not increasing (" + std::to_string(a.count) + " elements)");
@@ -162,15 +168,20 @@ public:
                 const unsigned char* p = a.data + i * a.stride + c * cs;
                 std::uint32_t v = 0;
                 if (cs == 1) v = *p;
-                else if (cs == 2) { std::uint16_t s; std::memcpy(&s, p, 2); v = s; }
-                else std::memcpy(&v, p, 4);
+                else if (cs == 2) {
+                    std::uint16_t s;
+                    std::memcpy(&s, p, 2);
+                    v = s;
+                } else std::memcpy(&v, p, 4);
                 out[i * components + c] = v;
             }
         return out;
     }
 
     std::size_t count(int index) const {
-        return index >= 0 && static_cast<std::size_t>(index) < m_.accessors.size() ? m_.accessors[static_cast<std::size_t>(index)].count : 0;
+        return index >= 0 && static_cast<std::size_t>(index) < m_.accessors.size()
+                   ? m_.accessors[static_cast<std::size_t>(index)].count
+                   : 0;
     }
 
 private:
@@ -192,11 +203,24 @@ private:
 
     static float component(const unsigned char* p, std::size_t c, int type) {
         switch (type) {
-            case TINYGLTF_COMPONENT_TYPE_FLOAT: { float f; std::memcpy(&f, p + 4 * c, 4); return f; }
+            case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+                float f;
+                std::memcpy(&f, p + 4 * c, 4);
+                return f;
+            }
             case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return static_cast<float>(p[c]) / 255.0f;
-            case TINYGLTF_COMPONENT_TYPE_BYTE: return std::max(static_cast<float>(static_cast<std::int8_t>(p[c])) / 127.0f, -1.0f);
-            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { std::uint16_t s; std::memcpy(&s, p + 2 * c, 2); return static_cast<float>(s) / 65535.0f; }
-            case TINYGLTF_COMPONENT_TYPE_SHORT: { std::int16_t s; std::memcpy(&s, p + 2 * c, 2); return std::max(static_cast<float>(s) / 32767.0f, -1.0f); }
+            case TINYGLTF_COMPONENT_TYPE_BYTE:
+                return std::max(static_cast<float>(static_cast<std::int8_t>(p[c])) / 127.0f, -1.0f);
+            case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+                std::uint16_t s;
+                std::memcpy(&s, p + 2 * c, 2);
+                return static_cast<float>(s) / 65535.0f;
+            }
+            case TINYGLTF_COMPONENT_TYPE_SHORT: {
+                std::int16_t s;
+                std::memcpy(&s, p + 2 * c, 2);
+                return std::max(static_cast<float>(s) / 32767.0f, -1.0f);
+            }
             default: return 0.0f;  // refused earlier: normalised ints are 8 or 16 bits
         }
     }

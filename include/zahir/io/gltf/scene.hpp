@@ -36,7 +36,8 @@ inline Trs node_trs(const tinygltf::Node& n) {
     if (n.translation.size() == 3)
         t.translation = Vec3(float(n.translation[0]), float(n.translation[1]), float(n.translation[2]));
     if (n.rotation.size() == 4)  // glTF stores XYZW
-        t.rotation = glm::normalize(glm::quat(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2])));
+        t.rotation = glm::normalize(
+            glm::quat(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2])));
     if (n.scale.size() == 3) t.scale = Vec3(float(n.scale[0]), float(n.scale[1]), float(n.scale[2]));
     return t;
 }
@@ -71,7 +72,8 @@ inline GltfSceneNodes gltf_scene_nodes(const tinygltf::Model& m, const GltfReade
     if (!m.scenes.empty()) {
         const std::size_t si = m.defaultScene >= 0 ? static_cast<std::size_t>(m.defaultScene) : 0;
         if (si >= m.scenes.size())
-            rd.fail("default scene " + std::to_string(si) + " does not exist (" + std::to_string(m.scenes.size()) + " scenes)");
+            rd.fail("default scene " + std::to_string(si) + " does not exist (" + std::to_string(m.scenes.size()) +
+                    " scenes)");
         for (const int r : m.scenes[si].nodes) {
             if (r < 0 || static_cast<std::size_t>(r) >= nn)
                 rd.fail("scene " + std::to_string(si) + ": node " + std::to_string(r) + " does not exist (" +

@@ -28,7 +28,8 @@ struct GltfJoints {
     std::vector<Index> members;      // the skeleton's nodes, in input order
 };
 
-inline GltfJoints gltf_skeleton(const tinygltf::Model& m, const GltfReader& rd, const GltfSceneNodes& scene, GltfFile& out) {
+inline GltfJoints gltf_skeleton(const tinygltf::Model& m, const GltfReader& rd, const GltfSceneNodes& scene,
+                                GltfFile& out) {
     const std::size_t nn = m.nodes.size();
     GltfInfo& info = out.info;
     const std::vector<Index>& parent = scene.parent;
@@ -55,7 +56,8 @@ inline GltfJoints gltf_skeleton(const tinygltf::Model& m, const GltfReader& rd, 
         }
         std::vector<glm::mat4> skin_ibm(skin.joints.size(), glm::mat4(1.0f));
         if (skin.inverseBindMatrices >= 0) {
-            const auto f = rd.floats(skin.inverseBindMatrices, "skin " + std::to_string(skin_index) + " inverseBindMatrices", 16);
+            const auto f =
+                rd.floats(skin.inverseBindMatrices, "skin " + std::to_string(skin_index) + " inverseBindMatrices", 16);
             if (f.size() / 16 < skin.joints.size())
                 rd.fail("skin " + std::to_string(skin_index) + ": " + std::to_string(f.size() / 16) +
                         " inverse bind matrices for " + std::to_string(skin.joints.size()) + " joints");
@@ -72,7 +74,8 @@ inline GltfJoints gltf_skeleton(const tinygltf::Model& m, const GltfReader& rd, 
             ibm.emplace_back(1.0f);
         }
     if (joint_nodes.size() > 65536)
-        rd.fail(std::to_string(joint_nodes.size()) + " joints in the scene (skins and rigid mesh nodes; 65536 supported)");
+        rd.fail(std::to_string(joint_nodes.size()) +
+                " joints in the scene (skins and rigid mesh nodes; 65536 supported)");
 
     // The skeleton: every joint and all its ancestors.
     std::vector<Index> local(nn, invalid_index);  // glTF node -> skeleton input index

@@ -107,8 +107,8 @@ namespace detail {
 /// The derivative tensor's vertex pass over [begin, end), one corner at a time: each face's C moved into the
 /// vertex's (d1, d2), summed with its corner area as weight, divided by the vertex area.
 inline void derivative_vertices(std::span<const Vec3> normals, const VertexCorners& vc, const PointAreas& areas,
-                                const PrincipalCurvatures& curv, const FaceDerivative* faces,
-                                CurvatureDerivatives& out, std::size_t begin, std::size_t end) {
+                                const PrincipalCurvatures& curv, const FaceDerivative* faces, CurvatureDerivatives& out,
+                                std::size_t begin, std::size_t end) {
     for (std::size_t v = begin; v < end; ++v) {
         std::array<float, 4> acc{0.0f, 0.0f, 0.0f, 0.0f};
         const float area = areas.vertex[v];
@@ -215,8 +215,6 @@ inline void derivative_vertices_simd(std::span<const Vec3> normals, const Vertex
 #endif
 
 }  // namespace detail
-
-
 
 /// The derivative tensor (Rusinkiewicz 2004, sec. 5): per face, the differences of the corners' II along the
 /// edges fitted by (a, b, c, d) with the F residual counted twice, then moved into each vertex's (d1, d2) and

@@ -102,8 +102,7 @@ inline float form2(float e, float f, float g, const float x[2], const float y[2]
 
 /// C(x, y, z) for the symmetric cubic form with coefficients (C111, C112, C122, C222).
 inline float form3(const std::array<float, 4>& c, const float x[2], const float y[2], const float z[2]) {
-    return c[0] * x[0] * y[0] * z[0] +
-           c[1] * (x[0] * y[0] * z[1] + x[0] * y[1] * z[0] + x[1] * y[0] * z[0]) +
+    return c[0] * x[0] * y[0] * z[0] + c[1] * (x[0] * y[0] * z[1] + x[0] * y[1] * z[0] + x[1] * y[0] * z[0]) +
            c[2] * (x[0] * y[1] * z[1] + x[1] * y[0] * z[1] + x[1] * y[1] * z[0]) + c[3] * x[1] * y[1] * z[1];
 }
 

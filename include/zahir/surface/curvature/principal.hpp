@@ -108,8 +108,8 @@ void curvature_vertices_simd(std::span<const Vec3> positions, std::span<const Ve
     using simd::F4;
     using simd::I4;
     constexpr std::size_t chunk = 256;
-    std::vector<F4> terms;                 // per corner: (ca ku, ca kuv, ca kv, ca)
-    std::vector<std::uint8_t> used;        // per corner: it took part (a fitted face of positive corner area)
+    std::vector<F4> terms;                   // per corner: (ca ku, ca kuv, ca kv, ca)
+    std::vector<std::uint8_t> used;          // per corner: it took part (a fitted face of positive corner area)
     std::vector<Vec3> fu(chunk), fw(chunk);  // the chunk's vertex frames
     const Vec3* nv = normals.data();
     const auto dot = [](F4 ax, F4 ay, F4 az, F4 bx, F4 by, F4 bz) { return ax * bx + ay * by + az * bz; };

@@ -109,8 +109,9 @@ inline void compute_view_terms_along(std::span<const Vec3> normals, const Princi
                                      const CurvatureDerivatives& deriv, const Vec3& towards_viewer, const Vec3& eye,
                                      ViewTerms& out, unsigned threads = 0) {
     out.eye = eye;
-    detail::fill_view_terms(normals.size(), threads, out,
-                            [&](std::size_t i) { return vertex_view_terms_for(i, towards_viewer, normals, curv, deriv); });
+    detail::fill_view_terms(normals.size(), threads, out, [&](std::size_t i) {
+        return vertex_view_terms_for(i, towards_viewer, normals, curv, deriv);
+    });
 }
 
 }  // namespace zahir

@@ -68,38 +68,41 @@ inline void smooth_principal_curvatures(std::span<const Vec3> positions, std::sp
                                         PrincipalCurvatures& out, unsigned threads = 0) {
     const std::size_t nv = positions.size();
     out.k1.resize(nv), out.k2.resize(nv), out.d1.resize(nv), out.d2.resize(nv), out.flags = in.flags;
-    parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
-        std::vector<std::uint32_t> stamp(nv, 0);
-        std::vector<Index> queue;
-        std::uint32_t mark = 0;
-        for (std::size_t v = begin; v < end; ++v) {
-            const Vec3 u = in.d1[v], w = in.d2[v];
-            double ku = 0, kuv = 0, kv = 0, total = 0;
-            detail::diffusion_neighbourhood(v, sigma, positions, normals, triangles, vc, areas, stamp, ++mark, queue,
-                                            [&](Index n, float wt) {
-                float r1[2], r2[2];
-                detail::basis_change(in.d1[n], in.d2[n], u, w, r1, r2);
-                ku += wt * detail::form2(in.k1[n], 0.0f, in.k2[n], r1, r1);
-                kuv += wt * detail::form2(in.k1[n], 0.0f, in.k2[n], r1, r2);
-                kv += wt * detail::form2(in.k1[n], 0.0f, in.k2[n], r2, r2);
-                total += wt;
-            });
-            if (!(total > 0.0)) {
-                out.k1[v] = in.k1[v], out.k2[v] = in.k2[v], out.d1[v] = in.d1[v], out.d2[v] = in.d2[v];
-                continue;
+    parallel_for(
+        nv, threads,
+        [&](std::size_t begin, std::size_t end) {
+            std::vector<std::uint32_t> stamp(nv, 0);
+            std::vector<Index> queue;
+            std::uint32_t mark = 0;
+            for (std::size_t v = begin; v < end; ++v) {
+                const Vec3 u = in.d1[v], w = in.d2[v];
+                double ku = 0, kuv = 0, kv = 0, total = 0;
+                detail::diffusion_neighbourhood(v, sigma, positions, normals, triangles, vc, areas, stamp, ++mark,
+                                                queue, [&](Index n, float wt) {
+                                                    float r1[2], r2[2];
+                                                    detail::basis_change(in.d1[n], in.d2[n], u, w, r1, r2);
+                                                    ku += wt * detail::form2(in.k1[n], 0.0f, in.k2[n], r1, r1);
+                                                    kuv += wt * detail::form2(in.k1[n], 0.0f, in.k2[n], r1, r2);
+                                                    kv += wt * detail::form2(in.k1[n], 0.0f, in.k2[n], r2, r2);
+                                                    total += wt;
+                                                });
+                if (!(total > 0.0)) {
+                    out.k1[v] = in.k1[v], out.k2[v] = in.k2[v], out.d1[v] = in.d1[v], out.d2[v] = in.d2[v];
+                    continue;
+                }
+                float k1, k2;
+                Vec3 d1;
+                detail::diagonalize(static_cast<float>(ku / total), static_cast<float>(kuv / total),
+                                    static_cast<float>(kv / total), u, w, k1, k2, d1);
+                const float ld = glm::length(d1);
+                d1 = (ld > 0.0f && std::isfinite(ld)) ? d1 / ld : u;
+                out.k1[v] = detail::finite_or_zero(k1, out.flags[v]);
+                out.k2[v] = detail::finite_or_zero(k2, out.flags[v]);
+                out.d1[v] = d1;
+                out.d2[v] = glm::cross(normals[v], d1);
             }
-            float k1, k2;
-            Vec3 d1;
-            detail::diagonalize(static_cast<float>(ku / total), static_cast<float>(kuv / total),
-                                static_cast<float>(kv / total), u, w, k1, k2, d1);
-            const float ld = glm::length(d1);
-            d1 = (ld > 0.0f && std::isfinite(ld)) ? d1 / ld : u;
-            out.k1[v] = detail::finite_or_zero(k1, out.flags[v]);
-            out.k2[v] = detail::finite_or_zero(k2, out.flags[v]);
-            out.d1[v] = d1;
-            out.d2[v] = glm::cross(normals[v], d1);
-        }
-    }, 256);
+        },
+        256);
 }
 
 /// Diffusion-smoothed derivative tensor: neighbours' C moved into v's (d1, d2) and averaged (not re-fitted).
@@ -110,33 +113,36 @@ inline void smooth_curvature_derivatives(std::span<const Vec3> positions, std::s
                                          unsigned threads = 0) {
     const std::size_t nv = positions.size();
     out.c.resize(nv);
-    parallel_for(nv, threads, [&](std::size_t begin, std::size_t end) {
-        std::vector<std::uint32_t> stamp(nv, 0);
-        std::vector<Index> queue;
-        std::uint32_t mark = 0;
-        for (std::size_t v = begin; v < end; ++v) {
-            std::array<double, 4> acc{0, 0, 0, 0};
-            double total = 0;
-            detail::diffusion_neighbourhood(v, sigma, positions, normals, triangles, vc, areas, stamp, ++mark, queue,
-                                            [&](Index n, float wt) {
-                float r1[2], r2[2];
-                detail::basis_change(curv.d1[n], curv.d2[n], curv.d1[v], curv.d2[v], r1, r2);
-                acc[0] += wt * detail::form3(in.c[n], r1, r1, r1);
-                acc[1] += wt * detail::form3(in.c[n], r1, r1, r2);
-                acc[2] += wt * detail::form3(in.c[n], r1, r2, r2);
-                acc[3] += wt * detail::form3(in.c[n], r2, r2, r2);
-                total += wt;
-            });
-            if (!(total > 0.0)) {
-                out.c[v] = in.c[v];
-                continue;
+    parallel_for(
+        nv, threads,
+        [&](std::size_t begin, std::size_t end) {
+            std::vector<std::uint32_t> stamp(nv, 0);
+            std::vector<Index> queue;
+            std::uint32_t mark = 0;
+            for (std::size_t v = begin; v < end; ++v) {
+                std::array<double, 4> acc{0, 0, 0, 0};
+                double total = 0;
+                detail::diffusion_neighbourhood(
+                    v, sigma, positions, normals, triangles, vc, areas, stamp, ++mark, queue, [&](Index n, float wt) {
+                        float r1[2], r2[2];
+                        detail::basis_change(curv.d1[n], curv.d2[n], curv.d1[v], curv.d2[v], r1, r2);
+                        acc[0] += wt * detail::form3(in.c[n], r1, r1, r1);
+                        acc[1] += wt * detail::form3(in.c[n], r1, r1, r2);
+                        acc[2] += wt * detail::form3(in.c[n], r1, r2, r2);
+                        acc[3] += wt * detail::form3(in.c[n], r2, r2, r2);
+                        total += wt;
+                    });
+                if (!(total > 0.0)) {
+                    out.c[v] = in.c[v];
+                    continue;
+                }
+                for (int k = 0; k < 4; ++k) {
+                    const float x = static_cast<float>(acc[k] / total);
+                    out.c[v][k] = std::isfinite(x) ? x : 0.0f;
+                }
             }
-            for (int k = 0; k < 4; ++k) {
-                const float x = static_cast<float>(acc[k] / total);
-                out.c[v][k] = std::isfinite(x) ? x : 0.0f;
-            }
-        }
-    }, 256);
+        },
+        256);
 }
 
 }  // namespace zahir

@@ -32,16 +32,16 @@ struct PointAreas {
 /// Per-vertex marks for places where the estimate is a documented placeholder rather than a fit.
 enum CurvatureFlag : std::uint8_t {
     curvature_ok = 0,
-    curvature_no_area = 1,  // no face of positive area touches the vertex (isolated, or only degenerate faces):
-                            // k1 = k2 = 0 and derivatives 0; d1, d2 are some tangent frame of the normal
-    curvature_no_fit = 2,   // faces touch it, but none could be fitted (all singular): k1 = k2 = 0
-    curvature_repaired = 4, // a non-finite intermediate (never expected) was replaced by 0
+    curvature_no_area = 1,   // no face of positive area touches the vertex (isolated, or only degenerate faces):
+                             // k1 = k2 = 0 and derivatives 0; d1, d2 are some tangent frame of the normal
+    curvature_no_fit = 2,    // faces touch it, but none could be fitted (all singular): k1 = k2 = 0
+    curvature_repaired = 4,  // a non-finite intermediate (never expected) was replaced by 0
 };
 
 /// Principal curvatures and directions per vertex.
 struct PrincipalCurvatures {
-    std::vector<float> k1, k2;    // k1 >= k2
-    std::vector<Vec3> d1, d2;     // unit, tangent, d2 = n x d1
+    std::vector<float> k1, k2;        // k1 >= k2
+    std::vector<Vec3> d1, d2;         // unit, tangent, d2 = n x d1
     std::vector<std::uint8_t> flags;  // CurvatureFlag bits
 
     std::size_t size() const { return k1.size(); }

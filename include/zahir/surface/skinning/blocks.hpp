@@ -7,8 +7,8 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -67,8 +67,8 @@ void run_blocks(const SkinningArrays& in, std::size_t begin, std::size_t end, Ve
                 Blocks&& blocks) {
     const std::size_t K = in.influences;
     const auto at = [&](std::size_t v) {
-        return BlockInput{in.px.data() + v, in.py.data() + v, in.pz.data() + v, in.nx.data() + v, in.ny.data() + v,
-                          in.nz.data() + v, in.joints.data() + v * K, in.weights.data() + v * K};
+        return BlockInput{in.px.data() + v, in.py.data() + v, in.pz.data() + v,         in.nx.data() + v,
+                          in.ny.data() + v, in.nz.data() + v, in.joints.data() + v * K, in.weights.data() + v * K};
     };
     const auto plain = [&](std::size_t b, std::size_t e) {
         const std::size_t count = (e - b) / W;
@@ -83,7 +83,8 @@ void run_blocks(const SkinningArrays& in, std::size_t begin, std::size_t end, Ve
             const std::size_t s = b + std::min(l, rest - 1);
             c[0][l] = in.px[s], c[1][l] = in.py[s], c[2][l] = in.pz[s];
             c[3][l] = in.nx[s], c[4][l] = in.ny[s], c[5][l] = in.nz[s];
-            for (std::size_t k = 0; k < K; ++k) J[l * K + k] = in.joints[s * K + k], Wt[l * K + k] = in.weights[s * K + k];
+            for (std::size_t k = 0; k < K; ++k)
+                J[l * K + k] = in.joints[s * K + k], Wt[l * K + k] = in.weights[s * K + k];
         }
         blocks(BlockInput{c[0], c[1], c[2], c[3], c[4], c[5], J.data(), Wt.data()}, std::size_t{1}, op, on);
         std::memcpy(reinterpret_cast<float*>(pos + b), op, 3 * rest * sizeof(float));
@@ -120,7 +121,7 @@ inline void store_unit_or_placeholder4(float* out, simd::F4 x, simd::F4 y, simd:
     const simd::I4 ok = (len2 > 0.0f) & (len2 < std::numeric_limits<float>::infinity());
     const simd::F4 inv = simd::splat(1.0f) / simd::sqrt(len2);
     simd::store_xyz4(out, simd::select(ok, x * inv, simd::F4{}), simd::select(ok, y * inv, simd::F4{}),
-                           simd::select(ok, z * inv, simd::splat(1.0f)));
+                     simd::select(ok, z * inv, simd::splat(1.0f)));
 }
 
 #if ZAHIR_HAS_AVX2_PATH
@@ -131,7 +132,7 @@ ZAHIR_TARGET_AVX2_FMA inline void store_unit_or_placeholder8(float* out, simd::F
     const simd::I8 ok = (len2 > 0.0f) & (len2 < std::numeric_limits<float>::infinity());
     const F8 inv = simd::splat8(1.0f) / simd::sqrt(len2);
     simd::store_xyz8(out, simd::select(ok, x * inv, F8{}), simd::select(ok, y * inv, F8{}),
-                           simd::select(ok, z * inv, simd::splat8(1.0f)));
+                     simd::select(ok, z * inv, simd::splat8(1.0f)));
 }
 ZAHIR_TARGET_AVX2_FMA inline simd::I8 sign_bit8() { return simd::I8{} + static_cast<int>(0x80000000u); }
 #endif

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -162,8 +162,8 @@ struct DualQuaternion {
 
 private:
     template <bool Rigid>
-    static void skin_range(const SkinningArrays& in, const JointData* __restrict D, std::size_t begin,
-                           std::size_t end, Vec3* __restrict pos, Vec3* __restrict nrm) {
+    static void skin_range(const SkinningArrays& in, const JointData* __restrict D, std::size_t begin, std::size_t end,
+                           Vec3* __restrict pos, Vec3* __restrict nrm) {
         const std::size_t K = in.influences;
         const std::uint16_t* __restrict J = in.joints.data();
         const float* __restrict W = in.weights.data();
@@ -248,7 +248,8 @@ private:
                     }
                     if constexpr (!Rigid) {
                         const F4 ws = simd::splat(w);
-                        if (k == 0) s0 = ws * simd::load(d.s), s1 = ws * simd::load(d.s + 4), s2 = ws * simd::load(d.s + 8);
+                        if (k == 0)
+                            s0 = ws * simd::load(d.s), s1 = ws * simd::load(d.s + 4), s2 = ws * simd::load(d.s + 8);
                         else s0 += ws * simd::load(d.s), s1 += ws * simd::load(d.s + 4), s2 += ws * simd::load(d.s + 8);
                     }
                 }
@@ -294,9 +295,9 @@ private:
             const F4 tz = 2.0f * (bw * ez - ew * bz + (bx * ey - by * ex));
             const F4 inv = simd::splat(1.0f) / n;
             simd::store_xyz4(pos + 3 * o, (r00 * x + r01 * y + r02 * z + tx) * inv,
-                                   (r10 * x + r11 * y + r12 * z + ty) * inv, (r20 * x + r21 * y + r22 * z + tz) * inv);
+                             (r10 * x + r11 * y + r12 * z + ty) * inv, (r20 * x + r21 * y + r22 * z + tz) * inv);
             detail::store_unit_or_placeholder4(nrm + 3 * o, r00 * ux + r01 * uy + r02 * uz,
-                                                       r10 * ux + r11 * uy + r12 * uz, r20 * ux + r21 * uy + r22 * uz);
+                                               r10 * ux + r11 * uy + r12 * uz, r20 * ux + r21 * uy + r22 * uz);
         }
     }
 
@@ -316,9 +317,9 @@ private:
             const std::size_t o = 8 * blk;
             const std::uint16_t* __restrict J = in.joints + o * K;
             const float* __restrict W = in.weights + o * K;
-            F8 q[8];      // per vertex [b0 | be], then (after the transpose) bw bx by bz ew ex ey ez
-            F8 sa[8];     // rows 0-1 of the blended S (non-rigid only)
-            F4 sb[8];     // row 2
+            F8 q[8];   // per vertex [b0 | be], then (after the transpose) bw bx by bz ew ex ey ez
+            F8 sa[8];  // rows 0-1 of the blended S (non-rigid only)
+            F4 sb[8];  // row 2
             // Weights broadcast with _mm256_set1_ps (splat8, F8{} + w, costs an add: 0 + w is not w when w is -0).
 #pragma GCC unroll 8  // whole (measured: ~14% less time)
             for (std::size_t l = 0; l < 8; ++l) {
@@ -329,11 +330,16 @@ private:
                     const JointData& d = D[j];
                     const float w = W[l * K + k];
                     if (k == 0) b = _mm256_set1_ps(w) * simd::load8(d.q0);
-                    else b = fma(_mm256_set1_ps(detail::with_sign(w, opposite_of<Table>(D, H, J[l * K], j))),
-                                 simd::load8(d.q0), b);
+                    else
+                        b = fma(_mm256_set1_ps(detail::with_sign(w, opposite_of<Table>(D, H, J[l * K], j))),
+                                simd::load8(d.q0), b);
                     if constexpr (!Rigid) {
-                        if (k == 0) s01 = _mm256_set1_ps(w) * simd::load8(d.s), s2 = simd::low(_mm256_set1_ps(w)) * simd::load(d.s + 8);
-                        else s01 = fma(_mm256_set1_ps(w), simd::load8(d.s), s01), s2 = fma(simd::low(_mm256_set1_ps(w)), simd::load(d.s + 8), s2);
+                        if (k == 0)
+                            s01 = _mm256_set1_ps(w) * simd::load8(d.s),
+                            s2 = simd::low(_mm256_set1_ps(w)) * simd::load(d.s + 8);
+                        else
+                            s01 = fma(_mm256_set1_ps(w), simd::load8(d.s), s01),
+                            s2 = fma(simd::low(_mm256_set1_ps(w)), simd::load(d.s + 8), s2);
                     }
                 }
                 q[l] = b;
@@ -377,11 +383,11 @@ private:
             const F8 tz = 2.0f * (fms(bw, ez, ew * bz) + fms(bx, ey, by * ex));
             const F8 inv = simd::splat8(1.0f) / n;
             simd::store_xyz8(pos + 3 * o, fma(r00, x, fma(r01, y, fma(r02, z, tx))) * inv,
-                                   fma(r10, x, fma(r11, y, fma(r12, z, ty))) * inv,
-                                   fma(r20, x, fma(r21, y, fma(r22, z, tz))) * inv);
+                             fma(r10, x, fma(r11, y, fma(r12, z, ty))) * inv,
+                             fma(r20, x, fma(r21, y, fma(r22, z, tz))) * inv);
             detail::store_unit_or_placeholder8(nrm + 3 * o, fma(r00, ux, fma(r01, uy, r02 * uz)),
-                                                       fma(r10, ux, fma(r11, uy, r12 * uz)),
-                                                       fma(r20, ux, fma(r21, uy, r22 * uz)));
+                                               fma(r10, ux, fma(r11, uy, r12 * uz)),
+                                               fma(r20, ux, fma(r21, uy, r22 * uz)));
         }
     }
 #endif

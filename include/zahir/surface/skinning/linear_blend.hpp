@@ -6,8 +6,8 @@
 #include <cmath>
 #include <concepts>
 #include <cstddef>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <span>
 #include <stdexcept>
@@ -135,8 +135,8 @@ private:
         if constexpr (KC != 0) K = KC;
         for (std::size_t b = 0; b < count; ++b) {
             const std::size_t o = 4 * b;
-            skin4<KC>(K, D, in.px + o, in.py + o, in.pz + o, in.nx + o, in.ny + o, in.nz + o,
-                              in.joints + o * K, in.weights + o * K, pos + 3 * o, nrm + 3 * o);
+            skin4<KC>(K, D, in.px + o, in.py + o, in.pz + o, in.nx + o, in.ny + o, in.nz + o, in.joints + o * K,
+                      in.weights + o * K, pos + 3 * o, nrm + 3 * o);
         }
     }
 
@@ -167,7 +167,7 @@ private:
         simd::transpose(a20, a21, a22, t2);
         const F4 x = simd::load(px), y = simd::load(py), z = simd::load(pz);
         simd::store_xyz4(pos, a00 * x + a01 * y + a02 * z + t0, a10 * x + a11 * y + a12 * z + t1,
-                               a20 * x + a21 * y + a22 * z + t2);
+                         a20 * x + a21 * y + a22 * z + t2);
         // Columns c0 = (a00, a10, a20), c1, c2; cofactor columns k0 = c1 x c2, k1 = c2 x c0, k2 = c0 x c1.
         const F4 k0x = a11 * a22 - a21 * a12, k0y = a21 * a02 - a01 * a22, k0z = a01 * a12 - a11 * a02;
         const F4 k1x = a12 * a20 - a22 * a10, k1y = a22 * a00 - a02 * a20, k1z = a02 * a10 - a12 * a00;
@@ -218,8 +218,8 @@ private:
             const F8 a20 = c[0], a21 = c[1], a22 = c[2], t2 = c[3];
             const F8 x = simd::load8(in.px + o), y = simd::load8(in.py + o), z = simd::load8(in.pz + o);
             simd::store_xyz8(pos + 3 * o, simd::fma(a00, x, simd::fma(a01, y, simd::fma(a02, z, t0))),
-                                   simd::fma(a10, x, simd::fma(a11, y, simd::fma(a12, z, t1))),
-                                   simd::fma(a20, x, simd::fma(a21, y, simd::fma(a22, z, t2))));
+                             simd::fma(a10, x, simd::fma(a11, y, simd::fma(a12, z, t1))),
+                             simd::fma(a20, x, simd::fma(a21, y, simd::fma(a22, z, t2))));
             const F8 k0x = simd::fms(a11, a22, a21 * a12), k0y = simd::fms(a21, a02, a01 * a22),
                      k0z = simd::fms(a01, a12, a11 * a02);
             const F8 k1x = simd::fms(a12, a20, a22 * a10), k1y = simd::fms(a22, a00, a02 * a20),
@@ -229,10 +229,10 @@ private:
             const F8 det = simd::fma(a00, k0x, simd::fma(a10, k0y, a20 * k0z));
             const simd::I8 flip = (det < 0.0f) & detail::sign_bit8();
             const F8 ux = simd::load8(in.nx + o), uy = simd::load8(in.ny + o), uz = simd::load8(in.nz + o);
-            detail::store_unit_or_placeholder8(
-                nrm + 3 * o, simd::flip_sign(simd::fma(k0x, ux, simd::fma(k1x, uy, k2x * uz)), flip),
-                simd::flip_sign(simd::fma(k0y, ux, simd::fma(k1y, uy, k2y * uz)), flip),
-                simd::flip_sign(simd::fma(k0z, ux, simd::fma(k1z, uy, k2z * uz)), flip));
+            detail::store_unit_or_placeholder8(nrm + 3 * o,
+                                               simd::flip_sign(simd::fma(k0x, ux, simd::fma(k1x, uy, k2x * uz)), flip),
+                                               simd::flip_sign(simd::fma(k0y, ux, simd::fma(k1y, uy, k2y * uz)), flip),
+                                               simd::flip_sign(simd::fma(k0z, ux, simd::fma(k1z, uy, k2z * uz)), flip));
         }
     }
 #endif
@@ -266,7 +266,8 @@ private:
             const __m512 a00 = r[0], a01 = r[1], a02 = r[2], t0 = r[3], a10 = r[4], a11 = r[5], a12 = r[6], t1 = r[7];
             const __m512 a20 = r[8], a21 = r[9], a22 = r[10], t2 = r[11];
             const __m512 x = _mm512_loadu_ps(in.px + o), y = _mm512_loadu_ps(in.py + o), z = _mm512_loadu_ps(in.pz + o);
-            simd::store_xyz16(pos + 3 * o, _mm512_fmadd_ps(a00, x, _mm512_fmadd_ps(a01, y, _mm512_fmadd_ps(a02, z, t0))),
+            simd::store_xyz16(pos + 3 * o,
+                              _mm512_fmadd_ps(a00, x, _mm512_fmadd_ps(a01, y, _mm512_fmadd_ps(a02, z, t0))),
                               _mm512_fmadd_ps(a10, x, _mm512_fmadd_ps(a11, y, _mm512_fmadd_ps(a12, z, t1))),
                               _mm512_fmadd_ps(a20, x, _mm512_fmadd_ps(a21, y, _mm512_fmadd_ps(a22, z, t2))));
             const __m512 k0x = _mm512_fmsub_ps(a11, a22, _mm512_mul_ps(a21, a12));
@@ -279,14 +280,16 @@ private:
             const __m512 k2y = _mm512_fmsub_ps(a20, a01, _mm512_mul_ps(a00, a21));
             const __m512 k2z = _mm512_fmsub_ps(a00, a11, _mm512_mul_ps(a10, a01));
             const __m512 det = _mm512_fmadd_ps(a00, k0x, _mm512_fmadd_ps(a10, k0y, _mm512_mul_ps(a20, k0z)));
-            const __m512 ux = _mm512_loadu_ps(in.nx + o), uy = _mm512_loadu_ps(in.ny + o), uz = _mm512_loadu_ps(in.nz + o);
+            const __m512 ux = _mm512_loadu_ps(in.nx + o), uy = _mm512_loadu_ps(in.ny + o),
+                         uz = _mm512_loadu_ps(in.nz + o);
             const __m512 mx = _mm512_fmadd_ps(k0x, ux, _mm512_fmadd_ps(k1x, uy, _mm512_mul_ps(k2x, uz)));
             const __m512 my = _mm512_fmadd_ps(k0y, ux, _mm512_fmadd_ps(k1y, uy, _mm512_mul_ps(k2y, uz)));
             const __m512 mz = _mm512_fmadd_ps(k0z, ux, _mm512_fmadd_ps(k1z, uy, _mm512_mul_ps(k2z, uz)));
             // unit_or_placeholder: (s m) / |m| = s (m / |m|) exactly, so the sign s goes on 1 / |m| (one op,
             // not three); lanes with |m|^2 zero or not finite get (0, 0, 1).
             const __m512 len2 = _mm512_fmadd_ps(mx, mx, _mm512_fmadd_ps(my, my, _mm512_mul_ps(mz, mz)));
-            const __mmask16 ok = _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(len2, zero, _CMP_GT_OQ), len2, inf, _CMP_LT_OQ);
+            const __mmask16 ok =
+                _mm512_mask_cmp_ps_mask(_mm512_cmp_ps_mask(len2, zero, _CMP_GT_OQ), len2, inf, _CMP_LT_OQ);
             __m512 inv = _mm512_div_ps(one, simd::sqrt16(len2));
             inv = _mm512_mask_xor_ps(inv, _mm512_cmp_ps_mask(det, zero, _CMP_LT_OQ), inv, sign);
             simd::store_xyz16(nrm + 3 * o, _mm512_maskz_mul_ps(ok, mx, inv), _mm512_maskz_mul_ps(ok, my, inv),

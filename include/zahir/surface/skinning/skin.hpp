@@ -33,9 +33,9 @@ void skin_vertices(const SkinningArrays& in, std::span<const typename M::JointDa
 
 /// The same on a chosen path (for methods whose skin() takes one, as LinearBlend and DualQuaternion do).
 template <SkinningMethod M>
-    requires requires(const SkinningArrays& in, std::span<const typename M::JointData> d, Vec3* p, SkinPath path) {
-        M::skin(in, d, std::size_t{0}, std::size_t{0}, p, p, path);
-    }
+requires requires(const SkinningArrays& in, std::span<const typename M::JointData> d, Vec3* p, SkinPath path) {
+    M::skin(in, d, std::size_t{0}, std::size_t{0}, p, p, path);
+}
 void skin_vertices(const SkinningArrays& in, std::span<const typename M::JointData> joints, std::span<Vec3> positions,
                    std::span<Vec3> normals, unsigned threads, SkinPath path) {
     const std::size_t n = in.num_vertices();
