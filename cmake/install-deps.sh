@@ -17,9 +17,10 @@ libtinygltf-dev nlohmann-json3-dev
 doctest-dev libbenchmark-dev
 gifsicle
 libtomlplusplus-dev parallel"
-# `install-deps.sh fuzz`: also clang and its runtimes for the libFuzzer targets (the fuzz preset, CI)
+# `install-deps.sh fuzz`: also clang and its runtimes for the libFuzzer targets (the fuzz preset, CI), and
+# clang-format for CI's layout check (.ci/format-check)
 if [ "${1:-}" = "fuzz" ]; then
-    packages="$packages clang libclang-rt-14-dev"
+    packages="$packages clang libclang-rt-14-dev clang-format"
 fi
 
 missing=""
