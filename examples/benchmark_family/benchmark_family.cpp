@@ -2,11 +2,17 @@
 // the library's own rows use, with the machine's memory floor printed beside them:
 //   build/release/bin/benchmark_family --benchmark_repetitions=5            (the shared meshes, if found)
 //   build/release/bin/benchmark_family data/spot/spot_triangulated.obj       (your meshes)
-// Rows: family/MESH/builtin is Silhouette through FrameExtractor (one sign pass, n.v only where lines are);
-// family/MESH/yours is the same silhouette written as a user's ContourFunction, through ContourExtractor over
-// full view terms; floor/triad is the memory bandwidth. Bytes per row: what a frame must read at least once
-// (position and normal per vertex, three indices per face), so bytes_per_second against the triad's shows how
-// far each is from the floor.
+// Rows, each on 1 and 2 threads (the last number of the name):
+// - family/MESH/builtin: Silhouette through FrameExtractor<> (one sign pass, n.v only where lines are);
+// - family/MESH/yours: the same silhouette written as a user's FrameFunction (MySilhouette below), through the same
+//   frame path by the same door (its sign from the sign pass's n.v bit, as the built-in's);
+// - family/MESH/yours_own_sign: the same with SignSource::value (its sign from value_at at every vertex: what a
+//   family whose value is not n.v's or kr's sign uses);
+// - family/MESH/yours_view_terms: MySilhouette as a ContourFunction, through ContourExtractor over full view terms;
+// - floor/triad: the memory bandwidth.
+// Bytes per row: what a frame must read at least once (position and normal per vertex, three indices per face),
+// so bytes_per_second against the triad's shows how far each is from the floor. To compare rows, run them
+// interleaved: --benchmark_repetitions=9 --benchmark_enable_random_interleaving=true, and read the medians.
 
 #include <benchmark/benchmark.h>
 
@@ -27,14 +33,21 @@ namespace {
 
 using namespace zahir;
 
-// Your family: here the silhouette, the zero set of n.v, written from the ContourFunction concept alone.
+// Your family: here the silhouette, the zero set of n.v, written from the library's concepts alone: FrameFunction
+// (value_at, sign_source: the frame path) and ContourFunction (values: per-vertex values over full view terms).
 struct MySilhouette {
-    static constexpr LineFamily family = LineFamily::silhouette;
+    static constexpr LineFamily family{"my_silhouette", 0x000000};
     static constexpr bool cull_back_faces = false;
+    static constexpr SignSource sign_source = SignSource::ndotv;  // its value has n.v's sign: the sign pass's bit
+    float value_at(const VertexViewTerms& t) const { return t.ndotv; }
     template <class S>
     void values(const S&, const ViewTerms& terms, std::span<float> out) const {
         std::copy(terms.ndotv.begin(), terms.ndotv.end(), out.begin());
     }
+};
+// The same, its sign bits made from value_at at every vertex.
+struct MySilhouetteOwnSign : MySilhouette {
+    static constexpr SignSource sign_source = SignSource::value;
 };
 
 // `points`: the mean over the orbit's views, counted once before timing, so the two rows can be compared (the same
@@ -46,9 +59,12 @@ void set_counters(benchmark::State& state, const StaticSurface& s, double points
                             static_cast<std::int64_t>(24 * s.num_vertices() + 12 * s.num_faces()));
 }
 
-void builtin(benchmark::State& state, const StaticSurface* s) {
+/// A family through FrameExtractor on state.range(0) threads (Families{}: the family, or a variant's first one).
+template <class Families>
+void frame_row(benchmark::State& state, const StaticSurface* s) {
     const auto views = bench::orbit_views(s->bounding_sphere());
-    const FrameExtractor<> extractor({Silhouette{}});
+    FrameExtractor<LinearCrossing, Families> extractor({Families{}});
+    extractor.threads(static_cast<unsigned>(state.range(0)));
     std::vector<std::vector<Polyline>> lines;
     double points = 0.0;
     for (const LineView& view : views) {
@@ -63,7 +79,9 @@ void builtin(benchmark::State& state, const StaticSurface* s) {
     set_counters(state, *s, points);
 }
 
-void yours(benchmark::State& state, const StaticSurface* s) {
+/// MySilhouette through ContourExtractor over full view terms on state.range(0) threads.
+void view_terms_row(benchmark::State& state, const StaticSurface* s) {
+    set_default_threads(static_cast<unsigned>(state.range(0)));
     const auto views = bench::orbit_views(s->bounding_sphere());
     const ContourExtractor<MySilhouette> extractor;
     ViewTerms terms;
@@ -81,11 +99,20 @@ void yours(benchmark::State& state, const StaticSurface* s) {
         benchmark::DoNotOptimize(lines.data());
     }
     set_counters(state, *s, points);
+    set_default_threads(0);
 }
 
 void register_mesh(const std::string& name, const StaticSurface* s) {
-    benchmark::RegisterBenchmark(("family/" + name + "/builtin").c_str(), builtin, s)->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark(("family/" + name + "/yours").c_str(), yours, s)->Unit(benchmark::kMillisecond);
+    const auto row = [&](const char* what, void (*fn)(benchmark::State&, const StaticSurface*)) {
+        benchmark::RegisterBenchmark(("family/" + name + "/" + what).c_str(), fn, s)
+            ->Arg(1)
+            ->Arg(2)
+            ->Unit(benchmark::kMillisecond);
+    };
+    row("builtin", frame_row<FrameFamily>);  // the default family set, holding Silhouette
+    row("yours", frame_row<MySilhouette>);
+    row("yours_own_sign", frame_row<MySilhouetteOwnSign>);
+    row("yours_view_terms", view_terms_row);
 }
 
 }  // namespace

@@ -33,3 +33,4 @@ zahir_failtest(visibility_no_apply "VisibilityPolicy: the visibility type has no
 zahir_failtest(segment_family_return "SegmentFamily: .lines.const S&, const ViewTerms&. const. must return")
 zahir_failtest(image_filter_hook "ImageFilter: the optional hook .set_uniforms. must be callable as")
 zahir_failtest(render_pass_no_run "RenderPass: a pass type of this Pipeline has no member .void run")
+zahir_failtest(frame_family_no_value_at "FrameFunction: the family type has no member .float value_at")

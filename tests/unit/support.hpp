@@ -2,7 +2,9 @@
 // Test support: temporary files, data folders, and generated meshes whose geometry is known exactly.
 
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include <doctest/doctest.h>
+#include <glm/geometric.hpp>
 
 #include "zahir/contour/polyline.hpp"
 #include "zahir/mesh/polygon_soup.hpp"
@@ -195,6 +198,24 @@ inline mesh::PolygonSoup ellipsoid(int levels, double a, double b, double c) {
     mesh::PolygonSoup soup = icosphere(levels, 1.0f);
     for (auto& p : soup.positions) p = Vec3(DVec3(p) * DVec3(a, b, c));
     return soup;
+}
+
+/// Every field of every point of `lines`, in order, as bits, with each line's size and closed flag (to compare two
+/// sets of lines bit for bit).
+inline std::vector<std::uint32_t> line_bits(const std::vector<Polyline>& lines) {
+    std::vector<std::uint32_t> out;
+    const auto b = [&](float x) { out.push_back(std::bit_cast<std::uint32_t>(x)); };
+    for (const Polyline& l : lines) {
+        out.push_back(static_cast<std::uint32_t>(l.points.size()));
+        out.push_back(l.closed ? 1u : 0u);
+        for (const LinePoint& p : l.points) {
+            out.insert(out.end(), {p.edge[0], p.edge[1], p.face});
+            for (const float x : {p.t, p.position.x, p.position.y, p.position.z, p.normal.x, p.normal.y, p.normal.z,
+                                  p.value, p.test, p.ndotv, p.depth})
+                b(x);
+        }
+    }
+    return out;
 }
 
 /// Same chain structure (count, closed, length, edges, faces) and points within `tol` of each other. The two paths

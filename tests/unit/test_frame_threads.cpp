@@ -17,23 +17,6 @@ using namespace zahir;
 
 namespace {
 
-/// Every field of every point of `lines`, in order, as bits, with each line's size and closed flag.
-std::vector<std::uint32_t> bits_of(const std::vector<Polyline>& lines) {
-    std::vector<std::uint32_t> out;
-    const auto b = [&](float x) { out.push_back(std::bit_cast<std::uint32_t>(x)); };
-    for (const Polyline& l : lines) {
-        out.push_back(static_cast<std::uint32_t>(l.points.size()));
-        out.push_back(l.closed ? 1u : 0u);
-        for (const LinePoint& p : l.points) {
-            out.insert(out.end(), {p.edge[0], p.edge[1], p.face});
-            for (const float x : {p.t, p.position.x, p.position.y, p.position.z, p.normal.x, p.normal.y, p.normal.z,
-                                  p.value, p.test, p.ndotv, p.depth})
-                b(x);
-        }
-    }
-    return out;
-}
-
 /// Lines of four families over `views` on 1, 2 and 3 threads: the same bits. Returns the points compared.
 std::size_t compare_threads(const StaticSurface& s, const std::vector<LineView>& views) {
     const float fs = s.feature_size();
@@ -48,9 +31,9 @@ std::size_t compare_threads(const StaticSurface& s, const std::vector<LineView>&
         REQUIRE(a.size() == families.size());
         for (std::size_t k = 0; k < families.size(); ++k) {
             CAPTURE(k);
-            const auto ba = bits_of(a[k]);
-            CHECK(ba == bits_of(b[k]));
-            CHECK(ba == bits_of(c[k]));
+            const auto ba = test::line_bits(a[k]);
+            CHECK(ba == test::line_bits(b[k]));
+            CHECK(ba == test::line_bits(c[k]));
             for (const Polyline& l : a[k]) points += l.points.size();
         }
         CHECK(one.skipped_faces() == two.skipped_faces());

@@ -49,15 +49,14 @@ public:
     }
 
     /// Without view terms: the frame path (n.v, kr and D_w kr only where the lines are; see FrameExtractor) for
-    /// the families it knows with a linear crossing, else the full view terms (with curvature when the family
-    /// needs it). Extract several families of one view with one FrameExtractor, or from one ViewTerms.
+    /// a FrameFunction (built-in or yours) with a linear crossing, else the full view terms (with curvature when the
+    /// family needs it). Extract several families of one view with one FrameExtractor, or from one ViewTerms.
     template <TopologicalSurface S>
     std::vector<Polyline> extract(const S& surface, const LineView& view) const {
         static_assert(detail::check_line_family<Function, S>());
         static_assert(detail::check_visibility_policy<Visibility, S>());
-        if constexpr (is_frame_family<Function> && !HermiteZeroCrossing<Crossing>) {
-            const FrameFamily family = function_;
-            detail::extract_frame(surface, view, std::span<const FrameFamily>(&family, 1), crossing_, frame_scratch_,
+        if constexpr (FrameFunction<Function> && !HermiteZeroCrossing<Crossing>) {
+            detail::extract_frame(surface, view, std::span<const Function>(&function_, 1), crossing_, frame_scratch_,
                                   frame_out_);
             std::vector<Polyline> lines = std::move(frame_out_[0]);
             visibility_.apply(surface, view, lines);

@@ -1,12 +1,15 @@
 #pragma once
-// Named checks of the contour concepts (line families, crossings, visibility policies), as Eigen's named static
-// assertions: where a family type is first used (ContourExtractor::extract), a static_assert per member says which one
+// Named checks of the contour concepts (line families, frame families, crossings, visibility policies), as Eigen's
+// named static assertions: where a family type is first used (ContourExtractor::extract, FrameExtractor), a
+// static_assert per member says which one
 // is missing and of which concept, instead of "no matching function" or a constraint trace that names the member only
 // with -fconcepts-diagnostics-depth=3.
 
 #include <concepts>
 #include <span>
 #include <string_view>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "zahir/contour/functions.hpp"
@@ -67,6 +70,62 @@ consteval bool check_line_family() {
                 "std::span<float>) const` (one value per vertex, the line kept where >= 0)");
     }
     return true;
+}
+
+/// Checks F against FrameFunction (contour/functions.hpp), the door of the frame path, one static_assert per member.
+/// Always true: the assertions are the check.
+template <class F>
+consteval bool check_frame_function() {
+    static_assert(
+        requires {
+            { F::family } -> std::convertible_to<LineFamily>;
+        },
+        "zahir::FrameFunction: the family type has no `static constexpr LineFamily family` (which lines it draws, "
+        "and their default style)");
+    static_assert(
+        requires {
+            { F::cull_back_faces } -> std::convertible_to<bool>;
+        },
+        "zahir::FrameFunction: the family type has no `static constexpr bool cull_back_faces` (whether faces with "
+        "no corner towards the eye are skipped)");
+    static_assert(
+        requires { typename std::integral_constant<SignSource, F::sign_source>; },
+        "zahir::FrameFunction: the family type has no `static constexpr SignSource sign_source` (where the face "
+        "scan reads its value's sign: SignSource::value, or ndotv / kr_sin2 when the value has that sign)");
+    static_assert(
+        requires(const F& f, const VertexViewTerms& t) {
+            { f.value_at(t) } -> std::convertible_to<float>;
+        },
+        "zahir::FrameFunction: the family type has no member `float value_at(const VertexViewTerms& t) const` "
+        "(its value at a vertex from t.ndotv, and t.kr and t.dwkr with needs_curvature; the line is its zero set)");
+    if constexpr (
+        requires { &F::test_at; } || requires { &F::test; })
+        static_assert(
+            requires(const F& f, const VertexViewTerms& t) {
+                { f.test_at(t) } -> std::convertible_to<float>;
+            },
+            "zahir::FilteredSignPassFunction: a frame family's test is named `float test_at(const VertexViewTerms& "
+            "t) const` (the line kept where it is >= 0)");
+    if constexpr (requires { typename std::integral_constant<SignSource, F::sign_source>; })
+        static_assert(F::sign_source != SignSource::kr_sin2 || needs_curvature<F>,
+                      "zahir::FrameFunction: a family with sign_source SignSource::kr_sin2 reads kr: it needs "
+                      "`static constexpr bool needs_curvature = true`");
+    return true;
+}
+
+template <class T>
+inline constexpr bool is_variant = false;
+template <class... Ts>
+inline constexpr bool is_variant<std::variant<Ts...>> = true;
+
+/// Checks the family set of a FrameExtractor: one FrameFunction type, or a std::variant of them (each checked).
+template <class Families>
+consteval bool check_frame_families() {
+    if constexpr (is_variant<Families>)
+        return []<class... Fs>(std::variant<Fs...>*) {
+            return (check_frame_function<Fs>() && ...);
+        }(static_cast<Families*>(nullptr));
+    else return check_frame_function<Families>();
 }
 
 /// Checks Z against ZeroCrossing: a call giving t in [0, 1] from the two end values (or with their derivatives).

@@ -6,7 +6,9 @@
 
 #include <span>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -14,6 +16,7 @@
 
 #include "zahir/contour/chaining.hpp"
 #include "zahir/contour/face_scan.hpp"
+#include "zahir/contour/family_checks.hpp"
 #include "zahir/contour/functions.hpp"
 #include "zahir/contour/sign_pass.hpp"
 #include "zahir/contour/view.hpp"
@@ -21,20 +24,10 @@
 
 namespace zahir {
 
-/// The families the frame path draws: those whose value and test are per-vertex expressions of n.v, kr and
-/// D_w kr (contour/functions.hpp's SignPassFunction).
+/// The built-in families of the frame path, its default family set. Any FrameFunction (contour/functions.hpp)
+/// enters the frame path the same way: FrameExtractor<LinearCrossing, std::variant<Silhouette, YourFamily>>, or
+/// FrameExtractor<LinearCrossing, YourFamily> for one type.
 using FrameFamily = std::variant<Silhouette, LocallyVisibleSilhouette, SuggestiveContour, SuggestiveHighlight>;
-
-template <class F>
-inline constexpr bool is_frame_family = false;
-template <>
-inline constexpr bool is_frame_family<Silhouette> = true;
-template <>
-inline constexpr bool is_frame_family<LocallyVisibleSilhouette> = true;
-template <>
-inline constexpr bool is_frame_family<SuggestiveContour> = true;
-template <>
-inline constexpr bool is_frame_family<SuggestiveHighlight> = true;
 
 /// Buffers the frame path reuses from frame to frame.
 struct FrameScratch {
@@ -48,17 +41,28 @@ struct FrameScratch {
 
 namespace detail {
 
-inline bool frame_needs_curvature(std::span<const FrameFamily> families) {
+/// fn(family) for one element of a family set: the alternative a std::variant holds, or the family itself.
+template <class E, class Fn>
+decltype(auto) visit_family(const E& e, Fn&& fn) {
+    if constexpr (is_variant<E>) return std::visit(std::forward<Fn>(fn), e);
+    else return std::forward<Fn>(fn)(e);
+}
+
+/// The family type of visit_family's argument.
+template <class G>
+using family_of = std::remove_cvref_t<G>;
+
+template <class Range>
+bool frame_needs_curvature(const Range& families) {
     bool any = false;
     for (const auto& f : families)
-        any |= std::visit([](const auto& g) { return needs_curvature<std::decay_t<decltype(g)>>; }, f);
+        any |= visit_family(f, [](const auto& g) { return needs_curvature<family_of<decltype(g)>>; });
     return any;
 }
 
 /// What the sign pass of a frame reads: curvature when a family needs it or `with_curvature`.
-template <TopologicalSurface S>
-SignPassInput frame_sign_input(const S& surface, const LineView& view, std::span<const FrameFamily> families,
-                               bool with_curvature) {
+template <TopologicalSurface S, class Range>
+SignPassInput frame_sign_input(const S& surface, const LineView& view, const Range& families, bool with_curvature) {
     SignPassInput in{surface.positions(), surface.normals(), nullptr, nullptr, view.eye};
     if (with_curvature || frame_needs_curvature(families)) {
         // A surface that caches its curvature (SurfaceBase; contour/ridges.hpp's CurvedSurface).
@@ -82,50 +86,98 @@ SignPassInput frame_sign_input(const S& surface, const LineView& view, std::span
     return in;
 }
 
-/// Where each family reads its sign in the sign byte, and whether it culls back faces.
-inline std::vector<SignSelect> frame_selects(std::span<const FrameFamily> families) {
-    std::vector<SignSelect> sel(families.size());
-    for (std::size_t k = 0; k < families.size(); ++k)
-        sel[k] = std::visit(
-            [](const auto& g) {
-                using F = std::decay_t<decltype(g)>;
-                return SignSelect{
-                    F::sign_source == SignSource::ndotv ? sign_bits::ndotv_nonnegative : sign_bits::kr_sin2_nonnegative,
-                    F::cull_back_faces};
-            },
-            families[k]);
+/// Where each family reads its sign in the sign byte, and whether it culls back faces: the sign pass's n.v or kr
+/// bit, or for a family with SignSource::value one of the bits above them (sign_bits::first_value on), in order.
+template <class Range>
+std::vector<SignSelect> frame_selects(const Range& families) {
+    std::vector<SignSelect> sel;
+    unsigned value_families = 0;
+    for (const auto& f : families)
+        sel.push_back(visit_family(f, [&](const auto& g) {
+            using F = family_of<decltype(g)>;
+            std::uint8_t bit = sign_bits::ndotv_nonnegative;
+            if constexpr (F::sign_source == SignSource::kr_sin2) bit = sign_bits::kr_sin2_nonnegative;
+            if constexpr (F::sign_source == SignSource::value) {
+                if (value_families == sign_bits::value_bit_count)
+                    throw std::invalid_argument("zahir: FrameExtractor: more than " +
+                                                std::to_string(sign_bits::value_bit_count) +
+                                                " families with SignSource::value in one frame (the sign byte has room "
+                                                "for that many; extract the others with a second FrameExtractor)");
+                bit = static_cast<std::uint8_t>(sign_bits::first_value << value_families++);
+            }
+            return SignSelect{bit, F::cull_back_faces};
+        }));
     return sel;
 }
 
+/// The view terms the frame path gives family F at vertex v (what compute_view_terms would store for it, or n.v
+/// alone for a family without curvature): one function for the sign bits of SignSource::value and the samples of
+/// the chaining, so the two agree in sign.
+template <class F>
+VertexViewTerms frame_vertex_terms(const SignPassInput& in, std::size_t v) {
+    VertexViewTerms t;
+    if constexpr (needs_curvature<F>) {
+        t = vertex_view_terms(v, in.positions, in.normals, *in.curvature, *in.derivatives, in.eye);
+    } else {
+        t.ndotv = in.curvature ? glm::dot(in.normals[v], unit_view(in.positions[v], in.normals[v], in.eye))
+                               : vertex_ndotv(in.positions[v], in.normals[v], in.eye);
+    }
+    return t;
+}
+
+/// The sign bits of the families with SignSource::value (bit sel[k].positive: value_at >= 0), added to `signs`.
+template <class Range>
+void frame_value_signs(const Range& families, std::span<const SignSelect> sel, const SignPassInput& in,
+                       std::uint8_t* signs, unsigned threads) {
+    std::size_t k = 0;
+    for (const auto& f : families) {
+        visit_family(f, [&](const auto& g) {
+            using F = family_of<decltype(g)>;
+            if constexpr (F::sign_source == SignSource::value) {
+                const std::uint8_t bit = sel[k].positive;
+                parallel_for(
+                    in.positions.size(), threads,
+                    [&](std::size_t begin, std::size_t end) {
+                        for (std::size_t v = begin; v < end; ++v)
+                            if (g.value_at(frame_vertex_terms<F>(in, v)) >= 0.0f) signs[v] |= bit;
+                    },
+                    16384);
+            }
+        });
+        ++k;
+    }
+}
+
 /// Steps 1 and 2 of the frame path: the sign bytes (scratch.signs) and every family's crossed faces
-/// (scratch.crossed).
-template <TopologicalSurface S>
+/// (scratch.crossed). `families` (those `sel` was made from) gives the bits of those with SignSource::value; it
+/// may be left out when none has that source.
+template <TopologicalSurface S, class Range = std::span<const FrameFamily>>
 void frame_signs_and_faces(const S& surface, const SignPassInput& in, std::span<const SignSelect> sel,
-                           FrameScratch& scratch, unsigned threads) {
+                           FrameScratch& scratch, unsigned threads, const Range& families = {}) {
     const std::size_t nk = sel.size();
+    if (std::size(families) != nk)
+        for (const SignSelect& s : sel)
+            if (s.positive >= sign_bits::first_value)
+                throw std::logic_error(
+                    "zahir: frame_signs_and_faces: a family with SignSource::value needs the "
+                    "families, not only their selects");
     scratch.signs.resize(in.positions.size() + sign_padding);
     sign_pass(in, std::span(scratch.signs).first(in.positions.size()), threads);
+    frame_value_signs(families, sel, in, scratch.signs.data(), threads);
     scratch.crossed.resize(nk);
     std::vector<CrossedFaces*> crossed(nk);
     for (std::size_t k = 0; k < nk; ++k) crossed[k] = &scratch.crossed[k];
     scan_faces(surface.triangles(), scratch.signs.data(), sel, crossed, threads);
 }
 
-/// A frame family's value, test and n.v at a vertex, from the view terms computed there (what
-/// compute_view_terms would store for it, or n.v alone for a family without curvature).
+/// A frame family's value, test and n.v at a vertex, from frame_vertex_terms.
 template <class F>
 struct FrameSampler {
     const F& family;
     const SignPassInput& in;
 
     VertexSample operator()(Index v) const {
-        VertexViewTerms t;
-        if constexpr (needs_curvature<F>) {
-            t = vertex_view_terms(v, in.positions, in.normals, *in.curvature, *in.derivatives, in.eye);
-        } else {
-            t.ndotv = in.curvature ? glm::dot(in.normals[v], unit_view(in.positions[v], in.normals[v], in.eye))
-                                   : vertex_ndotv(in.positions[v], in.normals[v], in.eye);
-        }
+        const VertexViewTerms t = frame_vertex_terms<F>(in, v);
         VertexSample out{family.value_at(t), 0.0f, t.ndotv};
         if constexpr (FilteredSignPassFunction<F>) out.test = family.test_at(t);
         return out;
@@ -171,12 +223,11 @@ void weighted_for(std::span<const std::size_t> counts, std::span<const std::size
 /// run family by family on several threads, and the samples (the costly step: a family with curvature computes
 /// kr and D_w kr there) and the marks of faces the test drops are split over all families' vertices and faces at
 /// once, in blocks of equal cost: the lines are the same for any thread count.
-template <TopologicalSurface S, ZeroCrossing Z>
-requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineView& view,
-                                                   std::span<const FrameFamily> families, const Z& crossing,
-                                                   const SignPassInput& in, FrameScratch& scratch,
+template <TopologicalSurface S, ZeroCrossing Z, class Range>
+requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineView& view, const Range& families,
+                                                   const Z& crossing, const SignPassInput& in, FrameScratch& scratch,
                                                    std::vector<std::vector<Polyline>>& out, unsigned threads) {
-    const std::size_t nk = families.size();
+    const std::size_t nk = std::size(families);
     const std::span<const Vec3> positions = in.positions, normals = in.normals;
     const std::span<const Triangle> tri = surface.triangles();
     out.resize(nk);
@@ -186,16 +237,13 @@ requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineV
     std::vector<ZeroSetInput> zin(nk);
     std::vector<std::size_t> vertices(nk), faces(nk), sample_cost(nk), mark_cost(nk);
     for (std::size_t k = 0; k < nk; ++k) {
-        std::visit(
-            [&](const auto& g) {
-                using F = std::decay_t<decltype(g)>;
-                zin[k] =
-                    ZeroSetInput{positions,          normals,   tri, surface.face_neighbors(), {}, {}, {}, view.eye,
-                                 F::cull_back_faces, F::family, {},  test_rule_of(g)};
-                sample_cost[k] = needs_curvature<F> ? 4 : 1;  // kr and D_w kr against n.v alone
-                mark_cost[k] = FilteredSignPassFunction<F> ? 1 : 0;
-            },
-            families[k]);
+        visit_family(families[k], [&](const auto& g) {
+            using F = family_of<decltype(g)>;
+            zin[k] = ZeroSetInput{positions,          normals,   tri, surface.face_neighbors(), {}, {}, {}, view.eye,
+                                  F::cull_back_faces, F::family, {},  test_rule_of(g)};
+            sample_cost[k] = needs_curvature<F> ? 4 : 1;  // kr and D_w kr against n.v alone
+            mark_cost[k] = FilteredSignPassFunction<F> ? 1 : 0;
+        });
         scratch.chains[k].skip_dropped_faces = scratch.skip_dropped_faces;
         if (!chain_marks_apply(mark_cost[k] != 0, scratch.chains[k])) mark_cost[k] = 0;
     }
@@ -212,12 +260,10 @@ requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineV
         2);
     // 2. Samples, over every family's vertices at once.
     weighted_for(vertices, sample_cost, threads, 16384, [&](std::size_t k, std::size_t begin, std::size_t end) {
-        std::visit(
-            [&](const auto& g) {
-                const FrameSampler<std::decay_t<decltype(g)>> sample{g, in};
-                chain_samples(zin[k], sample, scratch.chains[k], begin, end);
-            },
-            families[k]);
+        visit_family(families[k], [&](const auto& g) {
+            const FrameSampler<family_of<decltype(g)>> sample{g, in};
+            chain_samples(zin[k], sample, scratch.chains[k], begin, end);
+        });
     });
     // 2b. Marks of the faces each test drops, over every tested family's faces at once.
     weighted_for(faces, mark_cost, threads, 4096, [&](std::size_t k, std::size_t begin, std::size_t end) {
@@ -228,13 +274,11 @@ requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineV
         nk, threads,
         [&](std::size_t begin, std::size_t end) {
             for (std::size_t k = begin; k < end; ++k) {
-                std::visit(
-                    [&](const auto& g) {
-                        using F = std::decay_t<decltype(g)>;
-                        out[k] = chain_walk(zin[k], crossing, FilteredSignPassFunction<F>, scratch.crossed[k],
-                                            scratch.chains[k]);
-                    },
-                    families[k]);
+                visit_family(families[k], [&](const auto& g) {
+                    using F = family_of<decltype(g)>;
+                    out[k] = chain_walk(zin[k], crossing, FilteredSignPassFunction<F>, scratch.crossed[k],
+                                        scratch.chains[k]);
+                });
                 scratch.skipped[k] = scratch.chains[k].skipped;
                 scratch.corner_rejected[k] = scratch.chains[k].corner_rejected;
             }
@@ -245,17 +289,18 @@ requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineV
 /// The frame path for `families` (one list of polylines per family, in order). `with_curvature` makes n.v that
 /// of the curvature view terms (surface.view_terms(eye)) even when no family needs kr, for callers that mix
 /// these lines with families computed from those terms.
-template <TopologicalSurface S, ZeroCrossing Z>
-requires(!HermiteZeroCrossing<Z>) void extract_frame(const S& surface, const LineView& view,
-                                                     std::span<const FrameFamily> families, const Z& crossing,
-                                                     FrameScratch& scratch, std::vector<std::vector<Polyline>>& out,
+template <TopologicalSurface S, ZeroCrossing Z, class Range>
+requires(!HermiteZeroCrossing<Z>) void extract_frame(const S& surface, const LineView& view, const Range& families,
+                                                     const Z& crossing, FrameScratch& scratch,
+                                                     std::vector<std::vector<Polyline>>& out,
                                                      bool with_curvature = false, unsigned threads = 0) {
-    out.assign(families.size(), {});
-    if (families.empty()) return;
+    out.assign(std::size(families), {});
+    if (std::size(families) == 0) return;
     const SignPassInput in = frame_sign_input(surface, view, families, with_curvature);
     const std::vector<SignSelect> sel = frame_selects(families);
-    // 1. One byte of signs per vertex; 2. one scan of the triangles for every family.
-    frame_signs_and_faces(surface, in, sel, scratch, threads);
+    // 1. One byte of signs per vertex (and the bits of families with SignSource::value); 2. one scan of the
+    // triangles for every family.
+    frame_signs_and_faces(surface, in, sel, scratch, threads, families);
     // 3. Chaining, family by family, as extract_zero_set does.
     frame_chain(surface, view, families, crossing, in, scratch, out, threads);
 }
@@ -263,15 +308,20 @@ requires(!HermiteZeroCrossing<Z>) void extract_frame(const S& surface, const Lin
 }  // namespace detail
 
 /// Extracts several families of one view together: silhouettes, locally visible silhouettes, suggestive
-/// contours and highlights (FrameFamily), from one sign pass over the vertices (n.v and kr signs from position,
-/// normal, d1, k1, k2) and one scan of the triangles, with the view terms computed only where lines are. The
-/// lines are those ContourExtractor gives each family from the full view terms (surface.view_terms(eye) when a
-/// family needs curvature, compute_view_terms(surface, view) otherwise), without visibility: apply a policy
-/// to each list. Not shared between threads (it keeps scratch).
-template <ZeroCrossing Crossing = LinearCrossing>
+/// contours and highlights (FrameFamily, the default set), or any FrameFunction of yours (`Families`: one such type,
+/// or a std::variant of them), from one sign pass over the vertices (n.v and kr signs from position, normal, d1,
+/// k1, k2, and value_at's sign for a family with SignSource::value) and one scan of the triangles, with the view
+/// terms computed only where lines are. The lines are those ContourExtractor gives each family from the full view
+/// terms (surface.view_terms(eye) when a family needs curvature, compute_view_terms(surface, view) otherwise),
+/// without visibility: apply a policy to each list. Not shared between threads (it keeps scratch).
+template <ZeroCrossing Crossing = LinearCrossing, class Families = FrameFamily>
 requires(!HermiteZeroCrossing<Crossing>) class FrameExtractor {
+    static_assert(detail::check_frame_families<Families>());  // names what a family type lacks
+
 public:
-    explicit FrameExtractor(std::vector<FrameFamily> families, Crossing crossing = {})
+    using family_type = Families;
+
+    explicit FrameExtractor(std::vector<Families> families, Crossing crossing = {})
         : families_(std::move(families)), crossing_(std::move(crossing)) {}
 
     /// n.v from the curvature view terms even without a curvature family (to match lines of other families
@@ -319,10 +369,10 @@ public:
         return n;
     }
 
-    const std::vector<FrameFamily>& families() const { return families_; }
+    const std::vector<Families>& families() const { return families_; }
 
 private:
-    std::vector<FrameFamily> families_;
+    std::vector<Families> families_;
     [[no_unique_address]] Crossing crossing_;
     bool with_curvature_ = false;
     unsigned threads_ = 0;

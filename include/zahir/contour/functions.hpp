@@ -42,13 +42,16 @@ concept SegmentFamily = Surface<S> && requires(const F& f, const S& s, const Vie
     { f.lines(s, terms) } -> std::same_as<std::vector<Polyline>>;
 };
 
-/// Which sign of the frame extractor's per-vertex sign pass (contour/frame.hpp) decides where a family's
-/// value is >= 0: that of n.v, or that of kr sin^2 theta.
-enum class SignSource { ndotv, kr_sin2 };
+/// Where the frame path (contour/frame_extractor.hpp) reads the sign of a family's value at each vertex: the sign
+/// pass's bit of n.v or of kr sin^2 theta (a promise that the value has that sign at every vertex: the sign pass's
+/// vector loops then decide it, and value_at runs only at the vertices of crossed faces), or `value`: value_at
+/// itself, evaluated at every vertex (any per-vertex expression of n.v, kr and D_w kr).
+enum class SignSource { ndotv, kr_sin2, value };
 
 /// A contour function the frame extractor can take: its value (and test, if it has one) at a vertex from that
 /// vertex's n.v, kr and D_w kr alone, with the sign of the value given by `sign_source`. Its `values` and
-/// `tests` over all vertices are these same per-vertex expressions, so both paths give the same bits.
+/// `tests` over all vertices, where it has them, are these same per-vertex expressions, so both paths give the
+/// same bits. contour/frame_extractor.hpp's FrameFunction lists the members the frame path reads.
 template <class F>
 concept SignPassFunction = requires(const F& f, const VertexViewTerms& t) {
     { F::sign_source } -> std::convertible_to<SignSource>;
@@ -64,6 +67,23 @@ concept FilteredSignPassFunction = SignPassFunction<F> && requires(const F& f, c
 template <class F>
 inline constexpr bool needs_curvature = requires {
     requires F::needs_curvature;
+};
+
+/// A family the frame path takes (contour/frame_extractor.hpp's FrameExtractor, ContourExtractor without view
+/// terms, gpu/frame.hpp's GpuFrame): the built-in Silhouette, LocallyVisibleSilhouette, SuggestiveContour and
+/// SuggestiveHighlight, and any type of yours with the same members, which goes through the same code:
+/// - `static constexpr LineFamily family` and `static constexpr bool cull_back_faces` (as a ContourFunction);
+/// - `float value_at(const VertexViewTerms& t) const`: the value at a vertex from its n.v (t.ndotv) alone or, with
+///   `static constexpr bool needs_curvature = true`, from n.v, kr and D_w kr too; the lines are its zero set;
+/// - `static constexpr SignSource sign_source`: where the face scan reads the value's sign (SignSource::value:
+///   value_at at every vertex; ndotv or kr_sin2: the sign pass's bit, when the value has that sign everywhere);
+/// - optionally `float test_at(const VertexViewTerms& t) const`, the test (the line is kept where the
+///   interpolated test is >= 0: FilteredSignPassFunction), and a `TestRule rule` member (where, TestRule).
+/// contour/family_checks.hpp's check_frame_function names the member a type lacks.
+template <class F>
+concept FrameFunction = SignPassFunction<F> && requires {
+    { F::family } -> std::convertible_to<LineFamily>;
+    { F::cull_back_faces } -> std::convertible_to<bool>;
 };
 
 namespace detail {

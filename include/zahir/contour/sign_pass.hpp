@@ -21,6 +21,9 @@ inline constexpr std::uint8_t ndotv_nonnegative = 1;    // n.v >= 0: the silhoue
 inline constexpr std::uint8_t front = 2;                // n.v > 0: a face with no such corner is culled
 inline constexpr std::uint8_t kr_sin2_nonnegative = 4;  // kr sin^2 theta >= 0: the suggestive lines' value
 inline constexpr std::uint8_t value = 1;                // the generic path's bit: the family's value >= 0
+// The frame path's bits for families with SignSource::value (value_at >= 0), one each, from this one up.
+inline constexpr std::uint8_t first_value = 8;
+inline constexpr unsigned value_bit_count = 5;
 }  // namespace sign_bits
 
 /// What the sign pass reads. Without curvature only the n.v bits are made, from contour/view.hpp's n.v;
