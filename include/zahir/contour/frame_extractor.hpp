@@ -114,7 +114,7 @@ std::vector<SignSelect> frame_selects(const Range& families) {
 /// alone for a family without curvature): one function for the sign bits of SignSource::value and the samples of
 /// the chaining, so the two agree in sign.
 template <class F>
-VertexViewTerms frame_vertex_terms(const SignPassInput& in, std::size_t v) {
+[[gnu::always_inline]] inline VertexViewTerms frame_vertex_terms(const SignPassInput& in, std::size_t v) {
     VertexViewTerms t;
     if constexpr (needs_curvature<F>) {
         t = vertex_view_terms(v, in.positions, in.normals, *in.curvature, *in.derivatives, in.eye);
@@ -123,6 +123,18 @@ VertexViewTerms frame_vertex_terms(const SignPassInput& in, std::size_t v) {
                                : vertex_ndotv(in.positions[v], in.normals[v], in.eye);
     }
     return t;
+}
+
+/// Bit `bit` of signs[v] set where family.value_at >= 0, for v in [begin, end). Never inlined, its arguments by
+/// value: the loop keeps the inputs' pointers, the eye and the family in registers (inlined into the pass's lambda,
+/// GCC 12 read them from memory after every byte stored, as the byte stores may alias them: 1.5x the time).
+template <class F>
+[[gnu::noinline]] void frame_value_block(const F family, const SignPassInput in, std::uint8_t* signs,
+                                         const std::uint8_t bit, std::size_t begin, std::size_t end) {
+    for (std::size_t v = begin; v < end; ++v) {
+        const bool positive = family.value_at(frame_vertex_terms<F>(in, v)) >= 0.0f;
+        signs[v] = static_cast<std::uint8_t>(signs[v] | (positive ? bit : 0));
+    }
 }
 
 /// The sign bits of the families with SignSource::value (bit sel[k].positive: value_at >= 0), added to `signs`.
@@ -137,10 +149,7 @@ void frame_value_signs(const Range& families, std::span<const SignSelect> sel, c
                 const std::uint8_t bit = sel[k].positive;
                 parallel_for(
                     in.positions.size(), threads,
-                    [&](std::size_t begin, std::size_t end) {
-                        for (std::size_t v = begin; v < end; ++v)
-                            if (g.value_at(frame_vertex_terms<F>(in, v)) >= 0.0f) signs[v] |= bit;
-                    },
+                    [&](std::size_t begin, std::size_t end) { frame_value_block<F>(g, in, signs, bit, begin, end); },
                     16384);
             }
         });
