@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "support.hpp"
+#include "zahir/bench/orbit.hpp"
 #include "zahir/contour/extractor.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/surface/static_surface.hpp"
@@ -66,15 +67,10 @@ struct UserAngle {
 static_assert(FrameFunction<UserSilhouette> && FrameFunction<UserSuggestive> && FrameFunction<UserAngle>);
 static_assert(detail::check_frame_families<std::variant<Silhouette, UserAngle>>());
 
+/// Four of the benchmarks' 16-view orbit (3 radii away, 15 degrees up): cheap in Debug and ASan.
 std::vector<LineView> user_family_eyes(const StaticSurface& s) {
-    const auto b = s.bounding_sphere();
-    std::vector<LineView> out;
-    for (int k = 0; k < 4; ++k) {
-        const float a = 1.1f * static_cast<float>(k) + 0.2f;
-        const Vec3 dir = glm::normalize(Vec3(std::cos(a), std::sin(a), 0.5f - 0.3f * static_cast<float>(k)));
-        out.push_back({b.center + (2.6f + 0.3f * static_cast<float>(k)) * b.radius * dir, {}});
-    }
-    return out;
+    const auto orbit = bench::orbit_views(s.bounding_sphere());
+    return {orbit[0], orbit[5], orbit[10], orbit[15]};
 }
 
 const StaticSurface& user_family_spot() {
