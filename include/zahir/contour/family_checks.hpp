@@ -1,9 +1,8 @@
 #pragma once
 // Named checks of the contour concepts (line families, frame families, crossings, visibility policies), as Eigen's
 // named static assertions: where a family type is first used (ContourExtractor::extract, FrameExtractor), a
-// static_assert per member says which one
-// is missing and of which concept, instead of "no matching function" or a constraint trace that names the member only
-// with -fconcepts-diagnostics-depth=3.
+// static_assert per member says which one is missing and of which concept, instead of "no matching function" or a
+// constraint trace that names the member only with -fconcepts-diagnostics-depth=3.
 
 #include <concepts>
 #include <span>
