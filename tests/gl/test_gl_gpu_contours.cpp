@@ -128,3 +128,121 @@ TEST_CASE_FIXTURE(test::GlTest, "gpu frame: signs, crossed faces and segments ma
     CHECK(meshes_run >= 1);
     CHECK(worst <= 1e-6);
 }
+
+namespace {
+
+/// A segment of a line: two consecutive points (and the closing pair of a closed line).
+struct LineSegment {
+    const LinePoint* p;
+    const LinePoint* q;
+};
+std::vector<LineSegment> line_segments(const std::vector<Polyline>& lines) {
+    std::vector<LineSegment> out;
+    for (const Polyline& l : lines) {
+        for (std::size_t i = 0; i + 1 < l.points.size(); ++i) out.push_back({&l.points[i], &l.points[i + 1]});
+        if (l.closed && l.points.size() > 2) out.push_back({&l.points.back(), &l.points.front()});
+    }
+    return out;
+}
+
+/// The largest distance (in `radius`) between each CPU line segment and the GPU segment of the same face, found
+/// by the crossed edges of its ends (a trimmed end keeps its kept end's edge on the CPU, its crossing's edge on the
+/// GPU: both among the GPU segment's two edges); -1 when a segment has no GPU match or the counts differ.
+double segment_distance(const std::vector<Polyline>& lines, const gpu::GpuFrame<gl::EglBackend>::Segments& seg,
+                        float radius) {
+    const std::vector<LineSegment> cpu = line_segments(lines);
+    if (cpu.size() != seg.faces.size()) return -1.0;
+    std::multimap<std::uint64_t, std::size_t> by_edge;
+    for (std::size_t i = 0; i < seg.faces.size(); ++i) {
+        by_edge.emplace(edge_key(seg.edges[i].a0, seg.edges[i].b0), i);
+        by_edge.emplace(edge_key(seg.edges[i].a1, seg.edges[i].b1), i);
+    }
+    std::vector<char> used(seg.faces.size(), 0);
+    double worst = 0.0;
+    for (const LineSegment& c : cpu) {
+        const std::uint64_t kp = edge_key(c.p->edge[0], c.p->edge[1]), kq = edge_key(c.q->edge[0], c.q->edge[1]);
+        double best = 1e30;
+        std::size_t best_i = seg.faces.size();
+        for (auto [it, end] = by_edge.equal_range(kp); it != end; ++it) {
+            const std::size_t i = it->second;
+            const std::uint64_t e0 = edge_key(seg.edges[i].a0, seg.edges[i].b0),
+                                e1 = edge_key(seg.edges[i].a1, seg.edges[i].b1);
+            if (used[i] || (kq != e0 && kq != e1)) continue;
+            const Vec3 g0 = seg.points[i].p0, g1 = seg.points[i].p1;
+            const double d = std::min(std::max(glm::distance(c.p->position, g0), glm::distance(c.q->position, g1)),
+                                      std::max(glm::distance(c.p->position, g1), glm::distance(c.q->position, g0)));
+            if (d < best) best = d, best_i = i;
+        }
+        if (best_i == seg.faces.size()) return -1.0;
+        used[best_i] = 1;
+        worst = std::max(worst, best / static_cast<double>(radius));
+    }
+    return worst;
+}
+
+}  // namespace
+
+// The curvature families of the frame path together (n.v then from the curvature view terms, as on the CPU), with
+// the CPU's curvature uploaded: the sign bytes (n.v and kr bits) bitwise equal, each family's crossed faces
+// identical, every segment the test keeps (trimmed where it cuts) matched to the CPU lines' segment of the same
+// face within 1e-6 R (the GPU's values, tests, crossings and cuts are the CPU's floats bit for bit, gpu/segments.hpp,
+// so the distances are 0 where the rule holds; 1e-6 R is the issue's bound), and the lines chained from the GPU's
+// faces the CPU's. A segment kept on one side only, or trimmed at another place, is off by a fraction of an edge.
+TEST_CASE_FIXTURE(test::GlTest, "gpu frame: kr signs and suggestive segments match the CPU's over the orbit") {
+    std::size_t meshes_run = 0, views_run = 0, segments_checked = 0;
+    double worst = 0.0;
+    for (const auto& path : meshes()) {
+        if (!std::filesystem::exists(path)) continue;
+        const auto loaded = io::load_surface(path);
+        const auto& s = loaded.surface;
+        CAPTURE(path.string());
+        ++meshes_run;
+        const float fs = s.feature_size();
+        const std::vector<FrameFamily> families{Silhouette{}, LocallyVisibleSilhouette{}, SuggestiveContour{fs},
+                                                SuggestiveHighlight{fs}, SuggestiveContour{fs, 0.01f, TestRule::rtsc}};
+        gpu::GpuFrame<gl::EglBackend> frame(b, s.triangles(), s.positions().size(), families);
+        REQUIRE(frame.needs_curvature());
+        frame.set_geometry(s.positions(), s.normals());
+        frame.set_curvature(s.curvature(), s.curvature_derivatives());
+        FrameExtractor<> cpu(families);
+        zahir::FrameScratch scratch;
+        const BoundingSphere sphere = bounding_sphere(s.positions());
+        const auto views = bench::orbit_views(sphere);
+        for (std::size_t vi = 0; vi < views.size(); vi += view_step) {
+            const LineView& view = views[vi];
+            CAPTURE(vi);
+            ++views_run;
+            frame.run(view);
+            const SignPassInput in = zahir::detail::frame_sign_input(s, view, families, false);
+            REQUIRE(in.curvature != nullptr);
+            zahir::detail::frame_signs_and_faces(s, in, zahir::detail::frame_selects(families), scratch, 0);
+            const auto gpu_signs = frame.read_signs();
+            REQUIRE(std::equal(gpu_signs.begin(), gpu_signs.end(), scratch.signs.begin()));
+            const auto lines = cpu.extract(s, view);
+            std::vector<std::vector<Polyline>> from_gpu;
+            frame.extract(s, view, from_gpu);
+            for (std::size_t k = 0; k < families.size(); ++k) {
+                CAPTURE(k);
+                const auto crossed = frame.read_crossed(k, s.triangles());
+                REQUIRE(crossed.faces == scratch.crossed[k].faces);
+                REQUIRE(crossed.masks == scratch.crossed[k].masks);
+                const auto seg = frame.read_segments(k);
+                const double d = segment_distance(lines[k], seg, sphere.radius);
+                REQUIRE_MESSAGE(d >= 0.0, "the GPU's kept segments are not the CPU lines' segments");
+                worst = std::max(worst, d);
+                segments_checked += seg.faces.size();
+                REQUIRE(from_gpu[k].size() == lines[k].size());
+                for (std::size_t l = 0; l < lines[k].size(); ++l) {
+                    REQUIRE(from_gpu[k][l].points.size() == lines[k][l].points.size());
+                    for (std::size_t q = 0; q < lines[k][l].points.size(); ++q)
+                        REQUIRE(from_gpu[k][l].points[q].position == lines[k][l].points[q].position);
+                }
+            }
+        }
+    }
+    MESSAGE(meshes_run << " meshes, " << views_run << " views, " << segments_checked
+                       << " kept segments; largest end point difference " << worst << " R");
+    CHECK(meshes_run >= 1);
+    CHECK(segments_checked > 0);
+    CHECK(worst <= 1e-6);
+}

@@ -32,16 +32,16 @@ TEST_CASE_FIXTURE(test::GlTest, "GPU strokes: a sphere's silhouette drawn from t
     const gl::Mat4 vp = glm::perspective(fov, 1.0f, 0.5f, 10.0f) *
                         glm::lookAt(glm::vec3(view.eye), glm::vec3(0.0f), glm::vec3(0.0f, 1.0f, 0.0f));
 
-    gpu::GpuFrame<test::Egl> frame(b, sphere.triangles(), sphere.num_vertices(), {Silhouette{}});
+    gpu::GpuFrame<gl::EglBackend> frame(b, sphere.triangles(), sphere.num_vertices(), {Silhouette{}});
     frame.set_geometry(sphere.positions(), sphere.normals());
-    gpu::GpuSegmentStrokes<test::Egl> strokes(b);
+    gpu::GpuSegmentStrokes<gl::EglBackend> strokes(b);
     auto color = gl::make_texture(b, {size, size});
     const gl::TextureId colors[] = {color.get()};
     auto fb = gl::make_framebuffer(b, colors, gl::TextureId{});
     b.bind_framebuffer(fb.get(), size, size);
     b.clear({gl::Vec4(1.0f), 1.0f});
     frame.run(view);
-    strokes.draw(frame.counter_buffer(0), frame.points_buffer(0), vp, size, size, {gl::Vec4(0, 0, 0, 1), width});
+    strokes.draw(frame.segment_buffer(0), frame.points_buffer(0), vp, size, size, {gl::Vec4(0, 0, 0, 1), width});
     const auto px = b.read_rgba8(fb.get(), 0, size, size);
     if (const char* out = std::getenv("ZAHIR_TEST_PICTURES")) {  // for a person to look at
         Image image(size, size);

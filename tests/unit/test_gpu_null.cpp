@@ -64,7 +64,18 @@ TEST_CASE("gpu on the null backend: bad input to a frame or a skinner is one cle
     const std::vector<Triangle> t{{0, 1, 7}};
     CHECK_THROWS_WITH_AS(gpu::GpuFrame<gl::NullBackend>(b, t, 3, {Silhouette{}}),
                          "zahir: GpuFrame: a triangle names vertex 7 of 3", std::invalid_argument);
-    CHECK_THROWS_AS(gpu::GpuFrame<gl::NullBackend>(b, {}, 3, {SuggestiveContour{0.1f}}), std::invalid_argument);
+    {
+        // A curvature family: run() refuses without curvature, set_curvature refuses curvature of another size.
+        gpu::GpuFrame<gl::NullBackend> sc(b, {}, 3, {SuggestiveContour{0.1f}});
+        const std::vector<Vec3> three(3);
+        sc.set_geometry(three, three);
+        CHECK_THROWS_WITH_AS(sc.run(LineView{}),
+                             "zahir: GpuFrame::run: these families need curvature: set_curvature first",
+                             std::logic_error);
+        CHECK_THROWS_WITH_AS(sc.set_curvature(PrincipalCurvatures{}, CurvatureDerivatives{}),
+                             "zahir: GPU curvature: curvature of 0 vertices and derivatives of 0 for 3 vertices",
+                             std::invalid_argument);
+    }
     gpu::GpuFrame<gl::NullBackend> frame(b, {}, 3, {Silhouette{}});
     const std::vector<Vec3> two(2);
     CHECK_THROWS_AS(frame.set_geometry(two, two), std::invalid_argument);
