@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "gpu_lines.hpp"
 #include "line_families.hpp"
 #include "zahir/contour/edge_lines.hpp"
 #include "zahir/contour/extractor.hpp"
@@ -68,6 +69,10 @@ inline const std::string line_families_help =
   --visibility MODE       none | raycast | depth (default raycast): raycast marks points the mesh hides by
                           casting rays; depth tests every stroke sample against the rendered surface's depth
                           (needs a GL context)
+  --device DEVICE         cpu | gpu: where silhouette, suggestive and suggestive_highlight are extracted
+                          (default cpu); gpu runs their sign pass, face scan and segments as GL compute
+                          shaders (needs an OpenGL 4.5 context) and gives the same lines; it takes those
+                          three families only, and a perspective view
   --hidden MODE           none | dashed | faint: leave hidden lines out, draw them dashed and faint, or
                           draw them faint (default none)
   --sug-thresh T          suggestive contour threshold T (default 0.01, RTSC's)
@@ -101,6 +106,7 @@ strokes (the same in PNG and SVG):
 struct LineOptions {
     std::vector<std::string> families;
     std::string visibility = "raycast";
+    std::string device = "cpu";  // --device: where the frame path's families are extracted
     render::HiddenLines hidden = render::HiddenLines::none;
     float sug_thresh = 0.01f;
     TestRule sc_rule = TestRule::nonnegative;
@@ -161,6 +167,16 @@ inline LineOptions parse_line_options(const std::string& command, Args& args, co
             throw UsageError(command + ": --visibility must be none, raycast or depth, got '" + *v + "'");
         o.visibility = *v;
     }
+    if (const auto v = args.value("--device")) {
+        if (*v != "cpu" && *v != "gpu") throw UsageError(command + ": --device must be cpu or gpu, got '" + *v + "'");
+        o.device = *v;
+    }
+    if (o.device == "gpu")
+        for (const auto& f : o.families)
+            if (!gpu_family(f))
+                throw UsageError(command +
+                                 ": --device gpu computes silhouette, suggestive and suggestive_highlight, not '" + f +
+                                 "' (choose with --lines, or use --device cpu)");
     if (const auto v = args.value("--hidden")) {
         if (*v == "none") o.hidden = render::HiddenLines::none;
         else if (*v == "dashed") o.hidden = render::HiddenLines::dashed;
@@ -286,7 +302,11 @@ std::vector<Polyline> extract_lines(const S& s, const LineOptions& o, const rend
             frame_families.push_back(*f);
         }
     std::vector<std::vector<Polyline>> frame_lines;
-    if (!frame_families.empty())
+    if (o.device == "gpu" && ortho)
+        throw UsageError("--device gpu needs a perspective view (the GPU frame path takes an eye point)");
+    if (!frame_families.empty() && o.device == "gpu")
+        frame_lines = gpu_frame_lines(s, std::move(frame_families), curvature, view);
+    else if (!frame_families.empty())
         FrameExtractor<>(std::move(frame_families)).with_curvature_terms(curvature).extract(s, view, frame_lines);
     std::optional<ViewTerms> terms;
     std::vector<Polyline> lines;

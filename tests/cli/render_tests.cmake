@@ -163,3 +163,19 @@ zahir_cli_gl_test(gallery_gltf ARGS gallery ${simpleskin} --time 1 -o ${out}/gal
     STDOUT "SimpleSkin-gooch.png")
 zahir_cli_test(render_time_on_static ARGS render ${spot} --time 1 -o x.png CODE 2
     STDERR "render: --animation and --time are for animated inputs")
+
+# --device gpu (issue 22): the GPU frame path gives the CPU's lines, byte for byte in JSON and SVG
+# (tests/cli/run_device_lines.cmake); families it lacks and a bad device are refused.
+add_test(NAME cli.lines_device_gpu COMMAND ${CMAKE_COMMAND} -DZAHIR=$<TARGET_FILE:zahir_cli> -DMODEL=${spot}
+    -DOUT=${out}/device -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_device_lines.cmake)
+set_tests_properties(cli.lines_device_gpu PROPERTIES LABELS "cli;gl" SKIP_REGULAR_EXPRESSION "cannot use the GPU: no")
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    set_tests_properties(cli.lines_device_gpu PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()
+zahir_cli_test(lines_device_ridge ARGS lines ${spot} -o x.json --device gpu --lines silhouette,ridge CODE 2
+    STDERR "lines: --device gpu computes silhouette, suggestive and suggestive_highlight, not 'ridge'")
+zahir_cli_test(lines_device_default ARGS lines ${spot} -o x.json --device gpu CODE 2 STDERR "not 'boundary'")
+zahir_cli_test(lines_device_bad ARGS lines ${spot} -o x.json --device tpu CODE 2
+    STDERR "--device must be cpu or gpu, got 'tpu'")
+zahir_cli_test(lines_device_ortho ARGS lines ${spot} -o x.json --device gpu --lines silhouette --projection orthographic
+    CODE 2 STDERR "--device gpu needs a perspective view")
