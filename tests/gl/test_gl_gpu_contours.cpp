@@ -51,34 +51,50 @@ std::vector<std::filesystem::path> meshes() {
 
 std::uint64_t edge_key(Index a, Index b) { return std::uint64_t{std::min(a, b)} << 32 | std::max(a, b); }
 
-}  // namespace
-
-// End points within 1e-6 R: both sides place the point at t = fa / (fa - fb) along the same edge from the same
-// end, from n.v computed in the same order (gpu/glsl.hpp); a GPU's division and root may be off by an ulp or
-// two (GLSL allows 2.5 ulp), which moves t by a few 1e-7 relative (fa and fb have opposite signs, so
-// |fa - fb| >= |fa|) and the point by that times the edge's length, plus an ulp of the coordinates (6e-8 of
-// their size, which is at most a few R on these meshes): well under 1e-6 R. A point on another edge or from the
-// other end is off by a fraction of an edge (1e-3 R or more).
-TEST_CASE_FIXTURE(test::GlTest, "gpu frame: signs, crossed faces and segments match the CPU's over the orbit") {
-    std::size_t meshes_run = 0, views_run = 0, faces_checked = 0;
-    double worst = 0.0;
+/// Calls f(surface) for each mesh of meshes() there is (with its path captured); returns how many.
+template <class F>
+std::size_t for_each_mesh(F&& f) {
+    std::size_t n = 0;
     for (const auto& path : meshes()) {
         if (!std::filesystem::exists(path)) continue;
         const auto loaded = io::load_surface(path);
-        const auto& s = loaded.surface;
         CAPTURE(path.string());
-        ++meshes_run;
+        ++n;
+        f(loaded.surface);
+    }
+    return n;
+}
+
+/// Calls f(view) for every view_step-th view of the orbit around `sphere` (with its number captured); returns how
+/// many.
+template <class F>
+std::size_t for_each_view(const BoundingSphere& sphere, F&& f) {
+    const auto views = bench::orbit_views(sphere);
+    std::size_t n = 0;
+    for (std::size_t vi = 0; vi < views.size(); vi += view_step, ++n) {
+        CAPTURE(vi);
+        f(views[vi]);
+    }
+    return n;
+}
+
+}  // namespace
+
+// End points within 1e-6 R (the issue's bound): both sides place the point at t = fa / (fa - fb) along the same
+// edge from the same end, from n.v computed as the CPU computes it (gpu/view_terms_glsl.hpp makes the GPU's floats
+// the CPU's, so on llvmpipe the test finds 0). A point on another edge or from the other end is off by a fraction
+// of an edge (1e-3 R or more).
+TEST_CASE_FIXTURE(test::GlTest, "gpu frame: signs, crossed faces and segments match the CPU's over the orbit") {
+    std::size_t views_run = 0, faces_checked = 0;
+    double worst = 0.0;
+    const std::size_t meshes_run = for_each_mesh([&](const StaticSurface& s) {
         const std::vector<FrameFamily> families{Silhouette{}};
         gpu::GpuFrame<gl::EglBackend> frame(b, s.triangles(), s.positions().size(), families);
         frame.set_geometry(s.positions(), s.normals());
         FrameExtractor<> cpu(families);
         zahir::FrameScratch scratch;
         const BoundingSphere sphere = bounding_sphere(s.positions());
-        const auto views = bench::orbit_views(sphere);
-        for (std::size_t vi = 0; vi < views.size(); vi += view_step) {
-            const LineView& view = views[vi];
-            CAPTURE(vi);
-            ++views_run;
+        views_run += for_each_view(sphere, [&](const LineView& view) {
             frame.run(view);
             // 1. Signs: the CPU frame path's own first step.
             const SignPassInput in = zahir::detail::frame_sign_input(s, view, families, false);
@@ -121,8 +137,8 @@ TEST_CASE_FIXTURE(test::GlTest, "gpu frame: signs, crossed faces and segments ma
                 for (std::size_t q = 0; q < lines[l].points.size(); ++q)
                     REQUIRE(from_gpu[0][l].points[q].position == lines[l].points[q].position);
             }
-        }
-    }
+        });
+    });
     MESSAGE(meshes_run << " meshes, " << views_run << " views, " << faces_checked
                        << " crossed faces; largest end point difference " << worst << " R");
     CHECK(meshes_run >= 1);
@@ -189,14 +205,9 @@ double segment_distance(const std::vector<Polyline>& lines, const gpu::GpuFrame<
 // so the distances are 0 where the rule holds; 1e-6 R is the issue's bound), and the lines chained from the GPU's
 // faces the CPU's. A segment kept on one side only, or trimmed at another place, is off by a fraction of an edge.
 TEST_CASE_FIXTURE(test::GlTest, "gpu frame: kr signs and suggestive segments match the CPU's over the orbit") {
-    std::size_t meshes_run = 0, views_run = 0, segments_checked = 0;
+    std::size_t views_run = 0, segments_checked = 0;
     double worst = 0.0;
-    for (const auto& path : meshes()) {
-        if (!std::filesystem::exists(path)) continue;
-        const auto loaded = io::load_surface(path);
-        const auto& s = loaded.surface;
-        CAPTURE(path.string());
-        ++meshes_run;
+    const std::size_t meshes_run = for_each_mesh([&](const StaticSurface& s) {
         const float fs = s.feature_size();
         const std::vector<FrameFamily> families{Silhouette{}, LocallyVisibleSilhouette{}, SuggestiveContour{fs},
                                                 SuggestiveHighlight{fs}, SuggestiveContour{fs, 0.01f, TestRule::rtsc}};
@@ -207,11 +218,7 @@ TEST_CASE_FIXTURE(test::GlTest, "gpu frame: kr signs and suggestive segments mat
         FrameExtractor<> cpu(families);
         zahir::FrameScratch scratch;
         const BoundingSphere sphere = bounding_sphere(s.positions());
-        const auto views = bench::orbit_views(sphere);
-        for (std::size_t vi = 0; vi < views.size(); vi += view_step) {
-            const LineView& view = views[vi];
-            CAPTURE(vi);
-            ++views_run;
+        views_run += for_each_view(sphere, [&](const LineView& view) {
             frame.run(view);
             const SignPassInput in = zahir::detail::frame_sign_input(s, view, families, false);
             REQUIRE(in.curvature != nullptr);
@@ -238,8 +245,8 @@ TEST_CASE_FIXTURE(test::GlTest, "gpu frame: kr signs and suggestive segments mat
                         REQUIRE(from_gpu[k][l].points[q].position == lines[k][l].points[q].position);
                 }
             }
-        }
-    }
+        });
+    });
     MESSAGE(meshes_run << " meshes, " << views_run << " views, " << segments_checked
                        << " kept segments; largest end point difference " << worst << " R");
     CHECK(meshes_run >= 1);

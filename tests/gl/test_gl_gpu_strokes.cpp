@@ -20,6 +20,7 @@
 #include "zahir/gpu/segment_strokes.hpp"
 #include "zahir/io/png.hpp"
 #include "zahir/mesh/primitives.hpp"
+#include "zahir/surface/static_surface.hpp"
 
 using namespace zahir;
 

@@ -1,14 +1,6 @@
 #pragma once
-// GLSL text the GPU passes share: the version line, the workgroup size, and n.v at a vertex written as
-// contour/view.hpp's vertex_ndotv computes it.
-//
-// The rule that keeps the GPU's signs bitwise the CPU's: every product and sum is written in the CPU's order
-// (glm::dot(a, b) is (a.x b.x + a.y b.y) + a.z b.z, d = eye - p component by component) into `precise`
-// variables, so the compiler may neither reorder them nor contract a product and a sum into an fma (the CPU
-// build has no FMA in vertex_ndotv: the baseline x86-64 targets have none). The division and the square root
-// that follow may round differently on a GPU (GLSL allows 2.5 ulp for a / b), which moves n.v by an ulp or so but
-// never its sign: d.d > 0 makes the root positive, and a quotient of a normal float by a positive one is zero only
-// by underflow (|n.d| below 1.2e-38 |eye - p|, where a GPU that flushes denormals may also differ).
+// GLSL text the GPU passes share: the version line, the workgroup size and a packed-array reader. The per-vertex
+// terms (n.v, kr, D_w kr), written so that they are the CPU's floats bit for bit, are gpu/view_terms_glsl.hpp's.
 
 #include <string>
 #include <string_view>
@@ -31,18 +23,6 @@ uint zahir_index() {
 }
 )";
 }
-
-/// float zahir_ndotv(vec3 p, vec3 n, vec3 eye): vertex_ndotv's arithmetic.
-inline constexpr std::string_view ndotv = R"(
-float zahir_ndotv(vec3 p, vec3 n, vec3 eye) {
-    precise float dx = eye.x - p.x;
-    precise float dy = eye.y - p.y;
-    precise float dz = eye.z - p.z;
-    precise float len2 = (dx * dx + dy * dy) + dz * dz;
-    precise float nd = (n.x * dx + n.y * dy) + n.z * dz;
-    return len2 > 0.0 ? nd / sqrt(len2) : 0.0;
-}
-)";
 
 /// vec3 zahir_vec3(buffer array, i): element i of a packed float array of xyz triples (declared by the pass).
 inline std::string packed_vec3_reader(std::string_view function, std::string_view array) {
