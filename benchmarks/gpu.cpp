@@ -1,5 +1,6 @@
 // The GPU frame path (include/zahir/gpu/) timed with GL timer queries: the n.v frame (sign pass, face scan,
-// segments; `ndotv_strokes` also draws the strokes from those buffers) at ~100k faces (armadillo_libigl, 86k)
+// segments; `ndotv_strokes` also draws the strokes from those buffers; `suggestive` adds the kr sign bit and the
+// suggestive contours' and highlights' scans and trimmed segments) at ~100k faces (armadillo_libigl, 86k)
 // and 1.38M faces (armadillo_loop2), LBS skinning of a synthetic 1M-vertex skin and of the Fox, and the GPU's own
 // memory floor (a copy kernel).
 //
@@ -27,6 +28,8 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -132,14 +135,20 @@ void set_floor(benchmark::State& state, double bytes, double seconds_per_frame) 
 /// The n.v frame of one mesh over the 16-view orbit, one view per iteration; with `strokes`, the segments are
 /// also drawn as 2-pixel strokes into a 1024 x 1024 target from the GPU's buffers (gpu/segment_strokes.hpp): the
 /// issue's whole frame (signs, scan, segments, strokes).
-void frame(benchmark::State& state, const char* file, int fallback_levels, bool strokes) {
+/// With `kr`, the curvature families too (silhouettes, suggestive contours and highlights together, the CPU's
+/// curvature uploaded once before the clock starts): the kr sign bit, three scans and the trimmed segments.
+void frame(benchmark::State& state, const char* file, int fallback_levels, bool strokes, bool kr) {
     gl::EglBackend* b = context();
     if (!b) return state.SkipWithError("no GL context");
     const std::filesystem::path path = data_dir() / file;
     const bool have = std::filesystem::exists(path);
     const StaticSurface s = have ? io::load_surface(path).surface : StaticSurface(mesh::icosphere(fallback_levels));
-    gpu::GpuFrame<gl::EglBackend> f(*b, s.triangles(), s.positions().size(), {Silhouette{}});
+    std::vector<FrameFamily> families{Silhouette{}};
+    if (kr)
+        families.insert(families.end(), {SuggestiveContour{s.feature_size()}, SuggestiveHighlight{s.feature_size()}});
+    gpu::GpuFrame<gl::EglBackend> f(*b, s.triangles(), s.positions().size(), families);
     f.set_geometry(s.positions(), s.normals());
+    if (kr) f.set_curvature(s.curvature(), s.curvature_derivatives());
     const auto views = bench::orbit_views(bounding_sphere(s.positions()));
     gpu::GpuTimer<gl::EglBackend> timer(*b);
     gpu::GpuSegmentStrokes<gl::EglBackend> draw(*b);
@@ -159,16 +168,19 @@ void frame(benchmark::State& state, const char* file, int fallback_levels, bool 
                                 glm::lookAt(glm::vec3(view.eye), glm::vec3(bs.center), glm::vec3(0.0f, 1.0f, 0.0f));
             b->bind_framebuffer(fb.get(), side, side);
             b->clear({gl::Vec4(1.0f), 1.0f});
-            draw.draw(f.counter_buffer(0), f.points_buffer(0), vp, side, side);
+            draw.draw(f.segment_buffer(0), f.points_buffer(0), vp, side, side);
         });
         state.SetIterationTime(t.gpu);
         total += t.gpu, wall += t.wall;
     }
     const double nv = double(s.positions().size()), nf = double(s.triangles().size());
-    set_floor(state, 24.0 * nv + 15.0 * nf + nv, total / double(state.iterations()));
+    // With kr: 48 B of curvature a vertex more, and each further family's scan reads the triangles again.
+    const double per_family = 15.0 * nf * double(families.size());
+    set_floor(state, (kr ? 72.0 : 24.0) * nv + per_family + nv, total / double(state.iterations()));
     state.counters["wall_ms"] = 1e3 * wall / double(state.iterations());
     state.counters["faces"] = nf;
     state.counters["crossed"] = double(f.crossed_count(0));
+    if (kr) state.counters["suggestive_kept"] = double(f.segment_count(1));
     state.SetLabel(b->capabilities().renderer + (have ? "" : ", icosphere (mesh absent)"));
 }
 
@@ -247,15 +259,16 @@ int main(int argc, char** argv) {
         ->UseManualTime()
         ->Iterations(1)
         ->Unit(benchmark::kMillisecond);
-    for (const bool strokes : {false, true}) {
-        const std::string name = strokes ? "gpu/frame/ndotv_strokes/" : "gpu/frame/ndotv/";
+    for (const auto& [kind, strokes, kr] : {std::tuple{"ndotv", false, false}, std::tuple{"ndotv_strokes", true, false},
+                                            std::tuple{"suggestive", false, true}}) {
+        const std::string name = std::string("gpu/frame/") + kind + "/";
         benchmark::RegisterBenchmark((name + "100k").c_str(), frame, "static/armadillo/armadillo_libigl.obj", 6,
-                                     strokes)
+                                     strokes, kr)
             ->UseManualTime()
             ->Iterations(iterations)
             ->Unit(benchmark::kMillisecond);
         benchmark::RegisterBenchmark((name + "1.38M").c_str(), frame, "static/armadillo/armadillo_loop2.ply", 8,
-                                     strokes)
+                                     strokes, kr)
             ->UseManualTime()
             ->Iterations(iterations)
             ->Unit(benchmark::kMillisecond);
