@@ -1,4 +1,7 @@
-add_executable(zahir_cli zahir/main.cpp)
+# One translation unit per command (NAME.cpp; NAME.hpp declares its help and entry point), so the commands compile
+# in parallel and no unit holds every command's instantiations. main.cpp is the table of commands.
+add_executable(zahir_cli zahir/main.cpp zahir/animate.cpp zahir/curvature.cpp zahir/export.cpp zahir/info.cpp
+    zahir/lapped.cpp zahir/lines.cpp zahir/manifest.cpp zahir/pose.cpp zahir/render.cpp zahir/run.cpp zahir/tam.cpp)
 target_include_directories(zahir_cli PRIVATE zahir)
 set_target_properties(zahir_cli PROPERTIES OUTPUT_NAME zahir RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_link_libraries(zahir_cli PRIVATE zahir::zahir zahir_warnings)

@@ -1,5 +1,5 @@
-// zahir: the command-line tool. It uses only Zahir's public headers; each subcommand lives in its own header
-// (examples/zahir/NAME.hpp) and is listed once in `commands` below.
+// zahir: the command-line tool. It uses only Zahir's public headers; each subcommand is its own translation unit
+// (examples/zahir/NAME.cpp; NAME.hpp declares its help and entry point) and is listed once in `commands` below.
 
 #include <exception>
 #include <iostream>

@@ -15,6 +15,7 @@
 #include "lapped.hpp"
 #include "lines.hpp"
 #include "pipeline_file.hpp"
+#include "print_pipeline.hpp"
 #include "render.hpp"
 
 namespace zahir::cli::pipeline {
