@@ -11,10 +11,10 @@
 #include <variant>
 #include <vector>
 #include "cli.hpp"
-#include "print_pipeline.hpp"
 #include "frame_steps.hpp"
 #include "gltf_info.hpp"
 #include "keyframe_input.hpp"
+#include "print_pipeline.hpp"
 #include "render.hpp"
 #include "skinned_input.hpp"
 #include "zahir/io/apng.hpp"
