@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <filesystem>
+#include <future>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -283,7 +284,10 @@ std::vector<render::CornerAttribute> style_attributes(bool hatching, const S& s,
     const bool large = s.num_faces() > 200000;
     const auto start = std::chrono::steady_clock::now();
     if (large) std::cerr << "zahir: hatching: stroke field of " << s.num_faces() << " faces...\n";
+    // The default tonal art map (made once per process, seconds) is made meanwhile on another thread.
+    auto tam = o.tam ? std::future<void>() : std::async(std::launch::async, [] { render::default_tam(); });
     auto attributes = render::hatch_attributes(npr::hatch_coordinates(s, field));
+    if (tam.valid()) tam.get();
     if (large)
         std::cerr << "zahir: hatching: stroke field done in "
                   << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";

@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -102,34 +103,112 @@ inline void aggregate_level(ConnectionLevel& l) {
 }
 
 /// P^H A P for P's one entry a row (row v: phase[v] in column aggregate[v]): entry (v, w) of A adds
-/// conj(phase[v]) A_vw phase[w] to entry (aggregate[v], aggregate[w]).
+/// conj(phase[v]) A_vw phase[w] to entry (aggregate[v], aggregate[w]). Built column by column with a dense
+/// accumulator (no triplets: a fine level's would be several hundred MB), rows sorted within each column.
 inline ComplexMatrix galerkin(const ConnectionLevel& l) {
-    std::vector<Eigen::Triplet<std::complex<double>>> t;
-    t.reserve(std::size_t(l.a.nonZeros()));
-    for (Eigen::Index w = 0; w < l.a.outerSize(); ++w)
-        for (ComplexMatrix::InnerIterator it(l.a, w); it; ++it) {
-            const auto v = std::size_t(it.row());
-            t.emplace_back(Eigen::Index(l.aggregate[v]), Eigen::Index(l.aggregate[std::size_t(w)]),
-                           std::conj(l.phase[v]) * it.value() * l.phase[std::size_t(w)]);
+    const std::size_t n = l.aggregate.size(), nc = l.coarse;
+    std::vector<std::uint32_t> first(nc + 1, 0), members(n);
+    for (std::size_t v = 0; v < n; ++v) ++first[l.aggregate[v] + 1];
+    for (std::size_t c = 0; c < nc; ++c) first[c + 1] += first[c];
+    {
+        std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+        for (std::size_t v = 0; v < n; ++v) members[fill[l.aggregate[v]]++] = std::uint32_t(v);
+    }
+    constexpr std::uint32_t unset = UINT32_MAX;
+    std::vector<std::uint32_t> slot(nc, unset), rows;
+    std::vector<std::complex<double>> sum;
+    std::vector<int> outer(nc + 1, 0), inner;
+    std::vector<std::complex<double>> values;
+    inner.reserve(n * 2), values.reserve(n * 2);
+    for (std::size_t c = 0; c < nc; ++c) {
+        rows.clear();
+        for (auto q = first[c]; q < first[c + 1]; ++q) {
+            const std::size_t w = members[q];
+            for (ComplexMatrix::InnerIterator it(l.a, Eigen::Index(w)); it; ++it) {
+                const auto v = std::size_t(it.row());
+                const std::uint32_t r = l.aggregate[v];
+                if (slot[r] == unset) {
+                    slot[r] = std::uint32_t(rows.size());
+                    rows.push_back(r);
+                    sum.resize(rows.size());
+                    sum.back() = 0.0;
+                }
+                sum[slot[r]] += std::conj(l.phase[v]) * it.value() * l.phase[w];
+            }
         }
-    ComplexMatrix c(Eigen::Index(l.coarse), Eigen::Index(l.coarse));
-    c.setFromTriplets(t.begin(), t.end());
-    return c;
+        std::sort(rows.begin(), rows.end());
+        for (const std::uint32_t r : rows) {
+            inner.push_back(int(r));
+            values.push_back(sum[slot[r]]);
+        }
+        for (const std::uint32_t r : rows) slot[r] = unset;
+        outer[c + 1] = int(inner.size());
+    }
+    ComplexMatrix out(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(nc));
+    out.resizeNonZeros(Eigen::Index(inner.size()));
+    std::copy(outer.begin(), outer.end(), out.outerIndexPtr());
+    std::copy(inner.begin(), inner.end(), out.innerIndexPtr());
+    std::copy(values.begin(), values.end(), out.valuePtr());
+    return out;
 }
+
+/// The Hermitian connection matrix of `edges` (i < j, sorted by i then j, no repeats): A_ji = -weight(e) r(e),
+/// A_ij = conj(A_ji), A_ii = diag[i] + the weights of i's edges. Filled in place, column by column with rows
+/// sorted (no triplets): column c holds its edges to lower vertices, the diagonal, then those to higher ones.
+/// `edge(k)` returns edge k's {i, j, weight, r}; an edge of zero weight is left out.
+template <class Edge>
+ComplexMatrix connection_matrix(std::size_t n, std::size_t edge_count, Edge&& edge, const std::vector<double>& diag) {
+    std::vector<int> below(n, 0), above(n, 0);
+    std::size_t kept = 0;
+    for (std::size_t k = 0; k < edge_count; ++k) {
+        const auto e = edge(k);
+        if (e.weight == 0.0) continue;
+        ++above[e.i], ++below[e.j], ++kept;
+    }
+    ComplexMatrix a(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    a.resizeNonZeros(Eigen::Index(n + 2 * kept));
+    int* outer = a.outerIndexPtr();
+    int* inner = a.innerIndexPtr();
+    std::complex<double>* value = a.valuePtr();
+    outer[0] = 0;
+    for (std::size_t c = 0; c < n; ++c) outer[c + 1] = outer[c] + below[c] + 1 + above[c];
+    std::vector<int> low(n), high(n);
+    std::vector<double> d(diag);
+    for (std::size_t c = 0; c < n; ++c) low[c] = outer[c], high[c] = outer[c] + below[c] + 1;
+    for (std::size_t k = 0; k < edge_count; ++k) {
+        const auto e = edge(k);
+        if (e.weight == 0.0) continue;
+        d[e.i] += e.weight, d[e.j] += e.weight;
+        const std::complex<double> aji = -e.weight * e.r;
+        inner[high[e.i]] = int(e.j), value[high[e.i]++] = aji;           // column i, row j > i
+        inner[low[e.j]] = int(e.i), value[low[e.j]++] = std::conj(aji);  // column j, row i < j
+    }
+    for (std::size_t c = 0; c < n; ++c) inner[low[c]] = int(c), value[low[c]] = d[c];
+    return a;
+}
+
+/// One edge of a connection matrix (connection_matrix's `edge`).
+struct ConnectionEdge {
+    std::size_t i = 0, j = 0;
+    double weight = 0.0;
+    std::complex<double> r{1.0};
+};
 
 }  // namespace detail
 
 /// LDLT or multigrid-preconditioned CG for one Hermitian positive definite connection matrix (see above).
 class ConnectionSolver {
 public:
-    explicit ConnectionSolver(const detail::ComplexMatrix& a, const ConnectionSolverOptions& o = {}) : o_(o) {
+    /// `a` by value: pass it with std::move (a large level is kept, not copied).
+    explicit ConnectionSolver(detail::ComplexMatrix a, const ConnectionSolverOptions& o = {}) : o_(o) {
         if (std::size_t(a.rows()) <= o.direct_limit) {
             direct_ = std::make_unique<Eigen::SimplicialLDLT<detail::ComplexMatrix>>(a);
             if (direct_->info() != Eigen::Success) throw std::runtime_error("connection solver: factorisation failed");
             return;
         }
-        levels_.push_back({a, {}, {}, {}, 0});
-        while (std::size_t(levels_.back().a.rows()) > o.coarse_limit) {
+        levels_.reserve(32);  // no reallocation: it would copy every level's matrix (a ConnectionLevel's copy)
+        levels_.push_back({std::move(a), {}, {}, {}, 0});
+        while (std::size_t(levels_.back().a.rows()) > o.coarse_limit && levels_.size() < levels_.capacity()) {
             detail::ConnectionLevel& l = levels_.back();
             detail::aggregate_level(l);
             if (l.coarse * 10 > std::size_t(l.a.rows()) * 9) break;  // no longer coarsening: stop here
@@ -146,6 +225,8 @@ public:
         direct_ = std::make_unique<Eigen::SimplicialLDLT<detail::ComplexMatrix>>(levels_.back().a);
         if (direct_->info() != Eigen::Success)
             throw std::runtime_error("connection solver: coarse factorisation failed");
+        work_.resize(levels_.size());
+        for (std::size_t l = 0; l + 1 < levels_.size(); ++l) work_[l].r.resize(levels_[l].a.rows());
     }
 
     bool multigrid() const { return !levels_.empty(); }
@@ -181,16 +262,23 @@ public:
         detail::ComplexVector u(Eigen::Index(m.size()));
         for (Eigen::Index k = 0; k < u.size(); ++k) u[k] = start(k);
         u = inverse_iteration(u, m, iterations, [&](const detail::ComplexVector& b) { return direct_->solve(b); });
-        for (std::size_t l = levels_.size() - 1; l-- > 0;) u = prolong(l, u);
+        for (std::size_t l = levels_.size() - 1; l-- > 0;) {
+            detail::ComplexVector fine(Eigen::Index(levels_[l].aggregate.size()));
+            for (std::size_t v = 0; v < levels_[l].aggregate.size(); ++v)
+                fine[Eigen::Index(v)] = levels_[l].phase[v] * u[Eigen::Index(levels_[l].aggregate[v])];
+            u.swap(fine);
+        }
         u /= u.norm();
         // Refinement: preconditioned inverse iteration (Knyazev's PINVIT), u <- u - V(A u - rho M u) with rho
         // the Rayleigh quotient: one V-cycle a step removes the aggregates' piecewise-constant error.
+        detail::ComplexVector au(n), mu(n), step(n);
         for (int it = 0; it < refine; ++it) {
-            const detail::ComplexVector au = levels_[0].a * u;
-            detail::ComplexVector mu(n);
+            product(0, u, au);
             for (Eigen::Index k = 0; k < n; ++k) mu[k] = mass[std::size_t(k)] * u[k];
             const double rho = u.dot(au).real() / u.dot(mu).real();
-            u -= vcycle(0, au - rho * mu);
+            au -= rho * mu;
+            vcycle(0, au, step);
+            u -= step;
             const double norm = u.norm();
             if (!(norm > 0.0) || !std::isfinite(norm))
                 throw std::runtime_error("connection solver: inverse iteration diverged");
@@ -215,62 +303,78 @@ private:
         return u;
     }
 
-    detail::ComplexVector prolong(std::size_t l, const detail::ComplexVector& coarse) const {
-        const auto& lv = levels_[l];
-        detail::ComplexVector out(Eigen::Index(lv.aggregate.size()));
-        for (std::size_t v = 0; v < lv.aggregate.size(); ++v)
-            out[Eigen::Index(v)] = lv.phase[v] * coarse[Eigen::Index(lv.aggregate[v])];
-        return out;
-    }
-    detail::ComplexVector restrict_to(std::size_t l, const detail::ComplexVector& fine) const {
-        const auto& lv = levels_[l];
-        detail::ComplexVector out = detail::ComplexVector::Zero(Eigen::Index(lv.coarse));
-        for (std::size_t v = 0; v < lv.aggregate.size(); ++v)
-            out[Eigen::Index(lv.aggregate[v])] += std::conj(lv.phase[v]) * fine[Eigen::Index(v)];
-        return out;
+    /// y = A x for level l's Hermitian A: row i is the conjugate of column i, so each y_i is one gather.
+    void product(std::size_t l, const detail::ComplexVector& x, detail::ComplexVector& y) const {
+        const auto& a = levels_[l].a;
+        const int* outer = a.outerIndexPtr();
+        const int* inner = a.innerIndexPtr();
+        const std::complex<double>* v = a.valuePtr();
+        for (Eigen::Index i = 0; i < a.outerSize(); ++i) {
+            std::complex<double> sum = 0.0;
+            for (int q = outer[i]; q < outer[i + 1]; ++q) sum += std::conj(v[q]) * x[inner[q]];
+            y[i] = sum;
+        }
     }
 
     /// One Gauss-Seidel sweep on level l, forward or backward (row i of the Hermitian A is conj of column i).
     void sweep(std::size_t l, detail::ComplexVector& x, const detail::ComplexVector& b, bool forward) const {
         const auto& lv = levels_[l];
         const Eigen::Index n = lv.a.rows();
+        const int* outer = lv.a.outerIndexPtr();
+        const int* inner = lv.a.innerIndexPtr();
+        const std::complex<double>* v = lv.a.valuePtr();
         for (Eigen::Index s = 0; s < n; ++s) {
             const Eigen::Index i = forward ? s : n - 1 - s;
             std::complex<double> sum = b[i];
-            for (detail::ComplexMatrix::InnerIterator it(lv.a, i); it; ++it)
-                if (it.row() != i) sum -= std::conj(it.value()) * x[it.row()];
+            for (int q = outer[i]; q < outer[i + 1]; ++q)
+                if (inner[q] != i) sum -= std::conj(v[q]) * x[inner[q]];
             x[i] = sum * lv.inv_diag[std::size_t(i)];
         }
     }
 
-    detail::ComplexVector vcycle(std::size_t l, const detail::ComplexVector& b) const {
-        if (l + 1 == levels_.size()) return direct_->solve(b);
-        detail::ComplexVector x = detail::ComplexVector::Zero(b.size());
+    /// x = V-cycle(b) on level l, in the level's own buffers (a large level's vectors are allocated once, not
+    /// on every cycle: freeing and allocating them again made page faults a quarter of the time).
+    void vcycle(std::size_t l, const detail::ComplexVector& b, detail::ComplexVector& x) {
+        if (l + 1 == levels_.size()) {
+            x = direct_->solve(b);
+            return;
+        }
+        auto& w = work_[l];
+        const auto& lv = levels_[l];
+        x.setZero(b.size());
         sweep(l, x, b, true);
-        const detail::ComplexVector r = b - levels_[l].a * x;
-        x += prolong(l, vcycle(l + 1, restrict_to(l, r)));
+        product(l, x, w.r);
+        w.r = b - w.r;
+        w.bc.setZero(Eigen::Index(lv.coarse));
+        for (std::size_t v = 0; v < lv.aggregate.size(); ++v)
+            w.bc[Eigen::Index(lv.aggregate[v])] += std::conj(lv.phase[v]) * w.r[Eigen::Index(v)];
+        vcycle(l + 1, w.bc, w.xc);
+        for (std::size_t v = 0; v < lv.aggregate.size(); ++v)
+            x[Eigen::Index(v)] += lv.phase[v] * w.xc[Eigen::Index(lv.aggregate[v])];
         sweep(l, x, b, false);
-        return x;
     }
 
     detail::ComplexVector cg(const detail::ComplexVector& b, const detail::ComplexVector* x0, double tolerance) {
-        const auto& a = levels_[0].a;
-        detail::ComplexVector x = x0 ? *x0 : detail::ComplexVector::Zero(b.size());
-        detail::ComplexVector r = b - a * x;
+        const Eigen::Index n = b.size();
+        detail::ComplexVector x = x0 ? *x0 : detail::ComplexVector::Zero(n);
+        detail::ComplexVector r(n), z(n), p(n), ap(n);
+        product(0, x, r);
+        r = b - r;
         const double goal = tolerance * b.norm();
         iterations_ = 0;
         if (r.norm() <= goal) return x;
-        detail::ComplexVector z = vcycle(0, r), p = z;
+        vcycle(0, r, z);
+        p = z;
         double rz = r.dot(z).real();
         for (iterations_ = 1; iterations_ <= o_.max_iterations; ++iterations_) {
-            const detail::ComplexVector ap = a * p;
+            product(0, p, ap);
             const double pap = p.dot(ap).real();
             if (!(pap > 0.0)) break;
             const double alpha = rz / pap;
             x += alpha * p;
             r -= alpha * ap;
             if (r.norm() <= goal) break;
-            z = vcycle(0, r);
+            vcycle(0, r, z);
             const double rz_next = r.dot(z).real();
             p = z + (rz_next / rz) * p;
             rz = rz_next;
@@ -279,9 +383,14 @@ private:
         return x;
     }
 
+    struct Work {
+        detail::ComplexVector r, bc, xc;  // level l's residual, and level l + 1's right-hand side and solution
+    };
+
     ConnectionSolverOptions o_;
     std::vector<detail::ConnectionLevel> levels_;
     std::unique_ptr<Eigen::SimplicialLDLT<detail::ComplexMatrix>> direct_;
+    std::vector<Work> work_;
     int iterations_ = 0;
 };
 

@@ -262,30 +262,24 @@ inline Vec3 intrinsic_direction(const FieldMesh& m, std::span<const Vec3> p, std
 
 /// The Hermitian energy matrix A (+ diagonal `extra` per vertex).
 inline ComplexMatrix field_energy(const FieldMesh& m, int n, const std::vector<double>& extra) {
-    const auto dim = Eigen::Index(m.area.size());
-    std::vector<Eigen::Triplet<std::complex<double>>> entries;
-    entries.reserve(m.edges.size() * 4 + m.area.size());
-    std::vector<double> diag(extra);
-    for (const auto& e : m.edges) {
-        diag[e.i] += e.weight;
-        diag[e.j] += e.weight;
-        const std::complex<double> r = std::polar(1.0, double(n) * e.rho);
-        // conj(u_j) A_ji u_i + conj(u_i) A_ij u_j = -2 w Re(conj(u_j) r u_i)
-        entries.emplace_back(Eigen::Index(e.j), Eigen::Index(e.i), -e.weight * r);
-        entries.emplace_back(Eigen::Index(e.i), Eigen::Index(e.j), -e.weight * std::conj(r));
-    }
-    for (Eigen::Index k = 0; k < dim; ++k) entries.emplace_back(k, k, diag[std::size_t(k)]);
-    ComplexMatrix a(dim, dim);
-    a.setFromTriplets(entries.begin(), entries.end());
-    return a;
+    return connection_matrix(
+        m.area.size(), m.edges.size(),
+        [&](std::size_t k) {
+            const FieldEdge& e = m.edges[k];
+            // conj(u_j) A_ji u_i + conj(u_i) A_ij u_j = -2 w Re(conj(u_j) r u_i)
+            return ConnectionEdge{e.i, e.j, e.weight, std::polar(1.0, double(n) * e.rho)};
+        },
+        extra);
 }
 
 }  // namespace detail
 
-/// The field (see the header comment). `radius` sets the default feature size.
-inline DirectionField direction_field(std::span<const Vec3> positions, std::span<const Vec3> normals,
-                                      std::span<const Triangle> triangles, const PrincipalCurvatures& curv,
-                                      float radius, const DirectionFieldOptions& o = {}) {
+namespace detail {
+
+/// direction_field on a field mesh already built (hatch_field reuses its edges); `m`'s areas get a floor.
+inline DirectionField direction_field_on(FieldMesh& m, std::span<const Vec3> positions, std::span<const Vec3> normals,
+                                         std::span<const Triangle> triangles, const PrincipalCurvatures& curv,
+                                         float radius, const DirectionFieldOptions& o) {
     const std::size_t n = positions.size();
     if (normals.size() != n || curv.size() != n)
         throw std::invalid_argument("direction_field: normals or curvature have a different vertex count");
@@ -296,7 +290,6 @@ inline DirectionField direction_field(std::span<const Vec3> positions, std::span
     const int sym = o.symmetry;
     DirectionField f;
     f.symmetry = sym;
-    detail::FieldMesh m = detail::field_mesh(positions, triangles);
     double total_area = 0.0;
     for (double a : m.area) total_area += a;
     const double mean_area = n > 0 ? total_area / double(n) : 1.0;
@@ -312,7 +305,7 @@ inline DirectionField direction_field(std::span<const Vec3> positions, std::span
         const double an = std::abs(a1 - a2) * L;
         const double c = std::isfinite(an) ? an / (1.0 + an) : 0.0;
         const Vec3 d = a1 >= a2 ? curv.d1[i] : curv.d2[i];
-        const double phi = detail::intrinsic_angle(m, positions, triangles, Index(i), normals[i], d);
+        const double phi = intrinsic_angle(m, positions, triangles, Index(i), normals[i], d);
         extra[i] = s * c * m.area[i];
         rhs[i] = extra[i] * std::polar(1.0, double(sym) * phi);
         strongest = std::max(strongest, c);
@@ -322,9 +315,8 @@ inline DirectionField direction_field(std::span<const Vec3> positions, std::span
     const double shift = 1e-6 / (L * L);
     for (std::size_t i = 0; i < n; ++i) extra[i] += shift * m.area[i];
 
-    const detail::ComplexMatrix A = detail::field_energy(m, sym, extra);
     Eigen::VectorXcd u(static_cast<Eigen::Index>(n));
-    ConnectionSolver solver(A, o.solver);
+    ConnectionSolver solver(field_energy(m, sym, extra), o.solver);
     if (o.alignment > 0.0f && strongest > 1e-3) {
         Eigen::VectorXcd b(static_cast<Eigen::Index>(n));
         for (std::size_t i = 0; i < n; ++i) b[Eigen::Index(i)] = rhs[i];
@@ -338,9 +330,19 @@ inline DirectionField direction_field(std::span<const Vec3> positions, std::span
         const std::complex<double> z = u[Eigen::Index(i)];
         f.value[i] = std::isfinite(z.real()) && std::isfinite(z.imag()) ? z : std::complex<double>(0.0);
         const double psi = std::arg(f.value[i]) / double(sym);
-        f.direction[i] = detail::intrinsic_direction(m, positions, triangles, Index(i), normals[i], psi, sym);
+        f.direction[i] = intrinsic_direction(m, positions, triangles, Index(i), normals[i], psi, sym);
     }
     return f;
+}
+
+}  // namespace detail
+
+/// The field (see the header comment). `radius` sets the default feature size.
+inline DirectionField direction_field(std::span<const Vec3> positions, std::span<const Vec3> normals,
+                                      std::span<const Triangle> triangles, const PrincipalCurvatures& curv,
+                                      float radius, const DirectionFieldOptions& o = {}) {
+    detail::FieldMesh m = detail::field_mesh(positions, triangles);
+    return detail::direction_field_on(m, positions, normals, triangles, curv, radius, o);
 }
 
 /// The directions of a field on the same mesh in another pose (`positions`, `normals`): the values are kept in

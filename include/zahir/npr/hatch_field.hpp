@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdint>
 #include <numbers>
 #include <queue>
 #include <span>
@@ -32,6 +33,7 @@
 #include <glm/geometric.hpp>
 
 #include "zahir/core/concepts.hpp"
+#include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
 #include "zahir/npr/direction_field.hpp"
 #include "zahir/surface/curvature.hpp"
@@ -59,22 +61,6 @@ struct HatchCoordinates {
 
 namespace detail {
 
-inline std::vector<std::vector<Index>> vertex_neighbours(std::size_t n, std::span<const Triangle> tris) {
-    std::vector<std::vector<Index>> nb(n);
-    for (const auto& t : tris)
-        for (int k = 0; k < 3; ++k) {
-            const Index a = t[std::size_t(k)], b = t[std::size_t((k + 1) % 3)];
-            if (a == b) continue;
-            nb[a].push_back(b);
-            nb[b].push_back(a);
-        }
-    for (auto& v : nb) {
-        std::sort(v.begin(), v.end());
-        v.erase(std::unique(v.begin(), v.end()), v.end());
-    }
-    return nb;
-}
-
 inline Vec3 tangent_or(const Vec3& t, const Vec3& n, const Vec3& fallback) {
     const Vec3 p = t - glm::dot(t, n) * n;
     const float l = glm::length(p);
@@ -92,9 +78,20 @@ inline HatchField hatch_field(std::span<const Vec3> positions, std::span<const V
     if (!(radius > 0.0f)) throw std::invalid_argument("hatch_field: the bounding radius must be positive");
     HatchField f;
     f.tile = o.tile > 0.0f ? o.tile : 0.5f * radius;
-    const auto nb = detail::vertex_neighbours(n, triangles);
-
-    std::vector<Vec3> t = direction_field(positions, normals, triangles, curv, radius, o.field).direction;
+    // The field mesh's edges (i < j, sorted) serve the orientation and the stripes too.
+    detail::FieldMesh m = detail::field_mesh(positions, triangles);
+    std::vector<Vec3> t = detail::direction_field_on(m, positions, normals, triangles, curv, radius, o.field).direction;
+    const std::vector<detail::FieldEdge> edges = std::move(m.edges);
+    m = {};
+    // Each vertex's neighbours, ascending (CSR): the edges to lower vertices, then to higher ones.
+    std::vector<std::uint32_t> first(n + 1, 0), nb(edges.size() * 2);
+    for (const auto& e : edges) ++first[e.i + 1], ++first[e.j + 1];
+    for (std::size_t v = 0; v < n; ++v) first[v + 1] += first[v];
+    {
+        std::vector<std::uint32_t> fill(first.begin(), first.end() - 1);
+        for (const auto& e : edges) nb[fill[e.j]++] = e.i;
+        for (const auto& e : edges) nb[fill[e.i]++] = e.j;
+    }
 
     // Orientation: Prim's maximum spanning tree on |t_i . t_j|.
     std::vector<char> done(n, 0);
@@ -104,8 +101,8 @@ inline HatchField hatch_field(std::span<const Vec3> positions, std::span<const V
         std::priority_queue<Item> q;
         done[root] = 1;
         const auto push = [&](Index i) {
-            for (Index j : nb[i])
-                if (!done[j]) q.push({std::abs(glm::dot(t[i], t[j])), {i, j}});
+            for (auto k = first[i]; k < first[i + 1]; ++k)
+                if (const Index j = nb[k]; !done[j]) q.push({std::abs(glm::dot(t[i], t[j])), {i, j}});
         };
         push(Index(root));
         while (!q.empty()) {
@@ -123,7 +120,7 @@ inline HatchField hatch_field(std::span<const Vec3> positions, std::span<const V
     // vertex) that best satisfies psi_j = exp(2 pi i d_ij) psi_i on agreeing edges, d_ij the edge in tiles:
     // the smallest eigenvector of the connection Laplacian (Knoppel, Crane, Pinkall, Schroder 2015, "Stripe
     // patterns on surfaces"), found by inverse iteration (npr/connection_solver.hpp: LDLT, or multigrid on a
-    // large mesh).
+    // large mesh). The two axes are independent: one thread each (the result does not depend on it).
     f.uv.assign(n, Vec2(0.0f));
     const auto frame_delta = [&](Index i, Index j) {
         const Vec3 e = positions[j] - positions[i];
@@ -131,28 +128,31 @@ inline HatchField hatch_field(std::span<const Vec3> positions, std::span<const V
         const Vec3 bm = glm::normalize(glm::cross(normals[i], t[i]) + glm::cross(normals[j], t[j]));
         return Vec2(glm::dot(e, tm), glm::dot(e, bm)) / f.tile;
     };
-    for (int axis = 0; axis < 2; ++axis) {
-        // |psi_j - e^{i a} psi_i|^2, a = 2 pi d_ij: a connection matrix (npr/connection_solver.hpp), with a
-        // small shift so it is strictly positive.
-        std::vector<Eigen::Triplet<std::complex<double>>> entries;
-        std::vector<double> diag(n, 1e-6);
-        for (std::size_t i = 0; i < n; ++i)
-            for (Index j : nb[i]) {
-                if (j <= i || glm::dot(t[i], t[j]) < 0.5f) continue;
-                const double angle = 2.0 * std::numbers::pi * double(frame_delta(Index(i), j)[axis]);
-                const std::complex<double> r = std::polar(1.0, angle);
-                diag[i] += 1.0, diag[j] += 1.0;
-                entries.emplace_back(Eigen::Index(j), Eigen::Index(i), -r);
-                entries.emplace_back(Eigen::Index(i), Eigen::Index(j), -std::conj(r));
-            }
-        for (std::size_t i = 0; i < n; ++i) entries.emplace_back(Eigen::Index(i), Eigen::Index(i), diag[i]);
-        detail::ComplexMatrix A(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-        A.setFromTriplets(entries.begin(), entries.end());
-        ConnectionSolver solver(A, o.field.solver);
+    const auto stripes = [&](int axis) {
+        // |psi_j - e^{i a} psi_i|^2, a = 2 pi d_ij, weight 1 on the edges whose directions agree within 60
+        // degrees: a connection matrix (npr/connection_solver.hpp), with a small shift so it is strictly positive.
+        ConnectionSolver solver(detail::connection_matrix(
+                                    n, edges.size(),
+                                    [&](std::size_t k) {
+                                        const detail::FieldEdge& e = edges[k];
+                                        if (glm::dot(t[e.i], t[e.j]) < 0.5f)
+                                            return detail::ConnectionEdge{e.i, e.j, 0.0, 1.0};
+                                        const double angle =
+                                            2.0 * std::numbers::pi * double(frame_delta(e.i, e.j)[axis]);
+                                        return detail::ConnectionEdge{e.i, e.j, 1.0, std::polar(1.0, angle)};
+                                    },
+                                    std::vector<double>(n, 1e-6)),
+                                o.field.solver);
         const Eigen::VectorXcd x = solver.smallest_eigenvector(std::vector<double>(n, 1.0), o.eigen_iterations);
         for (std::size_t i = 0; i < n; ++i)
             f.uv[i][axis] = float(std::arg(x[Eigen::Index(i)]) / (2.0 * std::numbers::pi));
-    }
+    };
+    parallel_for(
+        2, 0,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t axis = begin; axis < end; ++axis) stripes(int(axis));
+        },
+        1);
     return f;
 }
 
