@@ -35,6 +35,7 @@
 #include <Eigen/SparseCore>
 #include <glm/geometric.hpp>
 
+#include "zahir/core/parallel.hpp"
 #include "zahir/core/types.hpp"
 #include "zahir/npr/connection_solver.hpp"
 #include "zahir/surface/curvature.hpp"
@@ -122,56 +123,59 @@ inline FieldMesh field_mesh(std::span<const Vec3> p, std::span<const Triangle> t
     }
     const auto vert = [&](std::size_t c, int step) { return tris[c / 3][(c % 3 + std::size_t(step)) % 3]; };
     std::vector<std::uint8_t> done(corners, 0);
-    std::vector<std::uint32_t> fan;
-    for (std::size_t v = 0; v < n; ++v) {
-        const auto b = m.first[v], e = m.first[v + 1];
-        double total = 0.0;
-        bool closed_single = true;
-        std::size_t seen = 0;
-        // Corners of v keyed by their next and previous vertex, to walk from one face to the next round v.
-        const auto find = [&](Index next) -> std::int64_t {
-            for (auto q = b; q < e; ++q)
-                if (!done[m.corner_of[q]] && vert(m.corner_of[q], 1) == next) return m.corner_of[q];
-            return -1;
-        };
-        while (seen < e - b) {
-            // Start a fan: at a corner no undone corner precedes (a boundary), else at any undone corner.
-            std::int64_t start = -1;
-            for (auto q = b; q < e && start < 0; ++q) {
-                const auto c = m.corner_of[q];
-                if (done[c]) continue;
-                bool preceded = false;
-                for (auto r = b; r < e; ++r)
-                    if (!done[m.corner_of[r]] && m.corner_of[r] != c && vert(m.corner_of[r], 2) == vert(c, 1))
-                        preceded = true;
-                if (!preceded) start = c;
+    // Each vertex writes only its own corners: in parallel blocks of vertices, the same for any thread count.
+    parallel_for(n, 0, [&](std::size_t begin, std::size_t end) {
+        std::vector<std::uint32_t> fan;
+        for (std::size_t v = begin; v < end; ++v) {
+            const auto b = m.first[v], e = m.first[v + 1];
+            double total = 0.0;
+            bool closed_single = true;
+            std::size_t seen = 0;
+            // Corners of v keyed by their next and previous vertex, to walk from one face to the next round v.
+            const auto find = [&](Index next) -> std::int64_t {
+                for (auto q = b; q < e; ++q)
+                    if (!done[m.corner_of[q]] && vert(m.corner_of[q], 1) == next) return m.corner_of[q];
+                return -1;
+            };
+            while (seen < e - b) {
+                // Start a fan: at a corner no undone corner precedes (a boundary), else at any undone corner.
+                std::int64_t start = -1;
+                for (auto q = b; q < e && start < 0; ++q) {
+                    const auto c = m.corner_of[q];
+                    if (done[c]) continue;
+                    bool preceded = false;
+                    for (auto r = b; r < e; ++r)
+                        if (!done[m.corner_of[r]] && m.corner_of[r] != c && vert(m.corner_of[r], 2) == vert(c, 1))
+                            preceded = true;
+                    if (!preceded) start = c;
+                }
+                if (start < 0)
+                    for (auto q = b; q < e && start < 0; ++q)
+                        if (!done[m.corner_of[q]]) start = m.corner_of[q];
+                fan.clear();
+                for (std::int64_t c = start; c >= 0; c = find(vert(std::size_t(c), 2))) {
+                    done[std::size_t(c)] = 1;
+                    fan.push_back(std::uint32_t(c));
+                }
+                const bool closed = vert(fan.back(), 2) == vert(fan.front(), 1);
+                if (!closed || seen > 0) closed_single = false;
+                for (auto c : fan) {
+                    m.theta[c] = total;
+                    m.alpha[c] = corner_angle(p, Index(v), vert(c, 1), vert(c, 2));
+                    if (!std::isfinite(m.alpha[c])) m.alpha[c] = 0.0;
+                    total += m.alpha[c];
+                }
+                seen += fan.size();
             }
-            if (start < 0)
-                for (auto q = b; q < e && start < 0; ++q)
-                    if (!done[m.corner_of[q]]) start = m.corner_of[q];
-            fan.clear();
-            for (std::int64_t c = start; c >= 0; c = find(vert(std::size_t(c), 2))) {
-                done[std::size_t(c)] = 1;
-                fan.push_back(std::uint32_t(c));
+            if (closed_single && seen == e - b && total > 0.0) {
+                const double scale = 2.0 * std::numbers::pi / total;
+                for (auto q = b; q < e; ++q) {
+                    m.theta[m.corner_of[q]] *= scale;
+                    m.alpha[m.corner_of[q]] *= scale;
+                }
             }
-            const bool closed = vert(fan.back(), 2) == vert(fan.front(), 1);
-            if (!closed || seen > 0) closed_single = false;
-            for (auto c : fan) {
-                m.theta[c] = total;
-                m.alpha[c] = corner_angle(p, Index(v), vert(c, 1), vert(c, 2));
-                if (!std::isfinite(m.alpha[c])) m.alpha[c] = 0.0;
-                total += m.alpha[c];
-            }
-            seen += fan.size();
         }
-        if (closed_single && seen == e - b && total > 0.0) {
-            const double scale = 2.0 * std::numbers::pi / total;
-            for (auto q = b; q < e; ++q) {
-                m.theta[m.corner_of[q]] *= scale;
-                m.alpha[m.corner_of[q]] *= scale;
-            }
-        }
-    }
+    });
     std::vector<FieldEdge> half;
     half.reserve(corners);
     for (std::size_t f = 0; f < tris.size(); ++f) {
@@ -300,16 +304,20 @@ inline DirectionField direction_field_on(FieldMesh& m, std::span<const Vec3> pos
     std::vector<std::complex<double>> rhs(n, 0.0);
     std::vector<double> extra(n, 0.0);
     double strongest = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const double a1 = std::abs(curv.k1[i]), a2 = std::abs(curv.k2[i]);
-        const double an = std::abs(a1 - a2) * L;
-        const double c = std::isfinite(an) ? an / (1.0 + an) : 0.0;
-        const Vec3 d = a1 >= a2 ? curv.d1[i] : curv.d2[i];
-        const double phi = intrinsic_angle(m, positions, triangles, Index(i), normals[i], d);
-        extra[i] = s * c * m.area[i];
-        rhs[i] = extra[i] * std::polar(1.0, double(sym) * phi);
-        strongest = std::max(strongest, c);
-    }
+    std::vector<double> weight(n, 0.0);
+    parallel_for(n, 0, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const double a1 = std::abs(curv.k1[i]), a2 = std::abs(curv.k2[i]);
+            const double an = std::abs(a1 - a2) * L;
+            const double c = std::isfinite(an) ? an / (1.0 + an) : 0.0;
+            const Vec3 d = a1 >= a2 ? curv.d1[i] : curv.d2[i];
+            const double phi = intrinsic_angle(m, positions, triangles, Index(i), normals[i], d);
+            extra[i] = s * c * m.area[i];
+            rhs[i] = extra[i] * std::polar(1.0, double(sym) * phi);
+            weight[i] = c;
+        }
+    });
+    for (const double c : weight) strongest = std::max(strongest, c);
     // A small shift (a millionth of the feature scale's stiffness) keeps the matrix definite on a torus,
     // whose connection admits a parallel field.
     const double shift = 1e-6 / (L * L);
@@ -326,12 +334,14 @@ inline DirectionField direction_field_on(FieldMesh& m, std::span<const Vec3> pos
     }
     f.value.resize(n);
     f.direction.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::complex<double> z = u[Eigen::Index(i)];
-        f.value[i] = std::isfinite(z.real()) && std::isfinite(z.imag()) ? z : std::complex<double>(0.0);
-        const double psi = std::arg(f.value[i]) / double(sym);
-        f.direction[i] = intrinsic_direction(m, positions, triangles, Index(i), normals[i], psi, sym);
-    }
+    parallel_for(n, 0, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i) {
+            const std::complex<double> z = u[Eigen::Index(i)];
+            f.value[i] = std::isfinite(z.real()) && std::isfinite(z.imag()) ? z : std::complex<double>(0.0);
+            const double psi = std::arg(f.value[i]) / double(sym);
+            f.direction[i] = intrinsic_direction(m, positions, triangles, Index(i), normals[i], psi, sym);
+        }
+    });
     return f;
 }
 
