@@ -44,14 +44,19 @@ TEST_CASE("direction field: index sum = Euler characteristic and few singulariti
         return;
     }
     // Closed genus-0 meshes: chi = 2, so a line field's half-turn indices sum to 4. The bounds on the count are
-    // the measured counts (aligned: spot 40, bunny 18, max-planck 6; smoothest: 22, 18, 6) with some margin;
-    // a line field on a sphere needs at least 4 (each +1/2); the previous Jacobi-smoothed field had dozens more.
+    // the measured counts (aligned: spot 40, bunny 18, max-planck 6; smoothest: 22, 18, 6; 2026-12-22, h19)
+    // plus 2, one +-1/2 pair: these meshes take the LDLT path, so only rounding (another compiler or flags) can
+    // move a near-zero |u| across a face and make or remove a pair. A line field on a sphere needs at least 4
+    // (each +1/2). Spot's 40 is not near that minimum: the count does not change with the alignment weight
+    // (0.01-0.1) or the feature size (0.15-0.4 R: 36-40), and the smoothest field alone has 22, so it likely
+    // comes from the Levi-Civita connection's holonomy at small features (curvature concentrated below the
+    // feature size), not from the alignment.
     struct Case {
         const char* file;
         std::size_t aligned_max, smoothest_max;
     };
-    for (const Case& c : {Case{"static/spot/spot_triangulated.obj", 48, 30}, Case{"static/bunny/bunny_pmp.off", 24, 24},
-                          Case{"static/maxplanck/max-planck.obj", 10, 10}}) {
+    for (const Case& c : {Case{"static/spot/spot_triangulated.obj", 42, 24}, Case{"static/bunny/bunny_pmp.off", 20, 20},
+                          Case{"static/maxplanck/max-planck.obj", 8, 8}}) {
         const auto loaded = io::load_surface(test::shared_data(c.file));
         const StaticSurface& s = loaded.surface;
         for (const float alignment : {0.1f, 0.0f}) {
