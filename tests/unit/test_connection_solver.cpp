@@ -7,6 +7,7 @@
 #include <doctest/doctest.h>
 
 #include "support.hpp"
+#include "zahir/core/parallel.hpp"
 #include "zahir/io/load.hpp"
 #include "zahir/npr/direction_field.hpp"
 #include "zahir/npr/hatch_field.hpp"
@@ -117,4 +118,65 @@ TEST_CASE("connection solver: multigrid stripe coordinates on Spot follow the fi
     MESSAGE("faces on their own chart: direct " << direct << ", multigrid " << mg << " of " << s.num_faces());
     // Faces whose stripe phases do not fit the field: the direct eigenvector's count, up to 2% of the faces more.
     CHECK(mg <= direct + s.num_faces() / 50);
+}
+
+TEST_CASE("connection solver: matrices and Galerkin products filled in place equal the triplet-built ones") {
+    const auto loaded = io::load_surface(test::bundled_data("spot/spot_triangulated.obj"));
+    const StaticSurface& s = loaded.surface;
+    const auto m = npr::detail::field_mesh(s.positions(), s.triangles());
+    std::vector<double> extra(m.area.size());
+    for (std::size_t i = 0; i < extra.size(); ++i) extra[i] = 0.01 * m.area[i];
+    const auto a = npr::detail::field_energy(m, 2, extra);
+    // The same matrix from triplets (the way it was built before): entry for entry, and compressed.
+    std::vector<Eigen::Triplet<std::complex<double>>> t;
+    std::vector<double> diag(extra);
+    for (const auto& e : m.edges) {
+        diag[e.i] += e.weight, diag[e.j] += e.weight;
+        const std::complex<double> r = std::polar(1.0, 2.0 * e.rho);
+        t.emplace_back(Eigen::Index(e.j), Eigen::Index(e.i), -e.weight * r);
+        t.emplace_back(Eigen::Index(e.i), Eigen::Index(e.j), -e.weight * std::conj(r));
+    }
+    for (std::size_t k = 0; k < diag.size(); ++k) t.emplace_back(Eigen::Index(k), Eigen::Index(k), diag[k]);
+    npr::detail::ComplexMatrix b(a.rows(), a.cols());
+    b.setFromTriplets(t.begin(), t.end());
+    REQUIRE(a.isCompressed());
+    CHECK(a.nonZeros() == b.nonZeros());
+    CHECK((a - b).norm() <= 1e-12 * b.norm());
+    // Galerkin: P^H A P with P explicit (one entry a row), against the accumulator's.
+    npr::detail::ConnectionLevel level{a, {}, {}, {}, 0};
+    npr::detail::aggregate_level(level);
+    const auto coarse = npr::detail::galerkin(level);
+    std::vector<Eigen::Triplet<std::complex<double>>> pt;
+    for (std::size_t v = 0; v < level.aggregate.size(); ++v)
+        pt.emplace_back(Eigen::Index(v), Eigen::Index(level.aggregate[v]), level.phase[v]);
+    npr::detail::ComplexMatrix p(a.rows(), Eigen::Index(level.coarse));
+    p.setFromTriplets(pt.begin(), pt.end());
+    const npr::detail::ComplexMatrix want = npr::detail::ComplexMatrix(p.adjoint()) * a * p;
+    MESSAGE(a.rows() << " unknowns to " << level.coarse << " aggregates");
+    CHECK(coarse.rows() == Eigen::Index(level.coarse));
+    CHECK((coarse - want).norm() <= 1e-12 * want.norm());
+}
+
+TEST_CASE("connection solver: the hatch field is the same on one thread as on two") {
+    // The stripes' two eigenproblems run on two threads and the field mesh in blocks of vertices: the result
+    // must not depend on it, bit for bit, on both solver paths.
+    const auto loaded = io::load_surface(test::bundled_data("spot/spot_triangulated.obj"));
+    const StaticSurface& s = loaded.surface;
+    for (const bool multigrid : {false, true}) {
+        npr::HatchFieldOptions o;
+        if (multigrid) o.field.solver = forced_multigrid();
+        const auto field = [&](unsigned threads) {
+            set_default_threads(threads);
+            auto f = npr::hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(),
+                                      s.bounding_sphere().radius, o);
+            set_default_threads(0);
+            return f;
+        };
+        const auto one = field(1), two = field(2);
+        REQUIRE(one.uv.size() == two.uv.size());
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < one.uv.size(); ++i)
+            differ += one.uv[i] != two.uv[i] || one.direction[i] != two.direction[i];
+        CHECK(differ == 0);
+    }
 }
