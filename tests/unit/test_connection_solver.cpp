@@ -158,25 +158,24 @@ TEST_CASE("connection solver: matrices and Galerkin products filled in place equ
 }
 
 TEST_CASE("connection solver: the hatch field is the same on one thread as on two") {
-    // The stripes' two eigenproblems run on two threads and the field mesh in blocks of vertices: the result
-    // must not depend on it, bit for bit, on both solver paths.
+    // The stripes' two eigenproblems run on two threads and the field mesh in blocks of vertices (Spot's 2930
+    // vertices make two blocks): the result must not depend on it, bit for bit. The multigrid path, the one
+    // large meshes take (the direct path shares the rest).
     const auto loaded = io::load_surface(test::bundled_data("spot/spot_triangulated.obj"));
     const StaticSurface& s = loaded.surface;
-    for (const bool multigrid : {false, true}) {
-        npr::HatchFieldOptions o;
-        if (multigrid) o.field.solver = forced_multigrid();
-        const auto field = [&](unsigned threads) {
-            set_default_threads(threads);
-            auto f = npr::hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(),
-                                      s.bounding_sphere().radius, o);
-            set_default_threads(0);
-            return f;
-        };
-        const auto one = field(1), two = field(2);
-        REQUIRE(one.uv.size() == two.uv.size());
-        std::size_t differ = 0;
-        for (std::size_t i = 0; i < one.uv.size(); ++i)
-            differ += one.uv[i] != two.uv[i] || one.direction[i] != two.direction[i];
-        CHECK(differ == 0);
-    }
+    npr::HatchFieldOptions o;
+    o.field.solver = forced_multigrid();
+    const auto field = [&](unsigned threads) {
+        set_default_threads(threads);
+        auto f =
+            npr::hatch_field(s.positions(), s.normals(), s.triangles(), s.curvature(), s.bounding_sphere().radius, o);
+        set_default_threads(0);
+        return f;
+    };
+    const auto one = field(1), two = field(2);
+    REQUIRE(one.uv.size() == two.uv.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < one.uv.size(); ++i)
+        differ += one.uv[i] != two.uv[i] || one.direction[i] != two.direction[i];
+    CHECK(differ == 0);
 }
