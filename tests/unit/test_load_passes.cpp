@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <map>
 #include <random>
 
 #include "support.hpp"
@@ -105,8 +106,101 @@ TEST_CASE("orientation and the report given what the load knows are what they fi
             CHECK(full.isolated_vertices == given.isolated_vertices);
             CHECK(full.degenerate_faces == given.degenerate_faces);
             CHECK(full.duplicate_vertices == given.duplicate_vertices);
+            // What the load passes on (load_impl.hpp): the orientation's degenerate faces, build_mesh's boundary
+            // edges and isolated vertices (counted where it made the neighbour table itself).
+            std::size_t degenerate = 0;
+            const OrientationReport c =
+                orientation(surface.positions(), surface.triangles(), surface.face_neighbors(), true, &degenerate);
+            CHECK(c.face_component == a.face_component);
+            CHECK(degenerate == full.degenerate_faces);
+            const mesh::BuildReport& built = surface.build_report();
+            if (built.boundary_edges != mesh::BuildReport::not_counted) {
+                CHECK(built.boundary_edges == full.boundary_edges);
+                CHECK(built.isolated_vertices == full.isolated_vertices);
+            }
+            const MeshReport known =
+                analyze(surface, KnownCounts{a.components.size(), built.boundary_edges, built.isolated_vertices,
+                                             degenerate, full.duplicate_vertices});
+            CHECK(
+                known.boundary_edges ==
+                (built.boundary_edges == mesh::BuildReport::not_counted ? full.boundary_edges : built.boundary_edges));
+            CHECK(known.isolated_vertices == full.isolated_vertices);
+            CHECK(known.degenerate_faces == full.degenerate_faces);
+            CHECK(std::memcmp(&known.bbox_min, &full.bbox_min, sizeof(Vec3)) == 0);
+            CHECK(std::memcmp(&known.bbox_max, &full.bbox_max, sizeof(Vec3)) == 0);
         }
     }
+}
+
+TEST_CASE("build_mesh counts a dirty mesh's boundary and isolated vertices only where it made the table") {
+    // Two triangles sharing an edge the same way round: OpenMesh decides, and nothing is counted.
+    mesh::PolygonSoup s;
+    s.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(5, 5, 5)};
+    const Index a[3] = {0, 1, 2}, b[3] = {0, 1, 3};
+    s.add_polygon(a);
+    s.add_polygon(b);
+    const mesh::BuiltMesh dirty = mesh::build_mesh(s);
+    REQUIRE(dirty.mesh);
+    CHECK(dirty.report.boundary_edges == mesh::BuildReport::not_counted);
+    // One triangle and two vertices no face uses: 3 boundary edges, 2 isolated vertices.
+    s.offsets.resize(2);
+    s.corner_vertex.resize(3);
+    const mesh::BuiltMesh clean = mesh::build_mesh(s);
+    CHECK(!clean.mesh);
+    CHECK(clean.report.boundary_edges == 3);
+    CHECK(clean.report.isolated_vertices == 2);
+}
+
+TEST_CASE("first_at_same_position: the first of each bit-identical position (-0 = +0), past the table's growth") {
+    // Far more distinct positions than the table starts for (a quarter of them), each repeated at random,
+    // some as -0 of an earlier +0: checked against an ordered map of the positions' bits.
+    std::mt19937 rng(17);
+    std::vector<Vec3> p;
+    for (int i = 0; i < 20000; ++i) {
+        const float x = static_cast<float>(rng() % 50) - 25.0f, y = static_cast<float>(rng() % 7) * 0.5f;
+        p.emplace_back(x, y, (i % 3) ? 0.0f : -0.0f);
+        if (rng() % 4 == 0) p.push_back(p[rng() % p.size()]);
+    }
+    std::map<std::array<std::uint32_t, 3>, Index> seen;
+    std::vector<Index> expected;
+    for (std::size_t v = 0; v < p.size(); ++v) {
+        std::array<std::uint32_t, 3> key;
+        for (int k = 0; k < 3; ++k) {
+            const float x = p[v][k] == 0.0f ? 0.0f : p[v][k];
+            std::memcpy(&key[static_cast<std::size_t>(k)], &x, 4);
+        }
+        expected.push_back(seen.try_emplace(key, static_cast<Index>(v)).first->second);
+    }
+    CHECK(mesh::first_at_same_position(p) == expected);
+    CHECK(mesh::count_duplicate_vertices(p) == p.size() - seen.size());
+}
+
+TEST_CASE("binary STL: corners welded as they are read are the unwelded corners welded afterwards") {
+    // A jittered torus's triangles as STL corners, a few at -0 where an earlier corner is at +0.
+    mesh::PolygonSoup torus = test::jittered_torus(40, 20);
+    torus.positions[3] = Vec3(0.0f, 0.0f, 0.5f);
+    torus.positions[4] = Vec3(-0.0f, 0.0f, 0.5f);
+    const std::size_t n = torus.num_polygons();
+    std::string bytes(84 + 50 * n, '\0');
+    const auto count = static_cast<std::uint32_t>(n);
+    std::memcpy(bytes.data() + 80, &count, 4);
+    mesh::PolygonSoup unwelded;
+    for (std::size_t f = 0; f < n; ++f) {
+        Index corners[3];
+        for (int c = 0; c < 3; ++c) {
+            const Vec3 q = torus.positions[torus.corner_vertex[3 * f + static_cast<std::size_t>(c)]];
+            std::memcpy(bytes.data() + 84 + 50 * f + 12 + 12 * static_cast<std::size_t>(c), &q, 12);
+            corners[c] = static_cast<Index>(unwelded.positions.size());
+            unwelded.positions.push_back(q);
+        }
+        unwelded.add_polygon(corners);
+    }
+    mesh::weld_duplicate_vertices(unwelded);
+    const mesh::PolygonSoup read = io::parse_stl(bytes, "torus.stl");
+    CHECK(same_bits<Vec3>(read.positions, unwelded.positions));
+    CHECK(read.corner_vertex == unwelded.corner_vertex);
+    CHECK(read.offsets == unwelded.offsets);
+    CHECK(read.positions.size() == torus.positions.size() - 1);  // vertices 3 and 4 are one position
 }
 
 TEST_CASE("LineReader: lines end at \\n or \\r\\n or \\r also past its 256-byte search window") {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "zahir/core/parallel.hpp"
 #include "zahir/io/detail/text.hpp"
 #include "zahir/io/load_api.hpp"
 #include "zahir/io/obj.hpp"
@@ -57,7 +58,21 @@ ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, co
     std::vector<std::string> warnings = std::move(soup.warnings);
     StaticSurface surface(soup, options.normals);
     // build_mesh's neighbours are symmetric and wound oppositely (orientation need not check them again).
-    OrientationReport orient = orientation(surface.positions(), surface.triangles(), surface.face_neighbors(), true);
+    // The orientation and the report's duplicate vertices (a hash of the positions, which a reversal below keeps)
+    // on two threads: each its own result, the same for any thread count.
+    std::size_t degenerate = 0, duplicates = 0;
+    OrientationReport orient;
+    parallel_for(
+        2, 0,
+        [&](std::size_t begin, std::size_t end) {
+            for (std::size_t task = begin; task < end; ++task) {
+                if (task == 0)
+                    orient = orientation(surface.positions(), surface.triangles(), surface.face_neighbors(), true,
+                                         &degenerate);
+                else duplicates = mesh::count_duplicate_vertices(surface.positions());
+            }
+        },
+        1);
     const std::vector<char> flip = faces_to_flip(orient, options.orient);
     const auto reversed = static_cast<std::size_t>(std::count(flip.begin(), flip.end(), char{1}));
     if (reversed) {
@@ -81,10 +96,15 @@ ZAHIR_CORE_INLINE LoadedSurface surface_from_polygons(mesh::PolygonSoup soup, co
         warnings.push_back(std::to_string(b.dropped_non_manifold) +
                            " triangles dropped: OpenMesh refused them (complex edge or non-manifold vertex)");
     if (welded) warnings.push_back(std::to_string(welded) + " duplicate vertices welded");
-    // The orientation's components are the report's (the same union of faces across neighbours) unless faces
-    // were reversed: the surface was then built again, and OpenMesh may have kept other faces of a dirty one.
-    const std::size_t components = reversed ? unknown_components : orient.components.size();
-    for (auto& w : describe_problems(analyze(surface, components))) warnings.push_back(std::move(w));
+    // The orientation's components and degenerate faces are the report's (the same union of faces across
+    // neighbours, the same test) unless faces were reversed: the surface was then built again, and OpenMesh may
+    // have kept other faces of a dirty one. build_mesh counted the boundary edges and isolated vertices of the
+    // surface it built, when it made the neighbour table itself.
+    KnownCounts known{.duplicate_vertices = duplicates};
+    if (!reversed) known.components = orient.components.size(), known.degenerate_faces = degenerate;
+    if (b.boundary_edges != mesh::BuildReport::not_counted)
+        known.boundary_edges = b.boundary_edges, known.isolated_vertices = b.isolated_vertices;
+    for (auto& w : describe_problems(analyze(surface, known))) warnings.push_back(std::move(w));
     return {std::move(surface), std::move(warnings), welded, std::move(orient), reversed};
 }
 

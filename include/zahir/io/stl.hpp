@@ -26,9 +26,20 @@ inline mesh::PolygonSoup parse_stl_binary(std::string_view data, const std::stri
                         std::nullopt, 80);
     if (count == 0) throw LoadError(file, "no faces (binary STL with 0 triangles)", std::nullopt, 80);
     mesh::PolygonSoup soup;
+    // Corners welded as they are read (what mesh::weld_duplicate_vertices gives: the first of each position,
+    // in order), without an array of every corner first. Reserved for no corner shared: pages never written
+    // cost nothing.
     reserve_huge(soup.positions, 3 * std::size_t{count});
     reserve_huge(soup.corner_vertex, 3 * std::size_t{count});
     reserve_huge(soup.offsets, std::size_t{count} + 1);
+    mesh::detail::PositionTable welded(std::size_t{count} / 2 + 1);  // a closed mesh has about count / 2 vertices
+    const auto position = [&](Index w) { return soup.positions[w]; };
+    const auto corner = [&](std::size_t t, int c) {
+        Vec3 p;
+        std::memcpy(&p, data.data() + 84 + 50 * t + 12 + 12 * static_cast<std::size_t>(c), sizeof p);
+        return p;
+    };
+    constexpr std::size_t ahead = 4;
     for (std::size_t t = 0; t < count; ++t) {
         const std::size_t at = 84 + 50 * t;
         float v[9];
@@ -37,12 +48,17 @@ inline mesh::PolygonSoup parse_stl_binary(std::string_view data, const std::stri
             if (!std::isfinite(v[k]))
                 throw LoadError(file, "triangle " + std::to_string(t) + " has a non-finite coordinate", std::nullopt,
                                 at + 12 + 4 * static_cast<std::size_t>(k));
-        const auto first = static_cast<Index>(soup.positions.size());
-        soup.positions.insert(soup.positions.end(), {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}, {v[6], v[7], v[8]}});
-        const Index tri[3] = {first, first + 1, first + 2};
-        soup.add_polygon(tri);
+        if (t + ahead < count)
+            for (int c = 0; c < 3; ++c) __builtin_prefetch(welded.home(corner(t + ahead, c)));
+        for (int c = 0; c < 3; ++c) {
+            const Vec3 p(v[3 * c], v[3 * c + 1], v[3 * c + 2]);
+            const auto next = static_cast<Index>(soup.positions.size());
+            const Index id = welded.find_or_insert(p, next, position);
+            if (id == next) soup.positions.push_back(p);
+            soup.corner_vertex.push_back(id);
+        }
+        soup.offsets.push_back(static_cast<Index>(soup.corner_vertex.size()));
     }
-    mesh::weld_duplicate_vertices(soup);
     return soup;
 }
 

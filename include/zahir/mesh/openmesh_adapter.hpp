@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -40,6 +41,11 @@ struct BuildReport {
     std::size_t non_triangles = 0;            // polygons with more than 3 corners, triangulated
     std::size_t dropped_repeated_vertex = 0;  // triangles naming one vertex twice: no area, no topology
     std::size_t dropped_non_manifold = 0;     // triangles OpenMesh refused (complex edge or vertex)
+    // Counted beside the neighbour table when build_mesh made it (a manifold mesh), for the dirty-mesh report;
+    // not_counted when OpenMesh decided.
+    static constexpr std::size_t not_counted = static_cast<std::size_t>(-1);
+    std::size_t boundary_edges = not_counted;     // face edges with no face on the other side
+    std::size_t isolated_vertices = not_counted;  // vertices no triangle uses
 };
 
 /// A triangle mesh's flat arrays; `neighbors[f][i]` is the face across edge (v_i, v_{i+1}) of triangle f.
@@ -122,51 +128,97 @@ struct CornerTable {
     std::vector<Index> first;
     std::vector<Entry> entry;
 
-    CornerTable(std::span<const Triangle> triangles, std::size_t num_vertices)
-        : first(huge_vector<Index>(num_vertices + 1, 0)) {
-        for (const Triangle& t : triangles)
-            for (int i = 0; i < 3; ++i) ++first[t[i] + 1];
-        for (std::size_t v = 0; v < num_vertices; ++v) first[v + 1] += first[v];
-        reserve_huge(entry, 3 * triangles.size());
-        entry.resize(3 * triangles.size());
-        std::vector<Index> fill;
-        reserve_huge(fill, num_vertices);
-        fill.assign(first.begin(), first.end() - 1);
-        for (std::size_t f = 0; f < triangles.size(); ++f) {
-            const Triangle& t = triangles[f];
-            entry[fill[t[0]]++] = {t[1], t[2], static_cast<Index>(3 * f)};
-            entry[fill[t[1]]++] = {t[2], t[0], static_cast<Index>(3 * f + 1)};
-            entry[fill[t[2]]++] = {t[0], t[1], static_cast<Index>(3 * f + 2)};
+    /// Counted and scattered in blocks of faces, one per thread: block b's corners of a vertex follow those of
+    /// the blocks before it, so each vertex's entries are in face order for any thread count.
+    CornerTable(std::span<const Triangle> triangles, std::size_t num_vertices) {
+        const std::size_t nf = triangles.size();
+        const std::size_t blocks = nf < 65536 ? 1 : std::min<std::size_t>(default_threads(), 8);
+        const auto faces_of = [&](std::size_t b) { return std::pair{nf * b / blocks, nf * (b + 1) / blocks}; };
+        // fill[b * num_vertices + v]: block b's corners of v, then where block b writes its next one.
+        std::vector<Index> fill = huge_vector<Index>(blocks * num_vertices, 0);
+        parallel_for(
+            blocks, static_cast<unsigned>(blocks),
+            [&](std::size_t b0, std::size_t b1) {
+                for (std::size_t b = b0; b < b1; ++b) {
+                    Index* const count = fill.data() + b * num_vertices;
+                    const auto [f0, f1] = faces_of(b);
+                    for (std::size_t f = f0; f < f1; ++f)
+                        for (Index v : triangles[f]) ++count[v];
+                }
+            },
+            1);
+        first = huge_vector<Index>(num_vertices + 1, 0);
+        Index at = 0;
+        for (std::size_t v = 0; v < num_vertices; ++v) {
+            first[v] = at;
+            for (std::size_t b = 0; b < blocks; ++b) {
+                const Index n = fill[b * num_vertices + v];
+                fill[b * num_vertices + v] = at;
+                at += n;
+            }
         }
+        first[num_vertices] = at;
+        reserve_huge(entry, 3 * nf);
+        entry.resize(3 * nf);
+        parallel_for(
+            blocks, static_cast<unsigned>(blocks),
+            [&](std::size_t b0, std::size_t b1) {
+                for (std::size_t b = b0; b < b1; ++b) {
+                    Index* const next = fill.data() + b * num_vertices;
+                    const auto [f0, f1] = faces_of(b);
+                    // The entries a face writes are anywhere in the table: those of a face a few ahead are
+                    // fetched early (where its vertices' next slots are now: near enough).
+                    constexpr std::size_t ahead = 16;
+                    for (std::size_t f = f0; f < f1; ++f) {
+                        if (f + ahead < f1)
+                            for (Index v : triangles[f + ahead]) __builtin_prefetch(&entry[next[v]], 1);
+                        const Triangle& t = triangles[f];
+                        entry[next[t[0]]++] = {t[1], t[2], static_cast<Index>(3 * f)};
+                        entry[next[t[1]]++] = {t[2], t[0], static_cast<Index>(3 * f + 1)};
+                        entry[next[t[2]]++] = {t[0], t[1], static_cast<Index>(3 * f + 2)};
+                    }
+                }
+            },
+            1);
     }
     std::span<const Entry> of(std::size_t v) const { return {entry.data() + first[v], entry.data() + first[v + 1]}; }
 };
 
-/// Whether the corners around one vertex form one fan, open or closed, given that no two share a `next`
-/// (every directed edge once): turning from a corner to the one whose `next` is its `prev` visits them all.
-inline bool one_fan(std::span<const CornerTable::Entry> around) {
-    if (around.empty()) return true;
-    const auto with_next = [&](Index w) -> std::size_t {
-        for (std::size_t k = 0; k < around.size(); ++k)
-            if (around[k].next == w) return k;
-        return around.size();
-    };
-    // Turning leads from corner j to the corner whose next is j's prev; an open fan starts at the corner no
-    // other leads to (its next is nobody's prev: the edge v -> next is a boundary).
+/// The largest valence the per-vertex tests handle (they are quadratic in it); past it (no real mesh, but hostile
+/// files) OpenMesh decides, as it did before these tests existed.
+inline constexpr std::size_t max_fan_valence = 256;
+
+/// Whether the corners around one vertex (at most max_fan_valence) form one fan, open or closed, with no two
+/// sharing a `next` (every directed edge once): turning from a corner to the one whose `next` is its `prev`
+/// visits them all. An open fan starts at the corner no other leads to (its next is nobody's prev: the edge
+/// v -> next is a boundary). One pass over the pairs of corners also gives what the neighbour table needs:
+/// `across[k]`, the first corner whose prev is corner k's next (the face across v -> next), or around.size().
+inline bool one_fan_across(std::span<const CornerTable::Entry> around, std::uint16_t* across) {
+    const std::size_t n = around.size();
+    std::uint16_t turn[max_fan_valence];  // the first corner whose next is corner k's prev (one_fan's with_next)
+    bool distinct = true;
     std::size_t start = 0, starts = 0;
-    for (std::size_t k = 0; k < around.size(); ++k) {
-        bool led_to = false;
-        for (const auto& e : around) led_to |= e.prev == around[k].next;
-        if (!led_to) start = k, ++starts;
+    for (std::size_t k = 0; k < n; ++k) {
+        const Index next = around[k].next, prev = around[k].prev;
+        std::size_t a = n, t = n;
+        for (std::size_t j = n; j-- > 0;) {
+            if (around[j].prev == next) a = j;
+            if (around[j].next == prev) t = j;
+            distinct &= j >= k || around[j].next != next;
+        }
+        across[k] = static_cast<std::uint16_t>(a);
+        turn[k] = static_cast<std::uint16_t>(t);
+        if (a == n) start = k, ++starts;
     }
-    if (starts > 1) return false;
+    if (!distinct || starts > 1) return false;
+    if (n == 0) return true;
     std::size_t visited = 0;
-    for (std::size_t k = start; k < around.size() && visited <= around.size();) {
+    for (std::size_t k = start; k < n && visited <= n;) {
         ++visited;
-        k = with_next(around[k].prev);
+        k = turn[k];
         if (k == start) break;
     }
-    return visited == around.size();
+    return visited == n;
 }
 
 /// The neighbour table of `triangles` when OpenMesh would accept every one of them in any order: every directed
@@ -175,15 +227,14 @@ inline bool one_fan(std::span<const CornerTable::Entry> around) {
 /// With `normals`, also the Max 1999 vertex normals of `positions` (as compute_vertex_normals makes them, bit for
 /// bit: each vertex's corners are in face order here), while each vertex's corners are at hand; left empty
 /// when the table is.
+/// With `report`, its boundary edges and isolated vertices are counted too (left alone when the table is empty).
 inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> triangles, std::size_t num_vertices,
                                                      std::span<const Vec3> positions = {},
-                                                     std::vector<Vec3>* normals = nullptr) {
+                                                     std::vector<Vec3>* normals = nullptr,
+                                                     BuildReport* report = nullptr) {
     const CornerTable table(triangles, num_vertices);
-    // The tests below are quadratic in a vertex's valence; past this (no real mesh, but hostile files) OpenMesh
-    // decides, as it did before this test existed.
-    constexpr std::size_t max_valence = 256;
     for (std::size_t v = 0; v < num_vertices; ++v)
-        if (table.first[v + 1] - table.first[v] > max_valence) return {};
+        if (table.first[v + 1] - table.first[v] > max_fan_valence) return {};
     std::vector<FaceNeighbors> nb;
     reserve_huge(nb, triangles.size());
     nb.resize(triangles.size());  // every corner is one vertex's entry: each of nb's entries is set below
@@ -194,30 +245,36 @@ inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> t
     // Vertices in blocks, one per thread: each writes only its own vertices' corners' entries and normals, so
     // the result is the same for any thread count.
     std::atomic<bool> manifold{true};
+    std::atomic<std::size_t> boundary{0}, isolated{0};
     parallel_for(num_vertices, 0, [&](std::size_t begin, std::size_t end) {
+        std::uint16_t across[max_fan_valence];
+        std::size_t block_boundary = 0, block_isolated = 0;
         for (std::size_t v = begin; v < end; ++v) {
             if (!manifold.load(std::memory_order_relaxed)) return;
             const auto around = table.of(v);
-            bool ok = true;
-            for (std::size_t k = 0; k < around.size(); ++k)
-                for (std::size_t j = 0; j < k; ++j) ok &= around[j].next != around[k].next;  // v -> next twice
-            if (!ok || !one_fan(around)) {
+            if (!one_fan_across(around, across)) {
                 manifold.store(false, std::memory_order_relaxed);
                 return;
             }
+            block_isolated += around.empty();
             // The face across v -> next is the one whose edge runs next -> v: the corner of v whose prev is
             // next (only one, since no directed edge is used twice; found among v's own corners, not next's).
-            for (const auto& e : around) {
-                Index across = invalid_index;
-                for (const auto& o : around)
-                    if (o.prev == e.next) {
-                        across = o.corner / 3;
-                        break;
-                    }
-                nb[e.corner / 3][e.corner % 3] = across;
+            for (std::size_t k = 0; k < around.size(); ++k) {
+                block_boundary += across[k] == around.size();
+                nb[around[k].corner / 3][around[k].corner % 3] =
+                    across[k] == around.size() ? invalid_index : around[across[k]].corner / 3;
             }
         }
+        boundary += block_boundary;
+        isolated += block_isolated;
+        // The positions a vertex's corners name are anywhere in the array: fetched a few vertices ahead.
+        constexpr std::size_t ahead = 4;
         for (std::size_t v = begin; normals && v < end; ++v) {
+            if (v + ahead < end)
+                for (const auto& e : table.of(v + ahead)) {
+                    __builtin_prefetch(&positions[e.next]);
+                    __builtin_prefetch(&positions[e.prev]);
+                }
             // Corner i of a face holds v; next and prev are corners i + 1 and i + 2.
             const DVec3 here(positions[v]);
             DVec3 sum(0.0);
@@ -235,6 +292,7 @@ inline std::vector<FaceNeighbors> manifold_neighbors(std::span<const Triangle> t
         if (normals) normals->clear();
         return {};
     }
+    if (report) report->boundary_edges = boundary, report->isolated_vertices = isolated;
     return nb;
 }
 
@@ -297,7 +355,7 @@ inline BuiltMesh build_mesh(const PolygonSoup& soup, bool max1999_normals = fals
 
     std::vector<char> kept;  // empty: all kept
     out.neighbors = detail::manifold_neighbors(candidates, soup.positions.size(), out.positions,
-                                               max1999_normals ? &out.normals : nullptr);
+                                               max1999_normals ? &out.normals : nullptr, &out.report);
     if (out.neighbors.empty() && !candidates.empty()) {
         // Not manifold: OpenMesh decides which triangles stay, in file order.
         out.mesh = std::make_shared<TriMesh>();

@@ -37,10 +37,22 @@ inline Index find_root(std::vector<Index>& parent, Index x) {
 /// analyze's `known_components` when the caller does not know them.
 inline constexpr std::size_t unknown_components = static_cast<std::size_t>(-1);
 
-/// The report of `surface`; `known_components`, when given, is its number of edge-connected components (the
-/// size of orientation(surface).components, which finds the same ones), and is then not counted again.
+/// Counts of a report that the caller already has (the load: the orientation's components and degenerate faces,
+/// build_mesh's boundary edges and isolated vertices, the duplicates counted beside the orientation), each
+/// unknown_components when it has not.
+struct KnownCounts {
+    std::size_t components = unknown_components;
+    std::size_t boundary_edges = unknown_components;
+    std::size_t isolated_vertices = unknown_components;
+    std::size_t degenerate_faces = unknown_components;
+    std::size_t duplicate_vertices = unknown_components;  // mesh::count_duplicate_vertices of the positions
+};
+
+/// The report of `surface`; each count `known` gives is taken as it is, not counted again: the components are
+/// those of orientation(surface) (the same ones), the degenerate faces those orientation counts, the boundary
+/// edges and isolated vertices those build_mesh counts (mesh::BuildReport).
 template <TopologicalSurface S>
-MeshReport analyze(const S& surface, std::size_t known_components = unknown_components) {
+MeshReport analyze(const S& surface, const KnownCounts& known) {
     const std::span<const Vec3> p = surface.positions();
     const std::span<const Triangle> t = surface.triangles();
     const std::span<const FaceNeighbors> nb = surface.face_neighbors();
@@ -51,17 +63,22 @@ MeshReport analyze(const S& surface, std::size_t known_components = unknown_comp
         r.bbox_min = r.bbox_max = p[0];
         for (const Vec3& q : p) r.bbox_min = glm::min(r.bbox_min, q), r.bbox_max = glm::max(r.bbox_max, q);
     }
-    std::vector<char> used = huge_vector<char>(p.size(), 0);
+    const bool count_components = known.components == unknown_components;
+    const bool count_boundary = known.boundary_edges == unknown_components;
+    const bool count_isolated = known.isolated_vertices == unknown_components;
+    const bool count_degenerate = known.degenerate_faces == unknown_components;
+    std::vector<char> used;
+    if (count_isolated) used = huge_vector<char>(p.size(), 0);
     std::vector<Index> parent;
-    const bool count_components = known_components == unknown_components;
     if (count_components) {
         reserve_huge(parent, t.size());
         parent.resize(t.size());
         std::iota(parent.begin(), parent.end(), Index{0});
     }
-    for (std::size_t f = 0; f < t.size(); ++f) {
+    for (std::size_t f = 0; (count_components || count_boundary || count_isolated || count_degenerate) && f < t.size();
+         ++f) {
         for (int i = 0; i < 3; ++i) {
-            used[t[f][i]] = 1;
+            if (count_isolated) used[t[f][i]] = 1;
             if (nb[f][i] == invalid_index) {
                 ++r.boundary_edges;
             } else if (count_components) {
@@ -70,16 +87,30 @@ MeshReport analyze(const S& surface, std::size_t known_components = unknown_comp
                 if (a != b) parent[std::max(a, b)] = std::min(a, b);
             }
         }
-        const Vec3 n = glm::cross(p[t[f][1]] - p[t[f][0]], p[t[f][2]] - p[t[f][0]]);
-        if (glm::dot(n, n) == 0.0f) ++r.degenerate_faces;
+        if (count_degenerate) {
+            const Vec3 n = glm::cross(p[t[f][1]] - p[t[f][0]], p[t[f][2]] - p[t[f][0]]);
+            if (glm::dot(n, n) == 0.0f) ++r.degenerate_faces;
+        }
     }
-    if (!count_components) r.components = known_components;
+    if (!count_components) r.components = known.components;
     else
         for (std::size_t f = 0; f < t.size(); ++f)
             r.components += detail::find_root(parent, static_cast<Index>(f)) == f;
-    for (char u : used) r.isolated_vertices += !u;
-    r.duplicate_vertices = mesh::count_duplicate_vertices(p);
+    if (!count_boundary) r.boundary_edges = known.boundary_edges;
+    if (!count_degenerate) r.degenerate_faces = known.degenerate_faces;
+    if (count_isolated)
+        for (char u : used) r.isolated_vertices += !u;
+    else r.isolated_vertices = known.isolated_vertices;
+    r.duplicate_vertices =
+        known.duplicate_vertices == unknown_components ? mesh::count_duplicate_vertices(p) : known.duplicate_vertices;
     return r;
+}
+
+/// The report of `surface`; `known_components`, when given, is its number of edge-connected components (the
+/// size of orientation(surface).components, which finds the same ones), and is then not counted again.
+template <TopologicalSurface S>
+MeshReport analyze(const S& surface, std::size_t known_components = unknown_components) {
+    return analyze(surface, KnownCounts{.components = known_components});
 }
 
 }  // namespace zahir

@@ -60,8 +60,11 @@ struct OrientationReport {
 /// with every face reversed get volumes of opposite sign, bit for bit when the reversal keeps the first corner.
 /// `opposite_wound`: the caller knows that the table is symmetric and that every neighbour runs the shared edge
 /// the other way (build_mesh's tables, so a loaded surface's), which is then not checked again.
+/// `degenerate_faces`, when given, receives the number of faces of zero area in floating point, counted as
+/// analyze counts them while the volume pass has each face's corners at hand (the dirty-mesh report's count).
 inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Triangle> t,
-                                     std::span<const FaceNeighbors> neighbors, bool opposite_wound = false) {
+                                     std::span<const FaceNeighbors> neighbors, bool opposite_wound = false,
+                                     std::size_t* degenerate_faces = nullptr) {
     OrientationReport r;
     const std::size_t nf = t.size();
     std::vector<Index> parent;
@@ -97,7 +100,14 @@ inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Tr
     reserve_huge(r.face_component, nf);
     r.face_component.assign(nf, invalid_index);
     std::vector<std::array<Vec3, 2>> box;
+    // The corners' positions are anywhere in the array: those of the faces a few ahead are fetched early.
+    constexpr std::size_t ahead = 8;
+    const auto prefetch = [&](std::size_t f) {
+        if (f + ahead < nf)
+            for (Index v : t[f + ahead]) __builtin_prefetch(&p[v]);
+    };
     for (std::size_t f = 0; f < nf; ++f) {
+        prefetch(f);
         // A root is its component's smallest face (unions keep the smaller): met first, before its other faces.
         const Index c = root(static_cast<Index>(f));
         if (c == f) {
@@ -111,12 +121,20 @@ inline OrientationReport orientation(std::span<const Vec3> p, std::span<const Tr
         r.components[k].closed = r.components[k].closed && !open_face[f];
         for (Index v : t[f]) box[k][0] = glm::min(box[k][0], p[v]), box[k][1] = glm::max(box[k][1], p[v]);
     }
+    std::size_t degenerate = 0;
     for (std::size_t f = 0; f < nf; ++f) {
+        prefetch(f);
         const Index k = r.face_component[f];
         const DVec3 c = 0.5 * (DVec3(box[k][0]) + DVec3(box[k][1]));
-        const DVec3 a = DVec3(p[t[f][0]]) - c, b = DVec3(p[t[f][1]]) - c, d = DVec3(p[t[f][2]]) - c;
+        const Vec3 p0 = p[t[f][0]], p1 = p[t[f][1]], p2 = p[t[f][2]];
+        const DVec3 a = DVec3(p0) - c, b = DVec3(p1) - c, d = DVec3(p2) - c;
         r.components[k].volume += glm::dot(a, glm::cross(b, d)) / 6.0;
+        if (degenerate_faces) {
+            const Vec3 n = glm::cross(p1 - p0, p2 - p0);  // as analyze tests it
+            degenerate += glm::dot(n, n) == 0.0f;
+        }
     }
+    if (degenerate_faces) *degenerate_faces = degenerate;
     for (const auto& c : r.components) {
         if (!c.closed) ++r.open;
         else if (c.volume < 0.0) ++r.inward;
