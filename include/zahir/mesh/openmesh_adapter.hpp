@@ -133,20 +133,21 @@ struct CornerTable {
     CornerTable(std::span<const Triangle> triangles, std::size_t num_vertices) {
         const std::size_t nf = triangles.size();
         const std::size_t blocks = nf < 65536 ? 1 : std::min<std::size_t>(default_threads(), 8);
-        const auto faces_of = [&](std::size_t b) { return std::pair{nf * b / blocks, nf * (b + 1) / blocks}; };
         // fill[b * num_vertices + v]: block b's corners of v, then where block b writes its next one.
         std::vector<Index> fill = huge_vector<Index>(blocks * num_vertices, 0);
-        parallel_for(
-            blocks, static_cast<unsigned>(blocks),
-            [&](std::size_t b0, std::size_t b1) {
-                for (std::size_t b = b0; b < b1; ++b) {
-                    Index* const count = fill.data() + b * num_vertices;
-                    const auto [f0, f1] = faces_of(b);
-                    for (std::size_t f = f0; f < f1; ++f)
-                        for (Index v : triangles[f]) ++count[v];
-                }
-            },
-            1);
+        const auto in_blocks = [&](auto&& faces) {  // faces(f0, f1, block b's fill), for each block, in threads
+            parallel_for(
+                blocks, static_cast<unsigned>(blocks),
+                [&](std::size_t b0, std::size_t b1) {
+                    for (std::size_t b = b0; b < b1; ++b)
+                        faces(nf * b / blocks, nf * (b + 1) / blocks, fill.data() + b * num_vertices);
+                },
+                1);
+        };
+        in_blocks([&](std::size_t f0, std::size_t f1, Index* count) {
+            for (std::size_t f = f0; f < f1; ++f)
+                for (Index v : triangles[f]) ++count[v];
+        });
         first = huge_vector<Index>(num_vertices + 1, 0);
         Index at = 0;
         for (std::size_t v = 0; v < num_vertices; ++v) {
@@ -160,26 +161,19 @@ struct CornerTable {
         first[num_vertices] = at;
         reserve_huge(entry, 3 * nf);
         entry.resize(3 * nf);
-        parallel_for(
-            blocks, static_cast<unsigned>(blocks),
-            [&](std::size_t b0, std::size_t b1) {
-                for (std::size_t b = b0; b < b1; ++b) {
-                    Index* const next = fill.data() + b * num_vertices;
-                    const auto [f0, f1] = faces_of(b);
-                    // The entries a face writes are anywhere in the table: those of a face a few ahead are
-                    // fetched early (where its vertices' next slots are now: near enough).
-                    constexpr std::size_t ahead = 16;
-                    for (std::size_t f = f0; f < f1; ++f) {
-                        if (f + ahead < f1)
-                            for (Index v : triangles[f + ahead]) __builtin_prefetch(&entry[next[v]], 1);
-                        const Triangle& t = triangles[f];
-                        entry[next[t[0]]++] = {t[1], t[2], static_cast<Index>(3 * f)};
-                        entry[next[t[1]]++] = {t[2], t[0], static_cast<Index>(3 * f + 1)};
-                        entry[next[t[2]]++] = {t[0], t[1], static_cast<Index>(3 * f + 2)};
-                    }
-                }
-            },
-            1);
+        in_blocks([&](std::size_t f0, std::size_t f1, Index* next) {
+            // The entries a face writes are anywhere in the table: those of a face a few ahead are fetched early
+            // (where its vertices' next slots are now: near enough).
+            constexpr std::size_t ahead = 16;
+            for (std::size_t f = f0; f < f1; ++f) {
+                if (f + ahead < f1)
+                    for (Index v : triangles[f + ahead]) __builtin_prefetch(entry.data() + next[v], 1);
+                const Triangle& t = triangles[f];
+                entry[next[t[0]]++] = {t[1], t[2], static_cast<Index>(3 * f)};
+                entry[next[t[1]]++] = {t[2], t[0], static_cast<Index>(3 * f + 1)};
+                entry[next[t[2]]++] = {t[0], t[1], static_cast<Index>(3 * f + 2)};
+            }
+        });
     }
     std::span<const Entry> of(std::size_t v) const { return {entry.data() + first[v], entry.data() + first[v + 1]}; }
 };
