@@ -395,29 +395,3 @@ TEST_CASE("radix_sort_high: a stable sort on the high 32 bits for every key widt
         }
     }
 }
-
-TEST_CASE("radix_sort_bits over blocks: the keys one thread leaves, for 2 and 3 threads and every width") {
-    // The chaining's large families sort their corners and edges over blocks (each block's digits placed after the
-    // blocks before it): stability across blocks is what keeps the lines the same on any thread count, so the
-    // blocked sort must equal the one-thread sort key for key, with low bits (the corners) that differ per key.
-    std::mt19937_64 rng(5);
-    std::vector<std::uint64_t> keys, tmp, one, tmp1;
-    for (const int low : {20, 32})
-        for (const int bits : {1, 9, 17, 23, 32, 44 - (32 - low) / 2})
-            for (const std::size_t n : {std::size_t{0}, std::size_t{5}, std::size_t{4099}})
-                for (const unsigned threads : {2u, 3u}) {
-                    if (low + bits > 64) continue;
-                    keys.resize(n);
-                    const std::uint64_t top = bits >= 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << bits) - 1;
-                    for (std::size_t i = 0; i < n; ++i)
-                        keys[i] = (rng() & top) << low | (static_cast<std::uint64_t>(i) & ((1u << 20) - 1));
-                    one = keys;
-                    detail::radix_sort_bits(one, tmp1, low, bits);
-                    detail::radix_sort_bits(keys, tmp, low, bits, threads, 0);
-                    CAPTURE(low);
-                    CAPTURE(bits);
-                    CAPTURE(n);
-                    CAPTURE(threads);
-                    CHECK(keys == one);
-                }
-}

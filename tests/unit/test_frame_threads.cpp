@@ -1,6 +1,6 @@
 // The frame path on 1, 2 and 3 threads (issue 16: deterministic two-thread scan and chaining): the sign pass, the
-// face scan, the chaining's samples and marks split over blocks, a large family's records, pairing and walk split
-// over blocks, and the same lines bit for bit, in the same order, for any thread count.
+// face scan, the chaining's samples and marks split over blocks, and the same lines bit for bit, in the same order,
+// for any thread count.
 
 #include <bit>
 #include <cstdint>
@@ -18,17 +18,13 @@ using namespace zahir;
 namespace {
 
 /// Lines of four families over `views` on 1, 2 and 3 threads: the same bits. Returns the points compared.
-/// `split_below`: the crossed faces from which a family's records, pairing and walk split over the threads (0:
-/// always, to run the split on a mesh whose families cross fewer faces than the default 16,384).
-std::size_t compare_threads(const StaticSurface& s, const std::vector<LineView>& views,
-                            std::size_t split_below = std::size_t{1} << 14) {
+std::size_t compare_threads(const StaticSurface& s, const std::vector<LineView>& views) {
     const float fs = s.feature_size();
     const std::vector<FrameFamily> families{Silhouette{}, SuggestiveContour{fs},
                                             SuggestiveContour{fs, SuggestiveContour::default_threshold, TestRule::rtsc},
                                             SuggestiveHighlight{fs}};
     FrameExtractor<> one(families), two(families), three(families);
     one.threads(1), two.threads(2), three.threads(3);
-    two.split_chaining_below(split_below), three.split_chaining_below(split_below);
     std::size_t points = 0;
     for (const LineView& view : views) {
         const auto a = one.extract(s, view), b = two.extract(s, view), c = three.extract(s, view);
@@ -74,8 +70,5 @@ TEST_CASE("Frame path: the same lines, bit for bit and in order, on 1, 2 and 3 t
         const std::size_t points = compare_threads(loaded.surface, views);
         MESSAGE(f.filename().string() << ": " << points << " points, the same on 1, 2 and 3 threads");
         CHECK(points > 1000);
-        // The chaining's own split (records, pairing, walk over blocks), which large families take, on every
-        // family here: the first and the last views.
-        CHECK(compare_threads(loaded.surface, {views.front(), views.back()}, 0) > 0);
     }
 }

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <bit>
 #include <cstdint>
 #include <type_traits>
@@ -72,9 +71,6 @@ struct ChainScratch {
     /// Leave out of the pairing and the walk the crossed faces whose two crossings the test drops (the same
     /// trimmed lines, less work); off only to compare against the full chaining (tests, benchmarks).
     bool skip_dropped_faces = true;
-    /// Crossed faces below which the records, the pairing and the walk run on one thread whatever the count (two
-    /// threads cost more than they save on a few thousand); lowered only to test the split on small meshes.
-    std::size_t split_below = std::size_t{1} << 14;
     std::size_t skipped = 0;          // faces left out in the last call (both ways, step 2b)
     std::size_t corner_rejected = 0;  // of those, faces rejected by the test at their corners (corners_drop_face)
 };
@@ -83,68 +79,29 @@ struct ChainScratch {
 template <class Z>
 inline constexpr bool finite_crossing = std::is_same_v<Z, LinearCrossing> || std::is_same_v<Z, HermiteCrossing>;
 
-/// Blocks the chaining splits `n` items into: one below `split_below`, else one per thread (0: default_threads()).
-inline unsigned split_blocks(std::size_t n, std::size_t split_below, unsigned threads) {
-    if (n < split_below || n == 0) return 1;
-    return std::max(1u, threads == 0 ? default_threads() : threads);
-}
-
 /// Step 1 of chain_crossed_faces: a record per crossed face and each distinct vertex once (a radix sort of the
-/// corners), the vertices' data not read yet. With threads > 1 the records, the sort and the vertex table are made
-/// over blocks (each block's new vertices counted first, then numbered from the blocks before it): the same table
-/// for any thread count.
-inline void chain_records(const ZeroSetInput& in, const CrossedFaces& crossed, ChainScratch& cs, unsigned threads = 1) {
+/// corners), the vertices' data not read yet.
+inline void chain_records(const ZeroSetInput& in, const CrossedFaces& crossed, ChainScratch& cs) {
     const std::size_t nc = crossed.size();
     auto& verts = cs.vertices;
     auto& faces = cs.faces;
     auto& keys = cs.keys;
     faces.resize(nc);
     keys.resize(3 * nc);
-    const std::size_t serial_below = cs.split_below;
-    parallel_for(
-        nc, threads,
-        [&](std::size_t begin, std::size_t end) {
-            for (std::size_t r = begin; r < end; ++r) {
-                faces[r] = ChainFace{};
-                faces[r].mask = crossed.masks[r];
-                for (std::size_t c = 0; c < 3; ++c)
-                    keys[3 * r + c] = std::uint64_t{crossed.corners[r][c]} << 32 | (3 * r + c);
-            }
-        },
-        serial_below);
-    radix_sort_bits(keys, cs.tmp, 32, std::max(1, static_cast<int>(std::bit_width(in.positions.size()))), threads,
-                    3 * serial_below);
-    // Key i starts a vertex of the table when its vertex differs from key i - 1's.
-    const std::size_t nkeys = keys.size();
-    const auto starts = [&](std::size_t i) { return i == 0 || (keys[i] >> 32) != (keys[i - 1] >> 32); };
-    const unsigned blocks = split_blocks(nc, cs.split_below, threads);
-    std::vector<std::size_t> first(blocks + 1, 0);  // the table's first slot of each block's keys
-    parallel_for(
-        blocks, blocks,
-        [&](std::size_t b0, std::size_t b1) {
-            for (std::size_t b = b0; b < b1; ++b) {
-                std::size_t n = 0;
-                for (std::size_t i = nkeys * b / blocks; i < nkeys * (b + 1) / blocks; ++i) n += starts(i);
-                first[b + 1] = n;
-            }
-        },
-        1);
-    for (std::size_t b = 0; b < blocks; ++b) first[b + 1] += first[b];
-    verts.resize(first[blocks]);
-    parallel_for(
-        blocks, blocks,
-        [&](std::size_t b0, std::size_t b1) {
-            for (std::size_t b = b0; b < b1; ++b) {
-                std::size_t slot = first[b];  // one past the slot of the key before this block's first
-                for (std::size_t i = nkeys * b / blocks; i < nkeys * (b + 1) / blocks; ++i) {
-                    const std::uint64_t k = keys[i];
-                    if (starts(i)) verts[slot++].id = static_cast<Index>(k >> 32);
-                    const auto corner = static_cast<std::size_t>(k & 0xffffffffu);
-                    faces[corner / 3].slot[corner % 3] = static_cast<std::uint32_t>(slot - 1);
-                }
-            }
-        },
-        1);
+    for (std::size_t r = 0; r < nc; ++r) {
+        faces[r] = ChainFace{};
+        faces[r].mask = crossed.masks[r];
+        for (std::size_t c = 0; c < 3; ++c) keys[3 * r + c] = std::uint64_t{crossed.corners[r][c]} << 32 | (3 * r + c);
+    }
+    radix_sort_high(keys, cs.tmp, std::max(1, static_cast<int>(std::bit_width(in.positions.size()))));
+    verts.clear();
+    for (const std::uint64_t k : keys) {
+        const auto v = static_cast<Index>(k >> 32);
+        const auto corner = static_cast<std::size_t>(k & 0xffffffffu);
+        // Made in place: a pushed temporary was built on the stack and copied back over the id just stored.
+        if (verts.empty() || verts.back().id != v) verts.emplace_back().id = v;
+        faces[corner / 3].slot[corner % 3] = static_cast<std::uint32_t>(verts.size() - 1);
+    }
     cs.visited.assign(nc, 0);
 }
 
@@ -227,7 +184,7 @@ inline bool chain_marks_apply(bool has_test, const ChainScratch& cs) { return ha
 /// culled) or on more than two is left unpaired. The slot pair takes the high 2 x bit_width(slots) bits of each
 /// key and the corner the bits below (at least 32 of them while the pair fits in 32; the earlier key, pair << 32,
 /// lost the pair's top bits above 65,536 slots, and two different edges out of one vertex then met under one key).
-inline void chain_pair_edges(ChainScratch& cs, std::size_t nc, unsigned threads = 1) {
+inline void chain_pair_edges(ChainScratch& cs, std::size_t nc) {
     auto& faces = cs.faces;
     auto& edges = cs.edges;
     const std::size_t nu = cs.vertices.size();
@@ -235,99 +192,51 @@ inline void chain_pair_edges(ChainScratch& cs, std::size_t nc, unsigned threads 
     const int pair_bits = 2 * slot_bits;
     const int shift = pair_bits <= 32 ? 32 : 64 - pair_bits;
     const bool fits = shift >= static_cast<int>(std::bit_width(3 * nc));
-    const auto pair_at = [&](std::size_t r, std::size_t e) {
-        const std::uint64_t a = faces[r].slot[e], b = faces[r].slot[(e + 1) % 3];
-        return std::min(a, b) << slot_bits | std::max(a, b);
-    };
-    const auto edges_of = [&](std::size_t r) { return cs.visited[r] ? 0 : std::popcount(unsigned{faces[r].mask}); };
+    edges.clear();
     // Without room for the corner below the pair (the slot pair and 3 x records need more than 64 bits: above
     // about half a million crossed faces), the pair and the corner side by side, sorted together.
     std::vector<std::pair<std::uint64_t, std::uint32_t>> wide;
+    for (std::size_t r = 0; r < nc; ++r)
+        for (std::size_t e = 0; e < 3; ++e)
+            if (!cs.visited[r] && (faces[r].mask >> e & 1)) {
+                const std::uint64_t a = faces[r].slot[e], b = faces[r].slot[(e + 1) % 3];
+                const std::uint64_t pair = std::min(a, b) << slot_bits | std::max(a, b);
+                const auto corner = static_cast<std::uint32_t>(3 * r + e);
+                if (fits) edges.push_back(pair << shift | corner);
+                else wide.emplace_back(pair, corner);
+            }
     if (!fits) {
-        edges.clear();
-        for (std::size_t r = 0; r < nc; ++r)
-            for (std::size_t e = 0; e < 3; ++e)
-                if (!cs.visited[r] && (faces[r].mask >> e & 1))
-                    wide.emplace_back(pair_at(r, e), static_cast<std::uint32_t>(3 * r + e));
         std::sort(wide.begin(), wide.end());
         for (const auto& [pair, corner] : wide) edges.push_back(pair);
     } else {
-        // Each block of records counts its crossed edges, then writes them from the blocks before it on: the
-        // keys in record order, as one thread writes them.
-        const unsigned blocks = split_blocks(nc, cs.split_below, threads);
-        std::vector<std::size_t> first(blocks + 1, 0);
-        const auto each_block = [&](auto&& body) {
-            parallel_for(
-                blocks, blocks,
-                [&](std::size_t b0, std::size_t b1) {
-                    for (std::size_t b = b0; b < b1; ++b) body(b, nc * b / blocks, nc * (b + 1) / blocks);
-                },
-                1);
-        };
-        each_block([&](std::size_t b, std::size_t begin, std::size_t end) {
-            std::size_t n = 0;
-            for (std::size_t r = begin; r < end; ++r) n += static_cast<std::size_t>(edges_of(r));
-            first[b + 1] = n;
-        });
-        for (std::size_t b = 0; b < blocks; ++b) first[b + 1] += first[b];
-        edges.resize(first[blocks]);
-        each_block([&](std::size_t b, std::size_t begin, std::size_t end) {
-            std::size_t i = first[b];
-            for (std::size_t r = begin; r < end; ++r)
-                if (!cs.visited[r])
-                    for (std::size_t e = 0; e < 3; ++e)
-                        if (faces[r].mask >> e & 1) edges[i++] = pair_at(r, e) << shift | (3 * r + e);
-        });
-        radix_sort_bits(edges, cs.tmp, shift, pair_bits, threads, 2 * cs.split_below);
+        radix_sort_bits(edges, cs.tmp, shift, pair_bits);
     }
     const auto pair_of = [&](std::size_t i) { return fits ? edges[i] >> shift : edges[i]; };
     const auto corner_of = [&](std::size_t i) {
         return static_cast<std::size_t>(fits ? edges[i] & ((std::uint64_t{1} << shift) - 1) : wide[i].second);
     };
-    // Groups of equal pairs, each block taking those that start in it: a record's edge is in one group only, so
-    // blocks write different records' entries.
-    const std::size_t ne = edges.size();
-    const auto group_start = [&](std::size_t i) {
-        while (i > 0 && i < ne && pair_of(i) == pair_of(i - 1)) ++i;
-        return i;
-    };
-    const unsigned blocks = split_blocks(ne, 2 * cs.split_below, threads);
-    parallel_for(
-        blocks, blocks,
-        [&](std::size_t b0, std::size_t b1) {
-            for (std::size_t b = b0; b < b1; ++b) {
-                const std::size_t end = group_start(ne * (b + 1) / blocks);
-                for (std::size_t i = group_start(ne * b / blocks); i < end;) {
-                    std::size_t j = i + 1;
-                    while (j < ne && pair_of(j) == pair_of(i)) ++j;
-                    if (j == i + 2) {
-                        const std::size_t c0 = corner_of(i), c1 = corner_of(i + 1);
-                        const std::size_t r0 = c0 / 3, e0 = c0 % 3, r1 = c1 / 3, e1 = c1 % 3;
-                        if (r0 != r1) {
-                            faces[r0].next[e0] = static_cast<std::uint32_t>(r1);
-                            faces[r0].entry[e0] = static_cast<std::int8_t>(e1);
-                            faces[r1].next[e1] = static_cast<std::uint32_t>(r0);
-                            faces[r1].entry[e1] = static_cast<std::int8_t>(e0);
-                        }
-                    }
-                    i = j;
-                }
+    for (std::size_t i = 0; i < edges.size();) {
+        std::size_t j = i + 1;
+        while (j < edges.size() && pair_of(j) == pair_of(i)) ++j;
+        if (j == i + 2) {
+            const std::size_t c0 = corner_of(i), c1 = corner_of(i + 1);
+            const std::size_t r0 = c0 / 3, e0 = c0 % 3, r1 = c1 / 3, e1 = c1 % 3;
+            if (r0 != r1) {
+                faces[r0].next[e0] = static_cast<std::uint32_t>(r1);
+                faces[r0].entry[e0] = static_cast<std::int8_t>(e1);
+                faces[r1].next[e1] = static_cast<std::uint32_t>(r0);
+                faces[r1].entry[e1] = static_cast<std::int8_t>(e0);
             }
-        },
-        1);
+        }
+        i = j;
+    }
 }
 
 /// Steps 3 and 4 of chain_crossed_faces, after the records, samples and marks: the pairing across crossed edges,
-/// the walk and the split by the test. One thread takes the records in order and walks a line out of each record
-/// no line has reached yet, so a line starts at its lowest record and the lines come in the order of those. With
-/// threads > 1 (and enough records), blocks of records are walked at once: a block finds a line's lowest record
-/// first (a walk that computes nothing), then walks the line from there as one thread would, and the lines are
-/// put in the order of their lowest records (a line two blocks reached at once kept once): the same lines, bit for
-/// bit and in order, for any thread count. That needs every record still in play to carry two crossed edges (then
-/// the records form paths and cycles, the pairing being symmetric); otherwise one thread walks.
+/// the walk and the split by the test.
 template <ZeroCrossing Z>
 std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool has_test, const CrossedFaces& crossed,
-                                 ChainScratch& cs, unsigned threads = 1) {
+                                 ChainScratch& cs) {
     const std::size_t nc = crossed.size();
     auto& faces = cs.faces;
     auto& visited = cs.visited;
@@ -335,7 +244,7 @@ std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool
     cs.corner_rejected = 0;
     for (const std::uint8_t v : visited) cs.skipped += v != 0, cs.corner_rejected += v == 2;
     // 3. Across each crossed edge: the other record that carries the same edge (chain_pair_edges).
-    chain_pair_edges(cs, nc, threads);
+    chain_pair_edges(cs, nc);
 
     const auto point_on = [&](std::size_t r, int e) {
         const auto [va, vb, t] = crossing_on(in, crossing, cs, r, e);
@@ -364,9 +273,8 @@ std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool
         return -1;
     };
     // Walks out of record `start` through edge `e`, appending crossings until a boundary, a face without a
-    // crossing, or `start` again (then the line is closed). `mark` (the one-thread walk) marks and checks each
-    // record reached; the blocks' walk has marked the line before.
-    const auto walk = [&](std::size_t start, int e, std::vector<LinePoint>& out, bool mark) {
+    // crossing, or `start` again (then the line is closed).
+    const auto walk = [&](std::size_t start, int e, std::vector<LinePoint>& out) {
         std::size_t r = start;
         for (;;) {
             out.push_back(point_on(r, e));
@@ -374,97 +282,34 @@ std::vector<Polyline> chain_walk(const ZeroSetInput& in, const Z& crossing, bool
             const std::uint32_t q = faces[r].next[ue];
             if (q == no_record) return false;
             if (q == start) return true;
-            if (mark) {
-                if (visited[q]) return false;  // only on inconsistent topology
-                visited[q] = 1;
-            }
+            if (visited[q]) return false;  // only on inconsistent topology
             const int j = faces[r].entry[ue];
             if (j < 0) return false;
+            visited[q] = 1;
             const int next = other_edge(q, j);
             if (next < 0) return false;
             r = q;
             e = next;
         }
     };
-    // The line of record k, walked from k as the one-thread loop walks it, split by the test into `lines`.
-    const auto line_from = [&](std::size_t k, std::vector<Polyline>& lines, std::vector<LinePoint>& backward,
-                               bool mark) {
+
+    std::vector<Polyline> lines;
+    std::vector<LinePoint> backward;
+    for (std::size_t k = 0; k < nc; ++k) {
+        if (visited[k]) continue;
+        visited[k] = 1;
         const int ea = other_edge(k, -1);
         const int eb = other_edge(k, ea);
         Polyline line{in.family, false, {}};
-        if (walk(k, eb, line.points, mark)) {
+        if (walk(k, eb, line.points)) {
             line.closed = true;
         } else {
             backward.clear();
-            walk(k, ea, backward, mark);
+            walk(k, ea, backward);
             line.points.insert(line.points.begin(), backward.rbegin(), backward.rend());
         }
         if (has_test) detail::split_by_test(std::move(line), lines, in.test_rule);
         else lines.push_back(std::move(line));
-    };
-
-    std::vector<Polyline> lines;
-    std::vector<LinePoint> backward;
-    const unsigned blocks = split_blocks(nc, cs.split_below, threads);
-    bool two_edges = blocks > 1;
-    for (std::size_t r = 0; two_edges && r < nc; ++r)
-        two_edges = visited[r] || std::popcount(unsigned{faces[r].mask}) == 2;
-    if (!two_edges) {
-        for (std::size_t k = 0; k < nc; ++k) {
-            if (visited[k]) continue;
-            visited[k] = 1;
-            line_from(k, lines, backward, true);
-        }
-        return lines;
-    }
-    // Each record's mark is read and set by several blocks: atomic bytes (relaxed: a block that reads a stale 0
-    // walks a line again, which the merge drops).
-    const auto seen = [&](std::size_t r) { return std::atomic_ref<std::uint8_t>(visited[r]); };
-    // The lowest record of k's line, marking the line's records.
-    const auto lowest = [&](std::size_t k) {
-        std::size_t low = k;
-        for (const int first : {other_edge(k, -1), -2}) {
-            int e = first == -2 ? other_edge(k, other_edge(k, -1)) : first;
-            std::size_t r = k;
-            for (;;) {
-                const auto ue = static_cast<std::size_t>(e);
-                const std::uint32_t q = faces[r].next[ue];
-                if (q == no_record || q == k) break;
-                const int j = faces[r].entry[ue];
-                seen(q).store(1, std::memory_order_relaxed);
-                low = std::min<std::size_t>(low, q);
-                r = q;
-                e = other_edge(q, j);
-            }
-            if (faces[r].next[static_cast<std::size_t>(e)] == k) break;  // closed: one way round is the line
-        }
-        return low;
-    };
-    struct Found {
-        std::size_t low;
-        std::vector<Polyline> lines;
-    };
-    std::vector<std::vector<Found>> found(blocks);
-    parallel_for(
-        blocks, blocks,
-        [&](std::size_t b0, std::size_t b1) {
-            std::vector<LinePoint> back;
-            for (std::size_t b = b0; b < b1; ++b)
-                for (std::size_t k = nc * b / blocks; k < nc * (b + 1) / blocks; ++k) {
-                    if (seen(k).exchange(1, std::memory_order_relaxed)) continue;
-                    Found f{lowest(k), {}};
-                    line_from(f.low, f.lines, back, false);
-                    found[b].push_back(std::move(f));
-                }
-        },
-        1);
-    std::vector<Found*> all;
-    for (auto& block : found)
-        for (Found& f : block) all.push_back(&f);
-    std::sort(all.begin(), all.end(), [](const Found* x, const Found* y) { return x->low < y->low; });
-    for (std::size_t i = 0; i < all.size(); ++i) {
-        if (i > 0 && all[i]->low == all[i - 1]->low) continue;
-        for (Polyline& l : all[i]->lines) lines.push_back(std::move(l));
     }
     return lines;
 }
@@ -486,7 +331,7 @@ template <ZeroCrossing Z, class Sampler>
 std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& crossing, const Sampler& sample,
                                           bool has_test, const CrossedFaces& crossed, ChainScratch& cs,
                                           unsigned threads = 1) {
-    chain_records(in, crossed, cs, threads);
+    chain_records(in, crossed, cs);
     parallel_for(
         cs.vertices.size(), threads,
         [&](std::size_t begin, std::size_t end) { chain_samples(in, sample, cs, begin, end); }, 8192);
@@ -494,7 +339,7 @@ std::vector<Polyline> chain_crossed_faces(const ZeroSetInput& in, const Z& cross
         parallel_for(
             crossed.size(), threads,
             [&](std::size_t begin, std::size_t end) { chain_marks(in, crossing, cs, begin, end); }, 8192);
-    return chain_walk(in, crossing, has_test, crossed, cs, threads);
+    return chain_walk(in, crossing, has_test, crossed, cs);
 }
 
 }  // namespace detail

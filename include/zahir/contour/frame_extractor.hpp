@@ -33,11 +33,10 @@ using FrameFamily = std::variant<Silhouette, LocallyVisibleSilhouette, Suggestiv
 struct FrameScratch {
     std::vector<std::uint8_t> signs;
     std::vector<detail::CrossedFaces> crossed;
-    std::vector<detail::ChainScratch> chains;        // one per family
-    bool skip_dropped_faces = true;                  // see ChainScratch
-    std::size_t split_below = std::size_t{1} << 14;  // see ChainScratch
-    std::vector<std::size_t> skipped;                // per family: crossed faces its test dropped whole, last frame
-    std::vector<std::size_t> corner_rejected;        // of those, per family: the faces rejected at their corners
+    std::vector<detail::ChainScratch> chains;  // one per family
+    bool skip_dropped_faces = true;            // see ChainScratch
+    std::vector<std::size_t> skipped;          // per family: crossed faces its test dropped whole, last frame
+    std::vector<std::size_t> corner_rejected;  // of those, per family: the faces rejected at their corners
 };
 
 namespace detail {
@@ -232,8 +231,7 @@ void weighted_for(std::span<const std::size_t> counts, std::span<const std::size
 /// test and n.v computed at the vertices of its crossed faces only. With threads > 1, the records and the walk
 /// run family by family on several threads, and the samples (the costly step: a family with curvature computes
 /// kr and D_w kr there) and the marks of faces the test drops are split over all families' vertices and faces at
-/// once, in blocks of equal cost; a family of many crossed faces is chained over all threads (chain_records and
-/// chain_walk split over blocks): the lines are the same for any thread count.
+/// once, in blocks of equal cost: the lines are the same for any thread count.
 template <TopologicalSurface S, ZeroCrossing Z, class Range>
 requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineView& view, const Range& families,
                                                    const Z& crossing, const SignPassInput& in, FrameScratch& scratch,
@@ -256,21 +254,14 @@ requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineV
             mark_cost[k] = FilteredSignPassFunction<F> ? 1 : 0;
         });
         scratch.chains[k].skip_dropped_faces = scratch.skip_dropped_faces;
-        scratch.chains[k].split_below = scratch.split_below;
         if (!chain_marks_apply(mark_cost[k] != 0, scratch.chains[k])) mark_cost[k] = 0;
     }
-    // Steps 1 and 3 run family by family on several threads when every family is small; when one is large (a
-    // scan's suggestive contours: about 90% of its crossed faces), one family at a time over all threads.
-    std::size_t largest = 0;
-    for (const auto& c : scratch.crossed) largest = std::max(largest, c.size());
-    const bool split_families = largest >= scratch.split_below;
-    const unsigned family_threads = split_families ? 1u : threads, inner_threads = split_families ? threads : 1u;
     // 1. Records and vertex tables, family by family.
     parallel_for(
-        nk, family_threads,
+        nk, threads,
         [&](std::size_t begin, std::size_t end) {
             for (std::size_t k = begin; k < end; ++k) {
-                chain_records(zin[k], scratch.crossed[k], scratch.chains[k], inner_threads);
+                chain_records(zin[k], scratch.crossed[k], scratch.chains[k]);
                 vertices[k] = scratch.chains[k].vertices.size();
                 faces[k] = scratch.crossed[k].size();
             }
@@ -289,13 +280,13 @@ requires(!HermiteZeroCrossing<Z>) void frame_chain(const S& surface, const LineV
     });
     // 3. Pairing, walk and split, family by family.
     parallel_for(
-        nk, family_threads,
+        nk, threads,
         [&](std::size_t begin, std::size_t end) {
             for (std::size_t k = begin; k < end; ++k) {
                 visit_family(families[k], [&](const auto& g) {
                     using F = family_of<decltype(g)>;
                     out[k] = chain_walk(zin[k], crossing, FilteredSignPassFunction<F>, scratch.crossed[k],
-                                        scratch.chains[k], inner_threads);
+                                        scratch.chains[k]);
                 });
                 scratch.skipped[k] = scratch.chains[k].skipped;
                 scratch.corner_rejected[k] = scratch.chains[k].corner_rejected;
@@ -373,14 +364,6 @@ public:
     /// chaining does the work of the whole zero set, for comparing the two in tests and benchmarks.
     FrameExtractor& skip_dropped_faces(bool on) {
         scratch_.skip_dropped_faces = on;
-        return *this;
-    }
-
-    /// The crossed faces a family needs before its records, pairing and walk split over the threads (default
-    /// 16,384; smaller families are chained family by family, one thread each). The lines are the same either way;
-    /// lowered only to test the split on small meshes.
-    FrameExtractor& split_chaining_below(std::size_t faces) {
-        scratch_.split_below = faces;
         return *this;
     }
 

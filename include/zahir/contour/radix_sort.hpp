@@ -1,13 +1,10 @@
 #pragma once
-// A stable LSD radix sort of 64-bit keys by their high bits (one thread, or blocks over several with the same
-// result), and a prefetch hint: the chaining's tools.
+// A stable LSD radix sort of 64-bit keys by their high bits, and a prefetch hint: the chaining's tools.
 
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
-
-#include "zahir/core/parallel.hpp"
 
 namespace zahir {
 
@@ -47,58 +44,6 @@ inline void radix_sort_bits(std::vector<std::uint64_t>& keys, std::vector<std::u
         }
         const int shift = low + p * digit;
         for (const std::uint64_t x : keys) tmp[c[(x >> shift) & mask]++] = x;
-        keys.swap(tmp);
-    }
-}
-
-/// radix_sort_bits over `threads` blocks of the keys: each pass counts every block's digits, gives each (digit,
-/// block) its place in digit-then-block order and moves each block's keys there in order, so the sort stays
-/// stable and the keys come out as radix_sort_bits leaves them, for any thread count. One thread, or fewer keys
-/// than `serial_below`, runs radix_sort_bits itself.
-inline void radix_sort_bits(std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& tmp, int low, int key_bits,
-                            unsigned threads, std::size_t serial_below = 1u << 16) {
-    if (threads == 0) threads = default_threads();
-    const std::size_t n = keys.size();
-    if (threads <= 1 || n < serial_below) return radix_sort_bits(keys, tmp, low, key_bits);
-    constexpr int max_digit = 11, max_passes = 4;
-    const int passes = std::clamp((key_bits + max_digit - 1) / max_digit, 1, max_passes);
-    const int digit = (key_bits + passes - 1) / passes;
-    const std::uint64_t mask = (std::uint64_t{1} << digit) - 1;
-    const std::size_t buckets = std::size_t{1} << digit, blocks = threads;
-    tmp.resize(n);
-    std::vector<std::uint32_t> place(blocks * buckets);  // block b's next place for digit d at [b * buckets + d]
-    const auto block_range = [&](std::size_t b) { return std::pair{n * b / blocks, n * (b + 1) / blocks}; };
-    const auto each_block = [&](auto&& body) {
-        parallel_for(
-            blocks, threads,
-            [&](std::size_t b0, std::size_t b1) {
-                for (std::size_t b = b0; b < b1; ++b) body(b);
-            },
-            1);
-    };
-    for (int p = 0; p < passes; ++p) {
-        const int shift = low + p * digit;
-        each_block([&](std::size_t b) {
-            std::uint32_t* c = &place[b * buckets];
-            std::fill_n(c, buckets, 0u);
-            const auto [begin, end] = block_range(b);
-            for (std::size_t i = begin; i < end; ++i) ++c[(keys[i] >> shift) & mask];
-        });
-        std::uint32_t sum = 0;
-        for (std::size_t d = 0; d < buckets; ++d)
-            for (std::size_t b = 0; b < blocks; ++b) {
-                const std::uint32_t count = place[b * buckets + d];
-                place[b * buckets + d] = sum;
-                sum += count;
-            }
-        each_block([&](std::size_t b) {
-            std::uint32_t* c = &place[b * buckets];
-            const auto [begin, end] = block_range(b);
-            for (std::size_t i = begin; i < end; ++i) {
-                const std::uint64_t x = keys[i];
-                tmp[c[(x >> shift) & mask]++] = x;
-            }
-        });
         keys.swap(tmp);
     }
 }
