@@ -174,28 +174,7 @@ Image draw_picture(Backend& b, const render::GpuMesh<Backend>& mesh, const Stati
 /// The per-corner attributes a style reads beyond position, normal and uv (hatching's stroke coordinates).
 /// Defined in render.cpp for StaticSurface and the surfaces animate steps (skinned and keyframed).
 template <Surface S>
-<<<<<<< HEAD
 std::vector<render::CornerAttribute> style_attributes(bool hatching, const S& s, const RenderOptions& o);
-=======
-std::vector<render::CornerAttribute> style_attributes(bool hatching, const S& s, const RenderOptions& o) {
-    if (!hatching) return {};
-    npr::HatchFieldOptions field;
-    field.tile = hatch_tile(o, s.bounding_sphere());
-    // Large meshes take seconds (the field and the stripe phases: multigrid solves beyond 120k vertices): say
-    // so on stderr.
-    const bool large = s.num_faces() > 200000;
-    const auto start = std::chrono::steady_clock::now();
-    if (large) std::cerr << "zahir: hatching: stroke field of " << s.num_faces() << " faces...\n";
-    // The default tonal art map (made once per process, seconds) is made meanwhile on another thread.
-    auto tam = o.tam ? std::future<void>() : std::async(std::launch::async, [] { render::default_tam(); });
-    auto attributes = render::hatch_attributes(npr::hatch_coordinates(s, field));
-    if (tam.valid()) tam.get();
-    if (large)
-        std::cerr << "zahir: hatching: stroke field done in "
-                  << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s\n";
-    return attributes;
-}
->>>>>>> h19
 
 /// GL contexts this process has made (zahir run's summary says how many: one, however many jobs draw).
 inline std::size_t& contexts_made() {
