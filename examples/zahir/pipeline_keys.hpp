@@ -117,6 +117,7 @@ inline constexpr Key keys[] = {
     {"sug_thresh",      "--sug-thresh",      Section::output, Kind::number,     for_strokes},
     {"sh_thresh",       "--sh-thresh",       Section::output, Kind::number,     for_strokes},
     {"sc_test",         "--sc-test",         Section::output, Kind::text,       for_strokes},
+    {"device",          "--device",          Section::output, Kind::text,       for_strokes},
     {"ph_thresh",       "--ph-thresh",       Section::output, Kind::number,     for_strokes},
     {"ridge_thresh",    "--ridge-thresh",    Section::output, Kind::number,     for_strokes},
     {"ar_thresh",       "--ar-thresh",       Section::output, Kind::number,     for_strokes},
